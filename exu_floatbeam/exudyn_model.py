@@ -35,6 +35,7 @@ import scipy.sparse as sp
 
 import exudyn as exu
 import exudyn.itemInterface as eii
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
 
 from .body import FloatingBody, make_body, rotation
@@ -48,6 +49,7 @@ from .results import Solution
 from .substrate import Curve
 
 _OVT = exu.OutputVariableType
+_esym = exu.symbolic
 _PLANE = (0, 1, 5)  # rigid-node coordinates of (d1, d2, theta)
 
 
@@ -115,12 +117,22 @@ class PathFollowingItems:
         ``LoadTorqueVector`` on the rigid marker ("frame").
     head_couple_loads : tuple of int
         Two ``LoadForceVector`` on the head nodes forming the section torque ("section").
+    head_loads : {"python", "symbolic"}
+        How the head force and torque were added (see :func:`add_path_following`).
+    head_connectors : tuple of int
+        "symbolic": the ``ObjectConnectorCartesianSpringDamper`` (head force) and
+        ``ObjectConnectorCoordinateSpringDamper`` (torque on theta); the head loads are then ``None``.
+    symbolic_functions : tuple
+        The symbolic user functions; they must live as long as ``mbs`` (this object keeps them).
     """
 
     feedback: FeedbackLoads
-    head_force_load: int
+    head_force_load: int | None
     head_torque_load: int | None
     head_couple_loads: tuple
+    head_loads: str = "python"
+    head_connectors: tuple = ()
+    symbolic_functions: tuple = ()
 
 
 def _check_mbs(mbs) -> None:
@@ -254,9 +266,94 @@ class _StateCache:
         return self.value
 
 
+HEAD_LOADS = ("auto", "python", "symbolic")
+
+
+class _SymbolicOps:
+    """The ``ops`` of :meth:`Curve.frame_expressions` as Exudyn symbolic expressions (evaluated in C++)."""
+
+    min, max = staticmethod(_esym.min), staticmethod(_esym.max)
+    atan, sin, cos = staticmethod(_esym.atan), staticmethod(_esym.sin), staticmethod(_esym.cos)
+
+    @staticmethod
+    def where(condition, a, b):
+        real = _esym.Real
+        return _esym.IfThenElse(condition, a if isinstance(a, real) else real(a),
+                                b if isinstance(b, real) else real(b))
+
+
+class _ScalarOps:
+    """The ``ops`` of :meth:`Curve.frame_expressions` for one float (probes whether a curve has a closed form)."""
+
+    min, max = staticmethod(min), staticmethod(max)
+    atan, sin, cos = staticmethod(np.arctan), staticmethod(np.sin), staticmethod(np.cos)
+    where = staticmethod(lambda condition, a, b: a if condition else b)
+
+
+def _resolve_head_loads(head_loads, head_feedback, gap, substrate) -> str:
+    """The head-load implementation to use; the reason when "symbolic" cannot be."""
+    check_choice("head_loads", head_loads, HEAD_LOADS)
+    if head_loads == "python":
+        return "python"
+    reason = None
+    if head_feedback != "frame":
+        reason = f"head_feedback={head_feedback!r} (the section couple needs the section angle: Python only)"
+    elif tuple(gap) != (0.0, 0.0):
+        reason = f"gap={tuple(gap)} (a nonzero gap makes the force depend on theta: Python only)"
+    elif substrate.frame_expressions(0.0, _ScalarOps) is None:
+        reason = f"the substrate {type(substrate).__name__} has no closed form (frame_expressions)"
+    if reason is None:
+        return "symbolic"
+    if head_loads == "symbolic":
+        raise ParameterError(f"head_loads='symbolic' needs head_feedback='frame', a zero gap and a substrate in "
+                             f"closed form (PaperPath, StraightLine, CircularArc); got {reason}")
+    return "python"
+
+
+def _add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: ControlGains, speed: float):
+    """(10a), (10b) ("frame", zero gap) as spring-dampers to ground with symbolic force laws.
+
+    The Cartesian connector from a ground point at the origin to the frame
+    origin d measures ``displacement = d`` and ``velocity = d_dot`` and applies
+    minus its force to d; the coordinate connector does the same on theta.
+    Both laws are (10a), (10b) with the target in closed form in t.
+    """
+    kd, kbd = gains.position_gain, gains.velocity_gain
+    kt, kbt = gains.angle_gain, gains.angular_velocity_gain
+
+    def target(t):
+        x, y, dx, dy, angle, rate = substrate.frame_expressions(speed * t, _SymbolicOps)
+        return x, y, speed * dx, speed * dy, angle, speed * rate
+
+    def head_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        x, y, vx, vy, _, _ = target(t)
+        return [kd * (displacement[0] - x) + kbd * (velocity[0] - vx),
+                kd * (displacement[1] - y) + kbd * (velocity[1] - vy), 0.0]
+
+    def head_torque(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        _, _, _, _, angle, angular_velocity = target(t)
+        return kt * (displacement - angle) + kbt * (velocity - angular_velocity)
+
+    force_fn = CreateSymbolicUserFunction(mbs, head_force, "springForceUserFunction",
+                                          itemTypeName="ObjectConnectorCartesianSpringDamper")
+    torque_fn = CreateSymbolicUserFunction(mbs, head_torque, "springForceUserFunction",
+                                           itemTypeName="ObjectConnectorCoordinateSpringDamper")
+    ground = mbs.AddObject(eii.ObjectGround())
+    origin = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+    frame_origin = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=items.rigid_node))
+    force = mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
+        markerNumbers=[origin, frame_origin], stiffness=[0.0] * 3, damping=[0.0] * 3,
+        springForceUserFunction=force_fn))
+    ground_coordinate = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=items.ground_node, coordinate=0))
+    theta = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=items.rigid_node, coordinate=_PLANE[2]))
+    torque = mbs.AddObject(eii.ObjectConnectorCoordinateSpringDamper(
+        markerNumbers=[ground_coordinate, theta], stiffness=0.0, damping=0.0, springForceUserFunction=torque_fn))
+    return (force, torque), (force_fn, torque_fn)
+
+
 def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: ControlGains, speed: float, *,
                        head_feedback: str = "frame", shape_feedback: str = "modal",
-                       gap=(0.0, 0.0), closest_points: str = "stage") -> PathFollowingItems:
+                       gap=(0.0, 0.0), closest_points: str = "stage", head_loads: str = "auto") -> PathFollowingItems:
     """Add the paper's feedback (10a)-(10c) as Exudyn user-function loads.
 
     Parameters
@@ -285,6 +382,14 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         the user set before), projected onto the tangent lines there during
         the step's stages: cheaper, with an error O(curvature * (speed * step)^2)
         in the gaps (``bench/bench_exudyn.py`` measures both).
+    head_loads : {"auto", "python", "symbolic"}
+        "python": Python load user functions as above. "symbolic": the same
+        laws (10a), (10b) as symbolic user functions evaluated in C++, on an
+        ``ObjectConnectorCartesianSpringDamper`` (ground origin to the frame
+        origin) and an ``ObjectConnectorCoordinateSpringDamper`` (on theta),
+        with the target in closed form (:meth:`Curve.frame_expressions`); it
+        needs head_feedback="frame", a zero gap and a PaperPath, StraightLine
+        or CircularArc. "auto" (default): "symbolic" where it applies.
 
     Returns
     -------
@@ -296,6 +401,7 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     check_choice("head_feedback", head_feedback, HEAD_FEEDBACKS)
     check_choice("shape_feedback", shape_feedback, SHAPE_FEEDBACKS)
     check_choice("closest_points", closest_points, ("stage", "step"))
+    head_loads = _resolve_head_loads(head_loads, head_feedback, check_vector2("gap", gap), substrate)
     feedback = FeedbackLoads(items.body, substrate, gains, speed, head_feedback=head_feedback,
                              shape_feedback=shape_feedback, gap=gap)
     state = _StateCache(mbs, items)
@@ -323,8 +429,10 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         force, _ = head(t)
         return [force[0], force[1], 0.0]
 
-    torque_load, couple = None, ()
-    if head_feedback == "frame":
+    force_load, torque_load, couple, connectors, symbolic = None, None, (), (), ()
+    if head_loads == "symbolic":
+        connectors, symbolic = _add_symbolic_head(mbs, items, substrate, gains, feedback.speed)
+    elif head_feedback == "frame":
         force_load = mbs.AddLoad(eii.LoadForceVector(markerNumber=items.rigid_marker, loadVector=[0.0, 0.0, 0.0],
                                                      loadVectorUserFunction=force_uf))
 
@@ -366,7 +474,8 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     if gains.shape_gain != 0.0:
         mbs.SetObjectParameter(items.object, "forceUserFunction", shape_uf)
     return PathFollowingItems(feedback=feedback, head_force_load=force_load, head_torque_load=torque_load,
-                              head_couple_loads=couple)
+                              head_couple_loads=couple, head_loads=head_loads, head_connectors=connectors,
+                              symbolic_functions=symbolic)
 
 
 def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: float = 0.05,
@@ -456,7 +565,8 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
 
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
-             tolerance: float | None = None, max_step: float = 0.05, closest_points: str = "stage") -> Solution:
+             tolerance: float | None = None, max_step: float = 0.05, closest_points: str = "stage",
+             head_loads: str = "auto") -> Solution:
     """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
 
     The FFRF object carries the modal inertia, so only ``mode="dynamic"`` is
@@ -480,7 +590,8 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     head, angle = sc.initial_placement()
     items = add_float_beam(mbs, sc.beam, basis, position=head, angle=angle, n_stations=sc.n_stations)
     following = add_path_following(mbs, items, sc.substrate, sc.gains, sc.speed, head_feedback=sc.head_feedback,
-                                   shape_feedback=sc.shape_feedback, gap=sc.gap, closest_points=closest_points)
+                                   shape_feedback=sc.shape_feedback, gap=sc.gap, closest_points=closest_points,
+                                   head_loads=head_loads)
     mbs.Assemble()
     t_eval = output_times(sc)
     tol = sc.rtol if tolerance is None else tolerance
@@ -495,4 +606,5 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     return Solution(t=t_eval, s=s, head=zeta[:, :2], theta=zeta[:, 2],
                     tracking_error=tracking_errors(sc.substrate, s, zeta[:, :2], zeta[:, 2]),
                     modal=zeta[:, 3:], velocity=zeta_dot, head_section=head_section, scenario=sc,
-                    engine="exudyn", wall_time=wall, info={"tolerance": tol, "max_step": max_step})
+                    engine="exudyn", wall_time=wall, info={"tolerance": tol, "max_step": max_step,
+                                                     "head_loads": following.head_loads})

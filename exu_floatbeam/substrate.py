@@ -268,6 +268,29 @@ class Curve(abc.ABC):
         rate = (dz.real * ddz.imag - dz.imag * ddz.real) / (dz.real ** 2 + dz.imag ** 2)
         return CurveFrame(np.array([z.real, z.imag]), np.array([dz.real, dz.imag]), angle, rate)
 
+    def frame_expressions(self, s, ops):
+        """The curve at ``s`` in closed form, built from the functions of ``ops``; ``None`` if it has none.
+
+        The same values as :meth:`frame` (extensions included), written once
+        for any arithmetic that provides ``ops``: numpy arrays in tests, or
+        Exudyn's symbolic expressions (``exudyn.symbolic``), which evaluate the
+        moving target on the C++ side.
+
+        Parameters
+        ----------
+        s : float, ndarray or expression
+            Curve parameter.
+        ops : namespace
+            ``min(a, b)``, ``max(a, b)``, ``atan(x)``, ``sin(x)``, ``cos(x)``
+            and ``where(condition, a, b)``, with conditions from ``<`` and ``<=``.
+
+        Returns
+        -------
+        tuple or None
+            ``(eta1, eta2, eta1', eta2', theta_eta, dtheta_eta/ds)``.
+        """
+        return None
+
     def project(self, points):
         """Closest points: ``(s_bar, eta(s_bar))`` for points (P, 2) -> ((P,), (P, 2)); see :meth:`closest`."""
         s_bar = np.atleast_1d(self.closest(points))
@@ -442,6 +465,14 @@ class PaperPath(Curve):
     def _parameters(self):
         return {"s_end": self.s_end, "kink": self.kink, "coefficient": self.coefficient}
 
+    def frame_expressions(self, s, ops):
+        c = self.coefficient
+        on_curve = ops.max(s, 0.0)                # the extension before s = 0 is linear in s
+        u = ops.min(on_curve - self.kink, 0.0)
+        slope = 2.0 * c * u                       # eta2'; eta1' = 1 everywhere
+        rate = ops.where(s < 0.0, 0.0, ops.where(s <= self.kink, 2.0 * c / (1.0 + slope * slope), 0.0))
+        return s, c * u * u + (s - on_curve) * slope, 1.0, slope, ops.atan(slope), rate
+
 
 @dataclasses.dataclass(frozen=True)
 class StraightLine(Curve):
@@ -474,6 +505,11 @@ class StraightLine(Curve):
 
     def _parameters(self):
         return {"start": list(self.start), "end": list(self.end)}
+
+    def frame_expressions(self, s, ops):
+        ux, uy = ((b - a) / self.s_end for a, b in zip(self.start, self.end))
+        angle = math.atan2(uy, ux)
+        return self.start[0] + ux * s, self.start[1] + uy * s, ux, uy, angle + 0.0 * s, 0.0 * s
 
 
 @dataclasses.dataclass(frozen=True)
@@ -522,6 +558,18 @@ class CircularArc(Curve):
     def _parameters(self):
         return {"center": list(self.center), "radius": self.radius,
                 "start_angle": self.start_angle, "sweep": self.sweep}
+
+    def frame_expressions(self, s, ops):
+        sign, r = math.copysign(1.0, self.sweep), self.radius
+        on_arc = ops.min(ops.max(s, 0.0), self.s_end)  # beyond the ends: along the end tangents
+        phi = self.start_angle + (sign / r) * on_arc
+        cos, sin = ops.cos(phi), ops.sin(phi)
+        dx, dy = -sign * sin, sign * cos
+        beyond = s - on_arc
+        rate = ops.where(s < 0.0, 0.0, ops.where(s <= self.s_end, sign / r, 0.0))
+        angle0 = float(self.angle(0.0))
+        return (self.center[0] + r * cos + beyond * dx, self.center[1] + r * sin + beyond * dy, dx, dy,
+                angle0 + (sign / r) * on_arc, rate)
 
 
 def _validate_points(points, name="points", labels=None):

@@ -154,3 +154,40 @@ def test_closest_points_step_chains_the_users_pre_step_function():
     assert len(calls) > 5
     with pytest.raises(fb.ParameterError, match="closest_points must be one of"):
         add_path_following(mbs, items, fb.PaperPath(), fb.ControlGains(), 0.03, closest_points="never")
+
+
+@pytest.mark.parametrize("substrate, t_end", [
+    (fb.PaperPath(s_end=3.0, kink=0.3, coefficient=0.4), 15.0),   # the target crosses the kink at t = 10
+    (fb.StraightLine((0.0, 1.0), (6.0, -1.0)), 5.0),
+    (fb.CircularArc((0.0, -3.0), 3.0, 1.2, 1.5), 5.0),
+], ids=["paper-kink", "line", "arc"])
+def test_symbolic_head_loads_equal_python_ones(substrate, t_end):
+    """The C++ (symbolic) head force and torque are the Python ones: the same run to round-off."""
+    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=t_end, substrate=substrate, initial_head_offset=(0.0, 0.1),
+                           initial_angle_offset=0.1)
+    python = exudyn_simulate(sc, tolerance=1e-10, head_loads="python")
+    symbolic = exudyn_simulate(sc, tolerance=1e-10, head_loads="symbolic")
+    assert (python.info["head_loads"], symbolic.info["head_loads"]) == ("python", "symbolic")
+    agree = agreement(python, symbolic)
+    assert agree.head <= 1e-12 and agree.theta <= 1e-12 and agree.modal_absolute <= 1e-12, agree
+    assert np.abs(python.tracking_error[-1]).max() < np.abs(python.tracking_error[0]).max()  # it did steer
+
+
+def test_symbolic_head_loads_where_they_do_not_apply(tmp_path):
+    beam = fb.paper_beam()
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1))
+    gains, path = fb.ControlGains(), fb.PaperPath()
+    with pytest.raises(fb.ParameterError, match="head_loads must be one of"):
+        add_path_following(mbs, items, path, gains, 0.03, head_loads="fortran")
+    with pytest.raises(fb.ParameterError, match="head_feedback='section'"):
+        add_path_following(mbs, items, path, gains, 0.03, head_feedback="section", head_loads="symbolic")
+    with pytest.raises(fb.ParameterError, match=r"gap=\(0.0, 0.1\)"):
+        add_path_following(mbs, items, path, gains, 0.03, gap=(0.0, 0.1), head_loads="symbolic")
+    csv = tmp_path / "points.csv"
+    csv.write_text("x,y\n0,0\n1,0.3\n2,0.1\n3,0.5\n")
+    with pytest.raises(fb.ParameterError, match="SplineCurve has no closed form"):
+        add_path_following(mbs, items, fb.SplineCurve.from_csv(csv), gains, 0.03, head_loads="symbolic")
+    auto = add_path_following(mbs, items, path, gains, 0.03, head_feedback="section")
+    assert auto.head_loads == "python" and auto.head_force_load is not None and auto.head_connectors == ()

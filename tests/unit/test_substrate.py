@@ -396,3 +396,36 @@ def test_dict_round_trip(name):
     assert again == curve and type(again) is type(curve)
     s = np.linspace(curve.s_start - 1.0, curve.s_end + 1.0, 33)
     np.testing.assert_array_equal(again.position(s), curve.position(s))
+
+
+class _NumpyOps:
+    """The ``ops`` of Curve.frame_expressions in numpy (Exudyn passes its symbolic functions)."""
+    min, max, atan, sin, cos = np.minimum, np.maximum, np.arctan, np.sin, np.cos
+    where = staticmethod(np.where)
+
+
+@pytest.mark.parametrize("curve", [
+    PaperPath(),
+    PaperPath(s_end=4.0, kink=1.5, coefficient=-0.7),
+    StraightLine(start=(1.0, -2.0), end=(-3.0, 0.5)),
+    CircularArc(center=(0.5, -1.0), radius=2.5, start_angle=2.8, sweep=4.0),
+    CircularArc(center=(0.0, 0.0), radius=0.7, start_angle=-0.3, sweep=-5.5),
+], ids=["paper", "paper-steep", "line", "arc-ccw", "arc-cw"])
+def test_frame_expressions_equal_frame(curve):
+    """The closed form (used symbolically by the Exudyn plug-in) equals frame() on and beyond the curve."""
+    special = [curve.s_start, curve.s_end, *curve.breakpoints]
+    s = np.concatenate([np.linspace(curve.s_start - 3.0, curve.s_end + 3.0, 401), special,
+                        np.nextafter(special, np.inf), np.nextafter(special, -np.inf)])
+    got = curve.frame_expressions(s, _NumpyOps)
+    for k, sk in enumerate(s):
+        f = curve.frame(sk)
+        want = (*f.position, *f.derivative, f.angle, f.angle_rate)
+        for name, a, b in zip(("eta1", "eta2", "eta1'", "eta2'", "angle", "rate"), got, want):
+            a = np.broadcast_to(a, s.shape)[k]
+            assert abs(a - b) <= 1e-12 * (1.0 + abs(b)), (name, sk, a, b)
+
+
+def test_spline_has_no_closed_form(tmp_path):
+    path = tmp_path / "pts.csv"
+    path.write_text("x,y\n0,0\n1,0.5\n2,0.2\n3,1.0\n")
+    assert SplineCurve.from_csv(path).frame_expressions(1.0, _NumpyOps) is None
