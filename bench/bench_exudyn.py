@@ -2,12 +2,13 @@
 
 In one run it measures:
   1. the paper scenario in Exudyn with the feedback loads (engine settings: DOPRI5, tolerance = scenario rtol),
-     with the closest substrate points exact at every stage (default) and once per step (the lever);
+     with the levers: head loads as symbolic (C++) user functions (default) or Python ones, and the closest
+     substrate points exact at every stage (default) or once per step;
   2. the same Exudyn model and solver settings without user-function loads (a fixed-step RK67 run of both,
      so that both take the same steps), giving overhead_ratio = with loads / without;
   3. the standalone solver on the same scenario (dynamic).
-It prints the times and ratios, and last a line ``overhead_ratio=<x>`` (default configuration, closest points
-per stage; the line before it gives the ratio with closest points once per step).
+It prints the times and ratios, and last a line ``overhead_ratio=<x>`` (default configuration: symbolic head
+loads, closest points per stage; the lines before it give the ratios of the other configurations).
 
     python bench/bench_exudyn.py [--n 1] [--step 0.02]
 """
@@ -24,14 +25,17 @@ import exu_floatbeam as fb
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, simulate, simulation_settings
 
 
-def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "stage") -> float:
+CONFIGS = (("stage", "python"), ("stage", "auto"), ("step", "auto"))  # (closest_points, head_loads)
+
+
+def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "stage", head_loads: str = "auto") -> float:
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     head, angle = scenario.initial_placement()
     items = add_float_beam(mbs, scenario.beam, fb.modal_basis(scenario.beam, scenario.n), position=head, angle=angle)
     if loads:
         add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
-                           closest_points=closest_points)
+                           closest_points=closest_points, head_loads=head_loads)
     mbs.Assemble()
     settings = simulation_settings(scenario.t_end, max_step=step, solver="RK67")
     start = time.perf_counter()
@@ -48,30 +52,31 @@ def main(argv=None) -> None:
     sc = fb.paper_scenario(mode="dynamic", n=args.n)
 
     times = {}
-    for cp in ("stage", "step"):
+    for cp, hl in CONFIGS:
         start = time.perf_counter()
-        sol = simulate(sc, closest_points=cp)
-        times[cp] = time.perf_counter() - start
-        print(f"Exudyn engine, paper scenario n = {args.n}, DOPRI5 tol {sc.rtol:g}, closest points per {cp}: "
-              f"{times[cp]:.2f} s (goal < 5 s: {'met' if times[cp] < 5 else 'NOT met'}); "
+        sol = simulate(sc, closest_points=cp, head_loads=hl)
+        times[cp, hl] = time.perf_counter() - start
+        print(f"Exudyn engine, paper scenario n = {args.n}, DOPRI5 tol {sc.rtol:g}, head loads "
+              f"{sol.info['head_loads']}, closest points per {cp}: {times[cp, hl]:.2f} s "
+              f"(goal < 5 s: {'met' if times[cp, hl] < 5 else 'NOT met'}); "
               f"final tracking error {sol.tracking_error[-1]}", flush=True)
 
     start = time.perf_counter()
     fb.simulate(sc, "galerkin")
     t_galerkin = time.perf_counter() - start
     print(f"standalone solver, same scenario: {t_galerkin:.2f} s; exudyn/standalone = "
-          f"{times['stage'] / t_galerkin:.2f} (closest per stage), {times['step'] / t_galerkin:.2f} (per step)",
-          flush=True)
+          + ", ".join(f"{times[c] / t_galerkin:.2f} ({c[1]} head, closest per {c[0]})" for c in CONFIGS), flush=True)
 
     without = fixed_step_run(sc, args.step, loads=False)
     ratios = {}
-    for cp in ("step", "stage"):
-        with_loads = fixed_step_run(sc, args.step, loads=True, closest_points=cp)
-        ratios[cp] = with_loads / without
-        print(f"fixed-step RK67 h = {args.step:g}, closest points per {cp}: with feedback user functions "
-              f"{with_loads:.2f} s, without {without:.2f} s, ratio {ratios[cp]:.2f}", flush=True)
-    print(f"overhead_ratio_closest_per_step={ratios['step']:.2f}")
-    print(f"overhead_ratio={ratios['stage']:.2f}")
+    for cp, hl in CONFIGS:
+        with_loads = fixed_step_run(sc, args.step, loads=True, closest_points=cp, head_loads=hl)
+        ratios[cp, hl] = with_loads / without
+        print(f"fixed-step RK67 h = {args.step:g}, {hl} head loads, closest points per {cp}: with feedback user "
+              f"functions {with_loads:.2f} s, without {without:.2f} s, ratio {ratios[cp, hl]:.2f}", flush=True)
+    print(f"overhead_ratio_python_head_loads={ratios['stage', 'python']:.2f}")
+    print(f"overhead_ratio_closest_per_step={ratios['step', 'auto']:.2f}")
+    print(f"overhead_ratio={ratios['stage', 'auto']:.2f}")
 
 
 if __name__ == "__main__":

@@ -46,7 +46,7 @@ from .modes import ModalBasis
 from .parameters import (HEAD_FEEDBACKS, SHAPE_FEEDBACKS, BeamParameters, ControlGains, Scenario, check_choice,
                          check_finite, check_vector2)
 from .results import Solution
-from .substrate import Curve
+from .substrate import Curve, ScalarOps
 
 _OVT = exu.OutputVariableType
 _esym = exu.symbolic
@@ -282,14 +282,6 @@ class _SymbolicOps:
                                 b if isinstance(b, real) else real(b))
 
 
-class _ScalarOps:
-    """The ``ops`` of :meth:`Curve.frame_expressions` for one float (probes whether a curve has a closed form)."""
-
-    min, max = staticmethod(min), staticmethod(max)
-    atan, sin, cos = staticmethod(np.arctan), staticmethod(np.sin), staticmethod(np.cos)
-    where = staticmethod(lambda condition, a, b: a if condition else b)
-
-
 def _resolve_head_loads(head_loads, head_feedback, gap, substrate) -> str:
     """The head-load implementation to use; the reason when "symbolic" cannot be."""
     check_choice("head_loads", head_loads, HEAD_LOADS)
@@ -300,7 +292,7 @@ def _resolve_head_loads(head_loads, head_feedback, gap, substrate) -> str:
         reason = f"head_feedback={head_feedback!r} (the section couple needs the section angle: Python only)"
     elif tuple(gap) != (0.0, 0.0):
         reason = f"gap={tuple(gap)} (a nonzero gap makes the force depend on theta: Python only)"
-    elif substrate.frame_expressions(0.0, _ScalarOps) is None:
+    elif substrate.frame_expressions(0.0, ScalarOps) is None:
         reason = f"the substrate {type(substrate).__name__} has no closed form (frame_expressions)"
     if reason is None:
         return "symbolic"

@@ -36,6 +36,7 @@ _MAX_TURN = 0.02         # rad, largest tangent turn between closest-point sampl
 _ARC_FRACTION = 2000     # at least this many samples along the arclength
 _MAX_SAMPLES = 400_000
 _NEWTON_ITERATIONS = 8
+_THIRDS = np.array([0.0, 2.0, 4.0]) * math.pi / 3.0  # phases of the three real roots of a cubic
 
 
 @dataclasses.dataclass(frozen=True)
@@ -98,6 +99,17 @@ class _SampleTable:
     max_chord: float         # largest distance between neighbouring samples
 
 
+class ScalarOps:
+    """The ``ops`` of :meth:`Curve.frame_expressions` for Python floats (:meth:`Curve.frame` uses them)."""
+
+    min, max = staticmethod(min), staticmethod(max)
+    atan, sin, cos = staticmethod(math.atan), staticmethod(math.sin), staticmethod(math.cos)
+
+    @staticmethod
+    def where(condition, a, b):
+        return a if condition else b
+
+
 def _finite(name, value):
     try:
         out = float(value)
@@ -126,6 +138,16 @@ def _parameter(s):
     if not np.all(np.isfinite(arr)):
         raise CurveError("s must be finite, got non-finite values")
     return arr.reshape(-1), arr.shape
+
+
+def _query_points(points):
+    """Closest-point query points as a contiguous (P, 2) float array, and their leading shape."""
+    p = np.asarray(points, dtype=float)
+    if p.ndim == 0 or p.shape[-1] != 2:
+        raise CurveError(f"points must have shape (P, 2) or (2,), got shape {p.shape}")
+    if not np.isfinite(p).all():
+        raise CurveError("points must be finite, got non-finite values")
+    return np.ascontiguousarray(p.reshape(-1, 2)), p.shape[:-1]
 
 
 def _vectors(z, shape):
@@ -261,6 +283,10 @@ class Curve(abc.ABC):
         flat, _ = _parameter(s)
         if flat.size != 1:
             raise CurveError(f"frame() takes one scalar s, got {flat.size} values")
+        closed = self.frame_expressions(float(flat[0]), ScalarOps)
+        if closed is not None:  # about 10x cheaper than the general path below
+            x, y, dx, dy, angle, rate = closed
+            return CurveFrame(np.array([x, y]), np.array([dx, dy]), float(angle), float(rate))
         z, dz, ddz = (complex(v[0]) for v in self._eval_extended(flat))
         raw = math.atan2(dz.imag, dz.real)
         reference = float(np.interp(flat[0], self._table.s, self._table.theta))
@@ -365,15 +391,9 @@ class Curve(abc.ABC):
         ndarray of shape (P,), or float
             s_bar, possibly outside [s_start, s_end] (on the extensions).
         """
-        p = np.asarray(points, dtype=float)
-        if p.ndim == 0 or p.shape[-1] != 2:
-            raise CurveError(f"points must have shape (P, 2) or (2,), got shape {p.shape}")
-        if not np.isfinite(p).all():
-            raise CurveError("points must be finite, got non-finite values")
-        shape = p.shape[:-1]
+        p, shape = _query_points(points)
         if p.size == 0:
             return np.empty(shape)
-        p = np.ascontiguousarray(p.reshape(-1, 2))
         q = p.view(np.complex128)[:, 0]
         t = self._table
         d_near, k = t.tree.query(p)
@@ -464,6 +484,69 @@ class PaperPath(Curve):
 
     def _parameters(self):
         return {"s_end": self.s_end, "kink": self.kink, "coefficient": self.coefficient}
+
+    def closest(self, points):
+        """Global closest point in closed form (same contract as :meth:`Curve.closest`).
+
+        On the arch, ``u = s - kink`` solves the depressed cubic
+        ``u^3 + P u + Q = 0``, ``P = (1 - 2 c p2) / (2 c^2)``, ``Q = (kink - p1) / (2 c^2)``
+        (Cardano's stable form for one real root, the trigonometric one for
+        three), polished by one Newton step and clipped to the arch; the
+        straight part (with its extension) and the ray before s = 0 are
+        projected directly; the nearest of the five candidates wins.
+        """
+        p, shape = _query_points(points)
+        try:
+            return self._closest_foot(p)[0].reshape(shape)[()]
+        except FloatingPointError:  # coefficient 0 or so small that 1 / (2 c^2) overflows
+            return super().closest(points)
+
+    def project(self, points):
+        p, shape = _query_points(points)
+        try:
+            s, foot = self._closest_foot(p)
+        except FloatingPointError:
+            return super().project(points)
+        return s.reshape(shape), foot.reshape(shape + (2,))
+
+    def _closest_foot(self, p):
+        """(s_bar, foot) for points (P, 2); raises FloatingPointError where the closed form does not apply."""
+        with np.errstate(all="ignore"):  # overflow for tiny coefficients: detected below, then the general search
+            return self._closest_foot_unchecked(p)
+
+    def _closest_foot_unchecked(self, p):
+        c, k = self.coefficient, self.kink
+        px, py = p[:, 0], p[:, 1]
+        a = 2.0 * c * c
+        if a == 0.0:
+            raise FloatingPointError
+        big_p, big_q = (1.0 - 2.0 * c * py) / a, (k - px) / a
+        disc = 0.25 * big_q * big_q + big_p ** 3 / 27.0
+        root = np.cbrt(-0.5 * big_q - np.copysign(np.sqrt(np.maximum(disc, 0.0)), big_q))
+        u = (root - np.where(root != 0.0, big_p / (3.0 * root), 0.0))[:, None]
+        if not (disc > 0.0).all():  # three real roots (points beyond the arch's evolute): the trigonometric form
+            radius = 2.0 * np.sqrt(np.maximum(-big_p / 3.0, 0.0))
+            cosine = 1.5 * big_q / big_p * np.sqrt(np.maximum(-3.0 / big_p, 0.0))
+            third = np.arccos(np.clip(cosine, -1.0, 1.0)) / 3.0
+            u = np.where((disc > 0.0)[:, None], u, radius[:, None] * np.cos(third[:, None] - _THIRDS))
+        g, dg = (u * u + big_p[:, None]) * u + big_q[:, None], 3.0 * u * u + big_p[:, None]
+        u = u - g / np.where(dg != 0.0, dg, np.inf)
+        # a root beyond the arch stands for its end point, which the line (s >= kink) or the ray (s <= 0)
+        # covers at least as well: drop it, so that round-off ties cannot pick the end over the true foot
+        beyond = (u > 0.0) | (u < -k)
+        u = np.clip(u, -k, 0.0)
+        y0, slope0 = c * k * k, -2.0 * c * k          # eta(0), and eta2'(0) of the ray before s = 0
+        s_ray = np.minimum((px + (py - y0) * slope0) / (1.0 + slope0 * slope0), 0.0)
+        s = np.column_stack([k + u, np.maximum(px, k), s_ray])
+        y = np.column_stack([c * u * u, np.zeros_like(px), y0 + slope0 * s_ray])
+        d2 = (s - px[:, None]) ** 2 + (y - py[:, None]) ** 2
+        d2[:, :u.shape[1]][beyond] = np.inf
+        best = np.argmin(d2, axis=1)   # ties: the arch's interior root first
+        rows = np.arange(len(px))
+        s, y = s[rows, best], y[rows, best]
+        if not (np.isfinite(s).all() and np.isfinite(y).all()):
+            raise FloatingPointError
+        return s, np.column_stack([s, y])
 
     def frame_expressions(self, s, ops):
         c = self.coefficient

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from exu_floatbeam.errors import CurveError
-from exu_floatbeam.substrate import (CircularArc, Curve, CurvePoint, PaperPath, SplineCurve,
+from exu_floatbeam.substrate import (CircularArc, Curve, CurvePoint, PaperPath, ScalarOps, SplineCurve,
                                      StraightLine, curve_from_dict)
 
 
@@ -417,15 +417,41 @@ def test_frame_expressions_equal_frame(curve):
     s = np.concatenate([np.linspace(curve.s_start - 3.0, curve.s_end + 3.0, 401), special,
                         np.nextafter(special, np.inf), np.nextafter(special, -np.inf)])
     got = curve.frame_expressions(s, _NumpyOps)
-    for k, sk in enumerate(s):
+    # the general (complex, table-unwrapped) evaluation is the independent reference
+    want = (*curve.position(s).T, *curve.derivative(s).T, curve.angle(s), curve.angle_rate(s))
+    for name, a, b in zip(("eta1", "eta2", "eta1'", "eta2'", "angle", "rate"), got, want):
+        np.testing.assert_allclose(np.broadcast_to(a, s.shape), b, rtol=1e-12, atol=1e-12, err_msg=name)
+    for sk in s[::37]:  # frame() takes the closed form with floats
         f = curve.frame(sk)
-        want = (*f.position, *f.derivative, f.angle, f.angle_rate)
-        for name, a, b in zip(("eta1", "eta2", "eta1'", "eta2'", "angle", "rate"), got, want):
-            a = np.broadcast_to(a, s.shape)[k]
-            assert abs(a - b) <= 1e-12 * (1.0 + abs(b)), (name, sk, a, b)
+        scalar = curve.frame_expressions(float(sk), ScalarOps)
+        assert (*f.position, *f.derivative, f.angle, f.angle_rate) == tuple(float(v) for v in scalar)
+        np.testing.assert_allclose([*f.position, *f.derivative, f.angle, f.angle_rate],
+                                   [*curve.position(sk), *curve.derivative(sk), curve.angle(sk),
+                                    curve.angle_rate(sk)], rtol=1e-12, atol=1e-12)
 
 
 def test_spline_has_no_closed_form(tmp_path):
     path = tmp_path / "pts.csv"
     path.write_text("x,y\n0,0\n1,0.5\n2,0.2\n3,1.0\n")
     assert SplineCurve.from_csv(path).frame_expressions(1.0, _NumpyOps) is None
+
+
+@pytest.mark.parametrize("curve", [PaperPath(), PaperPath(s_end=3.0, kink=1.0, coefficient=-0.45),
+                                   PaperPath(s_end=9.0, kink=6.0, coefficient=0.02)], ids=str)
+def test_paper_path_closed_form_closest_equals_general_search(curve):
+    """PaperPath's cubic-root closest point against the k-d tree + Newton search of every Curve."""
+    rng = np.random.default_rng(5)
+    lo, hi = _box(curve)
+    points = np.concatenate([lo + rng.random((4000, 2)) * (hi - lo),
+                             curve.position(rng.uniform(-2.0, curve.s_end + 2.0, 500))
+                             + 1e-3 * rng.standard_normal((500, 2))])
+    s_closed, foot = curve.project(points)
+    s_general = Curve.closest(curve, points)
+    d_closed = np.linalg.norm(points - foot, axis=1)
+    d_general = np.linalg.norm(points - curve.position(s_general), axis=1)
+    np.testing.assert_allclose(foot, curve.position(s_closed), atol=1e-13)
+    np.testing.assert_array_less(d_closed, d_general + 1e-12)       # never farther than the general search
+    unique = np.abs(d_closed - d_general) < 1e-12                     # where the minimizer is unique ...
+    np.testing.assert_allclose(s_closed[unique], s_general[unique], atol=1e-8)   # ... both find it
+    assert unique.mean() > 0.99
+    assert curve.closest(points[0]).shape == () and curve.closest(points[:0]).shape == (0,)
