@@ -1,14 +1,15 @@
 """Cost of the feedback user functions in the Exudyn model (paper scenario, n = 1, t in [0, 500]).
 
 In one run it measures:
-  1. the paper scenario in Exudyn with the feedback loads (engine settings: DOPRI5, tolerance = scenario rtol),
-     with the levers: head loads as symbolic (C++) user functions (default) or Python ones, and the closest
-     substrate points exact at every stage (default) or once per step;
+  1. the paper scenario with the Exudyn engine (tolerance = scenario rtol) for each combination of the
+     levers: head loads as Python or symbolic (C++) user functions, the closest substrate points exact at
+     every stage or once per step, and the DOPRI5 or ODE23 solver; each with its time and its difference
+     to a tight standalone reference (rtol 1e-10);
   2. the same Exudyn model and solver settings without user-function loads (a fixed-step RK67 run of both,
      so that both take the same steps), giving overhead_ratio = with loads / without;
-  3. the standalone solver on the same scenario (dynamic).
-It prints the times and ratios, and last a line ``overhead_ratio=<x>`` (default configuration: symbolic head
-loads, closest points per stage; the lines before it give the ratios of the other configurations).
+  3. the standalone solver on the same scenario (dynamic, default settings).
+It prints the times, differences and ratios, and last a line ``overhead_ratio=<x>`` (default configuration:
+symbolic head loads, closest points per stage; the lines before it give the other configurations).
 
     python bench/bench_exudyn.py [--n 1] [--step 0.02]
 """
@@ -16,16 +17,20 @@ loads, closest points per stage; the lines before it give the ratios of the othe
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import tempfile
 import time
 
 import exudyn as exu
 
 import exu_floatbeam as fb
+from exu_floatbeam.analysis import agreement
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, simulate, simulation_settings
 
-
-CONFIGS = (("stage", "python"), ("stage", "auto"), ("step", "auto"))  # (closest_points, head_loads)
+# (closest_points, head_loads, solver); the second is the engine's default
+ENGINE_CONFIGS = (("stage", "python", "DOPRI5"), ("stage", "auto", "DOPRI5"), ("step", "auto", "DOPRI5"),
+                  ("stage", "auto", "ODE23"), ("step", "auto", "ODE23"))
+RATIO_CONFIGS = (("stage", "python"), ("step", "auto"), ("stage", "auto"))
 
 
 def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "stage", head_loads: str = "auto") -> float:
@@ -51,25 +56,25 @@ def main(argv=None) -> None:
     exu.config.outputDirectory = tempfile.mkdtemp(prefix="bench_exudyn_")
     sc = fb.paper_scenario(mode="dynamic", n=args.n)
 
-    times = {}
-    for cp, hl in CONFIGS:
-        start = time.perf_counter()
-        sol = simulate(sc, closest_points=cp, head_loads=hl)
-        times[cp, hl] = time.perf_counter() - start
-        print(f"Exudyn engine, paper scenario n = {args.n}, DOPRI5 tol {sc.rtol:g}, head loads "
-              f"{sol.info['head_loads']}, closest points per {cp}: {times[cp, hl]:.2f} s "
-              f"(goal < 5 s: {'met' if times[cp, hl] < 5 else 'NOT met'}); "
-              f"final tracking error {sol.tracking_error[-1]}", flush=True)
-
     start = time.perf_counter()
     fb.simulate(sc, "galerkin")
     t_galerkin = time.perf_counter() - start
-    print(f"standalone solver, same scenario: {t_galerkin:.2f} s; exudyn/standalone = "
-          + ", ".join(f"{times[c] / t_galerkin:.2f} ({c[1]} head, closest per {c[0]})" for c in CONFIGS), flush=True)
+    reference = fb.simulate(dataclasses.replace(sc, rtol=1e-10, atol=1e-12), "galerkin")
+    print(f"standalone solver, paper scenario n = {args.n}, default settings: {t_galerkin:.2f} s", flush=True)
+
+    for cp, hl, solver in ENGINE_CONFIGS:
+        start = time.perf_counter()
+        sol = simulate(sc, closest_points=cp, head_loads=hl, solver=solver)
+        took = time.perf_counter() - start
+        agree = agreement(reference, sol)
+        print(f"Exudyn engine, {solver} tol {sc.rtol:g}, {sol.info['head_loads']} head loads, closest points per "
+              f"{cp}: {took:.2f} s (goal < 5 s: {'met' if took < 5 else 'NOT met'}; {took / t_galerkin:.2f} x the "
+              f"standalone solver); vs reference: head {agree.head:.1e}, theta {agree.theta:.1e}, "
+              f"modal {agree.modal_absolute:.1e} absolute", flush=True)
 
     without = fixed_step_run(sc, args.step, loads=False)
     ratios = {}
-    for cp, hl in CONFIGS:
+    for cp, hl in RATIO_CONFIGS:
         with_loads = fixed_step_run(sc, args.step, loads=True, closest_points=cp, head_loads=hl)
         ratios[cp, hl] = with_loads / without
         print(f"fixed-step RK67 h = {args.step:g}, {hl} head loads, closest points per {cp}: with feedback user "

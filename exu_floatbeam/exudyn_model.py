@@ -267,6 +267,7 @@ class _StateCache:
 
 
 HEAD_LOADS = ("auto", "python", "symbolic")
+EXPLICIT_SOLVERS = ("DOPRI5", "ODE23", "RK67")
 
 
 class _SymbolicOps:
@@ -472,18 +473,18 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
 
 def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: float = 0.05,
                         solver: str = "DOPRI5"):
-    """Exudyn settings that write nothing to disk; adaptive DOPRI5 (or a fixed-step RK67) explicit solver.
+    """Exudyn settings that write nothing to disk; an adaptive (DOPRI5, ODE23) or fixed-step (RK67) explicit solver.
 
     Parameters
     ----------
     end_time : float
     tolerance : float
-        Absolute and relative tolerance of the step-size control (DOPRI5).
+        Absolute and relative tolerance of the step-size control (DOPRI5, ODE23).
     max_step : float
         Largest step; for "RK67" the fixed step.
-    solver : {"DOPRI5", "RK67"}
+    solver : {"DOPRI5", "ODE23", "RK67"}
     """
-    check_choice("solver", solver, ("DOPRI5", "RK67"))
+    check_choice("solver", solver, EXPLICIT_SOLVERS)
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.solution.sensors.writePeriod = max_step
@@ -491,8 +492,8 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     s.timeIntegration.verboseModeFile = 0
     s.timeIntegration.endTime = end_time
     s.timeIntegration.numberOfSteps = max(1, int(np.ceil(end_time / max_step - 1e-9)))
-    if solver == "DOPRI5":
-        s.timeIntegration.solverType = exu.DynamicSolverType.DOPRI5
+    s.timeIntegration.solverType = getattr(exu.DynamicSolverType, solver)
+    if solver != "RK67":
         s.timeIntegration.automaticStepSize = True
         s.timeIntegration.absoluteTolerance = tolerance
         s.timeIntegration.relativeTolerance = tolerance
@@ -504,8 +505,8 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
 
 
 def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, max_step: float = 0.05,
-              progress: Callable[[float], None] | None = None) -> np.ndarray:
-    """Integrate an assembled ``mbs`` with Exudyn's DOPRI5 and sample the body on ``t_eval``.
+              progress: Callable[[float], None] | None = None, solver: str = "DOPRI5") -> np.ndarray:
+    """Integrate an assembled ``mbs`` with an adaptive explicit Exudyn solver and sample the body on ``t_eval``.
 
     Each output interval is integrated by one ``MainSolverExplicit.SolveSteps``
     call (adaptive steps inside), so the samples sit exactly on ``t_eval``.
@@ -518,9 +519,14 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
     t_eval : array_like, shape (N,)
         Increasing output times starting at 0.
     tolerance : float
-        Absolute and relative tolerance of DOPRI5.
+        Absolute and relative tolerance of the step-size control.
     max_step : float
         Largest step.
+    solver : {"DOPRI5", "ODE23"}
+        DOPRI5 (default) or Bogacki-Shampine ODE23. With the feedback, steps
+        at loose tolerances are bounded by stability (the closed-loop pole near
+        -56), where ODE23 takes about half the evaluations; its accuracy is
+        lower, by how much depends on the run (``bench/bench_exudyn.py``).
 
     Returns
     -------
@@ -531,7 +537,8 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size < 2 or t_eval[0] != 0.0 or np.any(np.diff(t_eval) <= 0.0):
         raise ParameterError("t_eval must be an increasing 1-D array of at least two times starting at 0")
-    settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=max_step)
+    check_choice("solver", solver, ("DOPRI5", "ODE23"))
+    settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=max_step, solver=solver)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     solver = exu.MainSolverExplicit()
     solver.InitializeSolver(mbs, settings)
@@ -543,11 +550,11 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
             try:
                 ok = solver.SolveSteps(mbs, settings)
             except (RuntimeError, ValueError, FloatBeamError) as err:
-                raise SolverError(f"Exudyn DOPRI5 failed at t = {mbs.systemData.GetTime():.6g} "
+                raise SolverError(f"Exudyn {solver} failed at t = {mbs.systemData.GetTime():.6g} "
                                   f"(of {t_eval[-1]:.6g}): {err}") from err
             states[k] = np.concatenate(items.coordinates(mbs))
             if not ok or not np.all(np.isfinite(states[k])):
-                raise SolverError(f"Exudyn DOPRI5 failed at t = {mbs.systemData.GetTime():.6g} "
+                raise SolverError(f"Exudyn {solver} failed at t = {mbs.systemData.GetTime():.6g} "
                                   f"(of {t_eval[-1]:.6g}): {solver.GetErrorString() or 'non-finite state'}")
             if progress is not None:
                 progress(float(t_next))
@@ -558,14 +565,29 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
              tolerance: float | None = None, max_step: float = 0.05, closest_points: str = "stage",
-             head_loads: str = "auto") -> Solution:
+             head_loads: str = "auto", solver: str = "DOPRI5") -> Solution:
     """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
 
     The FFRF object carries the modal inertia, so only ``mode="dynamic"`` is
-    available. Exudyn's DOPRI5 integrates each output interval (adaptive steps,
-    tolerance from the scenario's ``rtol`` unless given), so the outputs sit
+    available. An adaptive explicit solver integrates each output interval
+    (tolerance from the scenario's ``rtol`` unless given), so the outputs sit
     exactly on the scenario's time grid.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    progress : callable, optional
+        Called as ``progress(t)`` at every output time.
+    tolerance : float, optional
+        Absolute and relative tolerance of the solver (default ``scenario.rtol``).
+    max_step : float
+        Largest step.
+    closest_points, head_loads : str
+        See :func:`add_path_following`.
+    solver : {"DOPRI5", "ODE23"}
+        See :func:`integrate`.
     """
+    check_choice("solver", solver, ("DOPRI5", "ODE23"))
     if not isinstance(scenario, Scenario):
         raise ParameterError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     if scenario.mode != "dynamic":
@@ -588,7 +610,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     t_eval = output_times(sc)
     tol = sc.rtol if tolerance is None else tolerance
     start = time.perf_counter()
-    states = integrate(mbs, items, t_eval, tolerance=tol, max_step=max_step, progress=progress)
+    states = integrate(mbs, items, t_eval, tolerance=tol, max_step=max_step, progress=progress, solver=solver)
     wall = time.perf_counter() - start
     nc = items.body.n_coordinates
     zeta, zeta_dot = states[:, :nc], states[:, nc:]
@@ -598,5 +620,6 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     return Solution(t=t_eval, s=s, head=zeta[:, :2], theta=zeta[:, 2],
                     tracking_error=tracking_errors(sc.substrate, s, zeta[:, :2], zeta[:, 2]),
                     modal=zeta[:, 3:], velocity=zeta_dot, head_section=head_section, scenario=sc,
-                    engine="exudyn", wall_time=wall, info={"tolerance": tol, "max_step": max_step,
-                                                     "head_loads": following.head_loads})
+                    engine="exudyn", wall_time=wall, info={"tolerance": tol, "max_step": max_step, "solver": solver,
+                                                     "head_loads": following.head_loads,
+                                                     "closest_points": closest_points})

@@ -125,6 +125,8 @@ def test_bad_input():
         fb.simulate(fb.paper_scenario(), "exudyn")
     with pytest.raises(fb.ParameterError, match="engine must be one of"):
         fb.simulate(fb.paper_scenario(), "ansys")
+    with pytest.raises(fb.ParameterError, match="solver must be one of 'DOPRI5', 'ODE23', got 'RK4'"):
+        exudyn_simulate(fb.paper_scenario(mode="dynamic", t_end=1.0), solver="RK4")
 
 
 def test_closest_points_once_per_step_is_a_small_approximation():
@@ -191,3 +193,14 @@ def test_symbolic_head_loads_where_they_do_not_apply(tmp_path):
         add_path_following(mbs, items, fb.SplineCurve.from_csv(csv), gains, 0.03, head_loads="symbolic")
     auto = add_path_following(mbs, items, path, gains, 0.03, head_feedback="section")
     assert auto.head_loads == "python" and auto.head_force_load is not None and auto.head_connectors == ()
+
+
+def test_ode23_solver_agrees():
+    """The cheaper explicit solver (the stability-bound lever of bench/bench_exudyn.py) solves the same model."""
+    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=10.0, **TIGHT)
+    a = fb.simulate(sc, "galerkin")
+    b = exudyn_simulate(sc, tolerance=1e-11, solver="ODE23")
+    assert b.info["solver"] == "ODE23"
+    agree = agreement(a, b)
+    # third order: at 1e-11 the worst coordinate (a tiny axial amplitude) is off by 1.6e-4 of its peak, 5e-11 absolute
+    assert agree.within(head=1e-7, theta=1e-7, modal=1e-3) and agree.modal_absolute <= 1e-9, agree
