@@ -1,0 +1,130 @@
+"""A smooth curve through user points (natural cubic spline), also read from CSV."""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ..errors import CurveError
+from ._curve import Curve
+
+
+def _validate_points(points, name="points", labels=None):
+    """Check points, shape (N, 2); `labels` name the rows in messages."""
+    try:
+        arr = np.asarray(points, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise CurveError(f"{name} must be a real array of shape (N, 2): {err}") from err
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise CurveError(f"{name} must have shape (N, 2), got shape {arr.shape}")
+    labels = labels or [f"row {i}" for i in range(len(arr))]
+    bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
+    if len(bad):
+        raise CurveError(f"{name} contains NaN or inf values "
+                         f"({', '.join(labels[i] for i in bad[:5])})")
+    distinct = len(np.unique(arr, axis=0))
+    if distinct < 2:
+        raise CurveError(f"{name} must contain at least two distinct points, got {len(arr)} "
+                         f"point(s) with {distinct} distinct")
+    repeated = np.flatnonzero(np.all(arr[1:] == arr[:-1], axis=1))
+    if len(repeated):
+        pairs = "; ".join(f"{labels[i]} and {labels[i + 1]}" for i in repeated[:5])
+        raise CurveError(f"{name} has repeated consecutive points ({pairs}); "
+                         "remove the duplicates")
+    return arr
+
+
+@dataclasses.dataclass(frozen=True, repr=False)
+class SplineCurve(Curve):
+    """C2 interpolating cubic spline through user points.
+
+    A natural cubic spline (`scipy.interpolate.CubicSpline`) of both
+    coordinates over the cumulative chord length (u_0 = 0,
+    u_i = u_{i-1} + |x_i - x_{i-1}|), so s in [0, total chord length]; through
+    two points it is the straight segment.
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 2)
+        Interpolated points: N >= 2, at least two distinct, no repeated
+        consecutive points.
+    """
+
+    points: tuple
+
+    def __post_init__(self):
+        arr = _validate_points(self.points)
+        object.__setattr__(self, "points", tuple(map(tuple, arr.tolist())))
+        chord = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(arr, axis=0).T))])
+        spline = CubicSpline(chord, arr, axis=0, bc_type="natural")
+        # complex power-basis coefficients per interval, eta = c3 h^3 + c2 h^2 + c1 h + c0
+        # with h = s - knot, plus the derivative's 3 c3, 2 c2 and 6 c3
+        c3, c2, c1, c0 = spline.c[..., 0] + 1j * spline.c[..., 1]
+        coefficients = (c3, c2, c1, c0, 3.0 * c3, 2.0 * c2, 6.0 * c3)
+        for value in coefficients + (spline.x,):
+            value.flags.writeable = False
+        object.__setattr__(self, "_knots", spline.x)
+        object.__setattr__(self, "_coefficients", coefficients)
+        self._build_table()
+
+    s_start = property(lambda self: 0.0, doc="0.")
+    s_end = property(lambda self: float(self._knots[-1]), doc="Total chord length.")
+    breakpoints = property(lambda self: (), doc="() (the spline is C2).")
+
+    def _nodes(self):
+        return self._knots
+
+    def _eval(self, s):
+        i = np.searchsorted(self._knots[1:-1], s, side="right")  # interval index
+        h = s - self._knots[i]
+        c3, c2, c1, c0, d2, d1, e1 = (c[i] for c in self._coefficients)
+        return ((c3 * h + c2) * h + c1) * h + c0, (d2 * h + d1) * h + c1, e1 * h + 2.0 * c2
+
+    def _parameters(self):
+        return {"points": [list(p) for p in self.points]}
+
+    def __repr__(self):
+        return f"SplineCurve(<{len(self.points)} points>, s_end={self.s_end:.6g})"
+
+    @classmethod
+    def from_csv(cls, path):
+        """Read the points from a CSV file of two numeric columns x, y.
+
+        Comma separated; an optional one-line header; blank lines ignored.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The CSV file.
+
+        Returns
+        -------
+        SplineCurve
+        """
+        path = Path(path)
+        try:
+            lines = path.read_text(encoding="utf-8").splitlines()
+        except (OSError, UnicodeDecodeError) as err:
+            raise CurveError(f"cannot read curve file '{path}': {err}") from err
+        rows, labels, first = [], [], True
+        for number, line in enumerate(lines, start=1):
+            if not line.strip():
+                continue
+            try:
+                values = [float(v) for v in line.split(",")]
+            except ValueError as err:
+                if first:  # the one optional header line
+                    first = False
+                    continue
+                raise CurveError(f"line {number} of '{path}' is not numeric: "
+                                 f"{line.strip()!r}") from err
+            first = False
+            if len(values) != 2:
+                raise CurveError(f"line {number} of '{path}' has {len(values)} columns, "
+                                 "expected 2 (x, y)")
+            rows.append(values)
+            labels.append(f"line {number}")
+        if not rows:
+            raise CurveError(f"curve file '{path}' contains no data rows")
+        return cls(_validate_points(rows, name=f"curve file '{path}'", labels=labels))
