@@ -45,8 +45,11 @@ def test_fine_beam_comparison_fast(load_script):
     mod = load_script("validation", "fine_beam_comparison")
     r = mod.compute(fast=True)
     errors = r["table_n"][(0.0, 0.0)]
-    assert all(np.isfinite(v) and v < 0.05 for v in errors.values())
+    assert all(np.isfinite(v["all"]) and v["settled"] <= v["all"] < 0.05 for v in errors.values())
+    accuracy = r["accuracy"][(0.0, 0.0)]
+    assert 0.0 < accuracy["step"]["all"] < min(v["all"] for v in errors.values())  # the mesh is the finer model
     f = r["frequencies"]
     # the mesh converges toward the analytic frequencies (O(h^2)): finer mesh, smaller error
     assert np.all(np.abs(f["mesh_fine"] / f["analytic"] - 1) < np.abs(f["mesh"] / f["analytic"] - 1))
-    assert "validity map" in mod.markdown(r)
+    text = mod.markdown(r)
+    assert "validity map" in text and "own accuracy" in text

@@ -4,15 +4,19 @@ Both models get the loads defined by material points alone: the head PD on the
 head cross-section (``head_feedback="section"``) and springs pulling axis
 points toward the substrate (``shape_feedback="nodal"``). Compared: global
 positions of the tail, middle and head axis points (X1 = 0, 0.5, 1) over
-t in [0, 30].
+t in [0, 30], as the max over all t and over t >= 5 (after the start
+transient: the target starts moving at t = 0 with the body at rest, a step in
+the head force that a truncated free-free basis cannot follow at the free end).
 
-(a) paper start, (b) head 0.02 off the path and 0.03 rad turned: the max error for n = 1..6;
+(a) paper start, (b) head 0.02 off the path and 0.03 rad turned: the max error for n = 1..6, 8, 12,
+    next to the mesh's own accuracy from a mesh (2x elements) and a time-step (h/2) refinement;
 (c) validity map: the same error for starts 0.02/0.03, 0.05/0.075, 0.1/0.15, 0.2/0.3 (offset/angle),
-    i.e. the geometric nonlinearity that a small-deformation FFRF model leaves out;
+    split into tail, middle and head;
 and the mesh's free-free bending frequencies against the analytic ones.
 Writes ``validation/out/fine_beam_comparison.md``.
 
-    python validation/fine_beam_comparison.py [--n-elements 64]
+    python validation/fine_beam_comparison.py [--n-elements 64] [--fast]
+    python validation/fine_beam_comparison.py --accuracy   # only the refinement study
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ import exu_floatbeam as fb  # noqa: E402
 
 STARTS = ((0.02, 0.03), (0.05, 0.075), (0.1, 0.15), (0.2, 0.3))
 POINTS = np.array([0.0, 0.5, 1.0])
+SETTLED = 5.0  # the start transient is over (the windows of the tables)
 
 
 def scenario(offset: float, angle: float, n: int = 1, t_end: float = 30.0):
@@ -39,79 +44,123 @@ def scenario(offset: float, angle: float, n: int = 1, t_end: float = 30.0):
                              rtol=1e-9, atol=1e-11)
 
 
+def point_errors(reduced: fb.Solution, ref) -> np.ndarray:
+    """Position difference of the tail, middle and head axis points at every output time, shape (T, 3)."""
+    return np.array([np.linalg.norm(reduced.centerline(t, POINTS)
+                                    - np.array([ref.tail[k], ref.middle[k], ref.head[k]]), axis=1)
+                     for k, t in enumerate(reduced.t)])
+
+
+def reference_differences(a, b) -> np.ndarray:
+    """Position difference of the tail, middle and head between two reference runs, shape (T, 3)."""
+    return np.column_stack([np.linalg.norm(getattr(a, k) - getattr(b, k), axis=1) for k in ("tail", "middle", "head")])
+
+
+def windows(t: np.ndarray, errors: np.ndarray, settled: float) -> dict:
+    """Max over the points and over all t / over t >= settled."""
+    worst = errors.max(axis=1)
+    return {"all": float(worst.max()), "settled": float(worst[t >= settled].max())}
+
+
 def max_error(reduced: fb.Solution, ref) -> float:
     """max over t and over tail/middle/head of the position difference."""
-    worst = 0.0
-    for k, t in enumerate(reduced.t):
-        pts = reduced.centerline(t, POINTS)
-        ref_pts = np.array([ref.tail[k], ref.middle[k], ref.head[k]])
-        worst = max(worst, float(np.linalg.norm(pts - ref_pts, axis=1).max()))
-    return worst
+    return float(point_errors(reduced, ref).max())
 
 
 def compute(fast: bool = False, n_elements: int = 64) -> dict:
     """Error tables (fast: t in [0, 3], n = 1, 2, two starts, 16 elements)."""
     t_end = 3.0 if fast else 30.0
-    ns = (1, 2) if fast else (1, 2, 3, 4, 5, 6)
+    settled = 1.0 if fast else SETTLED
+    ns = (1, 2) if fast else (1, 2, 3, 4, 5, 6, 8, 12)
     mesh = 16 if fast else n_elements
     starts = ((0.0, 0.0), STARTS[0]) if fast else ((0.0, 0.0), *STARTS)
     refs = {s: simulate_reference(scenario(*s, t_end=t_end), n_elements=mesh) for s in starts}
-    table_n = {s: {n: max_error(fb.simulate(scenario(*s, n=n, t_end=t_end)), refs[s]) for n in ns}
-               for s in starts[:2]}
+    t = next(iter(refs.values())).t
+    table_n = {}
+    for s in starts[:2]:
+        table_n[s] = {n: windows(t, point_errors(fb.simulate(scenario(*s, n=n, t_end=t_end)), refs[s]), settled)
+                      for n in ns}
+    accuracy = refinement(refs, starts[:2], t_end, mesh, settled)
     n_map = ns[-1] if fast else 4
-    validity = {s: max_error(fb.simulate(scenario(*s, n=n_map, t_end=t_end)), refs[s]) for s in starts[1:]}
+    validity = {}
+    for s in starts[1:]:
+        err = point_errors(fb.simulate(scenario(*s, n=n_map, t_end=t_end)), refs[s])
+        validity[s] = {**windows(t, err, settled), "points": err.max(axis=0).tolist()}
     beam = fb.paper_beam()
     freqs = {"analytic": fb.bending_frequencies(beam, 5),
              "mesh": reference_frequencies(beam, mesh), "mesh_fine": reference_frequencies(beam, 2 * mesh)}
-    return {"t_end": t_end, "n_elements": mesh, "table_n": table_n, "validity": validity, "n_map": n_map,
-            "frequencies": freqs}
+    return {"t_end": t_end, "settled": settled, "n_elements": mesh, "table_n": table_n, "accuracy": accuracy,
+            "validity": validity, "n_map": n_map, "frequencies": freqs}
+
+
+def refinement(refs: dict, starts, t_end: float, mesh: int, settled: float) -> dict:
+    """The mesh's own accuracy: the base runs in ``refs`` against 2x elements and against h/2."""
+    from _reference_beam import DEFAULT_STEP
+
+    h = DEFAULT_STEP["implicit"]
+    out = {}
+    for start in starts:
+        sc = scenario(*start, t_end=t_end)
+        base = refs[start]
+        finer_mesh = simulate_reference(sc, n_elements=2 * mesh, step=h)
+        finer_step = simulate_reference(sc, n_elements=mesh, step=h / 2)
+        out[start] = {"mesh": windows(base.t, reference_differences(base, finer_mesh), settled),
+                      "step": windows(base.t, reference_differences(base, finer_step), settled)}
+    return out
 
 
 def reference_accuracy(fast: bool = False, n_elements: int = 64) -> dict:
-    """The mesh's own accuracy: max differences of tail/middle/head between mesh and step refinements."""
+    """Only the refinement study of the reference (``--accuracy``)."""
     from _reference_beam import DEFAULT_STEP
 
     t_end = 3.0 if fast else 30.0
+    settled = 1.0 if fast else SETTLED
     mesh = 16 if fast else n_elements
-    h = DEFAULT_STEP["implicit"]
-    out = {}
-    for start in ((0.0, 0.0), STARTS[0]):
-        sc = scenario(*start, t_end=t_end)
-        base = simulate_reference(sc, n_elements=mesh, step=h)
-        finer_mesh = simulate_reference(sc, n_elements=2 * mesh, step=h)
-        finer_step = simulate_reference(sc, n_elements=mesh, step=h / 2)
+    starts = ((0.0, 0.0), STARTS[0])
+    refs = {s: simulate_reference(scenario(*s, t_end=t_end), n_elements=mesh) for s in starts}
+    return {"t_end": t_end, "settled": settled, "n_elements": mesh, "step": DEFAULT_STEP["implicit"],
+            "rows": refinement(refs, starts, t_end, mesh, settled)}
 
-        def diff(a, b):
-            return max(float(np.linalg.norm(getattr(a, k) - getattr(b, k), axis=1).max())
-                       for k in ("tail", "middle", "head"))
 
-        out[start] = {"mesh": diff(base, finer_mesh), "step": diff(base, finer_step)}
-    return {"t_end": t_end, "n_elements": mesh, "step": h, "rows": out}
+def _accuracy_lines(rows: dict, n_elements: int, step: float, settled: float) -> list:
+    lines = [f"| start (offset, angle) | vs {2 * n_elements} elements, all t | t >= {settled:g} | "
+             f"vs h = {step / 2:g}, all t | t >= {settled:g} |", "|---|---|---|---|---|"]
+    for start, row in rows.items():
+        lines.append(f"| {start} | {row['mesh']['all']:.1e} | {row['mesh']['settled']:.1e} | "
+                     f"{row['step']['all']:.1e} | {row['step']['settled']:.1e} |")
+    return lines
 
 
 def accuracy_markdown(r: dict) -> str:
     lines = [f"# Accuracy of the ObjectBeamGeometricallyExact2D reference ({r['n_elements']} elements, "
              f"generalized-alpha h = {r['step']:g}, t in [0, {r['t_end']:g}])", "",
-             "max over t of the tail/middle/head position difference to a refined run:", "",
-             f"| start (offset, angle) | vs {2 * r['n_elements']} elements | vs h = {r['step'] / 2:g} |",
-             "|---|---|---|"]
-    for start, row in r["rows"].items():
-        lines.append(f"| {start} | {row['mesh']:.2e} | {row['step']:.2e} |")
+             "max over the tail/middle/head position difference to a refined run:", ""]
+    lines += _accuracy_lines(r["rows"], r["n_elements"], r["step"], r["settled"])
     return "\n".join(lines) + "\n"
 
 
 def markdown(r: dict) -> str:
+    from _reference_beam import DEFAULT_STEP
+
+    settled = r["settled"]
+    ns = list(next(iter(r["table_n"].values())))
     lines = ["# Reduced FFRF model vs ObjectBeamGeometricallyExact2D mesh", "",
              f"Loads: head_feedback='section', shape_feedback='nodal' on both; t in [0, {r['t_end']:g}]; "
-             f"mesh {r['n_elements']} elements; error = max over t of the position difference of the tail, middle "
-             "and head axis points.", "", "## (a), (b): error vs n", "",
-             "| start (offset, angle) | " + " | ".join(f"n = {n}" for n in next(iter(r["table_n"].values()))) + " |",
-             "|---|" + "---|" * len(next(iter(r["table_n"].values())))]
+             f"mesh {r['n_elements']} elements, generalized-alpha h = {DEFAULT_STEP['implicit']:g}; error = max of "
+             f"the position difference of the tail, middle and head axis points, over all t and over "
+             f"t >= {settled:g} (after the start transient).", "", "## (a), (b): error vs n", "",
+             "| start (offset, angle), window | " + " | ".join(f"n = {n}" for n in ns) + " |",
+             "|---|" + "---|" * len(ns)]
     for start, row in r["table_n"].items():
-        lines.append(f"| {start} | " + " | ".join(f"{v:.2e}" for v in row.values()) + " |")
-    lines += ["", f"## (c) validity map (n = {r['n_map']})", "", "| start (offset, angle) | max error |", "|---|---|"]
-    for start, err in r["validity"].items():
-        lines.append(f"| {start} | {err:.2e} |")
+        for key, label in (("all", "all t"), ("settled", f"t >= {settled:g}")):
+            lines.append(f"| {start}, {label} | " + " | ".join(f"{v[key]:.2e}" for v in row.values()) + " |")
+    lines += ["", "The mesh's own accuracy (max difference to a refined reference):", ""]
+    lines += _accuracy_lines(r["accuracy"], r["n_elements"], DEFAULT_STEP["implicit"], settled)
+    lines += ["", f"## (c) validity map (n = {r['n_map']})", "",
+              f"| start (offset, angle) | all t | t >= {settled:g} | tail | middle | head |", "|---|---|---|---|---|---|"]
+    for start, v in r["validity"].items():
+        tail, middle, head = v["points"]
+        lines.append(f"| {start} | {v['all']:.2e} | {v['settled']:.2e} | {tail:.2e} | {middle:.2e} | {head:.2e} |")
     f = r["frequencies"]
     lines += ["", "## free-free bending frequencies of the mesh", "",
               f"| mode | analytic | {r['n_elements']} elements | {2 * r['n_elements']} elements |", "|---|---|---|---|"]
