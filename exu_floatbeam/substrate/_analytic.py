@@ -1,6 +1,7 @@
 """Curves in closed form: the paper's path, a straight line, a circular arc."""
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -216,6 +217,9 @@ class CircularArc(Curve):
         dx, dy = -sign * sin, sign * cos
         beyond = s - on_arc
         rate = ops.where(s < 0.0, 0.0, ops.where(s <= self.s_end, sign / r, 0.0))
-        angle0 = float(self.angle(0.0))
         return (self.center[0] + r * cos + beyond * dx, self.center[1] + r * sin + beyond * dy, dx, dy,
-                angle0 + (sign / r) * on_arc, rate)
+                self._start_tangent_angle + (sign / r) * on_arc, rate)
+
+    @functools.cached_property
+    def _start_tangent_angle(self):
+        return float(self.angle(0.0))
