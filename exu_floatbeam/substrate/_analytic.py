@@ -74,7 +74,8 @@ class PaperPath(Curve):
             s, foot = self._closest_foot(p)
         except FloatingPointError:
             return super().project(points)
-        return s.reshape(shape), foot.reshape(shape + (2,))
+        s = np.atleast_1d(s.reshape(shape))  # as Curve.project: one point gives shapes (1,) and (1, 2)
+        return s, foot.reshape(s.shape + (2,))
 
     def _closest_foot(self, p):
         """(s_bar, foot) for points (P, 2); raises FloatingPointError where the closed form does not apply."""

@@ -455,3 +455,5 @@ def test_paper_path_closed_form_closest_equals_general_search(curve):
     np.testing.assert_allclose(s_closed[unique], s_general[unique], atol=1e-8)   # ... both find it
     assert unique.mean() > 0.99
     assert curve.closest(points[0]).shape == () and curve.closest(points[:0]).shape == (0,)
+    for got, want in zip(curve.project(points[0]), Curve.project(curve, points[0])):
+        assert got.shape == want.shape
