@@ -12,3 +12,20 @@ def test_towed_payload_example(tmp_path, monkeypatch, load_script):
     assert np.linalg.norm(head[-1, 1:] - payload[-1, 1:]) > 1.0
     mod.main(["--t-end", "2", "--out", str(tmp_path / "out")])
     assert (tmp_path / "out" / "towed_payload.png").stat().st_size > 1000
+
+
+def test_readme_exudyn_snippet_runs(tmp_path, monkeypatch):
+    """The README's 'Using it from an Exudyn script' code, as printed (end time shortened)."""
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    code = readme.split("## Using it from an Exudyn script")[1].split("```python")[1].split("```")[0]
+    assert "endTime = 50.0" in code
+    code = code.replace("endTime = 50.0", "endTime = 2.0").replace("numberOfSteps = 1000", "numberOfSteps = 40")
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    assert list(tmp_path.iterdir()) == []
+    assert namespace["following"].head_loads == "symbolic"
+    data = namespace["data"]
+    assert data[-1, 0] == 2.0 and np.all(np.isfinite(data))
