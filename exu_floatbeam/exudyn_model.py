@@ -44,7 +44,7 @@ from .errors import FloatBeamError, ParameterError, SolverError
 from .loads import FeedbackLoads, TangentLineProjector
 from .modes import ModalBasis
 from .parameters import (HEAD_FEEDBACKS, SHAPE_FEEDBACKS, BeamParameters, ControlGains, Scenario, check_choice,
-                         check_finite, check_vector2)
+                         check_finite, check_int, check_vector2)
 from .results import Solution
 from .substrate import Curve, ScalarOps
 
@@ -505,7 +505,8 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
 
 
 def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, max_step: float = 0.05,
-              progress: Callable[[float], None] | None = None, solver: str = "DOPRI5") -> np.ndarray:
+              progress: Callable[[float], None] | None = None, solver: str = "DOPRI5",
+              max_steps_per_interval: int = 200_000) -> np.ndarray:
     """Integrate an assembled ``mbs`` with an adaptive explicit Exudyn solver and sample the body on ``t_eval``.
 
     Each output interval is integrated by one ``MainSolverExplicit.SolveSteps``
@@ -527,6 +528,12 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
         at loose tolerances are bounded by stability (the closed-loop pole near
         -56), where ODE23 takes about half the evaluations; its accuracy is
         lower, by how much depends on the run (``bench/bench_exudyn.py``).
+    max_steps_per_interval : int
+        Steps allowed per output interval. More means the step size has
+        collapsed (at tolerances near 1e-12 Exudyn's step control can shrink
+        the step to its minimum and never recover): the run stops with a
+        SolverError that names the time, instead of crawling on for hours.
+        A pre-step user function counts them, chained to any set before.
 
     Returns
     -------
@@ -537,30 +544,61 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size < 2 or t_eval[0] != 0.0 or np.any(np.diff(t_eval) <= 0.0):
         raise ParameterError("t_eval must be an increasing 1-D array of at least two times starting at 0")
-    check_choice("solver", solver, ("DOPRI5", "ODE23"))
-    settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=max_step, solver=solver)
+    method = check_choice("solver", solver, ("DOPRI5", "ODE23"))
+    budget = check_int("max_steps_per_interval", max_steps_per_interval, 1)
+    settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=max_step, solver=method)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
-    solver = exu.MainSolverExplicit()
-    solver.InitializeSolver(mbs, settings)
+    guard = _StepBudget(mbs, budget)
+    explicit = exu.MainSolverExplicit()
+    explicit.InitializeSolver(mbs, settings)
     states[0] = np.concatenate(items.coordinates(mbs))
     try:
         for k, t_next in enumerate(t_eval[1:], start=1):
             settings.timeIntegration.endTime = float(t_next)
-            solver.it.endTime = float(t_next)  # the explicit solver keeps its own copy from InitializeSolver
+            explicit.it.endTime = float(t_next)  # the explicit solver keeps its own copy from InitializeSolver
+            guard.steps = 0
             try:
-                ok = solver.SolveSteps(mbs, settings)
+                ok = explicit.SolveSteps(mbs, settings)
             except (RuntimeError, ValueError, FloatBeamError) as err:
-                raise SolverError(f"Exudyn {solver} failed at t = {mbs.systemData.GetTime():.6g} "
+                raise SolverError(f"Exudyn {method} failed at t = {mbs.systemData.GetTime():.6g} "
                                   f"(of {t_eval[-1]:.6g}): {err}") from err
+            if guard.exceeded:
+                raise SolverError(
+                    f"Exudyn {method} took more than {budget} steps in the output interval ending at "
+                    f"t = {t_next:.6g} and was stopped at t = {mbs.systemData.GetTime():.6g} (of {t_eval[-1]:.6g}): "
+                    f"the step size collapsed (tolerance {tolerance:g} too tight, or the motion became stiff)")
             states[k] = np.concatenate(items.coordinates(mbs))
-            if not ok or not np.all(np.isfinite(states[k])):
-                raise SolverError(f"Exudyn {solver} failed at t = {mbs.systemData.GetTime():.6g} "
-                                  f"(of {t_eval[-1]:.6g}): {solver.GetErrorString() or 'non-finite state'}")
+            if not ok or not np.all(np.isfinite(states[k])) or mbs.systemData.GetTime() < t_next - 1e-9 * (1 + t_next):
+                raise SolverError(f"Exudyn {method} failed at t = {mbs.systemData.GetTime():.6g} "
+                                  f"(of {t_eval[-1]:.6g}): {explicit.GetErrorString() or 'non-finite state or stopped'}")
             if progress is not None:
                 progress(float(t_next))
     finally:
-        solver.FinalizeSolver(mbs, settings)
+        explicit.FinalizeSolver(mbs, settings)
+        guard.remove()
     return states
+
+
+class _StepBudget:
+    """A pre-step user function that stops the solver after ``budget`` steps; chains the one already set."""
+
+    def __init__(self, mbs, budget: int):
+        previous = mbs.GetPreStepUserFunction(asDict=True)  # 0 when none is set
+        self.previous = previous.get("function") if isinstance(previous, dict) else None
+        self.mbs, self.budget, self.steps, self.exceeded = mbs, budget, 0, False
+
+        def pre_step(mbs_, t):
+            self.steps += 1
+            if self.steps > self.budget:
+                self.exceeded = True
+                return False
+            return self.previous(mbs_, t) if callable(self.previous) else True
+
+        mbs.SetPreStepUserFunction(pre_step)
+
+    def remove(self) -> None:
+        """Put back the pre-step function that was set before."""
+        self.mbs.SetPreStepUserFunction(self.previous if callable(self.previous) else 0)
 
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,

@@ -204,3 +204,20 @@ def test_ode23_solver_agrees():
     agree = agreement(a, b)
     # third order: at 1e-11 the worst coordinate (a tiny axial amplitude) is off by 1.6e-4 of its peak, 5e-11 absolute
     assert agree.within(head=1e-7, theta=1e-7, modal=1e-3) and agree.modal_absolute <= 1e-9, agree
+
+
+def test_a_collapsed_step_size_stops_with_the_time_reached():
+    """A step budget per output interval turns a crawling run into a SolverError (and restores the pre-step)."""
+    calls = []
+    beam = fb.paper_beam()
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    mbs.SetPreStepUserFunction(lambda mbs_, t: calls.append(t) or True)
+    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), angular_velocity=0.5)
+    mbs.Assemble()
+    with pytest.raises(fb.SolverError, match=r"more than 5 steps in the output interval ending at t = 1 .*stopped at"):
+        integrate(mbs, items, np.linspace(0.0, 2.0, 3), tolerance=1e-12, max_steps_per_interval=5)
+    assert 0 < len(calls) <= 5          # the user's pre-step function ran, chained
+    assert callable(mbs.GetPreStepUserFunction(asDict=True)["function"])   # and is back in place
+    with pytest.raises(fb.ParameterError, match="max_steps_per_interval must be"):
+        integrate(mbs, items, np.linspace(0.0, 2.0, 3), max_steps_per_interval=0)
