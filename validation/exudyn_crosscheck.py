@@ -28,6 +28,8 @@ from exu_floatbeam.analysis import agreement  # noqa: E402
 # inertial coupling excites. 1e-12 is too tight for full runs: Exudyn's step size collapses to its minimum
 # (t ~ 74-76 in the n = 1 paper runs) and never recovers. 1e-11 is the tightest tolerance used here.
 RTOL, ATOL, EXUDYN_TOL = 1e-10, 1e-12, 1e-11
+FALLBACK_TOL = 1e-10     # where the step size collapses at EXUDYN_TOL too (seen at t ~ 73.76, n = 3 offset modal)
+MAX_STEPS = 20_000       # per output interval of 0.5: ~100 times the steps of a healthy run
 BOUNDS = dict(head=1e-6, theta=1e-6, modal=1e-5)
 
 
@@ -52,9 +54,16 @@ def run_case(args):
     a = fb.simulate(sc, "galerkin")
     t1 = time.perf_counter()
     from exu_floatbeam.exudyn_model import simulate as exudyn_simulate
-    b = exudyn_simulate(sc, tolerance=EXUDYN_TOL)
+    try:
+        b = exudyn_simulate(sc, tolerance=EXUDYN_TOL, max_steps_per_interval=MAX_STEPS)
+    except fb.SolverError as err:  # the step size collapsed: say so, and compare at the next looser tolerance
+        print(f"{name}: {err}; rerun at Exudyn {FALLBACK_TOL:g}", flush=True)
+        name = f"{name} (Exudyn {FALLBACK_TOL:g}: at {EXUDYN_TOL:g} the step size collapsed)"
+        b = exudyn_simulate(sc, tolerance=FALLBACK_TOL, max_steps_per_interval=MAX_STEPS)
     t2 = time.perf_counter()
-    return name, agreement(a, b), worst_coordinate(a.modal, b.modal), float(np.abs(a.modal).max()), t1 - t0, t2 - t1
+    row = name, agreement(a, b), worst_coordinate(a.modal, b.modal), float(np.abs(a.modal).max()), t1 - t0, t2 - t1
+    print(f"done: {name}: {row[1]}", flush=True)
+    return row
 
 
 def worst_coordinate(qa, qb):
