@@ -603,7 +603,7 @@ class _StepBudget:
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
              tolerance: float | None = None, max_step: float = 0.05, closest_points: str = "stage",
-             head_loads: str = "auto", solver: str = "DOPRI5") -> Solution:
+             head_loads: str = "auto", solver: str = "DOPRI5", max_steps_per_interval: int = 200_000) -> Solution:
     """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
 
     The FFRF object carries the modal inertia, so only ``mode="dynamic"`` is
@@ -622,7 +622,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         Largest step.
     closest_points, head_loads : str
         See :func:`add_path_following`.
-    solver : {"DOPRI5", "ODE23"}
+    solver : {"DOPRI5", "ODE23"}, max_steps_per_interval : int
         See :func:`integrate`.
     """
     check_choice("solver", solver, ("DOPRI5", "ODE23"))
@@ -648,7 +648,8 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     t_eval = output_times(sc)
     tol = sc.rtol if tolerance is None else tolerance
     start = time.perf_counter()
-    states = integrate(mbs, items, t_eval, tolerance=tol, max_step=max_step, progress=progress, solver=solver)
+    states = integrate(mbs, items, t_eval, tolerance=tol, max_step=max_step, progress=progress, solver=solver,
+                       max_steps_per_interval=max_steps_per_interval)
     wall = time.perf_counter() - start
     nc = items.body.n_coordinates
     zeta, zeta_dot = states[:, :nc], states[:, nc:]
