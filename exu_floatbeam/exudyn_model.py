@@ -401,15 +401,12 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     if closest_points == "step" and gains.shape_gain != 0.0:
         projector = TangentLineProjector(substrate)
         feedback.projector = projector
-        previous = mbs.GetPreStepUserFunction(asDict=True)  # 0 when none is set
-        previous = previous.get("function") if isinstance(previous, dict) else None
-
-        def pre_step(mbs_, t):
+        def refresh(mbs_, t):
             zeta, _ = items.coordinates(mbs_)
             projector.refresh(feedback.shape_points(zeta))
-            return previous(mbs_, t) if callable(previous) else True
+            return True
 
-        mbs.SetPreStepUserFunction(pre_step)
+        _chain_pre_step(mbs, refresh)
     head_cache = {"key": None, "value": None}
 
     def head(t):
@@ -583,22 +580,35 @@ class _StepBudget:
     """A pre-step user function that stops the solver after ``budget`` steps; chains the one already set."""
 
     def __init__(self, mbs, budget: int):
-        previous = mbs.GetPreStepUserFunction(asDict=True)  # 0 when none is set
-        self.previous = previous.get("function") if isinstance(previous, dict) else None
         self.mbs, self.budget, self.steps, self.exceeded = mbs, budget, 0, False
 
-        def pre_step(mbs_, t):
+        def count(mbs_, t):
             self.steps += 1
-            if self.steps > self.budget:
-                self.exceeded = True
-                return False
-            return self.previous(mbs_, t) if callable(self.previous) else True
+            self.exceeded = self.steps > self.budget
+            return not self.exceeded
 
-        mbs.SetPreStepUserFunction(pre_step)
+        self.previous = _chain_pre_step(mbs, count)
 
     def remove(self) -> None:
         """Put back the pre-step function that was set before."""
         self.mbs.SetPreStepUserFunction(self.previous if callable(self.previous) else 0)
+
+
+def _chain_pre_step(mbs, first: Callable) -> Callable | None:
+    """Set a pre-step user function that runs ``first(mbs, t)`` and then the one set before (if ``first`` goes on).
+
+    Returns the previous function (None when there was none). A False from either stops the solver.
+    """
+    previous = mbs.GetPreStepUserFunction(asDict=True)  # 0 when none is set
+    previous = previous.get("function") if isinstance(previous, dict) else None
+
+    def pre_step(mbs_, t):
+        if not first(mbs_, t):
+            return False
+        return previous(mbs_, t) if callable(previous) else True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    return previous
 
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
