@@ -53,3 +53,11 @@ def test_fine_beam_comparison_fast(load_script):
     assert np.all(np.abs(f["mesh_fine"] / f["analytic"] - 1) < np.abs(f["mesh"] / f["analytic"] - 1))
     text = mod.markdown(r)
     assert "validity map" in text and "own accuracy" in text
+
+
+def test_fine_beam_diagnosis_fast(load_script):
+    mod = load_script("validation", "fine_beam_comparison")
+    d = mod.diagnose(fast=True)
+    assert all(np.isfinite(v) and 0.0 < v < 0.05 for v in d["max"].values())
+    assert set(d["over_time"]) == {1.0, 2.0, 3.0}
+    assert "100 stations" in mod.diagnosis_markdown(d)

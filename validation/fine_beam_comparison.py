@@ -17,6 +17,7 @@ Writes ``validation/out/fine_beam_comparison.md``.
 
     python validation/fine_beam_comparison.py [--n-elements 64] [--fast]
     python validation/fine_beam_comparison.py --accuracy   # only the refinement study
+    python validation/fine_beam_comparison.py --diagnose   # where the perturbed-start error sits, and what it is not
 """
 
 from __future__ import annotations
@@ -139,6 +140,41 @@ def accuracy_markdown(r: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
+    """The perturbed start (0.02, 0.03 rad): tail and head error over time; the same error with 100 stations in
+    the reduced model and with trapezoidal spring weights on the mesh (is it the load discretization?)."""
+    import dataclasses
+
+    from exu_floatbeam.body import default_station_count
+
+    t_end = 3.0 if fast else 30.0
+    mesh = 16 if fast else n_elements
+    sc = scenario(*STARTS[0], n=n, t_end=t_end)
+    ref = simulate_reference(sc, n_elements=mesh)
+    ref_trapezoid = simulate_reference(sc, n_elements=mesh, spring_weights="trapezoid")
+    base = point_errors(fb.simulate(sc), ref)
+    stations = point_errors(fb.simulate(dataclasses.replace(sc, n_stations=100)), ref)
+    trapezoid = point_errors(fb.simulate(sc), ref_trapezoid)
+    times = [t for t in (1.0, 2.0, 3.0) if fast] or [5.0, 10.0, 15.0, 20.0, 25.0, 30.0]
+    rows = {t: base[int(np.argmin(np.abs(ref.t - t)))].tolist() for t in times}
+    return {"t_end": t_end, "n": n, "n_elements": mesh, "default_stations": default_station_count(n),
+            "over_time": rows, "max": {"default": float(base.max()), "100 stations": float(stations.max()),
+                                       "trapezoid mesh springs": float(trapezoid.max())}}
+
+
+def diagnosis_markdown(d: dict) -> str:
+    lines = [f"# Where the reduced model's error sits: start {STARTS[0]}, n = {d['n']}, mesh {d['n_elements']} "
+             f"elements, t in [0, {d['t_end']:g}]", "", "| t | tail | middle | head |", "|---|---|---|---|"]
+    for t, (tail, middle, head) in d["over_time"].items():
+        lines.append(f"| {t:g} | {tail:.2e} | {middle:.2e} | {head:.2e} |")
+    lines += ["", "| load discretization | max error |", "|---|---|",
+              f"| default ({d['default_stations']} stations, Simpson spring weights on the mesh) | "
+              f"{d['max']['default']:.3e} |",
+              f"| 100 stations in the reduced model | {d['max']['100 stations']:.3e} |",
+              f"| trapezoidal spring weights on the mesh | {d['max']['trapezoid mesh springs']:.3e} |"]
+    return "\n".join(lines) + "\n"
+
+
 def markdown(r: dict) -> str:
     from _reference_beam import DEFAULT_STEP
 
@@ -174,7 +210,13 @@ def main(argv=None) -> None:
     parser.add_argument("--n-elements", type=int, default=64)
     parser.add_argument("--fast", action="store_true")
     parser.add_argument("--accuracy", action="store_true", help="only the reference's mesh/step refinement")
+    parser.add_argument("--diagnose", action="store_true", help="only the perturbed-start diagnosis")
     args = parser.parse_args(argv)
+    if args.diagnose:
+        text = diagnosis_markdown(diagnose(fast=args.fast, n_elements=args.n_elements))
+        print(text)
+        print(f"wrote {write_text('fine_beam_diagnosis.md', text)}")
+        return
     if args.accuracy:
         text = accuracy_markdown(reference_accuracy(fast=args.fast, n_elements=args.n_elements))
         print(text)

@@ -1,0 +1,160 @@
+"""The measurements behind the speed notes in the README (n = 1 unless stated), in one run.
+
+  1. the moving target and the paper path's closest points: closed form against the general evaluation;
+  2. an empty Python ``forceUserFunction`` on the FFRF object against none (fixed-step RK67, t in [0, 100]):
+     the floor of any Python distributed feedback in ``overhead_ratio``;
+  3. Exudyn DOPRI5 evaluations of the shape feedback on t in [0, 100] at tolerances 1e-6, 1e-8, 1e-10
+     (stability-bound steps: the count hardly changes), and ODE23's at 1e-8;
+  4. ODE23 against DOPRI5 at 1e-8 from the offset start (0.2, 0.3 rad), t in [0, 100], against a standalone
+     reference at rtol 1e-10;
+  5. whether recording a named Exudyn symbolic vector of 7 and of 8 entries survives (each in a subprocess);
+  6. the standalone dynamic n = 4 run, t in [0, 50], rtol 1e-8: right-hand sides of DOP853, RK45, RK23, LSODA
+     and their error against DOP853 at rtol 1e-12.
+
+    python bench/bench_levers.py
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+import tempfile
+import time
+import timeit
+
+import exudyn as exu
+import numpy as np
+
+import exu_floatbeam as fb
+from exu_floatbeam.analysis import agreement
+from exu_floatbeam.control import target_state
+from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, integrate, simulate, simulation_settings
+from exu_floatbeam.galerkin import output_times
+from exu_floatbeam.substrate import Curve
+
+
+@dataclasses.dataclass(frozen=True)
+class _GeneralPaperPath(fb.PaperPath):
+    """The paper's path without its closed form: Curve.frame's general evaluation."""
+
+    def frame_expressions(self, s, ops):
+        return None
+
+
+def per_call(fn, number=2000) -> float:
+    return min(timeit.repeat(fn, number=number, repeat=5)) / number * 1e6
+
+
+def closed_forms() -> None:
+    path, general = fb.PaperPath(), _GeneralPaperPath()
+    print(f"target at t = 123.4: closed form {per_call(lambda: target_state(path, 0.03, 123.4)):.1f} us, "
+          f"general {per_call(lambda: target_state(general, 0.03, 123.4)):.1f} us")
+    for n in (16, 34):
+        x = np.linspace(2.0, 3.0, n)
+        pts = np.column_stack([x, 5.0 - 0.5 * x])
+        print(f"closest points of {n} points: closed form {per_call(lambda: path.project(pts)):.1f} us, "
+              f"general search {per_call(lambda: Curve.project(path, pts)):.1f} us")
+
+
+def _beam_system(sc):
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    head, angle = sc.initial_placement()
+    items = add_float_beam(mbs, sc.beam, fb.modal_basis(sc.beam, sc.n), position=head, angle=angle)
+    return SC, mbs, items
+
+
+def empty_user_function(t_end=500.0, repeat=3) -> None:
+    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=t_end)
+    zeros = np.zeros(6 + 3 * sc.n)
+    times = {}
+    for name, uf in (("none", None), ("empty", lambda mbs, t, i, q, q_t: zeros),
+                     ("asarray", lambda mbs, t, i, q, q_t: (np.asarray(q), zeros)[1])):
+        runs = []
+        for _ in range(repeat):
+            SC, mbs, items = _beam_system(sc)
+            if uf is not None:
+                mbs.SetObjectParameter(items.object, "forceUserFunction", uf)
+            mbs.Assemble()
+            start = time.perf_counter()
+            mbs.SolveDynamic(simulation_settings(t_end, max_step=0.02, solver="RK67"))
+            runs.append(time.perf_counter() - start)
+        times[name] = min(runs)
+    print(f"fixed-step RK67 h = 0.02, t in [0, {t_end:g}], best of {repeat}: no user function {times['none']:.3f} s; an empty "
+          f"forceUserFunction {times['empty'] / times['none']:.2f}x; with one np.asarray of q "
+          f"{times['asarray'] / times['none']:.2f}x")
+
+
+def evaluations(t_end=100.0) -> None:
+    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=t_end)
+    for solver, tol in (("DOPRI5", 1e-6), ("DOPRI5", 1e-8), ("DOPRI5", 1e-10), ("ODE23", 1e-8)):
+        SC, mbs, items = _beam_system(sc)
+        following = add_path_following(mbs, items, sc.substrate, sc.gains, sc.speed)
+        count = [0]
+        shape_loads = following.feedback.shape_loads
+
+        def counted(zeta):
+            count[0] += 1
+            return shape_loads(zeta)
+
+        following.feedback.shape_loads = counted
+        mbs.Assemble()
+        integrate(mbs, items, output_times(sc), tolerance=tol, max_step=0.5, solver=solver)
+        print(f"{solver} tol {tol:g}, t in [0, {t_end:g}]: {count[0]} shape-feedback evaluations", flush=True)
+
+
+def ode23_accuracy(t_end=100.0) -> None:
+    kw = dict(mode="dynamic", n=1, t_end=t_end, initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
+    reference = fb.simulate(fb.paper_scenario(rtol=1e-10, atol=1e-12, **kw), "galerkin")
+    sc = fb.paper_scenario(**kw)
+    for solver in ("DOPRI5", "ODE23"):
+        start = time.perf_counter()
+        sol = simulate(sc, tolerance=1e-8, max_step=0.5, solver=solver)
+        a = agreement(reference, sol)
+        print(f"offset start, {solver} tol 1e-8: {time.perf_counter() - start:.2f} s; vs reference head "
+              f"{a.head:.1e}, theta {a.theta:.1e}, modal {a.modal_absolute:.1e} absolute", flush=True)
+
+
+def symbolic_vector_sizes() -> None:
+    code = ("import exudyn as exu; es = exu.symbolic; es.SetRecording(True); "
+            "q = es.Vector('q', [0.0] * {n}); y = 2.0 * q[0] + q[{n} - 1]; es.SetRecording(False)")
+    for n in (7, 8):
+        r = subprocess.run([sys.executable, "-c", code.format(n=n)], capture_output=True, text=True)
+        print(f"recording a named symbolic vector of {n} entries: "
+              + ("fine" if r.returncode == 0 else f"the interpreter dies (exit {r.returncode}: "
+                 f"{r.stderr.strip().splitlines()[-1] if r.stderr.strip() else 'no message'})"), flush=True)
+
+
+def integrators(t_end=50.0) -> None:
+    from scipy.integrate import solve_ivp
+
+    from exu_floatbeam.galerkin import GalerkinModel
+
+    sc = fb.paper_scenario(mode="dynamic", n=4, t_end=t_end)
+    model = GalerkinModel(sc)
+    y0, t_eval, nc = model.initial_state(), output_times(sc), model.n_coordinates
+    ref = solve_ivp(model.rhs, (0.0, t_end), y0, method="DOP853", t_eval=t_eval, rtol=1e-12, atol=1e-14).y.T
+    for method in ("DOP853", "RK45", "RK23", "LSODA"):
+        model.n_rhs = 0
+        start = time.perf_counter()
+        y = solve_ivp(model.rhs, (0.0, t_end), y0, method=method, t_eval=t_eval, rtol=sc.rtol, atol=sc.atol).y.T
+        took = time.perf_counter() - start
+        print(f"standalone n = 4, t in [0, {t_end:g}], {method} rtol {sc.rtol:g}: {model.n_rhs} right-hand sides, "
+              f"{took:.2f} s ({took / model.n_rhs * 1e6:.0f} us each); head error "
+              f"{np.abs(y[:, :2] - ref[:, :2]).max():.1e}, modal {np.abs(y[:, 3:nc] - ref[:, 3:nc]).max():.1e}",
+              flush=True)
+
+
+def main(argv=None) -> None:
+    exu.config.outputDirectory = tempfile.mkdtemp(prefix="bench_levers_")
+    closed_forms()
+    empty_user_function()
+    evaluations()
+    ode23_accuracy()
+    symbolic_vector_sizes()
+    integrators()
+
+
+if __name__ == "__main__":
+    main()
