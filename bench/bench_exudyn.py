@@ -8,8 +8,9 @@ In one run it measures:
   2. the same Exudyn model and solver settings without user-function loads (a fixed-step RK67 run of both,
      so that both take the same steps), giving overhead_ratio = with loads / without;
   3. the standalone solver on the same scenario (dynamic, default settings).
-It prints the times, differences and ratios, and last a line ``overhead_ratio=<x>`` (default configuration:
-symbolic head loads, closest points per stage; the lines before it give the other configurations).
+It prints the times, differences and ratios, and last a line ``overhead_ratio=<x>`` (the engine's default
+configuration: symbolic head loads, the modal feedback's closest points once per step; the lines before it give
+the other configurations, and the head loads alone).
 
     python bench/bench_exudyn.py [--n 1] [--step 0.02]
 """
@@ -27,19 +28,23 @@ import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, simulate, simulation_settings
 
-# (closest_points, head_loads, solver); the second is the engine's default
-ENGINE_CONFIGS = (("stage", "python", "DOPRI5"), ("stage", "auto", "DOPRI5"), ("step", "auto", "DOPRI5"),
+# (closest_points, head_loads, solver); DEFAULT is what exudyn_model.simulate does for the paper scenario
+DEFAULT = ("step", "auto", "DOPRI5")
+ENGINE_CONFIGS = (("stage", "python", "DOPRI5"), ("stage", "auto", "DOPRI5"), DEFAULT,
                   ("stage", "auto", "ODE23"), ("step", "auto", "ODE23"))
-RATIO_CONFIGS = (("stage", "python"), ("step", "auto"), ("stage", "auto"))
+# (closest_points, head_loads, shape feedback on); the last is the engine default
+RATIO_CONFIGS = (("stage", "python", True), ("stage", "auto", True), ("stage", "auto", False), ("step", "auto", True))
 
 
-def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "stage", head_loads: str = "auto") -> float:
+def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "stage", head_loads: str = "auto",
+                   shape: bool = True) -> float:
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     head, angle = scenario.initial_placement()
     items = add_float_beam(mbs, scenario.beam, fb.modal_basis(scenario.beam, scenario.n), position=head, angle=angle)
     if loads:
-        add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
+        gains = scenario.gains if shape else dataclasses.replace(scenario.gains, shape_gain=0.0)
+        add_path_following(mbs, items, scenario.substrate, gains, scenario.speed,
                            closest_points=closest_points, head_loads=head_loads)
     mbs.Assemble()
     settings = simulation_settings(scenario.t_end, max_step=step, solver="RK67")
@@ -67,22 +72,24 @@ def main(argv=None) -> None:
         sol = simulate(sc, closest_points=cp, head_loads=hl, solver=solver)
         took = time.perf_counter() - start
         agree = agreement(reference, sol)
-        print(f"Exudyn engine, {solver} tol {sc.rtol:g}, {sol.info['head_loads']} head loads, closest points per "
+        label = " (the engine's default)" if (cp, hl, solver) == DEFAULT else ""
+        print(f"Exudyn engine{label}, {solver} tol {sc.rtol:g}, {sol.info['head_loads']} head loads, closest points per "
               f"{cp}: {took:.2f} s (goal < 5 s: {'met' if took < 5 else 'NOT met'}; {took / t_galerkin:.2f} x the "
               f"standalone solver); vs reference: head {agree.head:.1e}, theta {agree.theta:.1e}, "
               f"modal {agree.modal_absolute:.1e} absolute", flush=True)
 
     without = fixed_step_run(sc, args.step, loads=False)
     ratios = {}
-    for cp, hl in RATIO_CONFIGS:
-        with_loads = fixed_step_run(sc, args.step, loads=True, closest_points=cp, head_loads=hl)
-        ratios[cp, hl] = with_loads / without
-        print(f"fixed-step RK67 h = {args.step:g}, {hl} head loads, closest points per {cp}: with feedback user "
-              f"functions {with_loads:.2f} s, without {without:.2f} s, ratio {ratios[cp, hl]:.2f}", flush=True)
-    print(f"overhead_ratio_python_head_loads={ratios['stage', 'python']:.2f}")
-    print(f"overhead_ratio_closest_per_step={ratios['step', 'auto']:.2f}")
-    print(f"overhead_ratio={ratios['stage', 'auto']:.2f}")
-
+    for cp, hl, shape in RATIO_CONFIGS:
+        with_loads = fixed_step_run(sc, args.step, loads=True, closest_points=cp, head_loads=hl, shape=shape)
+        ratios[cp, hl, shape] = with_loads / without
+        what = f"closest points per {cp}" if shape else "head loads only (shape gain 0)"
+        print(f"fixed-step RK67 h = {args.step:g}, {hl} head loads, {what}: with feedback user "
+              f"functions {with_loads:.2f} s, without {without:.2f} s, ratio {ratios[cp, hl, shape]:.2f}", flush=True)
+    print(f"overhead_ratio_python_head_loads={ratios['stage', 'python', True]:.2f}")
+    print(f"overhead_ratio_closest_per_stage={ratios['stage', 'auto', True]:.2f}")
+    print(f"overhead_ratio_head_loads_only={ratios['stage', 'auto', False]:.2f}")
+    print(f"overhead_ratio={ratios['step', 'auto', True]:.2f}")
 
 if __name__ == "__main__":
     main()

@@ -41,7 +41,7 @@ from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
 from .body import FloatingBody, make_body, rotation
 from .control import tracking_errors
 from .errors import FloatBeamError, ParameterError, SolverError
-from .loads import FeedbackLoads, TangentLineProjector
+from .loads import FeedbackLoads, FrozenModalFeedback, TangentLineProjector
 from .modes import ModalBasis
 from .parameters import (HEAD_FEEDBACKS, SHAPE_FEEDBACKS, BeamParameters, ControlGains, Scenario, check_choice,
                          check_finite, check_int, check_vector2)
@@ -267,6 +267,9 @@ class _StateCache:
 
 
 HEAD_LOADS = ("auto", "python", "symbolic")
+# closest_points="step": more force evaluations than this without a pre-step refresh mean it was unhooked
+# (an explicit step takes at most 13 stages, an implicit one a few Newton iterations with a Jacobian)
+_STALE_EVALUATIONS = 20_000
 EXPLICIT_SOLVERS = ("DOPRI5", "ODE23", "RK67")
 
 
@@ -370,11 +373,16 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     gap : (float, float)
         The gap vector g in body-frame components.
     closest_points : {"stage", "step"}
-        "stage": exact closest substrate points at every solver stage. "step":
-        exact once per time step (in a pre-step user function, chained to any
-        the user set before), projected onto the tangent lines there during
-        the step's stages: cheaper, with an error O(curvature * (speed * step)^2)
-        in the gaps (``bench/bench_exudyn.py`` measures both).
+        "stage" (default): exact closest substrate points at every solver
+        stage. "step": exact once per time step (in a pre-step user function,
+        chained to any the user set before; set yours before this call),
+        projected onto the tangent lines there during the step's stages:
+        cheaper, with an error O(curvature * (speed * step)^2) in the gaps
+        (``bench/bench_exudyn.py`` measures both). For "modal" the stages then
+        evaluate the closed form of
+        :class:`~exu_floatbeam.loads.FrozenModalFeedback`. If the pre-step
+        function is replaced later, the run stops with a SolverError after
+        20 000 force evaluations without a refresh.
     head_loads : {"auto", "python", "symbolic"}
         "python": Python load user functions as above. "symbolic": the same
         laws (10a), (10b) as symbolic user functions evaluated in C++, on an
@@ -398,12 +406,30 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     feedback = FeedbackLoads(items.body, substrate, gains, speed, head_feedback=head_feedback,
                              shape_feedback=shape_feedback, gap=gap)
     state = _StateCache(mbs, items)
+    frozen = None
+    unrefreshed = [0]   # force evaluations since the last per-step refresh of the closest points
+
+    def check_refreshed(t):
+        unrefreshed[0] += 1
+        if unrefreshed[0] > _STALE_EVALUATIONS:
+            raise SolverError(
+                f"closest_points='step': the closest substrate points were not refreshed for {_STALE_EVALUATIONS} "
+                f"force evaluations (t = {t:.6g}): the pre-step user function that add_path_following chained was "
+                f"replaced; set your own pre-step user function before add_path_following (it is chained) or use "
+                f"closest_points='stage'")
     if closest_points == "step" and gains.shape_gain != 0.0:
         projector = TangentLineProjector(substrate)
         feedback.projector = projector
+        if shape_feedback == "modal":
+            frozen = FrozenModalFeedback(feedback, projector)
+
         def refresh(mbs_, t):
+            unrefreshed[0] = 0
             zeta, _ = items.coordinates(mbs_)
-            projector.refresh(feedback.shape_points(zeta))
+            if frozen is None:
+                projector.refresh(feedback.shape_points(zeta))
+            else:
+                frozen.refresh(zeta)
             return True
 
         _chain_pre_step(mbs, refresh)
@@ -450,10 +476,20 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
                                                        loadVectorUserFunction=couple_uf(sign)))
                        for mk, sign in zip(items.head_node_markers, (1.0, -1.0)))
 
-    n_obj = 6 + 3 * items.body.n
-    out = np.zeros(n_obj)
+    n = items.body.n
+    out = np.zeros(6 + 3 * n)
+    w_amplitudes = slice(6 + n, 6 + 2 * n)
+
+    def frozen_shape_uf(mbs_, t, item_index, q, q_t):
+        check_refreshed(t)
+        if frozen.coefficients is None:      # called before the first step (initial accelerations)
+            frozen.refresh(np.concatenate([np.asarray(q)[list(_PLANE)], q[6:]]))
+        out[w_amplitudes] = frozen.generalized_force(q[0], q[1], q[5], q[w_amplitudes])
+        return out
 
     def shape_uf(mbs_, t, item_index, q, q_t):
+        if closest_points == "step":
+            check_refreshed(t)
         qa = np.asarray(q)
         zeta = np.concatenate([qa[list(_PLANE)], qa[6:]])
         gen = feedback.shape_loads(zeta)
@@ -462,7 +498,7 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         return out
 
     if gains.shape_gain != 0.0:
-        mbs.SetObjectParameter(items.object, "forceUserFunction", shape_uf)
+        mbs.SetObjectParameter(items.object, "forceUserFunction", shape_uf if frozen is None else frozen_shape_uf)
     return PathFollowingItems(feedback=feedback, head_force_load=force_load, head_torque_load=torque_load,
                               head_couple_loads=couple, head_loads=head_loads, head_connectors=connectors,
                               symbolic_functions=symbolic)
@@ -612,7 +648,7 @@ def _chain_pre_step(mbs, first: Callable) -> Callable | None:
 
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
-             tolerance: float | None = None, max_step: float = 0.05, closest_points: str = "stage",
+             tolerance: float | None = None, max_step: float = 0.05, closest_points: str = "auto",
              head_loads: str = "auto", solver: str = "DOPRI5", max_steps_per_interval: int = 200_000) -> Solution:
     """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
 
@@ -630,12 +666,19 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         Absolute and relative tolerance of the solver (default ``scenario.rtol``).
     max_step : float
         Largest step.
-    closest_points, head_loads : str
+    closest_points : {"auto", "stage", "step"}
+        See :func:`add_path_following`. "auto" (default): "step" for
+        ``shape_feedback="modal"`` (the closed form of
+        :class:`~exu_floatbeam.loads.FrozenModalFeedback`: at the default
+        tolerance as accurate as "stage" against a tight reference, and about
+        4x faster, ``bench/bench_exudyn.py``), "stage" for "nodal".
+    head_loads : str
         See :func:`add_path_following`.
     solver : {"DOPRI5", "ODE23"}, max_steps_per_interval : int
         See :func:`integrate`.
     """
     check_choice("solver", solver, ("DOPRI5", "ODE23"))
+    check_choice("closest_points", closest_points, ("auto", "stage", "step"))
     if not isinstance(scenario, Scenario):
         raise ParameterError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     if scenario.mode != "dynamic":
@@ -646,6 +689,8 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     from .modes import modal_basis
 
     sc = scenario
+    if closest_points == "auto":
+        closest_points = "step" if sc.shape_feedback == "modal" else "stage"
     basis = modal_basis(sc.beam, sc.n)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()

@@ -19,6 +19,8 @@ Variants (Scenario ``head_feedback``, ``shape_feedback``):
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .body import FloatingBody, J, rotation
@@ -171,14 +173,55 @@ class TangentLineProjector:
 
     def refresh(self, points: np.ndarray) -> None:
         """Exact closest points of ``points`` (N, 2); later calls must pass N points too."""
-        s0 = np.atleast_1d(self.substrate.closest(points))
-        f = self.substrate.evaluate(s0)
-        self.s0, self.foot, self.derivative = s0, f.position, f.derivative
-        self.unit = f.derivative / np.linalg.norm(f.derivative, axis=1, keepdims=True)
+        self.s0, self.foot, self.derivative = self.substrate.project_derivative(points)
+        self.speed = np.sqrt(np.sum(self.derivative * self.derivative, axis=1))
+        self.unit = self.derivative / self.speed[:, None]
 
     def project(self, points: np.ndarray):
         if self.s0 is None or len(points) != len(self.s0):
             self.refresh(points)
         along = np.sum((points - self.foot) * self.unit, axis=1)
-        speed = np.linalg.norm(self.derivative, axis=1)
-        return self.s0 + along / speed, self.foot + along[:, None] * self.unit
+        return self.s0 + along / self.speed, self.foot + along[:, None] * self.unit
+
+
+class FrozenModalFeedback:
+    """(10c) "modal" with the closest points frozen, in closed form in the frame pose.
+
+    Between two :meth:`refresh` calls the closest points are those of a
+    :class:`TangentLineProjector` (the substrate's tangent lines at the feet
+    found at the refresh). The gap of station i is then
+    ``((f_i - p_i) . nu_i) (nu_i . e2)``, with ``f_i`` the frozen foot, ``nu_i``
+    its unit normal, ``p_i = d + (X_i - 1) e1`` and ``e1 = (c, s)``,
+    ``e2 = (-s, c)``. Expanded, it is linear in the nine monomials
+    ``c, s, d1 c, d1 s, d2 c, d2 s, c^2, c s, s^2``, so the generalized force on
+    the w-amplitudes b is ``C m(d, theta) - kb (g2 W^T 1 + W^T Wbar b)``: the
+    quadrature sum is done once per refresh (``C``), not at every solver stage.
+    It equals :meth:`FeedbackLoads.shape_loads` with that projector to rounding.
+    """
+
+    def __init__(self, feedback: FeedbackLoads, projector: TangentLineProjector):
+        if feedback.shape_feedback != "modal":
+            raise ParameterError(f"FrozenModalFeedback needs shape_feedback='modal', got {feedback.shape_feedback!r}")
+        self.feedback, self.projector = feedback, projector
+        k = feedback.gains.shape_gain
+        weighted = feedback.w_weighted                                   # (N, n): l_i wbar_j(X_i)
+        self.stiffness = k * (weighted.T @ feedback.w_stations)          # (n, n)
+        self.constant = k * feedback.gap[1] * weighted.sum(axis=0)       # (n,)
+        self.coefficients = None                                         # (n, 9) after refresh
+
+    def refresh(self, zeta: np.ndarray) -> None:
+        """Exact closest points of the undeformed axis points of frame state ``zeta``; the sums over the stations."""
+        fb = self.feedback
+        self.projector.refresh(fb.shape_points(zeta))
+        nx, ny = -self.projector.unit[:, 1], self.projector.unit[:, 0]
+        beta = np.sum(self.projector.foot * np.column_stack([nx, ny]), axis=1)
+        xi = fb.p_local
+        columns = np.column_stack([beta * ny, -beta * nx, -nx * ny, nx * nx, -ny * ny, nx * ny,
+                                   -xi * nx * ny, xi * (nx * nx - ny * ny), xi * nx * ny])
+        self.coefficients = fb.gains.shape_gain * (fb.w_weighted.T @ columns)
+
+    def generalized_force(self, d1: float, d2: float, theta: float, b) -> np.ndarray:
+        """Generalized force on the w-amplitudes ``b`` (n,) for frame pose ``(d1, d2, theta)``."""
+        c, s = math.cos(theta), math.sin(theta)
+        monomials = np.array([c, s, d1 * c, d1 * s, d2 * c, d2 * s, c * c, c * s, s * s])
+        return self.coefficients @ monomials - self.constant - self.stiffness @ b

@@ -55,11 +55,12 @@ def run_case(args):
     t1 = time.perf_counter()
     from exu_floatbeam.exudyn_model import simulate as exudyn_simulate
     try:
-        b = exudyn_simulate(sc, tolerance=EXUDYN_TOL, max_steps_per_interval=MAX_STEPS)
+        b = exudyn_simulate(sc, tolerance=EXUDYN_TOL, max_steps_per_interval=MAX_STEPS, closest_points="stage")
     except fb.SolverError as err:  # the step size collapsed: say so, and compare at the next looser tolerance
         print(f"{name}: {err}; rerun at Exudyn {FALLBACK_TOL:g}", flush=True)
         name = f"{name} (Exudyn {FALLBACK_TOL:g}: at {EXUDYN_TOL:g} the step size collapsed)"
-        b = exudyn_simulate(sc, tolerance=FALLBACK_TOL, max_steps_per_interval=MAX_STEPS)
+        b = exudyn_simulate(sc, tolerance=FALLBACK_TOL, max_steps_per_interval=MAX_STEPS,
+                            closest_points="stage")
     t2 = time.perf_counter()
     row = name, agreement(a, b), worst_coordinate(a.modal, b.modal), float(np.abs(a.modal).max()), t1 - t0, t2 - t1
     print(f"done: {name}: {row[1]}", flush=True)

@@ -71,14 +71,24 @@ class PaperPath(Curve):
     def project(self, points):
         p, shape = _query_points(points)
         try:
-            s, foot = self._closest_foot(p)
+            s, foot = self._closest_foot(p)[:2]
         except FloatingPointError:
             return super().project(points)
         s = np.atleast_1d(s.reshape(shape))  # as Curve.project: one point gives shapes (1,) and (1, 2)
         return s, foot.reshape(s.shape + (2,))
 
+    def project_derivative(self, points):
+        p = np.asarray(points, dtype=float)
+        if p.ndim != 2 or p.shape[1] != 2:
+            return super().project_derivative(points)
+        try:
+            s, foot, slope = self._closest_foot(p)
+        except FloatingPointError:
+            return super().project_derivative(points)
+        return s, foot, np.column_stack([np.ones_like(slope), slope])
+
     def _closest_foot(self, p):
-        """(s_bar, foot) for points (P, 2); raises FloatingPointError where the closed form does not apply."""
+        """(s_bar, foot, eta2'(s_bar)) for points (P, 2); FloatingPointError where the closed form does not apply."""
         with np.errstate(all="ignore"):  # overflow for tiny coefficients: detected below, then the general search
             return self._closest_foot_unchecked(p)
 
@@ -111,10 +121,13 @@ class PaperPath(Curve):
         d2[:, :u.shape[1]][beyond] = np.inf
         best = np.argmin(d2, axis=1)   # ties: the arch's interior root first
         rows = np.arange(len(px))
+        on_arch = best < u.shape[1]
+        slope = np.where(on_arch, 2.0 * c * u[rows, np.minimum(best, u.shape[1] - 1)],
+                         np.where(best == u.shape[1], 0.0, slope0))
         s, y = s[rows, best], y[rows, best]
         if not (np.isfinite(s).all() and np.isfinite(y).all()):
             raise FloatingPointError
-        return s, np.column_stack([s, y])
+        return s, np.column_stack([s, y]), slope
 
     def frame_expressions(self, s, ops):
         c = self.coefficient

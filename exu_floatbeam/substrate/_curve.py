@@ -299,6 +299,21 @@ class Curve(abc.ABC):
         foot = self._eval_extended(s_bar.reshape(-1))[0]
         return s_bar, np.stack([foot.real, foot.imag], axis=-1).reshape(s_bar.shape + (2,))
 
+    def project_derivative(self, points):
+        """Closest points with the curve's derivative there: ``(s_bar, eta(s_bar), eta'(s_bar))``.
+
+        Parameters
+        ----------
+        points : ndarray, shape (P, 2)
+
+        Returns
+        -------
+        tuple of ndarray, shapes (P,), (P, 2), (P, 2)
+        """
+        s_bar = np.atleast_1d(self.closest(points)).reshape(-1)
+        z, dz, _ = self._eval_extended(s_bar)
+        return s_bar, _vectors(z, s_bar.shape), _vectors(dz, s_bar.shape)
+
     def _build_table(self):
         """Sample the curve densely and build the k-d tree (once, at construction).
 

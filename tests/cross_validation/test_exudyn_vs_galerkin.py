@@ -5,6 +5,8 @@ rtol 1e-11), so they must agree far below the issue's bounds (head and angle
 1e-6, modal coordinates 1e-5 of their peak); shortened runs here, the full
 t in [0, 500] runs are in validation/exudyn_crosscheck.py.
 """
+import dataclasses
+
 import exudyn as exu
 import numpy as np
 import pytest
@@ -18,7 +20,8 @@ TIGHT = dict(rtol=1e-11, atol=1e-12)
 
 
 def both(scenario, tolerance=1e-11):
-    return fb.simulate(scenario, "galerkin"), exudyn_simulate(scenario, tolerance=tolerance)
+    # exact closest points at every stage: the standalone solver's model, not the engine's per-step default
+    return fb.simulate(scenario, "galerkin"), exudyn_simulate(scenario, tolerance=tolerance, closest_points="stage")
 
 
 @pytest.mark.parametrize("kwargs", [
@@ -142,6 +145,39 @@ def test_closest_points_once_per_step_is_a_small_approximation():
     assert agree.modal_absolute > 0.0  # it is an approximation, not the same computation
 
 
+def test_engine_default_freezes_the_modal_closest_points_per_step():
+    """closest_points="auto": the closed form of FrozenModalFeedback for "modal", exact per stage for "nodal"."""
+    sc = fb.paper_scenario(mode="dynamic", n=2, t_end=15.0, initial_head_offset=(0.0, 0.2),
+                           initial_angle_offset=0.3)
+    default = exudyn_simulate(sc, tolerance=1e-10)
+    exact = exudyn_simulate(sc, tolerance=1e-10, closest_points="stage")
+    assert default.info["closest_points"] == "step" and exact.info["closest_points"] == "stage"
+    agree = agreement(exact, default)
+    # O(curvature (speed h)^2) in the gaps: far inside the cross-check bounds on head and angle, inside the one on the modal
+    # coordinates relative to their largest peak; the axial amplitudes (peaks ~1e-6) see it most, relatively
+    largest_peak = np.abs(exact.modal).max()
+    assert agree.head < 1e-10 and agree.theta < 1e-10, agree
+    assert 0.0 < agree.modal_absolute < 1e-5 * largest_peak, (agree, largest_peak)   # measured 6.5e-6
+    nodal = dataclasses.replace(sc, shape_feedback="nodal", t_end=0.5)
+    assert exudyn_simulate(nodal, tolerance=1e-8).info["closest_points"] == "stage"
+    with pytest.raises(fb.ParameterError, match="closest_points must be one of 'auto', 'stage', 'step', got 'x'"):
+        exudyn_simulate(nodal, closest_points="x")
+
+
+def test_closest_points_step_detects_an_unhooked_pre_step_function():
+    """A pre-step function set after add_path_following replaces the refresh: an error, not stale loads."""
+    beam = fb.paper_beam()
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=(0.0, 0.0), angle=0.0)
+    add_path_following(mbs, items, fb.StraightLine((0.0, 0.0), (50.0, 0.0)), fb.ControlGains(), 0.05,
+                       closest_points="step")
+    mbs.SetPreStepUserFunction(lambda mbs_, t: True)
+    mbs.Assemble()
+    with pytest.raises(fb.SolverError, match="not refreshed for 20000 force evaluations"):
+        integrate(mbs, items, np.linspace(0.0, 600.0, 3))
+
+
 def test_closest_points_step_chains_the_users_pre_step_function():
     calls = []
     beam = fb.paper_beam()
@@ -199,7 +235,7 @@ def test_ode23_solver_agrees():
     """The cheaper explicit solver (the stability-bound lever of bench/bench_exudyn.py) solves the same model."""
     sc = fb.paper_scenario(mode="dynamic", n=1, t_end=10.0, **TIGHT)
     a = fb.simulate(sc, "galerkin")
-    b = exudyn_simulate(sc, tolerance=1e-11, solver="ODE23")
+    b = exudyn_simulate(sc, tolerance=1e-11, solver="ODE23", closest_points="stage")
     assert b.info["solver"] == "ODE23"
     agree = agreement(a, b)
     # third order: at 1e-11 the worst coordinate (a tiny axial amplitude) is off by 1.6e-4 of its peak, 5e-11 absolute

@@ -457,3 +457,20 @@ def test_paper_path_closed_form_closest_equals_general_search(curve):
     assert curve.closest(points[0]).shape == () and curve.closest(points[:0]).shape == (0,)
     for got, want in zip(curve.project(points[0]), Curve.project(curve, points[0])):
         assert got.shape == want.shape
+
+
+@pytest.mark.parametrize("name", sorted(CURVES) + ["paper_steep"])
+def test_project_derivative_is_project_with_the_derivative_there(name):
+    """One call for closest point, foot and eta'(s_bar): the closed form of PaperPath and the general one."""
+    curve = CURVES.get(name, PaperPath(s_end=3.0, kink=1.0, coefficient=-0.45))
+    rng = np.random.default_rng(11)
+    lo, hi = _box(curve)
+    points = lo + rng.random((300, 2)) * (hi - lo)           # ends, extensions and the kink region included
+    s_bar, foot, derivative = curve.project_derivative(points)
+    s_want, foot_want = curve.project(points)
+    assert s_bar.shape == (300,) and foot.shape == derivative.shape == (300, 2)
+    np.testing.assert_array_equal(s_bar, s_want)
+    np.testing.assert_allclose(foot, foot_want, rtol=0.0, atol=1e-13)
+    np.testing.assert_allclose(derivative, curve.derivative(s_bar), rtol=0.0, atol=1e-13)
+    s_general, foot_general, derivative_general = Curve.project_derivative(curve, points[:3])
+    np.testing.assert_allclose(derivative_general, curve.derivative(s_general), rtol=0.0, atol=1e-13)
