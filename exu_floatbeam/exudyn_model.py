@@ -425,11 +425,11 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
 
         def refresh(mbs_, t):
             unrefreshed[0] = 0
-            zeta, _ = items.coordinates(mbs_)
             if frozen is None:
+                zeta, _ = items.coordinates(mbs_)
                 projector.refresh(feedback.shape_points(zeta))
-            else:
-                frozen.refresh(zeta)
+            else:   # the modal feedback projects the undeformed axis: the frame pose is all it needs
+                frozen.refresh(mbs_.GetNodeOutput(items.rigid_node, _OVT.Coordinates)[list(_PLANE)])
             return True
 
         _chain_pre_step(mbs, refresh)
@@ -483,7 +483,7 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     def frozen_shape_uf(mbs_, t, item_index, q, q_t):
         check_refreshed(t)
         if frozen.coefficients is None:      # called before the first step (initial accelerations)
-            frozen.refresh(np.concatenate([np.asarray(q)[list(_PLANE)], q[6:]]))
+            frozen.refresh([q[0], q[1], q[5]])
         out[w_amplitudes] = frozen.generalized_force(q[0], q[1], q[5], q[w_amplitudes])
         return out
 

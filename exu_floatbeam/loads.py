@@ -208,20 +208,25 @@ class FrozenModalFeedback:
         self.stiffness = k * (weighted.T @ feedback.w_stations)          # (n, n)
         self.constant = k * feedback.gap[1] * weighted.sum(axis=0)       # (n,)
         self.coefficients = None                                         # (n, 9) after refresh
+        self._matrix = np.hstack([np.zeros((feedback.n, 9)), -self.stiffness])   # [C | -kb W^T Wbar]
 
-    def refresh(self, zeta: np.ndarray) -> None:
-        """Exact closest points of the undeformed axis points of frame state ``zeta``; the sums over the stations."""
+    def refresh(self, zeta) -> None:
+        """Exact closest points of the undeformed axis points for the frame pose ``zeta[:3] = (d1, d2, theta)``.
+
+        Only the first three entries of ``zeta`` are read; the sums over the stations are formed here.
+        """
         fb = self.feedback
-        self.projector.refresh(fb.shape_points(zeta))
+        self.projector.refresh(fb.shape_points(np.asarray(zeta, dtype=float)))
         nx, ny = -self.projector.unit[:, 1], self.projector.unit[:, 0]
-        beta = np.sum(self.projector.foot * np.column_stack([nx, ny]), axis=1)
+        beta = self.projector.foot[:, 0] * nx + self.projector.foot[:, 1] * ny
         xi = fb.p_local
-        columns = np.column_stack([beta * ny, -beta * nx, -nx * ny, nx * nx, -ny * ny, nx * ny,
-                                   -xi * nx * ny, xi * (nx * nx - ny * ny), xi * nx * ny])
-        self.coefficients = fb.gains.shape_gain * (fb.w_weighted.T @ columns)
+        nxx, nyy, nxy = nx * nx, ny * ny, nx * ny
+        columns = np.array([beta * ny, -beta * nx, -nxy, nxx, -nyy, nxy, -xi * nxy, xi * (nxx - nyy), xi * nxy])
+        self.coefficients = fb.gains.shape_gain * (columns @ fb.w_weighted).T
+        self._matrix[:, :9] = self.coefficients
 
     def generalized_force(self, d1: float, d2: float, theta: float, b) -> np.ndarray:
         """Generalized force on the w-amplitudes ``b`` (n,) for frame pose ``(d1, d2, theta)``."""
         c, s = math.cos(theta), math.sin(theta)
-        monomials = np.array([c, s, d1 * c, d1 * s, d2 * c, d2 * s, c * c, c * s, s * s])
-        return self.coefficients @ monomials - self.constant - self.stiffness @ b
+        state = np.array([c, s, d1 * c, d1 * s, d2 * c, d2 * s, c * c, c * s, s * s, *b])
+        return self._matrix @ state - self.constant
