@@ -7,7 +7,8 @@
      (stability-bound steps: the count hardly changes), and ODE23's at 1e-8;
   4. ODE23 against DOPRI5 at 1e-8 from the offset start (0.2, 0.3 rad), t in [0, 100], against a standalone
      reference at rtol 1e-10;
-  5. whether recording a named Exudyn symbolic vector of 7 and of 8 entries survives (each in a subprocess);
+  5. whether recording a named Exudyn symbolic vector of 7 and of 8 entries survives, and whether a symbolic
+     forceUserFunction on the FFRF object can read its coordinates (each in a subprocess);
   6. the standalone dynamic n = 4 run, t in [0, 50], rtol 1e-8: right-hand sides of DOP853, RK45, RK23, LSODA
      and their error against DOP853 at rtol 1e-12.
 
@@ -126,6 +127,25 @@ def symbolic_vector_sizes() -> None:
                  f"{r.stderr.strip().splitlines()[-1] if r.stderr.strip() else 'no message'})"), flush=True)
 
 
+SYMBOLIC_FFRF = """
+import exudyn as exu, exu_floatbeam as fb
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exu_floatbeam.exudyn_model import add_float_beam
+beam = fb.paper_beam(); SC = exu.SystemContainer(); mbs = SC.AddSystem()
+items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1))
+def force(mbs, t, itemNumber, q, q_t):
+    return [0.0] * 7 + [1e-3 * q[0], 0.0]
+CreateSymbolicUserFunction(mbs, force, "forceUserFunction", items.object)
+"""
+
+
+def symbolic_ffrf_force() -> None:
+    r = subprocess.run([sys.executable, "-c", SYMBOLIC_FFRF], capture_output=True, text=True)
+    last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "no message"
+    print("a symbolic forceUserFunction on the FFRF object reading q[0]: "
+          + ("records" if r.returncode == 0 else f"fails (exit {r.returncode}: {last})"), flush=True)
+
+
 def integrators(t_end=50.0) -> None:
     from scipy.integrate import solve_ivp
 
@@ -153,6 +173,7 @@ def main(argv=None) -> None:
     evaluations()
     ode23_accuracy()
     symbolic_vector_sizes()
+    symbolic_ffrf_force()
     integrators()
 
 

@@ -60,4 +60,17 @@ def test_fine_beam_diagnosis_fast(load_script):
     d = mod.diagnose(fast=True)
     assert all(np.isfinite(v) and 0.0 < v < 0.05 for v in d["max"].values())
     assert set(d["over_time"]) == {1.0, 2.0, 3.0}
-    assert "100 stations" in mod.diagnosis_markdown(d)
+    assert set(d["curvature"]) == {(c, start) for c in mod.CURVATURES[:2] for start in ((0.0, 0.0), mod.STARTS[0])}
+    assert all(0.0 < w["settled"] <= w["all"] < 0.05 for w in d["curvature"].values())
+    assert 0.0 < d["soft_angle_gains"] < 0.05
+    assert set(d["swing"]) == {"mesh", 1, 2} and all(2.5 < w < 4.5 for w in d["swing"].values())
+    text = mod.diagnosis_markdown(d)
+    assert "100 stations" in text and "Substrate curvature" in text and "Tail swing frequency" in text
+
+
+def test_swing_frequency_of_a_damped_tone_beside_another(load_script):
+    mod = load_script("validation", "fine_beam_comparison")
+    t = np.arange(0.0, 60.0 + 1e-9, 0.05)
+    for omega in (3.29, 3.3123):
+        y = 0.01 * np.exp(-0.01 * t) * np.sin(omega * t + 0.3) + 0.003 * np.sin(4.4 * t)
+        assert abs(mod.swing_frequency(t, y, 5.0) - omega) < 1e-4

@@ -140,15 +140,41 @@ def accuracy_markdown(r: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+CURVATURES = (0.1, 0.05, 0.025)   # PaperPath coefficients: the paper's, half and a quarter of it
+
+
+def swing_frequency(t: np.ndarray, lateral: np.ndarray, settled: float) -> float:
+    """Dominant angular frequency of a lateral displacement signal after ``settled``.
+
+    Peak of the Hann-windowed spectrum (16x zero padding), refined by a parabola through the log magnitudes
+    of the peak bin and its neighbours: a fraction of the bin width 2 pi / (16 T).
+    """
+    late = t >= settled
+    y = lateral[late] - lateral[late].mean()
+    padded = 16 * len(y)
+    spectrum = np.log(np.abs(np.fft.rfft(y * np.hanning(len(y)), padded)) + 1e-300)
+    k = 1 + int(np.argmax(spectrum[1:-1]))
+    left, mid, right = spectrum[k - 1:k + 2]
+    shift = 0.5 * (left - right) / (left - 2.0 * mid + right)
+    return float(2.0 * np.pi * (k + shift) / (padded * (t[1] - t[0])))
+
+
 def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
-    """The perturbed start (0.02, 0.03 rad): tail and head error over time; the same error with 100 stations in
-    the reduced model and with trapezoidal spring weights on the mesh (is it the load discretization?)."""
+    """What the reduced model's error vs the mesh is and is not.
+
+    For the perturbed start (0.02, 0.03 rad): tail and head error over time; the same error with 100 stations
+    in the reduced model and with trapezoidal spring weights on the mesh (the load discretization?); for the
+    paper's arch with half and a quarter of its curvature (geometric nonlinearity grows with the deformation);
+    with a tenth of the head angle gains (the stiff head-section PD?). Then, on a straight substrate, the
+    frequency of the tail's lateral swing in the mesh and in the reduced model for growing n (truncation?).
+    """
     import dataclasses
 
     from exu_floatbeam.body import default_station_count
 
     t_end = 3.0 if fast else 30.0
     mesh = 16 if fast else n_elements
+    settled = 1.0 if fast else SETTLED
     sc = scenario(*STARTS[0], n=n, t_end=t_end)
     ref = simulate_reference(sc, n_elements=mesh)
     ref_trapezoid = simulate_reference(sc, n_elements=mesh, spring_weights="trapezoid")
@@ -157,21 +183,58 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
     trapezoid = point_errors(fb.simulate(sc), ref_trapezoid)
     times = [t for t in (1.0, 2.0, 3.0) if fast] or [5.0, 10.0, 15.0, 20.0, 25.0, 30.0]
     rows = {t: base[int(np.argmin(np.abs(ref.t - t)))].tolist() for t in times}
+
+    curvature = {}
+    for c in CURVATURES[:2] if fast else CURVATURES:
+        for start in ((0.0, 0.0), STARTS[0]):
+            variant = dataclasses.replace(scenario(*start, n=n, t_end=t_end), substrate=fb.PaperPath(coefficient=c))
+            err = point_errors(fb.simulate(variant), simulate_reference(variant, n_elements=mesh))
+            curvature[c, start] = windows(ref.t, err, settled)
+    soft_gains = dataclasses.replace(sc.gains, angle_gain=0.1 * sc.gains.angle_gain,
+                                     angular_velocity_gain=0.1 * sc.gains.angular_velocity_gain)
+    soft = dataclasses.replace(sc, gains=soft_gains)
+    soft_error = float(point_errors(fb.simulate(soft), simulate_reference(soft, n_elements=mesh)).max())
+
+    line = dataclasses.replace(sc, substrate=fb.StraightLine((0.0, 0.0), (10.0, 0.0)), output_step=0.05,
+                               t_end=6.0 if fast else 60.0)
+    line_ref = simulate_reference(line, n_elements=mesh)
+    swing = {"mesh": swing_frequency(line_ref.t, line_ref.tail[:, 1], settled)}
+    for k in (1, 2) if fast else (2, 4, 8, 12):
+        reduced = fb.simulate(dataclasses.replace(line, n=k))
+        tail = np.array([reduced.centerline(t, POINTS[:1])[0] for t in reduced.t])
+        swing[k] = swing_frequency(reduced.t, tail[:, 1], settled)
     return {"t_end": t_end, "n": n, "n_elements": mesh, "default_stations": default_station_count(n),
-            "over_time": rows, "max": {"default": float(base.max()), "100 stations": float(stations.max()),
-                                       "trapezoid mesh springs": float(trapezoid.max())}}
+            "settled": settled, "over_time": rows,
+            "max": {"default": float(base.max()), "100 stations": float(stations.max()),
+                    "trapezoid mesh springs": float(trapezoid.max())},
+            "curvature": curvature, "soft_angle_gains": soft_error, "line_t_end": line.t_end, "swing": swing}
 
 
 def diagnosis_markdown(d: dict) -> str:
-    lines = [f"# Where the reduced model's error sits: start {STARTS[0]}, n = {d['n']}, mesh {d['n_elements']} "
-             f"elements, t in [0, {d['t_end']:g}]", "", "| t | tail | middle | head |", "|---|---|---|---|"]
+    lines = [f"# What the reduced model's error vs the mesh is: n = {d['n']}, mesh {d['n_elements']} elements, "
+             f"t in [0, {d['t_end']:g}]", "", f"## Perturbed start {STARTS[0]} over time", "",
+             "| t | tail | middle | head |", "|---|---|---|---|"]
     for t, (tail, middle, head) in d["over_time"].items():
         lines.append(f"| {t:g} | {tail:.2e} | {middle:.2e} | {head:.2e} |")
-    lines += ["", "| load discretization | max error |", "|---|---|",
+    lines += ["", "## Load discretization", "", "| variant | max error |", "|---|---|",
               f"| default ({d['default_stations']} stations, Simpson spring weights on the mesh) | "
               f"{d['max']['default']:.3e} |",
               f"| 100 stations in the reduced model | {d['max']['100 stations']:.3e} |",
-              f"| trapezoidal spring weights on the mesh | {d['max']['trapezoid mesh springs']:.3e} |"]
+              f"| trapezoidal spring weights on the mesh | {d['max']['trapezoid mesh springs']:.3e} |",
+              "", "## Substrate curvature (geometric nonlinearity would grow with the deformation)", "",
+              f"| PaperPath coefficient | paper start, t >= {d['settled']:g} | {STARTS[0]} start, all t |", "|---|---|---|"]
+    for c in sorted({c for c, _ in d["curvature"]}, reverse=True):
+        lines.append(f"| {c:g} | {d['curvature'][c, (0.0, 0.0)]['settled']:.3e} | "
+                     f"{d['curvature'][c, STARTS[0]]['all']:.3e} |")
+    lines += ["", "## Head angle gains (the stiff PD on the head section)", "", "| gains | max error |", "|---|---|",
+              f"| paper (3, 4) | {d['max']['default']:.3e} |",
+              f"| a tenth (0.3, 0.4) | {d['soft_angle_gains']:.3e} |",
+              "", f"## Tail swing frequency, straight substrate, start {STARTS[0]}, t in [0, {d['line_t_end']:g}]",
+              "", "| model | dominant tail frequency [rad/t] | minus the mesh's |", "|---|---|---|",
+              f"| mesh | {d['swing']['mesh']:.4f} | |"]
+    for k, omega in d["swing"].items():
+        if k != "mesh":
+            lines.append(f"| reduced, n = {k} | {omega:.4f} | {omega - d['swing']['mesh']:+.4f} |")
     return "\n".join(lines) + "\n"
 
 
