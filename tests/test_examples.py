@@ -29,3 +29,21 @@ def test_readme_exudyn_snippet_runs(tmp_path, monkeypatch):
     assert namespace["following"].head_loads == "symbolic"
     data = namespace["data"]
     assert data[-1, 0] == 2.0 and np.all(np.isfinite(data))
+
+
+def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch, load_script):
+    """Two robots with closest points per step in one system: their pre-step refreshes chain, and each robot
+    ends where the standalone solver puts it alone on its substrate."""
+    import exu_floatbeam as fb
+
+    monkeypatch.chdir(tmp_path)
+    mod = load_script("examples", "two_robots")
+    tracks, _ = mod.main(["--t-end", "10"])
+    assert list(tmp_path.iterdir()) == []
+    for name, (path, items, track) in tracks.items():
+        assert track[-1, 0] == 10.0
+        alone = fb.simulate(fb.paper_scenario(mode="dynamic", n=mod.N_MODES, t_end=10.0, substrate=path,
+                                              speed=mod.SPEED, rtol=1e-10, atol=1e-12))
+        assert np.linalg.norm(track[-1, 1:] - alone.head[-1]) < 1e-6, name
+    mod.main(["--t-end", "1", "--out", str(tmp_path / "out")])
+    assert (tmp_path / "out" / "two_robots.png").stat().st_size > 1000

@@ -64,8 +64,10 @@ def test_fine_beam_diagnosis_fast(load_script):
     assert all(0.0 < w["settled"] <= w["all"] < 0.05 for w in d["curvature"].values())
     assert 0.0 < d["soft_angle_gains"] < 0.05
     assert set(d["swing"]) == {"mesh", 1, 2} and all(2.5 < w < 4.5 for w in d["swing"].values())
+    assert set(d["plateau"]) == {2, 4} and all(0.0 < r["tail"] < 0.05 and r["tail frequency"] > 0.0
+                                                for r in d["plateau"].values())
     text = mod.diagnosis_markdown(d)
-    assert "100 stations" in text and "Substrate curvature" in text and "Tail swing frequency" in text
+    assert "that remains" in text and "100 stations" in text and "Substrate curvature" in text and "Tail swing frequency" in text
 
 
 def test_swing_frequency_of_a_damped_tone_beside_another(load_script):

@@ -167,6 +167,7 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
     paper's arch with half and a quarter of its curvature (geometric nonlinearity grows with the deformation);
     with a tenth of the head angle gains (the stiff head-section PD?). Then, on a straight substrate, the
     frequency of the tail's lateral swing in the mesh and in the reduced model for growing n (truncation?).
+    Last, from the paper start, the tail and head error after the transient and the frequency it oscillates at.
     """
     import dataclasses
 
@@ -203,8 +204,20 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
         reduced = fb.simulate(dataclasses.replace(line, n=k))
         tail = np.array([reduced.centerline(t, POINTS[:1])[0] for t in reduced.t])
         swing[k] = swing_frequency(reduced.t, tail[:, 1], settled)
+    # the paper start after the transient: which frequencies the remaining error carries, at the tail and the head
+    fine = dataclasses.replace(scenario(0.0, 0.0, n=n, t_end=t_end), output_step=0.01)
+    fine_ref = simulate_reference(fine, n_elements=mesh)
+    plateau = {}
+    for k in (2, 4) if fast else (6, 12):
+        reduced = fb.simulate(dataclasses.replace(fine, n=k))
+        err = point_errors(reduced, fine_ref)
+        late = reduced.t >= settled
+        tail = np.array([reduced.centerline(t, POINTS[:1])[0] for t in reduced.t]) - fine_ref.tail
+        lateral = np.array([-np.sin(reduced.theta), np.cos(reduced.theta)]).T   # e2 of the frame
+        plateau[k] = {"tail": float(err[late, 0].max()), "head": float(err[late, 2].max()),
+                      "tail frequency": swing_frequency(reduced.t, np.sum(tail * lateral, axis=1), settled)}
     return {"t_end": t_end, "n": n, "n_elements": mesh, "default_stations": default_station_count(n),
-            "settled": settled, "over_time": rows,
+            "settled": settled, "over_time": rows, "plateau": plateau,
             "max": {"default": float(base.max()), "100 stations": float(stations.max()),
                     "trapezoid mesh springs": float(trapezoid.max())},
             "curvature": curvature, "soft_angle_gains": soft_error, "line_t_end": line.t_end, "swing": swing}
@@ -235,6 +248,10 @@ def diagnosis_markdown(d: dict) -> str:
     for k, omega in d["swing"].items():
         if k != "mesh":
             lines.append(f"| reduced, n = {k} | {omega:.4f} | {omega - d['swing']['mesh']:+.4f} |")
+    lines += ["", f"## Paper start, t >= {d['settled']:g}: the error that remains", "",
+              "| n | tail | head | dominant frequency of the tail's lateral error [rad/t] |", "|---|---|---|---|"]
+    for k, row in d["plateau"].items():
+        lines.append(f"| {k} | {row['tail']:.2e} | {row['head']:.2e} | {row['tail frequency']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
