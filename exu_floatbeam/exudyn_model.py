@@ -414,9 +414,10 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         if unrefreshed[0] > _STALE_EVALUATIONS:
             raise SolverError(
                 f"closest_points='step': the closest substrate points were not refreshed for {_STALE_EVALUATIONS} "
-                f"force evaluations (t = {t:.6g}): the pre-step user function that add_path_following chained was "
-                f"replaced; set your own pre-step user function before add_path_following (it is chained) or use "
-                f"closest_points='stage'")
+                f"force evaluations (t = {t:.6g}). Either the pre-step user function that add_path_following "
+                f"chained was replaced (set your own before add_path_following, it is chained, or use "
+                f"closest_points='stage'), or the solver keeps rejecting its step (Exudyn 1.13.6's explicit solvers "
+                f"do when a coordinate passes through -1.0 at tolerances of 1e-11 and below)")
     if closest_points == "step" and gains.shape_gain != 0.0:
         projector = TangentLineProjector(substrate)
         feedback.projector = projector
@@ -581,7 +582,7 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
     budget = check_int("max_steps_per_interval", max_steps_per_interval, 1)
     settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=max_step, solver=method)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
-    guard = _StepBudget(mbs, budget)
+    guard = _StepBudget(mbs, budget, items, method, float(t_eval[-1]))
     explicit = exu.MainSolverExplicit()
     explicit.InitializeSolver(mbs, settings)
     states[0] = np.concatenate(items.coordinates(mbs))
@@ -589,17 +590,14 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
         for k, t_next in enumerate(t_eval[1:], start=1):
             settings.timeIntegration.endTime = float(t_next)
             explicit.it.endTime = float(t_next)  # the explicit solver keeps its own copy from InitializeSolver
-            guard.steps = 0
+            guard.steps, guard.interval_end = 0, float(t_next)
             try:
                 ok = explicit.SolveSteps(mbs, settings)
             except (RuntimeError, ValueError, FloatBeamError) as err:
+                if guard.message is not None:    # raised by the step budget inside the solver
+                    raise SolverError(guard.message) from err
                 raise SolverError(f"Exudyn {method} failed at t = {mbs.systemData.GetTime():.6g} "
                                   f"(of {t_eval[-1]:.6g}): {err}") from err
-            if guard.exceeded:
-                raise SolverError(
-                    f"Exudyn {method} took more than {budget} steps in the output interval ending at "
-                    f"t = {t_next:.6g} and was stopped at t = {mbs.systemData.GetTime():.6g} (of {t_eval[-1]:.6g}): "
-                    f"the step size collapsed (tolerance {tolerance:g} too tight, or the motion became stiff)")
             states[k] = np.concatenate(items.coordinates(mbs))
             if not ok or not np.all(np.isfinite(states[k])) or mbs.systemData.GetTime() < t_next - 1e-9 * (1 + t_next):
                 raise SolverError(f"Exudyn {method} failed at t = {mbs.systemData.GetTime():.6g} "
@@ -612,18 +610,43 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
     return states
 
 
-class _StepBudget:
-    """A pre-step user function that stops the solver after ``budget`` steps; chains the one already set."""
+_COORDINATE_NAMES = ("x", "y", "z", "rotX", "rotY", "rotZ (theta)")
 
-    def __init__(self, mbs, budget: int):
-        self.mbs, self.budget, self.steps, self.exceeded = mbs, budget, 0, False
+
+class _StepBudget:
+    """A pre-step user function that stops a solver whose step size has collapsed; chains the one already set.
+
+    It counts the steps of an output interval and raises a SolverError (which ends ``SolveSteps``) after
+    ``budget``. Raising, not returning False: Exudyn 1.13.6's DOPRI5 and ODE23 can get stuck rejecting their
+    step at the minimum step size, calling the pre-step function at every attempt but ignoring a False. They do
+    when a coordinate passes through -1.0 at tolerances of 1e-11 or 1e-12 (not at 1e-10); for DOPRI5 a plain
+    rigid body shows it too.
+    """
+
+    def __init__(self, mbs, budget: int, items: FloatBeamItems, method: str, t_end: float):
+        self.mbs, self.budget, self.steps = mbs, budget, 0
+        self.interval_end, self.message = t_end, None
 
         def count(mbs_, t):
             self.steps += 1
-            self.exceeded = self.steps > self.budget
-            return not self.exceeded
+            if self.steps > self.budget:
+                self.message = self._message(items, method, t, t_end)
+                raise SolverError(self.message)
+            return True
 
         self.previous = _chain_pre_step(mbs, count)
+
+    def _message(self, items: FloatBeamItems, method: str, t: float, t_end: float) -> str:
+        q = np.concatenate([self.mbs.GetNodeOutput(items.rigid_node, _OVT.Coordinates),
+                            self.mbs.GetNodeOutput(items.modal_node, _OVT.Coordinates)])
+        near = [f"{_COORDINATE_NAMES[i] if i < 6 else f'modal {i - 6}'} = {v:.9g}"
+                for i, v in enumerate(q) if abs(v + 1.0) < 1e-3]
+        cause = (f"; here the body's coordinate {', '.join(near)}: the step control of Exudyn 1.13.6's adaptive "
+                 f"explicit solvers collapses when a coordinate passes through -1.0 at tight tolerances (seen at "
+                 f"1e-11 and 1e-12, not at 1e-10), use tolerance 1e-10 or looser" if near else "")
+        return (f"Exudyn {method} took more than {self.budget} steps in the output interval ending at "
+                f"t = {self.interval_end:.6g} and was stopped at t = {t:.6g} (of {t_end:.6g}): the step size "
+                f"collapsed (tolerance too tight, or the motion became stiff){cause}")
 
     def remove(self) -> None:
         """Put back the pre-step function that was set before."""

@@ -25,10 +25,10 @@ import exu_floatbeam as fb  # noqa: E402
 from exu_floatbeam.analysis import agreement  # noqa: E402
 
 # DOPRI5 at 1e-10 leaves ~1e-11 absolute errors: 1e-4 of the tiny axial amplitudes (peaks ~1e-9) that only the
-# inertial coupling excites. 1e-12 is too tight for full runs: Exudyn's step size collapses to its minimum
-# (t ~ 74-76 in the n = 1 paper runs) and never recovers. 1e-11 is the tightest tolerance used here.
+# inertial coupling excites. 1e-12 is too tight for full runs: Exudyn 1.13.6's step control stalls where a
+# coordinate passes -1.0 (theta at t ~ 73.76), at 1e-12 and at times at 1e-11. 1e-11 is the tightest used here.
 RTOL, ATOL, EXUDYN_TOL = 1e-10, 1e-12, 1e-11
-FALLBACK_TOL = 1e-10     # where the step size collapses at EXUDYN_TOL too (seen at t ~ 73.76, n = 3 offset modal)
+FALLBACK_TOL = 1e-10     # where it stalls at EXUDYN_TOL too (the n = 3 offset-start modal run)
 MAX_STEPS = 20_000       # per output interval of 0.5: ~100 times the steps of a healthy run
 BOUNDS = dict(head=1e-6, theta=1e-6, modal=1e-5)
 

@@ -257,3 +257,26 @@ def test_a_collapsed_step_size_stops_with_the_time_reached():
     assert callable(mbs.GetPreStepUserFunction(asDict=True)["function"])   # and is back in place
     with pytest.raises(fb.ParameterError, match="max_steps_per_interval must be"):
         integrate(mbs, items, np.linspace(0.0, 2.0, 3), max_steps_per_interval=0)
+
+
+def test_a_coordinate_passing_minus_one_at_tight_tolerance_is_named():
+    """Exudyn 1.13.6's explicit solvers reject their step without end when a coordinate passes through -1.0 at
+    tolerance 1e-12, calling the pre-step function but ignoring a False: the budget raises, and says why."""
+    beam = fb.paper_beam()
+
+    def run(angle, rate, tolerance, solver="DOPRI5"):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), angle=angle, angular_velocity=rate,
+                               modal_coordinates=[0.0, 1e-3, 1e-4])
+        mbs.Assemble()
+        return integrate(mbs, items, np.linspace(0.0, 20.0, 41), tolerance=tolerance, solver=solver,
+                         max_steps_per_interval=20_000)
+
+    for solver in ("DOPRI5", "ODE23"):
+        with pytest.raises(fb.SolverError, match=r"stopped at t = (9\.9|10\.0).*rotZ \(theta\) = -(1\.0000|0\.9999).*"
+                                                 r"use tolerance 1e-10 or looser"):
+            run(-0.99, -1e-3, 1e-12, solver)
+    # the same crossing at 1e-10, and through +1.0 at 1e-12, pass
+    for angle, rate, tolerance in ((-0.99, -1e-3, 1e-10), (0.99, 1e-3, 1e-12)):
+        assert abs(run(angle, rate, tolerance)[-1, 2] - (angle + 20.0 * rate)) < 1e-6
