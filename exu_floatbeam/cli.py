@@ -68,7 +68,9 @@ def main(argv=None) -> int:
         runs = []
         for engine in engines:
             print(f"running the paper scenario with engine {engine} ...", file=sys.stderr, flush=True)
-            runs.append(run_paper(scenario, engine=engine, progress=ProgressPrinter(scenario.t_end)))
+            # the cross-check compares the same model: exact closest points at every stage on the Exudyn side
+            options = {"closest_points": "stage"} if args.engine == "both" and engine == "exudyn" else {}
+            runs.append(run_paper(scenario, engine=engine, progress=ProgressPrinter(scenario.t_end), **options))
         paths = write_paper_outputs(runs[0], args.out, cross_check=runs[1] if len(runs) == 2 else None)
     except FloatBeamError as err:
         print(f"exu-floatbeam: error: {err}", file=sys.stderr)

@@ -63,11 +63,14 @@ class PaperRun:
 
 
 def run_paper(scenario: Scenario | None = None, *, engine: str = "galerkin",
-              progress: Callable[[float], None] | None = None) -> PaperRun:
-    """Simulate the paper scenario (or a variant of it) and evaluate Fig. 1/2 quantities."""
+              progress: Callable[[float], None] | None = None, **options) -> PaperRun:
+    """Simulate the paper scenario (or a variant of it) and evaluate Fig. 1/2 quantities.
+
+    ``options`` go to :func:`exu_floatbeam.simulate` (engine settings of ``engine="exudyn"``).
+    """
     sc = paper_scenario() if scenario is None else scenario
     start = time.perf_counter()
-    sol = simulate(sc, engine, progress=progress)
+    sol = simulate(sc, engine, progress=progress, **options)
     wall = time.perf_counter() - start
     breaks = [bp / sc.speed for bp in sc.substrate.breakpoints if 0.0 < bp / sc.speed < sc.t_end]
     t_split = breaks[0] if breaks else 0.5 * sc.t_end

@@ -48,3 +48,34 @@ def test_progress_printer_is_quiet_for_short_runs():
     for t in range(101):
         loud(float(t))
     assert stream.getvalue().count("\n") == 10
+
+
+def test_engine_both_cross_checks_the_same_model(tmp_path, monkeypatch, capsys):
+    """--engine both: both engines at tight tolerances, Exudyn with exact closest points at every stage."""
+    from exu_floatbeam import paper as paper_module, parameters
+
+    real_scenario, real_simulate, calls = parameters.paper_scenario, paper_module.simulate, []
+    monkeypatch.setattr(cli, "paper_scenario", lambda **kw: real_scenario(t_end=3.0, **kw))
+
+    def recording(scenario, engine, **kwargs):
+        solution = real_simulate(scenario, engine, **kwargs)
+        calls.append((engine, scenario.rtol, solution.info.get("closest_points")))
+        return solution
+
+    monkeypatch.setattr(paper_module, "simulate", recording)
+    assert cli.main(["paper", "--mode", "dynamic", "--engine", "both", "--out", str(tmp_path / "out")]) == 0
+    assert calls == [("galerkin", 1e-10, None), ("exudyn", 1e-10, "stage")]
+    assert {"crosscheck.png", "crosscheck.json", "solution_exudyn.npz"} <= {p.name for p in (tmp_path / "out").iterdir()}
+    out = capsys.readouterr().out
+    assert "cross-check galerkin vs exudyn: max |d head|" in out and "(bounds 1e-6, 1e-6, 1e-5: within)" in out
+
+
+def test_simulate_engine_options():
+    import exu_floatbeam as fb
+
+    sc = fb.paper_scenario(mode="dynamic", t_end=0.5)
+    assert fb.simulate(sc, "exudyn", closest_points="stage", solver="ODE23").info["solver"] == "ODE23"
+    with pytest.raises(fb.ParameterError, match="engine 'galerkin' takes its settings from the scenario.*tolerance"):
+        fb.simulate(sc, "galerkin", tolerance=1e-9)
+    with pytest.raises(fb.ParameterError, match="engine 'exudyn' has no option rtol; expected some of"):
+        fb.simulate(sc, "exudyn", rtol=1e-9)
