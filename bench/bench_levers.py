@@ -9,6 +9,8 @@
      reference at rtol 1e-10;
   5. whether recording a named Exudyn symbolic vector of 7 and of 8 entries survives, and whether a symbolic
      forceUserFunction on the FFRF object can read its coordinates (each in a subprocess);
+  5b. a plain Exudyn rigid body whose x or rotZ coordinate passes -1.0 at tolerance 1e-12 (and the controls:
+     1e-10, the angle carried in the reference coordinates, a crossing of -0.5), each in a subprocess;
   6. the standalone dynamic n = 4 run, t in [0, 50], rtol 1e-8: right-hand sides of DOP853, RK45, RK23, LSODA
      and their error against DOP853 at rtol 1e-12.
 
@@ -146,6 +148,41 @@ def symbolic_ffrf_force() -> None:
           + ("records" if r.returncode == 0 else f"fails (exit {r.returncode}: {last})"), flush=True)
 
 
+RIGID_BODY_CROSSING = """
+import sys, tempfile, exudyn as exu, exudyn.itemInterface as eii
+from exudyn.utilities import InertiaCuboid
+exu.config.outputDirectory = tempfile.mkdtemp()
+index, reference, initial, tol = int(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+coordinates, velocities, references = [0.0] * 6, [0.0] * 6, [0.0] * 6
+coordinates[index], velocities[index], references[index] = initial, -1e-3, reference
+SC = exu.SystemContainer(); mbs = SC.AddSystem()
+inertia = InertiaCuboid(density=1.0, sideLengths=[1.0, 0.1, 0.1])
+node = mbs.AddNode(eii.NodeRigidBodyRxyz(referenceCoordinates=references, initialCoordinates=coordinates,
+                                         initialVelocities=velocities))
+mbs.AddObject(eii.ObjectRigidBody(physicsMass=inertia.mass, physicsInertia=inertia.GetInertia6D(), nodeNumber=node))
+mbs.Assemble()
+s = exu.SimulationSettings(); s.solution.file.write = False; s.timeIntegration.verboseMode = 0
+s.timeIntegration.endTime = 20.0; s.timeIntegration.numberOfSteps = 400
+s.timeIntegration.absoluteTolerance = s.timeIntegration.relativeTolerance = tol
+mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.DOPRI5)
+"""
+
+
+def rigid_body_through_minus_one(timeout=30.0) -> None:
+    """A plain Exudyn rigid body whose coordinate passes -1.0 slowly (rate 1e-3), DOPRI5, bare SolveDynamic."""
+    cases = (("rotZ", 5, 0.0, -0.99, 1e-12), ("x", 0, 0.0, -0.99, 1e-12), ("rotZ", 5, 0.0, -0.99, 1e-10),
+             ("rotZ, angle in the reference coordinates", 5, -0.99, 0.0, 1e-12), ("rotZ through -0.5", 5, 0.0, -0.49, 1e-12))
+    for name, index, reference, initial, tol in cases:
+        try:
+            r = subprocess.run([sys.executable, "-c", RIGID_BODY_CROSSING, str(index), str(reference), str(initial),
+                                str(tol)], capture_output=True, text=True, timeout=timeout)
+            verdict = "passes" if r.returncode == 0 else f"fails (exit {r.returncode})"
+        except subprocess.TimeoutExpired:
+            verdict = f"hangs (killed after {timeout:g} s; the crossing is at t = 10, a healthy run takes < 1 s)"
+        print(f"rigid body (NodeRigidBodyRxyz), {name} from {reference + initial:g}, DOPRI5 tol {tol:g}: {verdict}",
+              flush=True)
+
+
 def integrators(t_end=50.0) -> None:
     from scipy.integrate import solve_ivp
 
@@ -174,6 +211,7 @@ def main(argv=None) -> None:
     ode23_accuracy()
     symbolic_vector_sizes()
     symbolic_ffrf_force()
+    rigid_body_through_minus_one()
     integrators()
 
 

@@ -564,10 +564,11 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
         lower, by how much depends on the run (``bench/bench_exudyn.py``).
     max_steps_per_interval : int
         Steps allowed per output interval. More means the step size has
-        collapsed (at tolerances near 1e-12 Exudyn's step control can shrink
-        the step to its minimum and never recover): the run stops with a
-        SolverError that names the time, instead of crawling on for hours.
-        A pre-step user function counts them, chained to any set before.
+        collapsed (Exudyn 1.13.6's explicit solvers stall where a coordinate
+        passes through -1.0 at tolerances of 1e-11 and below): the run stops
+        with a SolverError that names the time and such a coordinate, instead
+        of crawling or hanging. A pre-step user function counts them, chained
+        to any set before.
 
     Returns
     -------

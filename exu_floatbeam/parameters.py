@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from ._validate import finite_float
 from .errors import ParameterError
 from .substrate import Curve, PaperPath, curve_from_dict
 
@@ -27,15 +28,7 @@ INTEGRATORS = ("auto", "DOP853", "RK45", "Radau", "BDF", "LSODA")
 
 def check_finite(name: str, value: Any) -> float:
     """Return ``value`` as float, or raise ParameterError naming ``name``."""
-    if isinstance(value, (bool, str, bytes)):
-        raise ParameterError(f"{name} must be a real number, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError) as err:
-        raise ParameterError(f"{name} must be a real number, got {value!r}") from err
-    if not math.isfinite(x):
-        raise ParameterError(f"{name} must be finite, got {value!r}")
-    return x
+    return finite_float(name, value, ParameterError)
 
 
 def check_positive(name: str, value: Any) -> float:

@@ -42,8 +42,10 @@ def simulate(scenario: Scenario, engine: str = "galerkin", *,
                                  f"{', '.join(sorted(options))}")
         from .galerkin import simulate as run
     else:
+        import inspect
+
         from .exudyn_model import simulate as run
-        allowed = {"tolerance", "max_step", "closest_points", "head_loads", "solver", "max_steps_per_interval"}
+        allowed = set(inspect.signature(run).parameters) - {"scenario", "progress"}
         unknown = sorted(set(options) - allowed)
         if unknown:
             raise ParameterError(f"engine 'exudyn' has no option {', '.join(unknown)}; expected some of "

@@ -102,52 +102,38 @@ class PaperPath(Curve):
         disc = 0.25 * big_q * big_q + big_p ** 3 / 27.0
         root = np.cbrt(-0.5 * big_q - np.copysign(np.sqrt(np.maximum(disc, 0.0)), big_q))
         u = root - np.where(root != 0.0, big_p / (3.0 * root), 0.0)
-        y0, slope0 = c * k * k, -2.0 * c * k          # eta(0), and eta2'(0) of the ray before s = 0
-        s_ray = np.minimum((px + (py - y0) * slope0) / (1.0 + slope0 * slope0), 0.0)
-        if (disc > 0.0).all():
-            return self._nearest_of_three(px, py, u, big_p, big_q, s_ray, y0, slope0)
-        # some points have three real roots (they lie beyond the arch's evolute): the trigonometric form there
-        radius = 2.0 * np.sqrt(np.maximum(-big_p / 3.0, 0.0))
-        cosine = 1.5 * big_q / big_p * np.sqrt(np.maximum(-3.0 / big_p, 0.0))
-        third = np.arccos(np.clip(cosine, -1.0, 1.0)) / 3.0
-        u = np.where((disc > 0.0)[:, None], u[:, None], radius[:, None] * np.cos(third[:, None] - _THIRDS))
-        g, dg = (u * u + big_p[:, None]) * u + big_q[:, None], 3.0 * u * u + big_p[:, None]
-        u = u - g / np.where(dg != 0.0, dg, np.inf)
-        # a root beyond the arch stands for its end point, which the line (s >= kink) or the ray (s <= 0)
-        # covers at least as well: drop it, so that round-off ties cannot pick the end over the true foot
-        beyond = (u > 0.0) | (u < -k)
-        u = np.clip(u, -k, 0.0)
-        s = np.column_stack([k + u, np.maximum(px, k), s_ray])
-        y = np.column_stack([c * u * u, np.zeros_like(px), y0 + slope0 * s_ray])
-        d2 = (s - px[:, None]) ** 2 + (y - py[:, None]) ** 2
-        d2[:, :u.shape[1]][beyond] = np.inf
-        best = np.argmin(d2, axis=1)   # ties: the arch's interior root first
-        rows = np.arange(len(px))
-        on_arch = best < u.shape[1]
-        slope = np.where(on_arch, 2.0 * c * u[rows, np.minimum(best, u.shape[1] - 1)],
-                         np.where(best == u.shape[1], 0.0, slope0))
-        s, y = s[rows, best], y[rows, best]
-        if not (np.isfinite(s).all() and np.isfinite(y).all()):
-            raise FloatingPointError
-        return s, np.column_stack([s, y]), slope
-
-    def _nearest_of_three(self, px, py, u, big_p, big_q, s_ray, y0, slope0):
-        """The one-real-root case of :meth:`_closest_foot_unchecked` on 1-D arrays: arch root, line, ray.
-
-        The same candidates and tie rule as the general case (arch, then line, then ray), without the
-        candidate matrix: this is the case of every point near the substrate, called at every solver stage.
-        """
-        c, k = self.coefficient, self.kink
+        if not (disc > 0.0).all():  # points beyond the arch's evolute have three real roots: the trigonometric form
+            radius = 2.0 * np.sqrt(np.maximum(-big_p / 3.0, 0.0))
+            cosine = 1.5 * big_q / big_p * np.sqrt(np.maximum(-3.0 / big_p, 0.0))
+            third = np.arccos(np.clip(cosine, -1.0, 1.0)) / 3.0
+            u = np.where((disc > 0.0)[:, None], u[:, None], radius[:, None] * np.cos(third[:, None] - _THIRDS))
+            big_p, big_q = big_p[:, None], big_q[:, None]
         dg = 3.0 * u * u + big_p
         u = u - ((u * u + big_p) * u + big_q) / np.where(dg != 0.0, dg, np.inf)   # one Newton polish
         if not np.isfinite(u).all():
             raise FloatingPointError
+        # a root beyond the arch stands for its end point, which the line (s >= kink) or the ray (s <= 0)
+        # covers at least as well: drop it, so that round-off ties cannot pick the end over the true foot
         beyond = (u > 0.0) | (u < -k)
         u = np.clip(u, -k, 0.0)
+        if u.ndim == 2:             # the nearest of the three arch roots (ties: the first)
+            d_roots = np.where(beyond, np.inf, (k + u - px[:, None]) ** 2 + (c * u * u - py[:, None]) ** 2)
+            rows, best = np.arange(len(px)), np.argmin(d_roots, axis=1)
+            u, beyond = u[rows, best], beyond[rows, best]
+        return self._nearest_candidate(px, py, u, beyond)
+
+    def _nearest_candidate(self, px, py, u, beyond):
+        """(s_bar, foot, eta2'(s_bar)): the nearest of the arch root ``u = s - kink``, the line and the start ray.
+
+        Ties go to the arch, then the line; an arch root ``beyond`` the arch is no candidate.
+        """
+        c, k = self.coefficient, self.kink
+        y0, slope0 = c * k * k, -2.0 * c * k          # eta(0), and eta2'(0) of the ray before s = 0
         s_arch, y_arch = k + u, c * u * u
         d_arch = np.where(beyond, np.inf, (s_arch - px) ** 2 + (y_arch - py) ** 2)
         s_line = np.maximum(px, k)
         d_line = (s_line - px) ** 2 + py * py
+        s_ray = np.minimum((px + (py - y0) * slope0) / (1.0 + slope0 * slope0), 0.0)
         y_ray = y0 + slope0 * s_ray
         d_ray = (s_ray - px) ** 2 + (y_ray - py) ** 2
         arch = (d_arch <= d_line) & (d_arch <= d_ray)

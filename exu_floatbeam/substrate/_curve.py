@@ -6,6 +6,7 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .._validate import finite_float
 from ..errors import CurveError
 
 _TWO_PI = 2.0 * math.pi
@@ -87,13 +88,7 @@ class ScalarOps:
 
 
 def _finite(name, value):
-    try:
-        out = float(value)
-    except (TypeError, ValueError) as err:
-        raise CurveError(f"{name} must be a real number, got {value!r}") from err
-    if not math.isfinite(out):
-        raise CurveError(f"{name} must be finite, got {out}")
-    return out
+    return finite_float(name, value, CurveError)
 
 
 def _vector2(name, value):
