@@ -37,6 +37,7 @@ reduced stiffness Kbar (Sec. 4), integrated with high-order Gauss-Legendre.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -144,13 +145,16 @@ class FloatingBody:
 
     def quadratic_velocity(self, theta: float, q: np.ndarray, theta_dot: float, q_dot: np.ndarray) -> np.ndarray:
         """``Q_v``: centrifugal and Coriolis generalized forces, shape (3+3n,)."""
-        a = rotation(theta)
-        c = self.first_moment + self.shape_sum @ q
+        cos, sin = math.cos(theta), math.sin(theta)
+        cx, cy = self.first_moment + self.shape_sum @ q
+        vx, vy = self.shape_sum @ q_dot
         hq = self.h0 + self.modal_mass @ q
+        w2, w2x2 = theta_dot * theta_dot, 2.0 * theta_dot
+        lx, ly = w2 * cx + w2x2 * vy, w2 * cy - w2x2 * vx          # theta_dot^2 c - 2 theta_dot J Sbar q_dot
         out = np.empty(self.n_coordinates)
-        out[:2] = a @ (theta_dot ** 2 * c - 2.0 * theta_dot * (J @ (self.shape_sum @ q_dot)))
-        out[2] = -2.0 * theta_dot * (hq @ q_dot)
-        out[3:] = theta_dot ** 2 * hq - 2.0 * theta_dot * (self.gyro @ q_dot)
+        out[0], out[1] = cos * lx - sin * ly, sin * lx + cos * ly
+        out[2] = -w2x2 * (hq @ q_dot)
+        out[3:] = w2 * hq - w2x2 * (self.gyro @ q_dot)
         return out
 
     def rigid_rows(self, theta: float, q: np.ndarray, theta_dot: float):
@@ -166,20 +170,50 @@ class FloatingBody:
         """Solve ``M(theta, q) zeta_ddot = force`` by the Schur complement of the constant ``M_ff``.
 
         Equivalent to ``np.linalg.solve(self.mass_matrix(theta, q), force)``
-        (tests check it), at a fraction of the cost: only a 3x3 system is
-        solved per call.
+        (tests/unit/test_body.py checks it), at a fraction of the cost. In the
+        body frame (``a = A^T d_ddot``, ``f = A^T force[:2]``) the translation
+        rows ``[m I, J c, Sbar]`` do not depend on theta, so the 2x2 block
+        ``m I - Sbar M_ff^-1 Sbar^T`` of the Schur complement is constant and the
+        3x3 solve reduces to two scalar eliminations.
         """
-        coupling = np.empty((3, 3 * self.n))                     # M_rf
-        coupling[:2] = rotation(theta) @ self.shape_sum
-        coupling[2] = self.g0 + self.gyro @ q
-        weighted = coupling @ self._modal_mass_inv                  # M_rf M_ff^-1
-        m_rr, _ = self.rigid_rows(theta, q, 0.0)
-        rigid = np.linalg.solve(m_rr - weighted @ coupling.T, force[:3] - weighted @ force[3:])
-        return np.concatenate([rigid, self._modal_mass_inv @ (force[3:] - coupling.T @ rigid)])
+        cos, sin = math.cos(theta), math.sin(theta)
+        f_d1, f_d2, f_theta = force[0], force[1], force[2]
+        fx, fy = cos * f_d1 + sin * f_d2, cos * f_d2 - sin * f_d1          # A^T force[:2]
+        force_q = force[3:]
+        inv = self._modal_mass_inv
+        k = self.g0 + self.gyro @ q                                          # M_theta,q
+        k_inv = inv @ k
+        f_inv = inv @ force_q
+        cx, cy = self.first_moment + self.shape_sum @ q                      # c
+        skx, sky = self.shape_sum @ k_inv
+        sfx, sfy = self.shape_sum @ f_inv
+        # Schur complement S = [[P, b], [b^T, m_tt]] with the constant P and its inverse p
+        bx, by = -cy - skx, cx - sky                                         # J c - Sbar M_ff^-1 k
+        m_tt = self.inertia0 + (self.h0 + self.h0 + self.modal_mass @ q) @ q - k @ k_inv
+        rx, ry, r_theta = fx - sfx, fy - sfy, f_theta - k_inv @ force_q
+        (p11, p12), (_, p22) = self._schur_translation_inv
+        pbx, pby = p11 * bx + p12 * by, p12 * bx + p22 * by                 # P^-1 b
+        theta_ddot = (r_theta - pbx * rx - pby * ry) / (m_tt - pbx * bx - pby * by)
+        ax = p11 * (rx - bx * theta_ddot) + p12 * (ry - by * theta_ddot)
+        ay = p12 * (rx - bx * theta_ddot) + p22 * (ry - by * theta_ddot)
+        out = np.empty(self.n_coordinates)
+        out[0], out[1], out[2] = cos * ax - sin * ay, sin * ax + cos * ay, theta_ddot
+        out[3:] = f_inv - self._shape_sum_inv_t @ np.array([ax, ay]) - theta_ddot * k_inv
+        return out
 
     @cached_property
     def _modal_mass_inv(self) -> np.ndarray:
         return np.linalg.inv(self.modal_mass)
+
+    @cached_property
+    def _shape_sum_inv_t(self) -> np.ndarray:
+        """``M_ff^-1 Sbar^T``, shape (3n, 2)."""
+        return self._modal_mass_inv @ self.shape_sum.T
+
+    @cached_property
+    def _schur_translation_inv(self) -> np.ndarray:
+        """``(m I - Sbar M_ff^-1 Sbar^T)^-1``, shape (2, 2): constant in the body frame."""
+        return np.linalg.inv(self.mass * np.eye(2) - self.shape_sum @ self._shape_sum_inv_t)
 
     def kinetic_energy(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> float:
         """``1/2 zeta_dot^T M zeta_dot``."""

@@ -96,6 +96,9 @@ def substrate_gap(substrate: Curve, points: np.ndarray, normal: np.ndarray) -> n
     ndarray, shape (N,)
     """
     _, closest = substrate.project(points)
+    normal = np.asarray(normal, dtype=float)
+    if normal.ndim == 1:
+        return (closest - points) @ normal
     return np.sum((closest - points) * normal, axis=-1)
 
 

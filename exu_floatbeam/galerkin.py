@@ -110,8 +110,8 @@ class GalerkinModel:
     # -------------------------------------------------------------------- rhs
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         """First-order right-hand side for ``solve_ivp`` (raises SolverError on non-finite values)."""
-        y_dot = self._rhs(t, y)
-        if not (np.isfinite(y_dot).all() and np.isfinite(y).all()):
+        y_dot = self._rhs(t, y)   # a non-finite y comes back as y_dot = y
+        if not np.isfinite(y_dot).all():
             raise SolverError(f"the state or its rate became non-finite at t = {t:.6g} "
                               f"(of {self.scenario.t_end:.6g}); the motion diverged")
         return y_dot

@@ -65,6 +65,7 @@ class FeedbackLoads:
         self.w_stations = body.basis.w(body.stations)               # (N, n)
         self.w_weighted = self.w_stations * body.weights[:, None]    # quadrature-weighted
         self.p_local = body.stations - 1.0                           # undeformed axis points along e1
+        self._p_local_column = self.p_local[:, None]
         head = np.array([1.0])
         self.head_shape = np.zeros((2, 3 * n))                       # S of the head axis point
         self.head_shape[0, :n] = body.basis.u(head)[0]
@@ -119,10 +120,13 @@ class FeedbackLoads:
     # --------------------------------------------------- the shape feedback
     def modal_shape_load(self, zeta: np.ndarray, w: np.ndarray) -> np.ndarray:
         """(10c) per unit length at the stations for frame state ``zeta`` and deformation ``w``, shape (N,)."""
-        a = rotation(zeta[2])
-        points = zeta[:2] + np.outer(self.p_local, a[:, 0])
-        gap = substrate_gap(self.projector, points, a[:, 1])
+        cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+        gap = substrate_gap(self.projector, self._frame_points(zeta, cos, sin), np.array([-sin, cos]))
         return shape_load(self.gains, gap, w, self.gap[1])
+
+    def _frame_points(self, zeta, cos, sin) -> np.ndarray:
+        """Undeformed axis points ``d + (X_i - 1) e1`` of the stations, shape (N, 2)."""
+        return zeta[:2] + self._p_local_column * np.array([cos, sin])
 
     def station_forces(self, zeta: np.ndarray) -> np.ndarray:
         """Nodal springs at the stations' current axis points, global, shape (N, 2)."""
@@ -131,7 +135,7 @@ class FeedbackLoads:
     def shape_points(self, zeta: np.ndarray) -> np.ndarray:
         """The points the shape feedback projects onto the substrate, shape (N, 2)."""
         if self.shape_feedback == "modal":
-            return zeta[:2] + np.outer(self.p_local, rotation(zeta[2])[:, 0])
+            return self._frame_points(zeta, math.cos(zeta[2]), math.sin(zeta[2]))
         return self.body.axis_points(zeta)
 
     def shape_loads(self, zeta: np.ndarray) -> np.ndarray:

@@ -115,7 +115,7 @@ class PaperPath(Curve):
         # a root beyond the arch stands for its end point, which the line (s >= kink) or the ray (s <= 0)
         # covers at least as well: drop it, so that round-off ties cannot pick the end over the true foot
         beyond = (u > 0.0) | (u < -k)
-        u = np.clip(u, -k, 0.0)
+        u = np.minimum(np.maximum(u, -k), 0.0)   # np.clip, at a third of its call cost
         if u.ndim == 2:             # the nearest of the three arch roots (ties: the first)
             d_roots = np.where(beyond, np.inf, (k + u - px[:, None]) ** 2 + (c * u * u - py[:, None]) ** 2)
             rows, best = np.arange(len(px)), np.argmin(d_roots, axis=1)
@@ -137,13 +137,18 @@ class PaperPath(Curve):
         y_ray = y0 + slope0 * s_ray
         d_ray = (s_ray - px) ** 2 + (y_ray - py) ** 2
         arch = (d_arch <= d_line) & (d_arch <= d_ray)
-        line = ~arch & (d_line <= d_ray)
-        s = np.where(arch, s_arch, np.where(line, s_line, s_ray))
-        y = np.where(arch, y_arch, np.where(line, 0.0, y_ray))
-        slope = np.where(arch, 2.0 * c * u, np.where(line, 0.0, slope0))
-        if not (np.isfinite(s).all() and np.isfinite(y).all()):
+        if arch.all():              # the common case of a body along the arch: no selection needed
+            s, y, slope = s_arch, y_arch, 2.0 * c * u
+        else:
+            line = ~arch & (d_line <= d_ray)
+            s = np.where(arch, s_arch, np.where(line, s_line, s_ray))
+            y = np.where(arch, y_arch, np.where(line, 0.0, y_ray))
+            slope = np.where(arch, 2.0 * c * u, np.where(line, 0.0, slope0))
+        foot = np.empty((len(s), 2))
+        foot[:, 0], foot[:, 1] = s, y
+        if not np.isfinite(foot).all():
             raise FloatingPointError
-        return s, np.column_stack([s, y]), slope
+        return s, foot, slope
 
     def frame_expressions(self, s, ops):
         c = self.coefficient
