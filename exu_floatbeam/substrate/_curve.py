@@ -251,16 +251,18 @@ class Curve(abc.ABC):
         -------
         CurveFrame
         """
-        flat, _ = _parameter(s)
-        if flat.size != 1:
-            raise CurveError(f"frame() takes one scalar s, got {flat.size} values")
-        closed = self.frame_expressions(float(flat[0]), ScalarOps)
+        if not (isinstance(s, float) and math.isfinite(s)):   # a float is the hot path: no array round trip
+            flat, _ = _parameter(s)
+            if flat.size != 1:
+                raise CurveError(f"frame() takes one scalar s, got {flat.size} values")
+            s = float(flat[0])
+        closed = self.frame_expressions(s, ScalarOps)
         if closed is not None:  # about 10x cheaper than the general path below
             x, y, dx, dy, angle, rate = closed
             return CurveFrame(np.array([x, y]), np.array([dx, dy]), float(angle), float(rate))
-        z, dz, ddz = (complex(v[0]) for v in self._eval_extended(flat))
+        z, dz, ddz = (complex(v[0]) for v in self._eval_extended(np.array([s])))
         raw = math.atan2(dz.imag, dz.real)
-        reference = float(np.interp(flat[0], self._table.s, self._table.theta))
+        reference = float(np.interp(s, self._table.s, self._table.theta))
         angle = raw + _TWO_PI * round((reference - raw) / _TWO_PI)
         rate = (dz.real * ddz.imag - dz.imag * ddz.real) / (dz.real ** 2 + dz.imag ** 2)
         return CurveFrame(np.array([z.real, z.imag]), np.array([dz.real, dz.imag]), angle, rate)
