@@ -12,7 +12,8 @@
   5b. a plain Exudyn rigid body whose x or rotZ coordinate passes -1.0 at tolerance 1e-12 (and the controls:
      1e-10, the angle carried in the reference coordinates, a crossing of -0.5), each in a subprocess;
   6. the standalone dynamic n = 4 run, t in [0, 50], rtol 1e-8: right-hand sides of DOP853, RK45, RK23, LSODA
-     and their error against DOP853 at rtol 1e-12.
+     and their error against DOP853 at rtol 1e-12; DOP853 on modulated modal coordinates (a Lawson
+     transformation that integrates the free elastic vibration exactly); the cost of one right-hand side.
 
     python bench/bench_levers.py
 """
@@ -201,6 +202,97 @@ def integrators(t_end=50.0) -> None:
               f"{took:.2f} s ({took / model.n_rhs * 1e6:.0f} us each); head error "
               f"{np.abs(y[:, :2] - ref[:, :2]).max():.1e}, modal {np.abs(y[:, 3:nc] - ref[:, 3:nc]).max():.1e}",
               flush=True)
+    dominant_error(model, y0, t_eval)
+    modulated_coordinates(model, y0, t_eval, ref)
+    rhs_cost(model, ref[-1])
+
+
+def dominant_error(model, y0, t_eval) -> None:
+    """Which state component sets DOP853's step: the largest scaled 5th-order error estimate of each attempt."""
+    from scipy.integrate import solve_ivp
+    from scipy.integrate._ivp.rk import DOP853
+
+    counts = np.zeros(len(y0), dtype=int)
+
+    class Recording(DOP853):
+        def _estimate_error_norm(self, K, h, scale):
+            counts[np.argmax(np.abs(K.T @ self.E5 / scale))] += 1
+            return super()._estimate_error_norm(K, h, scale)
+
+    sc, n, nc = model.scenario, model.n, model.n_coordinates
+    solve_ivp(model.rhs, (t_eval[0], t_eval[-1]), y0, method=Recording, rtol=sc.rtol, atol=sc.atol)
+    names = ["d1", "d2", "theta"] + [f"{f}{j + 1}" for f in "abc" for j in range(n)]
+    names += [name + "_dot" for name in names]
+    ranked = np.argsort(-counts)[:3]
+    print(f"standalone n = 4, DOP853 rtol {sc.rtol:g}: largest scaled error estimate in "
+          + ", ".join(f"{names[i]} ({counts[i]} of {counts.sum()} attempts)" for i in ranked), flush=True)
+
+
+class _Modulated:
+    """The dynamic right-hand side in modulated modal coordinates (a Lawson transformation), for measuring only.
+
+    With ``M_ff phi = K_L phi / omega^2`` (``K_L`` the stiffness plus the linear part of the modal shape feedback)
+    and ``q = Phi eta``, the state ``(omega eta, eta_dot) = R(omega t) z`` turns every free elastic vibration
+    into a constant ``z``: ``z' = (-sin(omega t) nu, cos(omega t) nu)``, ``nu = eta_ddot + omega^2 eta``.
+    """
+
+    def __init__(self, model):
+        from scipy.linalg import eigh
+
+        b, sc, n = model.body, model.scenario, model.n
+        stiffness = b.stiffness.copy()
+        stiffness[n:2 * n, n:2 * n] += sc.gains.shape_gain * model.loads.w_stations.T @ model.loads.w_weighted
+        self.omega2, self.phi = eigh(stiffness, b.modal_mass)
+        self.omega, self.project = np.sqrt(self.omega2), self.phi.T @ b.modal_mass
+        self.model, self.nc, self.m = model, model.n_coordinates, 3 * n
+
+    def state(self, t, z):
+        nc, m, om = self.nc, self.m, self.omega
+        c, s = np.cos(om * t), np.sin(om * t)
+        z1, z2 = z[3:3 + m], z[3 + m:3 + 2 * m]
+        return np.concatenate([z[:3], self.phi @ ((c * z1 + s * z2) / om), z[3 + 2 * m:], self.phi @ (c * z2 - s * z1)])
+
+    def modulated(self, t, y):
+        nc, om = self.nc, self.omega
+        a1, a2 = om * (self.project @ y[3:nc]), self.project @ y[nc + 3:]
+        c, s = np.cos(om * t), np.sin(om * t)
+        return np.concatenate([y[:3], c * a1 - s * a2, s * a1 + c * a2, y[nc:nc + 3]])
+
+    def rhs(self, t, z):
+        nc = self.nc
+        y = self.state(t, z)
+        y_dot = self.model.rhs(t, y)
+        nu = self.project @ y_dot[nc + 3:] + self.omega2 * (self.project @ y[3:nc])
+        c, s = np.cos(self.omega * t), np.sin(self.omega * t)
+        return np.concatenate([y_dot[:3], -s * nu, c * nu, y_dot[nc:nc + 3]])
+
+
+def modulated_coordinates(model, y0, t_eval, ref) -> None:
+    from scipy.integrate import solve_ivp
+
+    sc, nc, lawson = model.scenario, model.n_coordinates, _Modulated(model)
+    model.n_rhs = 0
+    start = time.perf_counter()
+    sol = solve_ivp(lawson.rhs, (t_eval[0], t_eval[-1]), lawson.modulated(0.0, y0), method="DOP853", t_eval=t_eval,
+                    rtol=sc.rtol, atol=sc.atol)
+    took = time.perf_counter() - start
+    y = np.array([lawson.state(t, z) for t, z in zip(sol.t, sol.y.T)])
+    print(f"standalone n = 4, t in [0, {t_eval[-1]:g}], DOP853 rtol {sc.rtol:g} on modulated modal coordinates "
+          f"(Lawson): {model.n_rhs} right-hand sides, {took:.2f} s; head error "
+          f"{np.abs(y[:, :2] - ref[:, :2]).max():.1e}, theta {np.abs(y[:, 2] - ref[:, 2]).max():.1e}, modal "
+          f"{np.abs(y[:, 3:nc] - ref[:, 3:nc]).max():.1e}, modal rates {np.abs(y[:, nc + 3:] - ref[:, nc + 3:]).max():.1e}",
+          flush=True)
+
+
+def rhs_cost(model, y) -> None:
+    """Cost of one standalone n = 4 right-hand side at a state on the arch, and of its closest points."""
+    nc, t = model.n_coordinates, 50.0
+    zeta = y[:nc]
+    points = model.loads.shape_points(zeta)
+    total = per_call(lambda: model.rhs(t, y))
+    closest = per_call(lambda: model.scenario.substrate.project(points))
+    print(f"standalone n = 4 right-hand side: {total:.0f} us, of which the closest points of the "
+          f"{len(points)} stations {closest:.0f} us", flush=True)
 
 
 def main(argv=None) -> None:
