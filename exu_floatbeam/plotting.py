@@ -41,8 +41,8 @@ def plot_tracking_errors(solution: Solution):
     for tc in _curvature_change_time(solution):
         for ax in (ax_a, ax_b):
             ax.axvline(tc, color="0.6", lw=0.8, ls=":")
-        ax_b.annotate(f"change of curvature, t = {tc:.0f}", (tc, 0), xytext=(5, 8),
-                      textcoords="offset points", fontsize=8, color="0.4")
+        ax_b.annotate(f"change of curvature, t = {tc:.0f}", (tc, 0), xytext=(-5, 8), ha="right",
+                      textcoords="offset points", fontsize=8, color="0.4")   # left of the line: clear of the legend
     ax_a.set_ylabel("position error")
     ax_b.set_ylabel("angle error [rad]")
     ax_b.set_xlabel(r"time $t$ [$\bar t$]")
