@@ -76,3 +76,30 @@ def test_swing_frequency_of_a_damped_tone_beside_another(load_script):
     for omega in (3.29, 3.3123):
         y = 0.01 * np.exp(-0.01 * t) * np.sin(omega * t + 0.3) + 0.003 * np.sin(4.4 * t)
         assert abs(mod.swing_frequency(t, y, 5.0) - omega) < 1e-4
+
+
+def test_head_load_attachment_fields_solve_the_statics(load_script):
+    mod = load_script("validation", "head_load_correction")
+    import exu_floatbeam as fb
+    beam = fb.BeamParameters.nondimensional(alpha1=2.5, alpha2=0.004)
+    x = np.linspace(0.0, 1.0, 7)
+    for force, moment in ((1.0, 0.0), (0.0, 1.0), (0.7, -0.3)):
+        w, psi = mod.attachment_fields(beam, force, moment)
+        shear, bending = w.deriv() - psi, beam.alpha1 * beam.alpha2 * psi.deriv()
+        alpha = (moment + 0.5 * force) / (1.0 / 12.0 + beam.alpha2)
+        assert abs(shear(0.0)) < 1e-12 and abs(bending(0.0)) < 1e-12
+        assert shear(1.0) == pytest.approx(force, abs=1e-12) and bending(1.0) == pytest.approx(moment, abs=1e-12)
+        # V' = -q = a + alpha (X - 1/2) and M' + V = -m = alpha2 alpha: the rigid-body inertia of the end loads
+        np.testing.assert_allclose(shear.deriv()(x), force + alpha * (x - 0.5), atol=1e-12)
+        np.testing.assert_allclose(bending.deriv()(x) + shear(x), beam.alpha2 * alpha, atol=1e-12)
+
+
+def test_head_load_correction_fast(load_script):
+    mod = load_script("validation", "head_load_correction")
+    r = mod.compute(fast=True)
+    assert np.all(r["mesh_accuracy"] < 1e-3)                 # 1000 against 500 elements
+    rows = {(row["basis"], row["n"]): np.array(row["errors"]) for row in r["rows"]}
+    free, corrected = rows[("free-free", 4)], rows[("free-free + attachment", 4)]
+    assert np.all(corrected < free / 50.0)                    # the head loads' static shapes are what is missing
+    assert rows[("free-free", 4)][1] < rows[("free-free", 2)][1]   # the free-free basis converges, slowly
+    assert "| free-free + attachment | 4 | 14 |" in mod.markdown(r)
