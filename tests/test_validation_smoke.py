@@ -103,3 +103,39 @@ def test_head_load_correction_fast(load_script):
     assert np.all(corrected < free / 50.0)                    # the head loads' static shapes are what is missing
     assert rows[("free-free", 4)][1] < rows[("free-free", 2)][1]   # the free-free basis converges, slowly
     assert "| free-free + attachment | 4 | 14 |" in mod.markdown(r)
+
+
+def test_head_attachment_trial_basis_is_a_well_posed_ffrf_basis(load_script):
+    """The trial basis spans the attachment pairs up to rigid motions and keeps the FFRF mass well conditioned."""
+    mod = load_script("validation", "head_load_correction")
+    import exu_floatbeam as fb
+    from exu_floatbeam.body import make_body
+    beam = fb.paper_beam()
+    n = 3
+    trial = mod.HeadAttachmentBasis(beam, n)
+    x, wq = np.polynomial.legendre.leggauss(120)
+    x, wq = 0.5 * (x + 1.0), 0.5 * wq
+    modes = fb.modal_basis(beam, n)
+    # the extra w and psi fields are orthonormal to the modal fields of their kind
+    for extra, modal, weight in ((trial.w(x)[:, n:], modes.w(x), 1.0), (trial.psi(x)[:, n:], modes.psi(x), beam.alpha2)):
+        np.testing.assert_allclose(weight * (extra * wq[:, None]).T @ modal, 0.0, atol=1e-10)
+        np.testing.assert_allclose(weight * (extra * wq[:, None]).T @ extra, np.eye(2), atol=1e-10)
+    # each attachment pair (w, psi) lies in span{rigid motions, w fields, psi fields}
+    rigid = [np.concatenate([np.ones_like(x), 0 * x]), np.concatenate([x - 1.0, np.ones_like(x)])]
+    columns = np.column_stack(rigid + [np.concatenate([c, 0 * x]) for c in trial.w(x).T]
+                              + [np.concatenate([0 * x, c]) for c in trial.psi(x).T])
+    for force, moment in ((1.0, 0.0), (0.0, 1.0)):
+        w, psi = mod.attachment_fields(beam, force, moment)
+        target = np.concatenate([w(x), psi(x)])
+        residual = target - columns @ np.linalg.lstsq(columns, target, rcond=None)[0]
+        assert np.linalg.norm(residual) < 1e-9 * np.linalg.norm(target)
+    body = make_body(beam, trial.n, basis=trial)
+    assert np.linalg.cond(body.mass_matrix(0.4, np.zeros(3 * trial.n))) < 1e3
+    assert np.linalg.eigvalsh(body.stiffness).min() > 0.0
+
+
+def test_head_load_trial_fast(load_script):
+    mod = load_script("validation", "head_load_correction")
+    rows = mod.nonlinear(fast=True)
+    assert rows and all(np.isfinite(r["trial"]["all"]) and r["trial"]["all"] < 0.05 for r in rows)
+    assert "| 0.1 | 0.02, 0.03 | 2 |" in mod.nonlinear_markdown(rows)

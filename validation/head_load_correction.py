@@ -26,11 +26,21 @@ every mode has zero bending moment there. The table shows the reduced model's
 errors falling slowly with n, and by orders of magnitude once the attachment
 fields are in the basis.
 
-``python validation/head_load_correction.py`` writes ``validation/out/head_load_correction.md``.
+``--nonlinear`` then simulates such a basis (:class:`HeadAttachmentBasis`, a
+trial outside the package) against the fine ``ObjectBeamGeometricallyExact2D``
+mesh of the fine-beam comparison, perturbed start (0.02, 0.03 rad), t in [0, 30]:
+with the paper's arch and with half and a quarter of its curvature, for growing
+n, and for half and twice the perturbation (about 8 minutes).
+
+    python validation/head_load_correction.py [--nonlinear]
+
+writes ``validation/out/head_load_correction.md`` (and ``head_load_trial.md``).
 """
 
 from __future__ import annotations
 
+import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -46,6 +56,8 @@ import exu_floatbeam as fb  # noqa: E402
 from exu_floatbeam.fe import fe_bending_matrices  # noqa: E402
 
 N_EIGEN = 4          # lowest oscillatory closed-loop eigenvalues compared
+_XQ, _WQ = np.polynomial.legendre.leggauss(200)
+_XQ, _WQ = 0.5 * (_XQ + 1.0), 0.5 * _WQ   # Gauss-Legendre on [0, 1] for the trial basis' inner products
 SHIFT = 5.0j         # shift-invert centre for the FE eigenvalues
 
 
@@ -145,6 +157,84 @@ def attachment_fields(beam: fb.BeamParameters, force: float, moment: float):
     return (shear + psi).integ(), psi
 
 
+class _Field:
+    """``p(X1) - G(X1) c``: a polynomial minus a combination of the modal fields G (one kind: u, w or psi)."""
+
+    def __init__(self, poly, coefficients):
+        self.poly, self.coefficients = poly, np.asarray(coefficients, dtype=float)
+
+    def __call__(self, x, derivative, modal):
+        p = self.poly.deriv(derivative) if derivative else self.poly
+        return p(x) - modal(x, derivative) @ self.coefficients
+
+    def minus(self, scale, other):
+        return _Field(self.poly - scale * other.poly, self.coefficients - scale * other.coefficients)
+
+
+def _orthonormal_fields(polys, modal, weight):
+    """Gram-Schmidt (twice) of ``polys`` against the modal fields and each other in ``weight * int f g``."""
+    sqrt_w = np.sqrt(_WQ)
+    g = sqrt_w[:, None] * modal(_XQ, 0)
+    out = []
+    for p in polys:
+        f = _Field(p, np.zeros(g.shape[1]))
+        for _ in range(2):
+            f = _Field(f.poly, f.coefficients + np.linalg.lstsq(g, sqrt_w * f(_XQ, 0, modal), rcond=None)[0])
+            for e in out:
+                f = f.minus(weight * (_WQ @ (f(_XQ, 0, modal) * e(_XQ, 0, modal))), e)
+        norm = np.sqrt(weight * (_WQ @ f(_XQ, 0, modal) ** 2))
+        out.append(_Field(f.poly * (1.0 / norm), f.coefficients / norm))
+    return out
+
+
+class HeadAttachmentBasis:
+    """A trial basis, not in the package: per field the n free-free modes and two more shapes (n + 2 amplitudes).
+
+    u: the axial mode n + 1 and the axial attachment ``(X1^2 - 1/3) / (2 alpha1)``; w and psi: the fields of the
+    head-force and head-moment attachments (:func:`attachment_fields`). Each attachment pair is first made
+    mass-orthogonal to the rigid translation (1, 0) and rotation (X1 - 1, 1): split into separate w and psi
+    fields otherwise, the two nearly span the rigid rotation and the FFRF mass matrix becomes ill-conditioned.
+    Then every field is orthonormalized against the modal fields of its kind. It has what
+    :func:`exu_floatbeam.body.make_body` reads of a ModalBasis: ``alpha1, alpha2, n, matches, u, w, psi``.
+    """
+
+    def __init__(self, beam: fb.BeamParameters, n: int):
+        self.alpha1, self.alpha2, self.n = beam.alpha1, beam.alpha2, n + 2
+        self._modes, self._axial = fb.modal_basis(beam, n), fb.modal_basis(beam, n + 1)
+        x = np.polynomial.Polynomial([0.0, 1.0])
+        translation = np.column_stack([np.ones_like(_XQ), np.zeros_like(_XQ)])
+        rotation_ = np.column_stack([_XQ - 1.0, np.ones_like(_XQ)])
+        rigid = np.stack([translation, rotation_])                  # (2 motions, points, (w, psi))
+        weights = np.array([1.0, beam.alpha2])                      # mass and rotary inertia per length
+        gram = np.einsum("aqk,bqk,q,k->ab", rigid, rigid, _WQ, weights)
+        pairs = []
+        for force, moment in ((1.0, 0.0), (0.0, 1.0)):
+            w, psi = attachment_fields(beam, force, moment)
+            values = np.column_stack([w(_XQ), psi(_XQ)])
+            c = np.linalg.solve(gram, np.einsum("aqk,qk,q,k->a", rigid, values, _WQ, weights))
+            pairs.append((w - c[0] - c[1] * (x - 1.0), psi - c[1]))
+        # the axial attachment less its mean: a constant u is the rigid translation along e1
+        self._u = _orthonormal_fields([(x ** 2 - 1.0 / 3.0) / (2.0 * beam.alpha1)], self._axial.u, 1.0)
+        self._w = _orthonormal_fields([p[0] for p in pairs], self._modes.w, 1.0)
+        self._psi = _orthonormal_fields([p[1] for p in pairs], self._modes.psi, beam.alpha2)
+
+    def matches(self, beam: fb.BeamParameters) -> bool:
+        return self._modes.matches(beam)
+
+    def _fields(self, modal, extra, x, derivative):
+        x = np.asarray(x, dtype=float)
+        return np.column_stack([modal(x, derivative)] + [f(x, derivative, modal) for f in extra])
+
+    def u(self, x, derivative: int = 0) -> np.ndarray:
+        return self._fields(self._axial.u, self._u, x, derivative)
+
+    def w(self, x, derivative: int = 0) -> np.ndarray:
+        return self._fields(self._modes.w, self._w, x, derivative)
+
+    def psi(self, x, derivative: int = 0) -> np.ndarray:
+        return self._fields(self._modes.psi, self._psi, x, derivative)
+
+
 def compute(fast: bool = False) -> dict:
     """Errors of the N_EIGEN lowest closed-loop eigenvalues for the bases (fast: coarser mesh, n = 2 and 4)."""
     beam, gains = fb.paper_beam(), fb.ControlGains()
@@ -171,6 +261,10 @@ def compute(fast: bool = False) -> dict:
         rows.append({"n": n, "basis": "free-free", "coordinates": 2 + 2 * n, "errors": errors(rigid + modes)})
         rows.append({"n": n, "basis": "free-free + attachment", "coordinates": 6 + 2 * n,
                      "errors": errors(rigid + modes + corrections)})
+        trial = HeadAttachmentBasis(beam, n)
+        rows.append({"n": n, "basis": "HeadAttachmentBasis (simulated below)", "coordinates": 6 + 2 * n,
+                     "errors": errors(rigid + [loop.field(w) for w in trial.w(x).T]
+                                      + [loop.field(psi=p) for p in trial.psi(x).T])})
     return {"n_elements": n_elements, "truth": truth, "mesh_accuracy": np.abs(coarse - truth), "rows": rows}
 
 
@@ -192,12 +286,71 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main() -> None:
+def _reduced(scenario, basis=None):
+    """The standalone solver on ``scenario``, optionally with another basis (its n amplitudes per field)."""
+    from exu_floatbeam.body import make_body
+    from exu_floatbeam.galerkin import GalerkinModel, output_times, solution_from_states
+
+    if basis is None:
+        return fb.simulate(scenario)
+    scenario = dataclasses.replace(scenario, n=basis.n)
+    model = GalerkinModel(scenario, make_body(scenario.beam, basis.n, basis=basis))
+    t = output_times(scenario)
+    return solution_from_states(model, t, model.integrate(model.initial_state(), t), 0.0)
+
+
+def nonlinear(fast: bool = False) -> list:
+    """The trial basis against the fine mesh: rows (curvature, start, n, free-free error, trial error)."""
+    import fine_beam_comparison as fbc
+    from _reference_beam import simulate_reference
+
+    t_end, mesh, settled = (3.0, 16, 1.0) if fast else (30.0, 64, fbc.SETTLED)
+    beam = fb.paper_beam()
+    base = fbc.STARTS[0]
+    cases = ([(0.1, base, (2,))] if fast else
+             [(0.1, base, (2, 4)), (0.05, base, (4,)), (0.025, base, (2, 4, 8)),
+              (0.1, tuple(0.5 * v for v in base), (4,)), (0.1, tuple(2.0 * v for v in base), (4,))])
+    rows = []
+    for curvature, start, ns in cases:
+        sc = dataclasses.replace(fbc.scenario(*start, t_end=t_end), substrate=fb.PaperPath(coefficient=curvature))
+        ref = simulate_reference(sc, n_elements=mesh)
+        for n in ns:
+            sc_n = dataclasses.replace(sc, n=n)
+            free = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n), ref), settled)
+            trial = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n, HeadAttachmentBasis(beam, n)), ref), settled)
+            rows.append({"curvature": curvature, "start": start, "n": n, "free_free": free, "trial": trial})
+            print(f"curvature {curvature:g}, start {start}, n = {n}: free-free {free['all']:.2e}, "
+                  f"trial {trial['all']:.2e}", flush=True)
+    return rows
+
+
+def nonlinear_markdown(rows: list) -> str:
+    lines = ["# The head-attachment trial basis against the fine mesh", "",
+             "head_feedback='section', shape_feedback='nodal', t in [0, 30], PaperPath with the given parabola "
+             "coefficient (the paper's 0.1). Max over t and over the tail, middle and head of the position "
+             "difference to the 64-element ObjectBeamGeometricallyExact2D mesh (its own accuracy: 2.3e-5). "
+             "free-free: the package's model with n modes per field; trial: HeadAttachmentBasis, n modes + 2 "
+             "shapes per field.", "",
+             "| curvature | start (offset, angle) | n | free-free | trial |", "|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['curvature']:g} | {r['start'][0]:g}, {r['start'][1]:g} | {r['n']} | "
+                     f"{r['free_free']['all']:.2e} | {r['trial']['all']:.2e} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--nonlinear", action="store_true", help="also simulate the trial basis against the mesh")
+    args = parser.parse_args(argv)
     result = compute()
     text = markdown(result)
     path = write_text("head_load_correction.md", text)
     print(text)
     print(f"wrote {path}")
+    if args.nonlinear:
+        text = nonlinear_markdown(nonlinear())
+        print(text)
+        print(f"wrote {write_text('head_load_trial.md', text)}")
 
 
 if __name__ == "__main__":
