@@ -138,4 +138,4 @@ def test_head_load_trial_fast(load_script):
     mod = load_script("validation", "head_load_correction")
     rows = mod.nonlinear(fast=True)
     assert rows and all(np.isfinite(r["trial"]["all"]) and r["trial"]["all"] < 0.05 for r in rows)
-    assert "| 0.1 | 0.02, 0.03 | 2 |" in mod.nonlinear_markdown(rows)
+    assert "| 0.1 | 0.02, 0.03 | 0 | 2 |" in mod.nonlinear_markdown(rows)

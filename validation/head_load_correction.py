@@ -30,7 +30,8 @@ fields are in the basis.
 trial outside the package) against the fine ``ObjectBeamGeometricallyExact2D``
 mesh of the fine-beam comparison, perturbed start (0.02, 0.03 rad), t in [0, 30]:
 with the paper's arch and with half and a quarter of its curvature, for growing
-n, and for half and twice the perturbation (about 8 minutes).
+n, for half and twice the perturbation, and with the head started 0.05 ahead of
+and behind the target (an axial pre-load of either sign; about 12 minutes).
 
     python validation/head_load_correction.py [--nonlinear]
 
@@ -307,19 +308,23 @@ def nonlinear(fast: bool = False) -> list:
     t_end, mesh, settled = (3.0, 16, 1.0) if fast else (30.0, 64, fbc.SETTLED)
     beam = fb.paper_beam()
     base = fbc.STARTS[0]
-    cases = ([(0.1, base, (2,))] if fast else
-             [(0.1, base, (2, 4)), (0.05, base, (4,)), (0.025, base, (2, 4, 8)),
-              (0.1, tuple(0.5 * v for v in base), (4,)), (0.1, tuple(2.0 * v for v in base), (4,))])
+    # (curvature, (normal offset, angle), head offset along the path, n values)
+    cases = ([(0.1, base, 0.0, (2,))] if fast else
+             [(0.1, base, 0.0, (2, 4)), (0.05, base, 0.0, (4,)), (0.025, base, 0.0, (2, 4, 8)),
+              (0.1, tuple(0.5 * v for v in base), 0.0, (4,)), (0.1, tuple(2.0 * v for v in base), 0.0, (4,)),
+              (0.025, base, 0.05, (4,)), (0.025, base, -0.05, (4,))])
     rows = []
-    for curvature, start, ns in cases:
-        sc = dataclasses.replace(fbc.scenario(*start, t_end=t_end), substrate=fb.PaperPath(coefficient=curvature))
+    for curvature, start, along, ns in cases:
+        sc = dataclasses.replace(fbc.scenario(*start, t_end=t_end), substrate=fb.PaperPath(coefficient=curvature),
+                                 initial_head_offset=(along, start[0]))
         ref = simulate_reference(sc, n_elements=mesh)
         for n in ns:
             sc_n = dataclasses.replace(sc, n=n)
             free = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n), ref), settled)
             trial = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n, HeadAttachmentBasis(beam, n)), ref), settled)
-            rows.append({"curvature": curvature, "start": start, "n": n, "free_free": free, "trial": trial})
-            print(f"curvature {curvature:g}, start {start}, n = {n}: free-free {free['all']:.2e}, "
+            rows.append({"curvature": curvature, "start": start, "along": along, "n": n, "free_free": free,
+                         "trial": trial})
+            print(f"curvature {curvature:g}, start {start}, along {along:g}, n = {n}: free-free {free['all']:.2e}, "
                   f"trial {trial['all']:.2e}", flush=True)
     return rows
 
@@ -330,10 +335,11 @@ def nonlinear_markdown(rows: list) -> str:
              "coefficient (the paper's 0.1). Max over t and over the tail, middle and head of the position "
              "difference to the 64-element ObjectBeamGeometricallyExact2D mesh (its own accuracy: 2.3e-5). "
              "free-free: the package's model with n modes per field; trial: HeadAttachmentBasis, n modes + 2 "
-             "shapes per field.", "",
-             "| curvature | start (offset, angle) | n | free-free | trial |", "|---|---|---|---|---|"]
+             "shapes per field. along: the head's initial offset along the path (> 0 ahead of the target, so "
+             "that the head PD first pushes the body: compression; < 0 behind it: tension).", "",
+             "| curvature | start (offset, angle) | along | n | free-free | trial |", "|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['curvature']:g} | {r['start'][0]:g}, {r['start'][1]:g} | {r['n']} | "
+        lines.append(f"| {r['curvature']:g} | {r['start'][0]:g}, {r['start'][1]:g} | {r['along']:g} | {r['n']} | "
                      f"{r['free_free']['all']:.2e} | {r['trial']['all']:.2e} |")
     return "\n".join(lines) + "\n"
 
