@@ -139,3 +139,20 @@ def test_head_load_trial_fast(load_script):
     rows = mod.nonlinear(fast=True)
     assert rows and all(np.isfinite(r["trial"]["all"]) and r["trial"]["all"] < 0.05 for r in rows)
     assert "| 0.1 | 0.02, 0.03 | 0 | 2 |" in mod.nonlinear_markdown(rows)
+
+
+def test_exact_strains_are_the_gradient_of_their_energy_and_linearize_to_kbar(load_script):
+    mod = load_script("validation", "head_load_correction")
+    import exu_floatbeam as fb
+    from exu_floatbeam.body import make_body
+    beam = fb.paper_beam()
+    trial = mod.HeadAttachmentBasis(beam, 3)
+    body = make_body(beam, trial.n, basis=trial)
+    strains = mod.ExactStrains(body)
+    q = 0.02 * np.random.default_rng(1).normal(size=3 * trial.n) / np.arange(1, 3 * trial.n + 1)
+    h = 1e-6
+    gradient = np.array([(strains.energy(q + h * d) - strains.energy(q - h * d)) / (2 * h) for d in np.eye(len(q))])
+    np.testing.assert_allclose(-strains.forces(q), gradient, atol=1e-6 * np.abs(gradient).max())
+    # the correction to Kbar q is of second order: a hundredth of q, a ten-thousandth of the correction
+    ratio = np.abs(strains.correction(0.01 * q)).max() / np.abs(strains.correction(q)).max()
+    assert 0.5e-4 < ratio < 2e-4

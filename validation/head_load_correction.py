@@ -31,7 +31,9 @@ trial outside the package) against the fine ``ObjectBeamGeometricallyExact2D``
 mesh of the fine-beam comparison, perturbed start (0.02, 0.03 rad), t in [0, 30]:
 with the paper's arch and with half and a quarter of its curvature, for growing
 n, for half and twice the perturbation, and with the head started 0.05 ahead of
-and behind the target (an axial pre-load of either sign; about 12 minutes).
+and behind the target (an axial pre-load of either sign); each also with the
+elastic forces from the exact (Reissner) strains of the fields (:class:`ExactStrains`;
+about 20 minutes).
 
     python validation/head_load_correction.py [--nonlinear]
 
@@ -287,15 +289,75 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _reduced(scenario, basis=None):
-    """The standalone solver on ``scenario``, optionally with another basis (its n amplitudes per field)."""
+class ExactStrains:
+    """Elastic forces from the Reissner beam strains of the body-frame fields, in place of the linear ``Kbar q``.
+
+    With the axis point ``(X1 - 1 + u, w)`` and the section angle ``psi`` in the body frame (both exact in the
+    FFRF kinematics), ``eps = (1 + u') cos psi + w' sin psi - 1``, ``gamma = w' cos psi - (1 + u') sin psi``,
+    ``kappa = psi'`` and ``U = 1/2 int (alpha1 eps^2 + gamma^2 + alpha1 alpha2 kappa^2) dX1``. The axial force
+    then stiffens or softens bending (geometric stiffening), which ``Kbar`` (the linearization of U) leaves out.
+    A trial for this script, not in the package.
+    """
+
+    def __init__(self, body, n_quadrature: int = 80):
+        x, wq = np.polynomial.legendre.leggauss(n_quadrature)
+        x, self.wq = 0.5 * (x + 1.0), 0.5 * wq
+        b = body.basis
+        self.du, self.dw, self.p, self.dp = b.u(x, 1), b.w(x, 1), b.psi(x), b.psi(x, 1)
+        self.n, self.a1, self.a2, self.stiffness = body.n, body.beam.alpha1, body.beam.alpha2, body.stiffness
+
+    def _strains(self, q):
+        n = self.n
+        du, dw, p, dp = self.du @ q[:n], self.dw @ q[n:2 * n], self.p @ q[2 * n:], self.dp @ q[2 * n:]
+        c, s = np.cos(p), np.sin(p)
+        return (1.0 + du) * c + dw * s - 1.0, dw * c - (1.0 + du) * s, dp, c, s
+
+    def energy(self, q) -> float:
+        eps, gamma, kappa, _, _ = self._strains(q)
+        return 0.5 * float(self.wq @ (self.a1 * eps ** 2 + gamma ** 2 + self.a1 * self.a2 * kappa ** 2))
+
+    def forces(self, q) -> np.ndarray:
+        """``-dU/dq``, shape (3n,)."""
+        eps, gamma, kappa, c, s = self._strains(q)
+        a1, wq = self.a1, self.wq
+        # d eps / d(u', w', psi) = (c, s, gamma), d gamma / d(u', w', psi) = (-s, c, -(1 + eps))
+        return -np.concatenate([(wq * (a1 * eps * c - gamma * s)) @ self.du,
+                                (wq * (a1 * eps * s + gamma * c)) @ self.dw,
+                                (wq * (a1 * eps * gamma - gamma * (1.0 + eps))) @ self.p
+                                + (wq * (a1 * self.a2 * kappa)) @ self.dp])
+
+    def correction(self, q) -> np.ndarray:
+        """What the standalone solver adds to its ``-Kbar q``: ``-dU/dq + Kbar q``."""
+        return self.forces(q) + self.stiffness @ q
+
+
+class _LoadsPlus:
+    """The model's FeedbackLoads with the exact-strain correction added to the generalized forces."""
+
+    def __init__(self, loads, strains: ExactStrains):
+        self._loads, self._strains = loads, strains
+
+    def __getattr__(self, name):
+        return getattr(self._loads, name)
+
+    def loads(self, t, zeta, zeta_dot):
+        out = self._loads.loads(t, zeta, zeta_dot)
+        out[3:] += self._strains.correction(zeta[3:])
+        return out
+
+
+def _reduced(scenario, basis=None, exact_strains: bool = False):
+    """The standalone solver on ``scenario``, optionally with another basis and with :class:`ExactStrains`."""
     from exu_floatbeam.body import make_body
     from exu_floatbeam.galerkin import GalerkinModel, output_times, solution_from_states
 
-    if basis is None:
+    if basis is None and not exact_strains:
         return fb.simulate(scenario)
+    basis = basis if basis is not None else fb.modal_basis(scenario.beam, scenario.n)
     scenario = dataclasses.replace(scenario, n=basis.n)
     model = GalerkinModel(scenario, make_body(scenario.beam, basis.n, basis=basis))
+    if exact_strains:
+        model.loads = _LoadsPlus(model.loads, ExactStrains(model.body))
     t = output_times(scenario)
     return solution_from_states(model, t, model.integrate(model.initial_state(), t), 0.0)
 
@@ -310,7 +372,7 @@ def nonlinear(fast: bool = False) -> list:
     base = fbc.STARTS[0]
     # (curvature, (normal offset, angle), head offset along the path, n values)
     cases = ([(0.1, base, 0.0, (2,))] if fast else
-             [(0.1, base, 0.0, (2, 4)), (0.05, base, 0.0, (4,)), (0.025, base, 0.0, (2, 4, 8)),
+             [(0.1, base, 0.0, (2, 4, 8)), (0.05, base, 0.0, (4,)), (0.025, base, 0.0, (2, 4, 8)),
               (0.1, tuple(0.5 * v for v in base), 0.0, (4,)), (0.1, tuple(2.0 * v for v in base), 0.0, (4,)),
               (0.025, base, 0.05, (4,)), (0.025, base, -0.05, (4,))])
     rows = []
@@ -321,11 +383,13 @@ def nonlinear(fast: bool = False) -> list:
         for n in ns:
             sc_n = dataclasses.replace(sc, n=n)
             free = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n), ref), settled)
-            trial = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n, HeadAttachmentBasis(beam, n)), ref), settled)
+            trial_basis = HeadAttachmentBasis(beam, n)
+            trial = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n, trial_basis), ref), settled)
+            exact = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n, trial_basis, exact_strains=True), ref), settled)
             rows.append({"curvature": curvature, "start": start, "along": along, "n": n, "free_free": free,
-                         "trial": trial})
+                         "trial": trial, "exact": exact})
             print(f"curvature {curvature:g}, start {start}, along {along:g}, n = {n}: free-free {free['all']:.2e}, "
-                  f"trial {trial['all']:.2e}", flush=True)
+                  f"trial {trial['all']:.2e}, trial + exact strains {exact['all']:.2e}", flush=True)
     return rows
 
 
@@ -337,10 +401,13 @@ def nonlinear_markdown(rows: list) -> str:
              "free-free: the package's model with n modes per field; trial: HeadAttachmentBasis, n modes + 2 "
              "shapes per field. along: the head's initial offset along the path (> 0 ahead of the target, so "
              "that the head PD first pushes the body: compression; < 0 behind it: tension).", "",
-             "| curvature | start (offset, angle) | along | n | free-free | trial |", "|---|---|---|---|---|---|"]
+             "trial + exact strains: the same with the elastic forces from the Reissner strains (ExactStrains) "
+             "instead of Kbar q.", "",
+             "| curvature | start (offset, angle) | along | n | free-free | trial | trial + exact strains |",
+             "|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['curvature']:g} | {r['start'][0]:g}, {r['start'][1]:g} | {r['along']:g} | {r['n']} | "
-                     f"{r['free_free']['all']:.2e} | {r['trial']['all']:.2e} |")
+                     f"{r['free_free']['all']:.2e} | {r['trial']['all']:.2e} | {r['exact']['all']:.2e} |")
     return "\n".join(lines) + "\n"
 
 
