@@ -219,7 +219,7 @@ def dominant_error(model, y0, t_eval) -> None:
             counts[np.argmax(np.abs(K.T @ self.E5 / scale))] += 1
             return super()._estimate_error_norm(K, h, scale)
 
-    sc, n, nc = model.scenario, model.n, model.n_coordinates
+    sc, n = model.scenario, model.n
     solve_ivp(model.rhs, (t_eval[0], t_eval[-1]), y0, method=Recording, rtol=sc.rtol, atol=sc.atol)
     names = ["d1", "d2", "theta"] + [f"{f}{j + 1}" for f in "abc" for j in range(n)]
     names += [name + "_dot" for name in names]
@@ -247,7 +247,7 @@ class _Modulated:
         self.model, self.nc, self.m = model, model.n_coordinates, 3 * n
 
     def state(self, t, z):
-        nc, m, om = self.nc, self.m, self.omega
+        m, om = self.m, self.omega
         c, s = np.cos(om * t), np.sin(om * t)
         z1, z2 = z[3:3 + m], z[3 + m:3 + 2 * m]
         return np.concatenate([z[:3], self.phi @ ((c * z1 + s * z2) / om), z[3 + 2 * m:], self.phi @ (c * z2 - s * z1)])
