@@ -41,7 +41,7 @@ def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "st
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     head, angle = scenario.initial_placement()
-    items = add_float_beam(mbs, scenario.beam, fb.modal_basis(scenario.beam, scenario.n), position=head, angle=angle)
+    items = add_float_beam(mbs, scenario.beam, fb.modal_basis(scenario.beam, scenario.n_modes), position=head, angle=angle)
     if loads:
         gains = scenario.gains if shape else dataclasses.replace(scenario.gains, shape_gain=0.0)
         add_path_following(mbs, items, scenario.substrate, gains, scenario.speed,
@@ -59,7 +59,7 @@ def main(argv=None) -> None:
     parser.add_argument("--step", type=float, default=0.02, help="fixed RK67 step of the overhead comparison")
     args = parser.parse_args(argv)
     exu.config.outputDirectory = tempfile.mkdtemp(prefix="bench_exudyn_")
-    sc = fb.paper_scenario(mode="dynamic", n=args.n)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=args.n)
 
     start = time.perf_counter()
     fb.simulate(sc, "galerkin")
@@ -73,7 +73,7 @@ def main(argv=None) -> None:
         took = time.perf_counter() - start
         agree = agreement(reference, sol)
         label = " (the engine's default)" if (cp, hl, solver) == DEFAULT else ""
-        print(f"Exudyn engine{label}, {solver} tol {sc.rtol:g}, {sol.info['head_loads']} head loads, closest points per "
+        print(f"Exudyn engine{label}, {solver} tol {sc.rtol:g}, {sol.info.details['head_loads']} head loads, closest points per "
               f"{cp}: {took:.2f} s (goal < 5 s: {'met' if took < 5 else 'NOT met'}; {took / t_galerkin:.2f} x the "
               f"standalone solver); vs reference: head {agree.head:.1e}, theta {agree.theta:.1e}, "
               f"modal {agree.modal_absolute:.1e} absolute", flush=True)

@@ -32,7 +32,7 @@ def main(argv=None) -> None:
         times, evals = [], None
         for _ in range(args.repeat):
             start = time.perf_counter()
-            sol = simulate(paper_scenario(mode=mode, n=n))
+            sol = simulate(paper_scenario(deformation=mode, n_modes=n))
             times.append(time.perf_counter() - start)
             evals = sol.info.get("n_rhs")
         med = statistics.median(times)

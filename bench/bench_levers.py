@@ -32,9 +32,9 @@ import numpy as np
 
 import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
-from exu_floatbeam.control import target_state
+from exu_floatbeam.model.control import target_state
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, integrate, simulate, simulation_settings
-from exu_floatbeam.galerkin import output_times
+
 from exu_floatbeam.substrate import Curve
 
 
@@ -65,13 +65,13 @@ def _beam_system(sc):
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     head, angle = sc.initial_placement()
-    items = add_float_beam(mbs, sc.beam, fb.modal_basis(sc.beam, sc.n), position=head, angle=angle)
+    items = add_float_beam(mbs, sc.beam, fb.modal_basis(sc.beam, sc.n_modes), position=head, angle=angle)
     return SC, mbs, items
 
 
 def empty_user_function(t_end=500.0, repeat=3) -> None:
-    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=t_end)
-    zeros = np.zeros(6 + 3 * sc.n)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=t_end)
+    zeros = np.zeros(6 + 3 * sc.n_modes)
     times = {}
     for name, uf in (("none", None), ("empty", lambda mbs, t, i, q, q_t: zeros),
                      ("asarray", lambda mbs, t, i, q, q_t: (np.asarray(q), zeros)[1])):
@@ -91,7 +91,7 @@ def empty_user_function(t_end=500.0, repeat=3) -> None:
 
 
 def evaluations(t_end=100.0) -> None:
-    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=t_end)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=t_end)
     for solver, tol in (("DOPRI5", 1e-6), ("DOPRI5", 1e-8), ("DOPRI5", 1e-10), ("ODE23", 1e-8)):
         SC, mbs, items = _beam_system(sc)
         following = add_path_following(mbs, items, sc.substrate, sc.gains, sc.speed)
@@ -104,12 +104,12 @@ def evaluations(t_end=100.0) -> None:
 
         following.feedback.shape_loads = counted
         mbs.Assemble()
-        integrate(mbs, items, output_times(sc), tolerance=tol, max_step=0.5, solver=solver)
+        integrate(mbs, items, sc.output_times(), tolerance=tol, max_step=0.5, solver=solver)
         print(f"{solver} tol {tol:g}, t in [0, {t_end:g}]: {count[0]} shape-feedback evaluations", flush=True)
 
 
 def ode23_accuracy(t_end=100.0) -> None:
-    kw = dict(mode="dynamic", n=1, t_end=t_end, initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
+    kw = dict(deformation="dynamic", n_modes=1, t_end=t_end, initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
     reference = fb.simulate(fb.paper_scenario(rtol=1e-10, atol=1e-12, **kw), "galerkin")
     sc = fb.paper_scenario(**kw)
     for solver in ("DOPRI5", "ODE23"):
@@ -189,9 +189,9 @@ def integrators(t_end=50.0) -> None:
 
     from exu_floatbeam.galerkin import GalerkinModel
 
-    sc = fb.paper_scenario(mode="dynamic", n=4, t_end=t_end)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=4, t_end=t_end)
     model = GalerkinModel(sc)
-    y0, t_eval, nc = model.initial_state(), output_times(sc), model.n_coordinates
+    y0, t_eval, nc = model.initial_state(), sc.output_times(), model.n_coordinates
     ref = solve_ivp(model.rhs, (0.0, t_end), y0, method="DOP853", t_eval=t_eval, rtol=1e-12, atol=1e-14).y.T
     for method in ("DOP853", "RK45", "RK23", "LSODA"):
         model.n_rhs = 0

@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 import exudyn as exu  # noqa: E402
 
 import exu_floatbeam as fb  # noqa: E402
-from exu_floatbeam.control import tracking_errors  # noqa: E402
+from exu_floatbeam.model.control import tracking_errors  # noqa: E402
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following  # noqa: E402
 
 SUBSTRATES = {"arch": fb.PaperPath(), "arc": fb.CircularArc(center=(8.0, 7.0), radius=2.0, start_angle=np.pi,

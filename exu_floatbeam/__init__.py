@@ -2,24 +2,40 @@
 
 Public API: parameters (:class:`BeamParameters`, :class:`ControlGains`,
 :class:`Scenario`, :func:`paper_scenario`), the modal basis
-(:func:`modal_basis`, :func:`bending_frequencies`, :func:`axial_frequencies`),
-substrate curves (:mod:`exu_floatbeam.substrate`), :func:`simulate` and
-:class:`Solution`. The Exudyn plug-in lives in :mod:`exu_floatbeam.exudyn_model`.
+(:func:`modal_basis`, :func:`bending_frequencies`, :func:`axial_frequencies`,
+the FE checks :func:`fe_bending_frequencies`, :func:`fe_axial_frequencies`),
+substrate curves (:mod:`exu_floatbeam.substrate`), :func:`simulate`,
+:class:`Solution` and :func:`agreement`. The discrete model is in
+:mod:`exu_floatbeam.model`, the Exudyn plug-in in :mod:`exu_floatbeam.exudyn_model`.
 """
 
-from .errors import CurveError, FloatBeamError, ParameterError, SolverError
-from .modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
-from .parameters import BeamParameters, ControlGains, Scenario, paper_beam, paper_scenario
-from .results import Solution
+__version__ = "0.2.0"
+
+from .analysis import Agreement, agreement
+from .errors import (
+                     CurveError,
+                     FloatBeamError,
+                     OutputError,
+                     ParameterError,
+                     ParameterTypeError,
+                     SolutionFileError,
+                     SolverError,
+)
+from .model.basis import Basis, FieldLayout
+from .model.fe import fe_axial_frequencies, fe_bending_frequencies
+from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
+from .parameters import BeamParameters, ControlGains, paper_beam
+from .results import RunInfo, Solution
+from .scenario import Scenario, paper_scenario
 from .simulation import ENGINES, simulate
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
 
-__version__ = "0.1.0"
-
 __all__ = [
     "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario",
-    "ModalBasis", "modal_basis", "bending_frequencies", "axial_frequencies", "euler_bernoulli_roots",
+    "Basis", "FieldLayout", "ModalBasis", "modal_basis", "bending_frequencies", "axial_frequencies",
+    "euler_bernoulli_roots", "fe_bending_frequencies", "fe_axial_frequencies",
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
-    "Solution", "simulate", "ENGINES",
-    "FloatBeamError", "ParameterError", "CurveError", "SolverError",
+    "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
+    "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
+    "OutputError",
 ]

@@ -34,7 +34,20 @@ class PeakErrors:
 
 
 def peak_errors(solution: Solution, t_split: float, t_settle: float = 50.0) -> PeakErrors:
-    """Peaks of ``solution.tracking_error`` before/after ``t_split`` (see :class:`PeakErrors`)."""
+    """Peaks of ``solution.tracking_error`` before/after ``t_split`` (see :class:`PeakErrors`).
+
+    Parameters
+    ----------
+    solution : Solution
+    t_split : float
+        Within ``(t[0], t[-1]]``.
+    t_settle : float
+        Start of the settled window before ``t_split``.
+
+    Returns
+    -------
+    PeakErrors
+    """
     t = solution.t
     if not t[0] < t_split <= t[-1]:
         raise ParameterError(f"t_split must lie in ({t[0]}, {t[-1]}], got {t_split!r}")
@@ -76,13 +89,26 @@ class ShapeAdaptation:
 
 
 def shape_adaptation(solution: Solution, t: float, n_points: int = 201) -> ShapeAdaptation:
-    """Curvature and gap of the deformed and undeformed axis against the substrate at ``t``."""
+    """Curvature and gap of the deformed and undeformed axis against the substrate at ``t``.
+
+    Parameters
+    ----------
+    solution : Solution
+    t : float
+        Within the solution's time range.
+    n_points : int
+        Equally spaced X1 values on [0, 1].
+
+    Returns
+    -------
+    ShapeAdaptation
+    """
     body = solution.body
     basis = body.basis
     sub = solution.scenario.substrate
     zeta = solution.state_at(t)
-    n = body.n
-    a, b = zeta[3:3 + n], zeta[3 + n:3 + 2 * n]
+    q = zeta[3:]
+    a, b = q[body.layout.u], q[body.layout.w]
     x1 = np.linspace(0.0, 1.0, n_points)
     # deformed axis in the body frame: (X1 - 1 + u, w); curvature of a plane curve
     dx, dy = 1.0 + basis.u(x1, 1) @ a, basis.w(x1, 1) @ b
@@ -131,11 +157,34 @@ class Agreement:
     modal_absolute: float
 
     def within(self, head: float = 1e-6, theta: float = 1e-6, modal: float = 1e-5) -> bool:
+        """True when every difference is within its bound.
+
+        Parameters
+        ----------
+        head, theta, modal : float
+            Bounds of :attr:`head`, :attr:`theta` and :attr:`modal`.
+
+        Returns
+        -------
+        bool
+        """
         return self.head <= head and self.theta <= theta and self.modal <= modal
 
 
 def agreement(a: Solution, b: Solution, modal_floor: float = 1e-12) -> Agreement:
-    """Compare two solutions (see :class:`Agreement`); they must share their output times."""
+    """Compare two solutions (see :class:`Agreement`); they must share their output times.
+
+    Parameters
+    ----------
+    a, b : Solution
+        ``a`` is the reference (its peaks scale the modal differences).
+    modal_floor : float
+        Peaks below this are compared absolutely.
+
+    Returns
+    -------
+    Agreement
+    """
     if a.t.shape != b.t.shape or np.max(np.abs(a.t - b.t)) > 1e-9:
         raise ParameterError("the two solutions must have the same output times")
     if a.modal.shape != b.modal.shape:

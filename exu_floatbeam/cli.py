@@ -1,4 +1,4 @@
-"""Command line: ``exu-floatbeam paper [--mode quasi_static|dynamic] [--n N] [--engine galerkin|exudyn|both] [--out DIR]``."""
+"""The command line: ``exu-floatbeam paper`` reproduces the paper's simulation (Figs. 1 and 2)."""
 
 from __future__ import annotations
 
@@ -7,19 +7,36 @@ import sys
 import time
 
 from .errors import FloatBeamError, ParameterError
-from .parameters import MODES, paper_scenario
+
+DESCRIPTION = """Floating Timoshenko beam (slender snake robot) for the Exudyn multibody library.
+
+  exu-floatbeam paper [--deformation quasi_static|dynamic] [--n-modes N]
+                      [--engine galerkin|exudyn|both] [--out DIR]
+"""
 
 
 class ProgressPrinter:
-    """Prints ``t`` progress to stderr once a run has taken more than ``delay`` seconds."""
+    """Prints ``t`` progress to stderr once a run has taken more than ``delay`` seconds; remembers the last ``t``.
+
+    Parameters
+    ----------
+    t_end : float
+        The run's end time.
+    delay : float
+        Seconds of silence before the first line.
+    stream : file, optional
+        Default ``sys.stderr``.
+    """
 
     def __init__(self, t_end: float, *, delay: float = 2.0, stream=None):
         self.t_end, self.delay = t_end, delay
         self.stream = sys.stderr if stream is None else stream
         self.start = time.perf_counter()
         self.next_fraction = 0.1
+        self.t = 0.0
 
     def __call__(self, t: float) -> None:
+        self.t = max(self.t, t)
         fraction = t / self.t_end
         if fraction < self.next_fraction:
             return
@@ -34,19 +51,32 @@ def _positive_int(text: str) -> int:
     try:
         value = int(text)
     except ValueError as err:
-        raise argparse.ArgumentTypeError(f"--n must be an integer >= 1, got {text!r}") from err
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}") from err
     if value < 1:
-        raise argparse.ArgumentTypeError(f"--n must be an integer >= 1, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
     return value
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="exu-floatbeam", description=__doc__)
+    """The argument parser of ``exu-floatbeam``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
+    from . import __version__
+    from .model.deformation import Deformation
+
+    parser = argparse.ArgumentParser(prog="exu-floatbeam", description=DESCRIPTION,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"exu-floatbeam {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     paper = sub.add_parser("paper", help="reproduce the paper's Sec. 5 simulation (Figs. 1 and 2)")
-    paper.add_argument("--mode", choices=MODES, default="quasi_static",
-                       help="quasi_static (the paper's Sec. 5) or dynamic (full eq. (9))")
-    paper.add_argument("--n", type=_positive_int, default=1, help="mode shapes per field (default 1)")
+    paper.add_argument("--deformation", "--mode", dest="deformation", choices=Deformation.names(),
+                       default="quasi_static",
+                       help="quasi_static (the paper's Sec. 5) or dynamic (full eq. (9)); --mode is the old name")
+    paper.add_argument("--n-modes", "--n", dest="n_modes", type=_positive_int, default=1,
+                       help="mode shapes per field (default 1); --n is the old name")
     paper.add_argument("--engine", choices=("galerkin", "exudyn", "both"), default="galerkin",
                        help="standalone solver, the Exudyn FFRF model (dynamic only), or both with a cross-check")
     paper.add_argument("--out", default="results/paper", help="output folder (default results/paper)")
@@ -54,27 +84,55 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
-    from .paper import cross_check_text, run_paper, write_paper_outputs
+    """Run the command line.
 
+    Parameters
+    ----------
+    argv : list of str, optional
+        Default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        0 on success, 2 for bad input or a failed run or write, 130 when interrupted.
+    """
+    args = build_parser().parse_args(argv)
+    import matplotlib
+    matplotlib.use("Agg")   # the command line draws into files only
+    current: dict = {}    # the running job's ProgressPrinter, for the interrupt message
     try:
-        scenario = paper_scenario(mode=args.mode, n=args.n)
-        if args.engine in ("exudyn", "both") and scenario.mode != "dynamic":
-            raise ParameterError(f"--engine {args.engine} needs --mode dynamic (the Exudyn FFRF model integrates "
-                                 f"the full dynamics), got --mode {args.mode}")
-        engines = ("galerkin", "exudyn") if args.engine == "both" else (args.engine,)
-        if args.engine == "both":  # a cross-check needs both sides well below its bounds
-            scenario = scenario.replace(rtol=min(scenario.rtol, 1e-10), atol=min(scenario.atol, 1e-12))
-        runs = []
-        for engine in engines:
-            print(f"running the paper scenario with engine {engine} ...", file=sys.stderr, flush=True)
-            # the cross-check compares the same model: exact closest points at every stage on the Exudyn side
-            options = {"closest_points": "stage"} if args.engine == "both" and engine == "exudyn" else {}
-            runs.append(run_paper(scenario, engine=engine, progress=ProgressPrinter(scenario.t_end), **options))
-        paths = write_paper_outputs(runs[0], args.out, cross_check=runs[1] if len(runs) == 2 else None)
-    except FloatBeamError as err:
+        return _paper(args, current)
+    except KeyboardInterrupt:
+        progress = current.get("progress")
+        where = f" at t = {progress.t:.6g}" if progress is not None else ""
+        print(f"exu-floatbeam: interrupted{where}", file=sys.stderr)
+        return 130
+    except (FloatBeamError, OSError) as err:
         print(f"exu-floatbeam: error: {err}", file=sys.stderr)
         return 2
+
+
+def _paper(args, current: dict) -> int:
+    from ._io import check_output_folder
+    from .paper import cross_check_text, run_paper, write_paper_outputs
+    from .scenario import paper_scenario
+
+    scenario = paper_scenario(deformation=args.deformation, n_modes=args.n_modes)
+    if args.engine in ("exudyn", "both") and not scenario.deformation.inertia:
+        raise ParameterError(f"--engine {args.engine} needs --deformation dynamic (the Exudyn FFRF model "
+                             f"integrates the full dynamics), got --deformation {args.deformation}")
+    check_output_folder(args.out)   # before the run, not after it
+    engines = ("galerkin", "exudyn") if args.engine == "both" else (args.engine,)
+    if args.engine == "both":  # a cross-check needs both sides well below its bounds
+        scenario = scenario.replace(rtol=min(scenario.rtol, 1e-10), atol=min(scenario.atol, 1e-12))
+    runs = []
+    for engine in engines:
+        print(f"running the paper scenario with engine {engine} ...", file=sys.stderr, flush=True)
+        # the cross-check compares the same model: exact closest points at every stage on the Exudyn side
+        options = {"closest_points": "stage"} if args.engine == "both" and engine == "exudyn" else {}
+        current["progress"] = ProgressPrinter(scenario.t_end)
+        runs.append(run_paper(scenario, engine=engine, progress=current["progress"], **options))
+    paths = write_paper_outputs(runs[0], args.out, cross_check=runs[1] if len(runs) == 2 else None)
     for run in runs:
         print(run.summary_text())
     if len(runs) == 2:

@@ -1,186 +1,263 @@
 """Standalone Galerkin solver of the floating Timoshenko beam (numpy/scipy).
 
-``mode="dynamic"``: the projected eq. (9) in the form derived from the
-Lagrangian (DESIGN E2, E3; see :mod:`exu_floatbeam.body`),
+``deformation="dynamic"``: the projected eq. (9) in the form derived from the
+Lagrangian (see :mod:`exu_floatbeam.model.body` and docs/model.md),
 
-    M(theta, q) zeta_ddot = Q_v(zeta, zeta_dot) - (0, 0, Kbar q) + Q_c(t, zeta, zeta_dot),
+    M(theta, q) zeta_ddot = Q_v(zeta, zeta_dot) + Q_e(q) + Q_c(t, zeta, zeta_dot),
 
-with the feedback loads Q_c of :mod:`exu_floatbeam.control`.
+with the elastic forces ``Q_e`` (``-Kbar q`` for the linear law) and the
+feedback loads ``Q_c`` of :mod:`exu_floatbeam.model.feedback`.
 
-``mode="quasi_static"`` (paper Sec. 5, DESIGN E11): the deformation rows lose
-all inertia terms, so ``q`` solves ``Kbar q = Q_c,q(t, rigid state, q)`` at every
-instant (linear in q for the paper's modal shape feedback:
-``(Kbar + K_b) q = f_b``); the rigid rows keep ``M_rr(theta, q)`` and the
-centrifugal term at that deformation and drop every ``q_dot``, ``q_ddot`` term.
+``deformation="quasi_static"`` (paper Sec. 5): the deformation rows lose all
+inertia terms, so ``q`` is the static response at every instant
+(:class:`~exu_floatbeam.model.quasi_static.QuasiStaticDeformation`); the rigid
+rows keep ``M_rr(theta, q)`` and the centrifugal term at that deformation and
+drop every ``q_dot``, ``q_ddot`` term.
+
+Each deformation variant has an adapter here (:data:`DEFORMATION_ADAPTERS`);
+the head and shape feedback variants need none.
 """
 
 from __future__ import annotations
 
 import time
-from typing import Callable
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.linalg import lu_factor, lu_solve
 
-from .body import FloatingBody, make_body, rotation
-from .control import shape_load, substrate_gap, tracking_errors
-from .loads import FeedbackLoads
-from .errors import ParameterError, SolverError
-from .parameters import Scenario
-from .results import Solution
+from ._validate import instance, integer
+from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
+from .model.body import FloatingBody
+from .model.deformation import Dynamic, QuasiStatic
+from .model.system import discrete_model
+from .results import RunInfo, Solution, package_versions
+from .scenario import Scenario
+
+EXPLICIT = ("DOP853", "RK45")
+
+
+@dataclass(frozen=True)
+class GalerkinOptions:
+    """Settings of the standalone solver beyond the scenario (``simulate(..., engine="galerkin", **options)``).
+
+    Parameters
+    ----------
+    max_evaluations_per_interval : int
+        Right-hand sides allowed while the integrator advances by one output
+        step. A healthy run takes a few hundred; many more mean the step size
+        collapsed (stiff gains with an explicit method, or tolerances beyond
+        what the motion allows), and the run stops with a SolverError that
+        names the time reached instead of crawling for minutes.
+    """
+
+    max_evaluations_per_interval: int = 50_000
+
+    def __post_init__(self):
+        integer("max_evaluations_per_interval", self.max_evaluations_per_interval, 1)
+
+
+def resolve_integrator(scenario: Scenario) -> str:
+    """The scipy method of ``scenario`` (``"auto"`` resolved; see :class:`~exu_floatbeam.Scenario`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    str
+    """
+    if scenario.integrator != "auto":
+        return scenario.integrator
+    if not scenario.deformation.inertia:
+        return "BDF"
+    return "Radau" if scenario.head_feedback.stiff else "DOP853"
+
+
+class _DynamicRows:
+    """State ``y = (zeta, zeta_dot)``; the full equations of motion."""
+
+    def __init__(self, model: GalerkinModel):
+        self.model = model
+
+    def size(self) -> int:
+        return 2 * self.model.n_coordinates
+
+    def initial_state(self, zeta, zeta_dot) -> np.ndarray:
+        return np.concatenate([zeta, zeta_dot])
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        m, nc = self.model, self.model.n_coordinates
+        zeta, zeta_dot = y[:nc], y[nc:]
+        q = zeta[3:]
+        force = m.body.quadratic_velocity(zeta[2], q, zeta_dot[2], zeta_dot[3:]) + m.loads.loads(t, zeta, zeta_dot)
+        force[3:] += m.elastic.force(q)
+        return np.concatenate([zeta_dot, m.body.accelerations(zeta[2], q, force)])
+
+    def coordinates(self, states: np.ndarray):
+        nc = self.model.n_coordinates
+        return states[:, :nc], states[:, nc:]
+
+
+class _QuasiStaticRows:
+    """State ``y = (d1, d2, theta, rates)``; the deformation is the static response (paper Sec. 5)."""
+
+    def __init__(self, model: GalerkinModel):
+        self.model = model
+
+    def size(self) -> int:
+        return 6
+
+    def initial_state(self, zeta, zeta_dot) -> np.ndarray:
+        return np.concatenate([zeta[:3], zeta_dot[:3]])
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        m = self.model
+        rigid, rigid_dot = y[:3], y[3:]
+        q = m.quasi_static.deformation(rigid)
+        mass, force = m.body.rigid_rows(rigid[2], q, rigid_dot[2])
+        # a quasi-static head variant reads and loads the frame only; the linear shape feedback loads the q-rows
+        head_force, head_torque = m.loads.head_force_torque(t, rigid, rigid_dot)
+        force[:2] += head_force
+        force[2] += head_torque
+        return np.concatenate([rigid_dot, np.linalg.solve(mass, force)])
+
+    def coordinates(self, states: np.ndarray):
+        nc = self.model.n_coordinates
+        zeta = np.column_stack([states[:, :3], self.model.quasi_static.deformations(states[:, :3])])
+        # the deformation is slaved to the rigid state and has no state velocity
+        zeta_dot = np.column_stack([states[:, 3:], np.full((len(states), nc - 3), np.nan)])
+        return zeta, zeta_dot
+
+
+DEFORMATION_ADAPTERS = {Dynamic: _DynamicRows, QuasiStatic: _QuasiStaticRows}
 
 
 class GalerkinModel:
-    """Right-hand side and helpers of one scenario (both modes).
+    """Right-hand side and helpers of one scenario (both deformation variants).
 
     Parameters
     ----------
     scenario : Scenario
     body : FloatingBody, optional
-        A body already built for ``scenario`` (its beam, n and stations).
+        A body already built for ``scenario`` (its basis and stations).
+    options : GalerkinOptions, optional
     """
 
-    def __init__(self, scenario: Scenario, body: FloatingBody | None = None):
-        if not isinstance(scenario, Scenario):
-            raise ParameterError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-        if scenario.mode == "quasi_static" and (scenario.head_feedback, scenario.shape_feedback) != ("frame", "modal"):
-            raise ParameterError(
-                "mode='quasi_static' is the paper's Sec. 5 model and supports only head_feedback='frame' with "
-                f"shape_feedback='modal', got head_feedback={scenario.head_feedback!r}, "
-                f"shape_feedback={scenario.shape_feedback!r}; use mode='dynamic' for the physical variants")
+    def __init__(self, scenario: Scenario, body: FloatingBody | None = None, options: GalerkinOptions | None = None):
+        instance("scenario", scenario, Scenario)
+        adapter = DEFORMATION_ADAPTERS.get(type(scenario.deformation))
+        if adapter is None:
+            raise ParameterError(f"the standalone solver has no adapter for deformation={scenario.deformation!r}; "
+                                 f"it supports {', '.join(c.name for c in DEFORMATION_ADAPTERS)}")
         self.scenario = scenario
-        self.integrator = scenario.integrator
-        if self.integrator == "auto":
-            if scenario.mode == "quasi_static":
-                self.integrator = "BDF"
-            else:  # the section PD acts on the tiny rotary inertia of the head section: a pole near -1e4
-                self.integrator = "Radau" if scenario.head_feedback == "section" else "DOP853"
-        self.body = body if body is not None else make_body(scenario.beam, scenario.n, n_stations=scenario.n_stations)
-        b = self.body
-        n = b.n
-        self.n = n
-        self.n_coordinates = b.n_coordinates
-        self.loads = FeedbackLoads(b, scenario.substrate, scenario.gains, scenario.speed,
-                                   head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
-                                   gap=scenario.gap)
-        # quasi-static: (Kbar + K_b) q = f_b with a constant matrix
-        k_qs = b.stiffness.copy()
-        k_qs[n:2 * n, n:2 * n] += scenario.gains.shape_gain * self.loads.w_stations.T @ self.loads.w_weighted
-        self._qs_factor = lu_factor(k_qs)
+        self.options = options or GalerkinOptions()
+        self.model = discrete_model(scenario, body)
+        self.body, self.loads, self.elastic = self.model.body, self.model.feedback, self.model.elastic
+        self.quasi_static = self.model.quasi_static
+        self.n_coordinates = self.body.n_coordinates
+        self.integrator = resolve_integrator(scenario)
+        self.rows = adapter(self)
         self.n_rhs = 0
         self._progress: Callable[[float], None] | None = None
-
-    def control_loads(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
-        """Generalized feedback forces ``Q_c`` (head plus shape feedback), shape (3+3n,)."""
-        return self.loads.loads(t, zeta, zeta_dot)
-
-    def static_load(self, rigid: np.ndarray) -> np.ndarray:
-        """Right-hand side ``f_b`` of the quasi-static problem ``(Kbar + K_b) q = f`` at frame ``rigid``, shape (3n,)."""
-        n = self.n
-        rhs = np.zeros(3 * n)
-        if self.scenario.gains.shape_gain != 0.0:
-            zeta = np.concatenate([rigid, np.zeros(3 * n)])
-            load = self.loads.modal_shape_load(zeta, np.zeros(len(self.body.stations)))
-            rhs[n:2 * n] = self.loads.w_weighted.T @ load
-        return rhs
-
-    def static_deformation(self, t: float, rigid: np.ndarray) -> np.ndarray:
-        """Quasi-static modal amplitudes q for frame coordinates ``rigid = (d1, d2, theta)``, shape (3n,).
-
-        ``t`` is unused (the paper's feedback (10c) does not depend on time); it keeps the signature of a state map.
-        """
-        return lu_solve(self._qs_factor, self.static_load(rigid))
-
-    def static_deformations(self, rigid: np.ndarray) -> np.ndarray:
-        """:meth:`static_deformation` for many frame states at once: rigid (T, 3) -> q (T, 3n)."""
-        n, loads = self.n, self.loads
-        rigid = np.asarray(rigid, dtype=float)
-        rhs = np.zeros((len(rigid), 3 * n))
-        if self.scenario.gains.shape_gain != 0.0:
-            e1 = np.column_stack([np.cos(rigid[:, 2]), np.sin(rigid[:, 2])])
-            e2 = np.column_stack([-e1[:, 1], e1[:, 0]])
-            points = rigid[:, None, :2] + loads.p_local[None, :, None] * e1[:, None, :]      # (T, N, 2)
-            normals = np.broadcast_to(e2[:, None, :], points.shape)
-            gap = substrate_gap(self.scenario.substrate, points.reshape(-1, 2), normals.reshape(-1, 2))
-            load = shape_load(self.scenario.gains, gap.reshape(points.shape[:2]), 0.0, loads.gap[1])
-            rhs[:, n:2 * n] = load @ loads.w_weighted
-        return lu_solve(self._qs_factor, rhs.T).T
+        self._budget = _Budget(self)
 
     # -------------------------------------------------------------------- rhs
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        """First-order right-hand side for ``solve_ivp`` (raises SolverError on non-finite values)."""
-        y_dot = self._rhs(t, y)   # a non-finite y comes back as y_dot = y
-        if not np.isfinite(y_dot).all():
-            raise SolverError(f"the state or its rate became non-finite at t = {t:.6g} "
-                              f"(of {self.scenario.t_end:.6g}); the motion diverged")
-        return y_dot
+        """First-order right-hand side for ``solve_ivp``.
 
-    def _rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        Parameters
+        ----------
+        t : float
+        y : ndarray, shape (n_state,)
+
+        Returns
+        -------
+        ndarray, shape (n_state,)
+
+        Raises
+        ------
+        SolverError
+            On non-finite values, or when the evaluation budget of an output interval is spent.
+        """
         self.n_rhs += 1
         if not np.isfinite(y).all():
-            return y  # reported by rhs()
+            raise SolverError(f"the state became non-finite at t = {t:.6g} (of {self.scenario.t_end:.6g}); "
+                              f"the motion diverged")
+        self._budget.count(t)
         if self._progress is not None:
             self._progress(t)
-        nc = self.n_coordinates
-        b = self.body
-        if self.scenario.mode == "dynamic":
-            zeta, zeta_dot = y[:nc], y[nc:]
-            q = zeta[3:]
-            force = (b.quadratic_velocity(zeta[2], q, zeta_dot[2], zeta_dot[3:])
-                     + self.loads.loads(t, zeta, zeta_dot))
-            force[3:] -= b.stiffness @ q
-            acc = b.accelerations(zeta[2], q, force)
-            return np.concatenate([zeta_dot, acc])
-        rigid, rigid_dot = y[:3], y[3:]
-        q = self.static_deformation(t, rigid)
-        mass, force = b.rigid_rows(rigid[2], q, rigid_dot[2])
-        # quasi-static supports the paper's variants only: the head force acts at d, the torque on theta,
-        # and the modal shape feedback acts on the b-rows, not on the rigid rows
-        head_force, head_torque = self.loads.head_force_torque(t, rigid, rigid_dot)
-        force[:2] += head_force
-        force[2] += head_torque
-        return np.concatenate([rigid_dot, np.linalg.solve(mass, force)])
+        y_dot = self.rows.rhs(t, y)
+        if not np.isfinite(y_dot).all():
+            raise SolverError(f"the state's rate became non-finite at t = {t:.6g} (of {self.scenario.t_end:.6g}); "
+                              f"the motion diverged")
+        return y_dot
 
     # --------------------------------------------------------------- helpers
     def initial_state(self) -> np.ndarray:
-        """At rest and undeformed, head at eta(0) plus the offsets, theta = theta_eta(0) + offset."""
-        sc = self.scenario
-        head, angle = sc.initial_placement()
-        rigid = np.array([head[0], head[1], angle])
-        if sc.mode == "dynamic":
-            return np.concatenate([rigid, np.zeros(3 * self.n), np.zeros(self.n_coordinates)])
-        return np.concatenate([rigid, np.zeros(3)])
+        """At rest and undeformed, head at eta(0) plus the offsets, theta = theta_eta(0) + offset.
 
-    def coordinates(self, t: float, y: np.ndarray):
-        """``(zeta, zeta_dot)`` of a state; quasi-static modal velocities are NaN."""
-        nc = self.n_coordinates
-        if self.scenario.mode == "dynamic":
-            return y[:nc], y[nc:]
-        q = self.static_deformation(t, y[:3])
-        return np.concatenate([y[:3], q]), np.concatenate([y[3:], np.full(3 * self.n, np.nan)])
+        Returns
+        -------
+        ndarray, shape (n_state,)
+        """
+        return self.rows.initial_state(*self.model.initial_coordinates())
+
+    def coordinates(self, states: np.ndarray):
+        """``(zeta, zeta_dot)`` of integrator states; quasi-static modal velocities are NaN.
+
+        Parameters
+        ----------
+        states : ndarray, shape (T, n_state)
+
+        Returns
+        -------
+        zeta, zeta_dot : ndarray, shape (T, 3 + m)
+        """
+        return self.rows.coordinates(np.atleast_2d(states))
 
     def energy(self, y: np.ndarray) -> float:
-        """Kinetic plus strain energy of a dynamic state."""
+        """Kinetic plus strain energy of a dynamic state.
+
+        Parameters
+        ----------
+        y : ndarray, shape (2 (3 + m),)
+
+        Returns
+        -------
+        float
+        """
         nc = self.n_coordinates
         zeta, zeta_dot = y[:nc], y[nc:]
-        return self.body.kinetic_energy(zeta, zeta_dot) + self.body.strain_energy(zeta[3:])
+        return self.body.kinetic_energy(zeta, zeta_dot) + self.elastic.energy(zeta[3:])
 
     def integrate(self, y0: np.ndarray, t_eval: np.ndarray, *, progress: Callable[[float], None] | None = None):
         """Integrate from ``t_eval[0]`` through ``t_eval``, split at the substrate's breakpoints.
 
+        Parameters
+        ----------
+        y0 : ndarray, shape (n_state,)
+        t_eval : ndarray, shape (T,)
+            Increasing output times.
+        progress : callable, optional
+            ``progress(t)`` at every right-hand side.
+
         Returns
         -------
-        ndarray, shape (len(t_eval), len(y0))
+        ndarray, shape (T, n_state)
         """
         sc = self.scenario
+        t_eval = np.asarray(t_eval, dtype=float)
         t0, t1 = float(t_eval[0]), float(t_eval[-1])
-        cuts = sorted(bp / sc.speed for bp in sc.substrate.breakpoints if t0 < bp / sc.speed < t1)
+        cuts = [tb for tb in sc.breakpoint_times() if t0 < tb < t1]
         edges = [t0, *cuts, t1]
         out = np.empty((len(t_eval), len(y0)))
         out[0] = y0
         y = np.asarray(y0, dtype=float)
         self._progress = progress
+        self._budget.start(t0)
         try:
             for lo, hi in zip(edges[:-1], edges[1:]):
                 inside = (t_eval > lo) & (t_eval <= hi)
@@ -192,9 +269,6 @@ class GalerkinModel:
                 if sol.status != 0:
                     reached = sol.t[-1] if sol.t.size else lo
                     raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
-                if not np.all(np.isfinite(sol.y)):
-                    bad = sol.t[np.argmax(~np.all(np.isfinite(sol.y), axis=0))]
-                    raise SolverError(f"the state became non-finite at t = {bad:.6g} (of {t1:.6g})")
                 out[inside] = sol.y.T[:np.count_nonzero(inside)]
                 y = sol.y[:, -1]
         finally:
@@ -202,16 +276,38 @@ class GalerkinModel:
         return out
 
 
-def output_times(scenario: Scenario) -> np.ndarray:
-    """Output grid ``0, dt, 2 dt, ..., t_end`` (t_end always included)."""
-    n = int(np.floor(scenario.t_end / scenario.output_step + 1e-9))
-    t = np.arange(n + 1) * scenario.output_step
-    if t[-1] < scenario.t_end - 1e-12:
-        t = np.append(t, scenario.t_end)
-    return t
+class _Budget:
+    """Counts right-hand sides while the integrator advances by one output step; raises when they run out."""
+
+    def __init__(self, model: GalerkinModel):
+        self.model = model
+        self.limit = model.options.max_evaluations_per_interval
+        self.step = model.scenario.output_step
+        self.start(0.0)
+
+    def start(self, t0: float) -> None:
+        self.mark, self.since, self.t_max = t0 + self.step, 0, t0
+
+    def count(self, t: float) -> None:
+        self.t_max = max(self.t_max, t)
+        if self.t_max >= self.mark:
+            self.mark, self.since = self.t_max + self.step, 0
+        self.since += 1
+        if self.since > self.limit:
+            raise SolverError(self._message())
+
+    def _message(self) -> str:
+        m = self.model
+        hint = (f"; the system is stiff for the explicit {m.integrator}: use an implicit integrator "
+                f"(Scenario(integrator='Radau') or 'BDF'), or smaller gains" if m.integrator in EXPLICIT else
+                "; the step size collapsed (tolerances too tight for the motion, or the motion diverges)")
+        return (f"{m.integrator} took more than {self.limit} right-hand sides to advance by one output step "
+                f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}; "
+                f"the budget is GalerkinOptions.max_evaluations_per_interval")
 
 
-def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None) -> Solution:
+def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
+             options: GalerkinOptions | None = None) -> Solution:
     """Run ``scenario`` with the standalone solver.
 
     Parameters
@@ -219,31 +315,28 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     scenario : Scenario
     progress : callable, optional
         Called as ``progress(t)`` with the integrator's current time.
+    options : GalerkinOptions, optional
 
     Returns
     -------
     Solution
     """
-    model = GalerkinModel(scenario)
-    t_eval = output_times(scenario)
+    model = GalerkinModel(scenario, options=options)
+    t_eval = scenario.output_times()
     start = time.perf_counter()
     states = model.integrate(model.initial_state(), t_eval, progress=progress)
     wall = time.perf_counter() - start
-    return solution_from_states(model, t_eval, states, wall)
+    zeta, zeta_dot = model.coordinates(states)
+    info = RunInfo(engine="galerkin", deformation=scenario.deformation.name, method=model.integrator,
+                   rtol=scenario.rtol, atol=scenario.atol, wall_time=wall, versions=package_versions(),
+                   details={"n_rhs": model.n_rhs})
+    return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info)
 
 
-def solution_from_states(model: GalerkinModel, t_eval: np.ndarray, states: np.ndarray, wall_time: float) -> Solution:
-    """Assemble a :class:`Solution` from integrator states."""
-    sc = model.scenario
-    nc = model.n_coordinates
-    if sc.mode == "dynamic":
-        zeta, zeta_dot = states[:, :nc], states[:, nc:]
-    else:  # the deformation is slaved to the rigid state and has no state velocity
-        zeta = np.column_stack([states[:, :3], model.static_deformations(states[:, :3])])
-        zeta_dot = np.column_stack([states[:, 3:], np.full((len(states), nc - 3), np.nan)])
-    head_section = np.array([z[:2] + rotation(z[2]) @ (model.loads.head_shape @ z[3:]) for z in zeta])
-    s = sc.speed * t_eval
-    return Solution(t=t_eval, s=s, head=zeta[:, :2], theta=zeta[:, 2],
-                    tracking_error=tracking_errors(sc.substrate, s, zeta[:, :2], zeta[:, 2]),
-                    modal=zeta[:, 3:], velocity=zeta_dot, head_section=head_section, scenario=sc,
-                    engine="galerkin", wall_time=wall_time, info={"n_rhs": model.n_rhs})
+def __getattr__(name: str):
+    if name == "output_times":   # moved to Scenario.output_times
+        import warnings
+        warnings.warn("exu_floatbeam.galerkin.output_times(scenario) is deprecated; use scenario.output_times()",
+                      FloatBeamDeprecationWarning, stacklevel=2)
+        return Scenario.output_times
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

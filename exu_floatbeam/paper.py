@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
+from ._io import atomic_write_bytes, check_output_folder
 from .analysis import PeakErrors, ShapeAdaptation, agreement, peak_errors, shape_adaptation
-from .parameters import Scenario, paper_scenario
-from .results import Solution, atomic_write_bytes
+from .results import Solution
+from .scenario import Scenario, paper_scenario
 from .simulation import simulate
 
 SNAPSHOT_TIMES = (0.0, 200.0, 320.0, 500.0)
@@ -27,11 +28,16 @@ class PaperRun:
     wall_time: float
 
     def summary(self) -> dict:
-        """JSON-serializable summary (errors, shape adaptation, run time)."""
+        """JSON-serializable summary (errors, shape adaptation, run time).
+
+        Returns
+        -------
+        dict
+        """
         sc = self.solution.scenario
         p, s = self.peaks, self.shape
         return {
-            "engine": self.solution.engine, "mode": sc.mode, "n": sc.n, "speed": sc.speed, "t_end": sc.t_end,
+            "engine": self.solution.engine, "deformation": sc.deformation.name, "n_modes": sc.n_modes, "speed": sc.speed, "t_end": sc.t_end,
             "change_of_curvature_time": p.t_split,
             "peak_error_before": {"e1": p.before[0], "e2": p.before[1], "angle": p.before[2]},
             "peak_error_before_after_start_transient": {
@@ -44,10 +50,16 @@ class PaperRun:
         }
 
     def summary_text(self) -> str:
+        """The summary as printed lines.
+
+        Returns
+        -------
+        str
+        """
         d = self.summary()
         p, s = self.peaks, self.shape
         lines = [
-            f"paper scenario: engine {d['engine']}, mode {d['mode']}, n = {d['n']}, speed = {d['speed']:g}, "
+            f"paper scenario: engine {d['engine']}, {d['deformation']}, n = {d['n_modes']}, speed = {d['speed']:g}, "
             f"t in [0, {d['t_end']:g}]",
             f"change of curvature at t = {p.t_split:.2f}",
             "peak |tracking error|          e1          e2       angle",
@@ -66,13 +78,25 @@ def run_paper(scenario: Scenario | None = None, *, engine: str = "galerkin",
               progress: Callable[[float], None] | None = None, **options) -> PaperRun:
     """Simulate the paper scenario (or a variant of it) and evaluate Fig. 1/2 quantities.
 
-    ``options`` go to :func:`exu_floatbeam.simulate` (engine settings of ``engine="exudyn"``).
+    Parameters
+    ----------
+    scenario : Scenario, optional
+        Default :func:`~exu_floatbeam.paper_scenario`.
+    engine : {"galerkin", "exudyn"}
+    progress : callable, optional
+        ``progress(t)`` as the run advances.
+    **options
+        Engine settings for :func:`exu_floatbeam.simulate`.
+
+    Returns
+    -------
+    PaperRun
     """
     sc = paper_scenario() if scenario is None else scenario
     start = time.perf_counter()
     sol = simulate(sc, engine, progress=progress, **options)
     wall = time.perf_counter() - start
-    breaks = [bp / sc.speed for bp in sc.substrate.breakpoints if 0.0 < bp / sc.speed < sc.t_end]
+    breaks = sc.breakpoint_times()
     t_split = breaks[0] if breaks else 0.5 * sc.t_end
     zoom = min(ZOOM_TIME, sc.t_end)
     return PaperRun(solution=sol, peaks=peak_errors(sol, t_split, t_settle=min(50.0, 0.5 * t_split)),
@@ -80,7 +104,16 @@ def run_paper(scenario: Scenario | None = None, *, engine: str = "galerkin",
 
 
 def cross_check_text(a: Solution, b: Solution) -> str:
-    """Maximum differences between two engines' solutions of one scenario."""
+    """Maximum differences between two engines' solutions of one scenario.
+
+    Parameters
+    ----------
+    a, b : Solution
+
+    Returns
+    -------
+    str
+    """
     agree = agreement(a, b)
     return (f"cross-check {a.engine} vs {b.engine}: max |d head| {agree.head:.3e}, max |d theta| {agree.theta:.3e}, "
             f"max |d q| / peak {agree.modal:.3e} (bounds 1e-6, 1e-6, 1e-5: "
@@ -94,6 +127,17 @@ def write_paper_outputs(run: PaperRun, out_dir, cross_check: PaperRun | None = N
     cross-check plot and the differences. Everything is rendered in memory
     first; each file is then written atomically, so a failure leaves no
     half-written file behind.
+
+    Parameters
+    ----------
+    run : PaperRun
+    out_dir : str or os.PathLike
+        Created if missing.
+    cross_check : PaperRun, optional
+
+    Returns
+    -------
+    list of pathlib.Path
     """
     from .plotting import figure_bytes, plot_cross_check, plot_snapshots, plot_tracking_errors
 
@@ -113,6 +157,5 @@ def write_paper_outputs(run: PaperRun, out_dir, cross_check: PaperRun | None = N
         contents["crosscheck.json"] = (json.dumps({"engines": [sol.engine, other.engine], **agree.__dict__,
                                                    "wall_time_s": [run.wall_time, cross_check.wall_time]},
                                                   indent=2) + "\n").encode()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_output_folder(out_dir)
     return [atomic_write_bytes(out / name, data) for name, data in contents.items()]

@@ -1,25 +1,36 @@
-"""Figures (matplotlib, Agg): the paper's Fig. 1 and Fig. 2 and engine cross-checks.
+"""Figures: the paper's Fig. 1 and Fig. 2 and engine cross-checks.
 
-The only module that imports matplotlib. Functions return the Figure; they
-never show a window and never write files (callers decide, see :mod:`paper`).
+The only module of the core that imports matplotlib; it leaves the user's
+backend alone (the command line and the tests choose Agg). Every function
+draws into the axes it is given (``axes=``) or into a new figure, and returns
+the figure; none shows a window or writes a file (callers decide, see
+:mod:`exu_floatbeam.paper`).
 """
 
 from __future__ import annotations
 
 import io
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .analysis import shape_adaptation  # noqa: E402
-from .results import Solution  # noqa: E402
+from .analysis import shape_adaptation
+from .errors import ParameterError
+from .results import Solution
 
 
 def figure_bytes(fig, dpi: int = 150) -> bytes:
-    """PNG content of ``fig`` (and close it)."""
+    """PNG content of ``fig`` (and close it).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    dpi : int
+
+    Returns
+    -------
+    bytes
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     plt.close(fig)
@@ -27,13 +38,34 @@ def figure_bytes(fig, dpi: int = 150) -> bytes:
 
 
 def _curvature_change_time(solution: Solution):
-    sub, v = solution.scenario.substrate, solution.scenario.speed
-    return [bp / v for bp in sub.breakpoints if solution.t[0] < bp / v < solution.t[-1]]
+    return [tb for tb in solution.scenario.breakpoint_times() if solution.t[0] < tb < solution.t[-1]]
 
 
-def plot_tracking_errors(solution: Solution):
-    """Fig. 1: (a) ``(eta(s_t) - p(1,t)) . e_i`` (solid i = 1, dashed i = 2), (b) ``theta_eta(s_t) - theta(t)``."""
-    fig, (ax_a, ax_b) = plt.subplots(2, 1, figsize=(7.0, 5.5), sharex=True)
+def _axes(axes, count: int, **figure):
+    """``axes`` (a sequence of ``count`` Axes) and their figure, or a new figure with ``count`` rows."""
+    if axes is None:
+        fig, created = plt.subplots(count, 1, **figure)
+        return fig, list(np.atleast_1d(created))
+    axes = list(np.atleast_1d(axes))
+    if len(axes) != count:
+        raise ParameterError(f"axes must be {count} matplotlib Axes, got {len(axes)}")
+    return axes[0].figure, axes
+
+
+def plot_tracking_errors(solution: Solution, *, axes=None):
+    """Fig. 1: (a) ``(eta(s_t) - p(1,t)) . e_i`` (solid i = 1, dashed i = 2), (b) ``theta_eta(s_t) - theta(t)``.
+
+    Parameters
+    ----------
+    solution : Solution
+    axes : sequence of two matplotlib Axes, optional
+        Where to draw (panels a and b); a new figure if omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, (ax_a, ax_b) = _axes(axes, 2, figsize=(7.0, 5.5), sharex=True)
     e = solution.tracking_error
     ax_a.plot(solution.t, e[:, 0], "k-", lw=1.2, label=r"$(\eta(s_t)-p(1,t))\cdot e_1$")
     ax_a.plot(solution.t, e[:, 1], "k--", lw=1.2, label=r"$(\eta(s_t)-p(1,t))\cdot e_2$")
@@ -52,31 +84,41 @@ def plot_tracking_errors(solution: Solution):
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right", fontsize=8)
     sc = solution.scenario
-    fig.suptitle(f"Fig. 1 - {solution.engine}, {sc.mode}, n = {sc.n}, speed = {sc.speed:g}", fontsize=10)
-    fig.tight_layout()
+    if axes is None:
+        fig.suptitle(f"Fig. 1 - {solution.engine}, {sc.deformation}, n = {sc.n_modes}, speed = {sc.speed:g}",
+                     fontsize=10)
+        fig.tight_layout()
     return fig
 
 
 def plot_snapshots(solution: Solution, times=(0.0, 200.0, 320.0, 500.0), zoom_time: float = 310.0,
-                   magnification: float = 1.0):
+                   magnification: float = 1.0, *, axes=None):
     """Fig. 2: (a) snapshots on the substrate, (b) zoom at ``zoom_time``, (c) gap to the substrate along X1.
 
     Parameters
     ----------
+    solution : Solution
     times : sequence of float
         Snapshot times of panel (a) (those outside the solution are skipped).
     zoom_time : float
         Time of the zoom (b) and gap plot (c).
     magnification : float
         Factor applied to the elastic displacement in (b) (1: true scale).
+    axes : sequence of three matplotlib Axes, optional
+        Where to draw (panels a, b, c); a new figure if omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     sc = solution.scenario
     sub = sc.substrate
-    fig = plt.figure(figsize=(11.0, 7.5))
-    grid = fig.add_gridspec(2, 2, height_ratios=[1.15, 1.0])
-    ax_a = fig.add_subplot(grid[0, :])
-    ax_b = fig.add_subplot(grid[1, 0])
-    ax_c = fig.add_subplot(grid[1, 1])
+    if axes is None:
+        fig = plt.figure(figsize=(11.0, 7.5))
+        grid = fig.add_gridspec(2, 2, height_ratios=[1.15, 1.0])
+        ax_a, ax_b, ax_c = fig.add_subplot(grid[0, :]), fig.add_subplot(grid[1, 0]), fig.add_subplot(grid[1, 1])
+    else:
+        fig, (ax_a, ax_b, ax_c) = _axes(axes, 3)
     s = np.linspace(sub.s_start - 1.0, sub.s_end, 600)
     path = sub.position(s)
     ax_a.plot(path[:, 0], path[:, 1], color="0.55", lw=1.0, label="substrate $\\eta$")
@@ -88,7 +130,7 @@ def plot_snapshots(solution: Solution, times=(0.0, 200.0, 320.0, 500.0), zoom_ti
         line = solution.centerline(t, x1)
         ax_a.plot(line[:, 0], line[:, 1], color=c, lw=3.0, solid_capstyle="round", label=f"t = {t:g}")
         ax_a.plot(*line[-1], "o", color=c, ms=4)
-        target = sub.position(sc.speed * t)
+        target = sub.position(sc.path_parameter(t))
         ax_a.plot(*target, "x", color="k", ms=5)
     ax_a.set_aspect("equal")
     ax_a.set_xlabel("$x_1$")
@@ -127,16 +169,30 @@ def plot_snapshots(solution: Solution, times=(0.0, 200.0, 320.0, 500.0), zoom_ti
                    f"substrate {shape.substrate_curvature:.4f}", fontsize=9)
     ax_c.legend(fontsize=8)
     ax_c.grid(alpha=0.3)
-    fig.suptitle(f"Fig. 2 - {solution.engine}, {sc.mode}, n = {sc.n}", fontsize=10)
-    fig.tight_layout()
+    if axes is None:
+        fig.suptitle(f"Fig. 2 - {solution.engine}, {sc.deformation}, n = {sc.n_modes}", fontsize=10)
+        fig.tight_layout()
     return fig
 
 
-def plot_cross_check(a: Solution, b: Solution):
-    """Differences of head position, angle and modal coordinates between two solutions of one scenario."""
+def plot_cross_check(a: Solution, b: Solution, *, axes=None):
+    """Differences of head position, angle and modal coordinates between two solutions of one scenario.
+
+    Parameters
+    ----------
+    a, b : Solution
+        On the same output times.
+    axes : sequence of three matplotlib Axes, optional
+        Where to draw; a new figure if omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     if a.t.shape != b.t.shape or np.abs(a.t - b.t).max() > 1e-9:
-        raise ValueError("the two solutions must share their output times")
-    fig, axes = plt.subplots(3, 1, figsize=(7.0, 7.0), sharex=True)
+        raise ParameterError("the two solutions must share their output times")
+    created = axes is None
+    fig, axes = _axes(axes, 3, figsize=(7.0, 7.0), sharex=True)
     axes[0].semilogy(a.t, np.linalg.norm(a.head - b.head, axis=1) + 1e-300, "k-")
     axes[0].set_ylabel(r"$|\Delta$ head$|$")
     axes[1].semilogy(a.t, np.abs(a.theta - b.theta) + 1e-300, "k-")
@@ -150,6 +206,7 @@ def plot_cross_check(a: Solution, b: Solution):
     axes[2].legend(fontsize=7, ncol=3)
     for ax in axes:
         ax.grid(alpha=0.3)
-    fig.suptitle(f"{a.engine} vs {b.engine}", fontsize=10)
-    fig.tight_layout()
+    if created:
+        fig.suptitle(f"{a.engine} vs {b.engine}", fontsize=10)
+        fig.tight_layout()
     return fig

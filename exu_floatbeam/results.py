@@ -2,48 +2,138 @@
 
 Files carry ``format_version`` and the scenario as JSON; nothing is pickled.
 Writes are atomic (temporary file in the target folder, then ``os.replace``).
+Files of format 1 (before :class:`RunInfo`) are still read.
 """
 
 from __future__ import annotations
 
 import io
 import json
-import os
-import tempfile
-from dataclasses import dataclass, field
+import platform
+import warnings
+import zipfile
+from dataclasses import asdict, dataclass, field, fields
 from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
-from .errors import FloatBeamError, ParameterError
-from .parameters import Scenario
+from ._io import atomic_write_bytes
+from .errors import FloatBeamDeprecationWarning, FloatBeamError, ParameterError, SolutionFileError
+from .model.control import tracking_errors
+from .scenario import Scenario
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 _ARRAYS = ("t", "s", "head", "theta", "tracking_error", "modal", "velocity", "head_section")
 
 
-def atomic_write_bytes(path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (a reader sees the old file or the whole new one)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+def package_versions() -> dict:
+    """Versions of the packages a result depends on.
+
+    Returns
+    -------
+    dict
+        ``{"exu_floatbeam", "numpy", "scipy", "python", "exudyn" (if installed)}``.
+    """
+    import importlib.metadata as md
+
+    import scipy
+
+    from . import __version__
+    out = {"exu_floatbeam": __version__, "numpy": np.__version__, "scipy": scipy.__version__,
+           "python": platform.python_version()}
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the file the usual permissions
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+        out["exudyn"] = md.version("exudyn")
+    except md.PackageNotFoundError:
+        pass
+    return out
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """How a solution was computed.
+
+    Attributes
+    ----------
+    engine : str
+        ``"galerkin"`` or ``"exudyn"``.
+    deformation : str
+        ``"quasi_static"`` or ``"dynamic"``.
+    method : str
+        The integrator (scipy method name, or the Exudyn solver).
+    rtol, atol : float
+        Its tolerances (for Exudyn: the one tolerance it applies as both).
+    wall_time : float
+        Seconds spent integrating (NaN if unknown).
+    versions : dict
+        :func:`package_versions` at run time.
+    details : dict
+        Engine-specific counters and settings (JSON values), e.g. ``n_rhs``, ``closest_points``.
+    """
+
+    engine: str
+    deformation: str = ""
+    method: str = ""
+    rtol: float = float("nan")
+    atol: float = float("nan")
+    wall_time: float = float("nan")
+    versions: dict = field(default_factory=dict)
+    details: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """JSON-serializable dict.
+
+        Returns
+        -------
+        dict
+        """
+        return asdict(self)
+
+    def __getitem__(self, key: str):
+        """Deprecated: ``info["solver"]`` etc. of the dict ``Solution.info`` was; use the fields.
+
+        Parameters
+        ----------
+        key : str
+
+        Returns
+        -------
+        object
+        """
+        renamed = {"solver": "method", "tolerance": "atol"}
+        field_name = renamed.get(key, key)
+        where = f"info.{field_name}" if field_name in self.__dataclass_fields__ else f"info.details[{key!r}]"
+        warnings.warn(f"Solution.info[{key!r}] is deprecated (info is a RunInfo); use {where}",
+                      FloatBeamDeprecationWarning, stacklevel=2)
+        if field_name in self.__dataclass_fields__:
+            return getattr(self, field_name)
+        return self.details[key]
+
+    @classmethod
+    def from_dict(cls, data: dict) -> RunInfo:
+        """Inverse of :meth:`to_dict` (unknown keys are kept in ``details``).
+
+        Parameters
+        ----------
+        data : dict
+
+        Returns
+        -------
+        RunInfo
+        """
+        known = {f.name for f in fields(cls)}
+        kwargs = {k: v for k, v in data.items() if k in known}
+        extra = {k: v for k, v in data.items() if k not in known}
+        if extra:
+            kwargs["details"] = {**kwargs.get("details", {}), **extra}
+        return cls(**kwargs)
 
 
 @dataclass(frozen=True, eq=False)
 class Solution:
     """Time history of one simulation (nondimensional paper units).
+
+    Build one with :meth:`from_coordinates`.
 
     Attributes
     ----------
@@ -57,18 +147,16 @@ class Solution:
         Frame angle [rad] (continuous).
     tracking_error : ndarray, shape (N, 3)
         ``((eta(s) - p(1)) . e1, (eta(s) - p(1)) . e2, theta_eta(s) - theta)`` (Fig. 1).
-    modal : ndarray, shape (N, 3n)
-        Modal amplitudes ``(a, b, c)``.
-    velocity : ndarray, shape (N, 3 + 3n)
+    modal : ndarray, shape (N, m)
+        Modal amplitudes ``(a, b, c)`` (``m = 3 n`` for the free-free basis).
+    velocity : ndarray, shape (N, 3 + m)
         Generalized velocities; in ``quasi_static`` runs the modal part is NaN
         (the deformation is slaved to the rigid state and has no state velocity).
     head_section : ndarray, shape (N, 2)
         Global position of the deformed head axis point (X1 = 1, X2 = 0).
     scenario : Scenario
-    engine : str
-        ``"galerkin"`` or ``"exudyn"``.
-    wall_time : float
-        Seconds spent integrating.
+    info : RunInfo
+        Engine, integrator, tolerances, run time, versions.
     """
 
     t: np.ndarray
@@ -80,23 +168,79 @@ class Solution:
     velocity: np.ndarray
     head_section: np.ndarray
     scenario: Scenario
-    engine: str
-    wall_time: float = float("nan")
-    info: dict = field(default_factory=dict)
+    info: RunInfo
+
+    @classmethod
+    def from_coordinates(cls, scenario: Scenario, t, zeta, zeta_dot, info: RunInfo) -> Solution:
+        """The solution of ``scenario`` from the body's coordinates at the output times (every engine's assembly).
+
+        Parameters
+        ----------
+        scenario : Scenario
+        t : array_like, shape (N,)
+            Output times.
+        zeta, zeta_dot : array_like, shape (N, 3 + m)
+            Generalized coordinates ``(d1, d2, theta, q)`` and their rates.
+        info : RunInfo
+
+        Returns
+        -------
+        Solution
+        """
+        from .model.system import build_body  # deferred: the body costs a basis
+        t, zeta, zeta_dot = (np.asarray(a, dtype=float) for a in (t, zeta, zeta_dot))
+        if t.ndim != 1 or zeta.ndim != 2 or zeta.shape[0] != t.size or zeta_dot.shape != zeta.shape:
+            raise ParameterError(f"zeta and zeta_dot must have shape (len(t), 3 + m) = ({t.size}, 3 + m), got "
+                                 f"{zeta.shape} and {zeta_dot.shape}")
+        body = build_body(scenario)
+        if zeta.shape[1] != body.n_coordinates:
+            raise ParameterError(f"zeta has {zeta.shape[1]} coordinates, the scenario's body {body.n_coordinates}")
+        q = zeta[:, 3:]
+        local = q @ body.head_shape.T                                  # (N, 2) in the body frame
+        c, s_ = np.cos(zeta[:, 2]), np.sin(zeta[:, 2])
+        head_section = zeta[:, :2] + np.column_stack([c * local[:, 0] - s_ * local[:, 1],
+                                                      s_ * local[:, 0] + c * local[:, 1]])
+        s = scenario.path_parameter(t)
+        solution = cls(t=t, s=s, head=zeta[:, :2].copy(), theta=zeta[:, 2].copy(),
+                       tracking_error=tracking_errors(scenario.substrate, s, zeta[:, :2], zeta[:, 2]),
+                       modal=q.copy(), velocity=zeta_dot.copy(), head_section=head_section, scenario=scenario,
+                       info=info)
+        solution.__dict__["body"] = body      # the cached_property's slot
+        return solution
+
+    @property
+    def engine(self) -> str:
+        """``self.info.engine``."""
+        return self.info.engine
+
+    @property
+    def wall_time(self) -> float:
+        """``self.info.wall_time``: seconds spent integrating."""
+        return self.info.wall_time
 
     @property
     def n(self) -> int:
-        """Modes per field."""
-        return self.modal.shape[1] // 3
+        """Modes per field (the scenario's ``n_modes``)."""
+        return self.scenario.n_modes
 
     @cached_property
     def body(self):
-        """The discrete body (:class:`~exu_floatbeam.body.FloatingBody`) of the scenario, rebuilt on demand."""
-        from .body import make_body  # deferred: building the basis costs a few ms
-        return make_body(self.scenario.beam, self.scenario.n, n_stations=self.scenario.n_stations)
+        """The discrete body (:class:`~exu_floatbeam.model.body.FloatingBody`) of the scenario, rebuilt on demand."""
+        from .model.system import build_body
+        return build_body(self.scenario)
 
     def state_at(self, t: float) -> np.ndarray:
-        """Generalized coordinates ``zeta = (d1, d2, theta, q)`` at ``t``, linearly interpolated, shape (3+3n,)."""
+        """Generalized coordinates ``zeta = (d1, d2, theta, q)`` at ``t``, linearly interpolated.
+
+        Parameters
+        ----------
+        t : float
+            Within the solution's time range.
+
+        Returns
+        -------
+        ndarray, shape (3 + m,)
+        """
         t = float(t)
         if not self.t[0] - 1e-12 <= t <= self.t[-1] + 1e-12:
             raise ParameterError(f"t must lie in [{self.t[0]}, {self.t[-1]}], got {t!r}")
@@ -122,33 +266,139 @@ class Solution:
             raise ParameterError("X1 must be a 1-D array of values in [0, 1]")
         return self.body.axis_points(self.state_at(t), x1)
 
+    def plot(self, ax=None):
+        """Fig. 1 of this solution (:func:`exu_floatbeam.plotting.plot_tracking_errors`).
+
+        Parameters
+        ----------
+        ax : sequence of two matplotlib Axes, optional
+            Where to draw (a new figure if omitted).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plotting import plot_tracking_errors
+        return plot_tracking_errors(self, axes=ax)
+
+    # ------------------------------------------------------------------ files
     def save(self, path) -> Path:
-        """Write the solution to ``path`` (``.npz``, atomically); returns the path."""
+        """Write the solution to ``path`` (``.npz``, atomically).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            Target file, ending in ``.npz``; its folder must exist.
+
+        Returns
+        -------
+        pathlib.Path
+        """
         path = Path(path)
         if path.suffix != ".npz":
             raise ParameterError(f"path must end in .npz, got {str(path)!r}")
         return atomic_write_bytes(path, self.to_bytes())
 
     def to_bytes(self) -> bytes:
-        """The ``.npz`` file content that :meth:`save` writes."""
+        """The ``.npz`` file content that :meth:`save` writes.
+
+        Returns
+        -------
+        bytes
+        """
         buf = io.BytesIO()
-        meta = {"format_version": FORMAT_VERSION, "engine": self.engine, "wall_time": self.wall_time,
-                "scenario": self.scenario.to_dict(), "info": self.info}
+        meta = {"format_version": FORMAT_VERSION, "scenario": self.scenario.to_dict(), "info": self.info.to_dict()}
         np.savez_compressed(buf, meta=np.array(json.dumps(meta)), **{k: getattr(self, k) for k in _ARRAYS})
         return buf.getvalue()
 
     @classmethod
-    def load(cls, path) -> "Solution":
-        """Read a file written by :meth:`save`."""
+    def load(cls, path, *, scenario: Scenario | None = None) -> Solution:
+        """Read a file written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+        scenario : Scenario, optional
+            Use this scenario instead of the one stored (needed when the run used objects that a file
+            cannot hold, e.g. a user's own basis).
+
+        Returns
+        -------
+        Solution
+
+        Raises
+        ------
+        SolutionFileError
+            Naming the file and what is wrong (missing, truncated, corrupt, another format, wrong shapes).
+        """
         path = Path(path)
+        meta, arrays = _read_npz(path)
         try:
-            with np.load(path, allow_pickle=False) as data:
-                meta = json.loads(str(data["meta"]))
-                arrays = {k: data[k] for k in _ARRAYS}
-        except (OSError, KeyError, ValueError) as err:
-            raise FloatBeamError(f"cannot read a Solution from {str(path)!r}: {err}") from err
-        version = meta.get("format_version")
-        if version != FORMAT_VERSION:
-            raise FloatBeamError(f"{str(path)!r} has format_version {version!r}; this version reads {FORMAT_VERSION}")
-        return cls(scenario=Scenario.from_dict(meta["scenario"]), engine=meta["engine"],
-                   wall_time=meta["wall_time"], info=meta.get("info", {}), **arrays)
+            version = meta.get("format_version")
+            if version not in (1, FORMAT_VERSION):
+                raise SolutionFileError(f"{str(path)!r} has format_version {version!r}; this version reads 1 and "
+                                        f"{FORMAT_VERSION}")
+            if scenario is None:
+                scenario = Scenario.from_dict(meta["scenario"])
+            info = (RunInfo(engine=meta["engine"], wall_time=meta.get("wall_time", float("nan")),
+                            details=dict(meta.get("info", {}))) if version == 1 else RunInfo.from_dict(meta["info"]))
+        except SolutionFileError:
+            raise
+        except (KeyError, TypeError, AttributeError, FloatBeamError, ValueError) as err:
+            raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: its metadata is incomplete or "
+                                    f"wrong ({type(err).__name__}: {err})") from err
+        _check_shapes(path, arrays)
+        return cls(scenario=scenario, info=info, **arrays)
+
+
+def _read_npz(path: Path) -> tuple[dict, dict]:
+    if not path.is_file():
+        raise SolutionFileError(f"cannot read a Solution from {str(path)!r}: no such file")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if not isinstance(data, np.lib.npyio.NpzFile):
+                raise SolutionFileError(f"{str(path)!r} is a single .npy array, not a Solution file (.npz)")
+            missing = [k for k in ("meta", *_ARRAYS) if k not in data.files]
+            if missing:
+                raise SolutionFileError(f"{str(path)!r} is not a Solution file: it lacks {', '.join(missing)}")
+            meta = json.loads(str(data["meta"]))
+            arrays = {k: np.asarray(data[k], dtype=float) for k in _ARRAYS}
+    except SolutionFileError:
+        raise
+    except (OSError, zipfile.BadZipFile, EOFError, ValueError, KeyError, TypeError) as err:
+        raise SolutionFileError(f"cannot read a Solution from {str(path)!r}: the file is truncated, corrupt or not "
+                                f"an .npz file ({type(err).__name__})") from err
+    if not isinstance(meta, dict):
+        raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: its metadata is a "
+                                f"{type(meta).__name__}, not a dict")
+    return meta, arrays
+
+
+def _check_shapes(path: Path, arrays: dict) -> None:
+    n = arrays["t"].shape[0] if arrays["t"].ndim == 1 else -1
+    m = arrays["modal"].shape[1] if arrays["modal"].ndim == 2 else -1
+    expected = {"t": (n,), "s": (n,), "head": (n, 2), "theta": (n,), "tracking_error": (n, 3), "modal": (n, m),
+                "velocity": (n, 3 + m), "head_section": (n, 2)}
+    wrong = [f"{k} {arrays[k].shape} (expected {v})" for k, v in expected.items() if arrays[k].shape != v]
+    if n < 1 or m < 0 or wrong:
+        raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: wrong array shapes: "
+                                + (", ".join(wrong) if wrong else "t must be 1-D and modal 2-D"))
+
+
+def _legacy_init(init):
+    """Accept ``Solution(..., engine=..., wall_time=..., info={...})`` of format 1, with a DeprecationWarning."""
+    import functools
+
+    @functools.wraps(init)
+    def __init__(self, *args, engine=None, wall_time=None, info=None, **kwargs):
+        if engine is not None or wall_time is not None or isinstance(info, dict):
+            warnings.warn("Solution(engine=..., wall_time=..., info={...}) is deprecated; pass info=RunInfo(...) "
+                          "or use Solution.from_coordinates", FloatBeamDeprecationWarning, stacklevel=2)
+            info = RunInfo(engine=engine or "", wall_time=float("nan") if wall_time is None else wall_time,
+                           details=dict(info or {}))
+        init(self, *args, info=info, **kwargs)
+    return __init__
+
+
+Solution.__init__ = _legacy_init(Solution.__init__)
+

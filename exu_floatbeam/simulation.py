@@ -2,16 +2,45 @@
 
 from __future__ import annotations
 
-from typing import Callable
+import dataclasses
+from collections.abc import Callable
+from typing import Literal
 
+from ._validate import choice, instance
 from .errors import ParameterError
-from .parameters import Scenario, check_choice
 from .results import Solution
+from .scenario import Scenario
 
 ENGINES = ("galerkin", "exudyn")
 
 
-def simulate(scenario: Scenario, engine: str = "galerkin", *,
+def engine_options(engine: str, options: dict):
+    """The options object of ``engine`` from keyword settings (unknown names named in the error).
+
+    Parameters
+    ----------
+    engine : {"galerkin", "exudyn"}
+    options : dict
+        Field names of :class:`~exu_floatbeam.galerkin.GalerkinOptions` or
+        :class:`~exu_floatbeam.exudyn_model.ExudynOptions`.
+
+    Returns
+    -------
+    GalerkinOptions or ExudynOptions
+    """
+    if engine == "galerkin":
+        from .galerkin import GalerkinOptions as cls
+    else:
+        from .exudyn_model import ExudynOptions as cls
+    allowed = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(options) - allowed)
+    if unknown:
+        raise ParameterError(f"engine {engine!r} has no option {', '.join(unknown)}; expected some of "
+                             f"{', '.join(sorted(allowed))}")
+    return cls(**options)
+
+
+def simulate(scenario: Scenario, engine: Literal["galerkin", "exudyn"] = "galerkin", *,
              progress: Callable[[float], None] | None = None, **options) -> Solution:
     """Simulate ``scenario`` with the chosen engine.
 
@@ -23,31 +52,21 @@ def simulate(scenario: Scenario, engine: str = "galerkin", *,
     progress : callable, optional
         ``progress(t)`` is called as the integration advances.
     **options
-        Engine settings beyond the scenario, for ``engine="exudyn"`` only: the keyword arguments of
-        :func:`exu_floatbeam.exudyn_model.simulate` (``tolerance``, ``max_step``, ``closest_points``,
-        ``head_loads``, ``solver``, ``max_steps_per_interval``). The standalone solver takes all its settings
-        from the scenario.
+        Engine settings beyond the scenario: the fields of
+        :class:`~exu_floatbeam.galerkin.GalerkinOptions` (``max_evaluations_per_interval``) or of
+        :class:`~exu_floatbeam.exudyn_model.ExudynOptions` (``tolerance``, ``max_step``, ``closest_points``,
+        ``head_loads``, ``solver``, ``max_steps_per_interval``).
 
     Returns
     -------
     Solution
         The same type from both engines.
     """
-    if not isinstance(scenario, Scenario):
-        raise ParameterError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-    check_choice("engine", engine, ENGINES)
+    instance("scenario", scenario, Scenario)
+    choice("engine", engine, ENGINES)
+    opts = engine_options(engine, options)
     if engine == "galerkin":
-        if options:
-            raise ParameterError(f"engine 'galerkin' takes its settings from the scenario, not as options; got "
-                                 f"{', '.join(sorted(options))}")
         from .galerkin import simulate as run
     else:
-        import inspect
-
         from .exudyn_model import simulate as run
-        allowed = set(inspect.signature(run).parameters) - {"scenario", "progress"}
-        unknown = sorted(set(options) - allowed)
-        if unknown:
-            raise ParameterError(f"engine 'exudyn' has no option {', '.join(unknown)}; expected some of "
-                                 f"{', '.join(sorted(allowed))}")
-    return run(scenario, progress=progress, **options)
+    return run(scenario, progress=progress, options=opts)

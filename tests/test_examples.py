@@ -42,7 +42,7 @@ def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch
     assert list(tmp_path.iterdir()) == []
     for name, (path, items, track) in tracks.items():
         assert track[-1, 0] == 10.0
-        alone = fb.simulate(fb.paper_scenario(mode="dynamic", n=mod.N_MODES, t_end=10.0, substrate=path,
+        alone = fb.simulate(fb.paper_scenario(deformation="dynamic", n_modes=mod.N_MODES, t_end=10.0, substrate=path,
                                               speed=mod.SPEED, rtol=1e-10, atol=1e-12))
         assert np.linalg.norm(track[-1, 1:] - alone.head[-1]) < 1e-6, name
     mod.main(["--t-end", "1", "--out", str(tmp_path / "out")])

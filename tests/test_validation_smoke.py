@@ -109,7 +109,7 @@ def test_head_attachment_trial_basis_is_a_well_posed_ffrf_basis(load_script):
     """The trial basis spans the attachment pairs up to rigid motions and keeps the FFRF mass well conditioned."""
     mod = load_script("validation", "head_load_correction")
     import exu_floatbeam as fb
-    from exu_floatbeam.body import make_body
+    from exu_floatbeam.model.body import make_body
     beam = fb.paper_beam()
     n = 3
     trial = mod.HeadAttachmentBasis(beam, n)
@@ -129,8 +129,8 @@ def test_head_attachment_trial_basis_is_a_well_posed_ffrf_basis(load_script):
         target = np.concatenate([w(x), psi(x)])
         residual = target - columns @ np.linalg.lstsq(columns, target, rcond=None)[0]
         assert np.linalg.norm(residual) < 1e-9 * np.linalg.norm(target)
-    body = make_body(beam, trial.n, basis=trial)
-    assert np.linalg.cond(body.mass_matrix(0.4, np.zeros(3 * trial.n))) < 1e3
+    body = make_body(beam, trial)
+    assert np.linalg.cond(body.mass_matrix(0.4, np.zeros(body.n_elastic))) < 1e3
     assert np.linalg.eigvalsh(body.stiffness).min() > 0.0
 
 
@@ -144,15 +144,16 @@ def test_head_load_trial_fast(load_script):
 def test_exact_strains_are_the_gradient_of_their_energy_and_linearize_to_kbar(load_script):
     mod = load_script("validation", "head_load_correction")
     import exu_floatbeam as fb
-    from exu_floatbeam.body import make_body
+    from exu_floatbeam.model.body import make_body
     beam = fb.paper_beam()
     trial = mod.HeadAttachmentBasis(beam, 3)
-    body = make_body(beam, trial.n, basis=trial)
-    strains = mod.ExactStrains(body)
-    q = 0.02 * np.random.default_rng(1).normal(size=3 * trial.n) / np.arange(1, 3 * trial.n + 1)
+    body = make_body(beam, trial)
+    strains = mod.ExactStrainTrial().bind(body)
+    m = body.n_elastic
+    q = 0.02 * np.random.default_rng(1).normal(size=m) / np.arange(1, m + 1)
     h = 1e-6
     gradient = np.array([(strains.energy(q + h * d) - strains.energy(q - h * d)) / (2 * h) for d in np.eye(len(q))])
-    np.testing.assert_allclose(-strains.forces(q), gradient, atol=1e-6 * np.abs(gradient).max())
+    np.testing.assert_allclose(-strains.force(q), gradient, atol=1e-6 * np.abs(gradient).max())
     # the correction to Kbar q is of second order: a hundredth of q, a ten-thousandth of the correction
-    ratio = np.abs(strains.correction(0.01 * q)).max() / np.abs(strains.correction(q)).max()
+    ratio = np.abs(strains.nonlinear_part(0.01 * q)).max() / np.abs(strains.nonlinear_part(q)).max()
     assert 0.5e-4 < ratio < 2e-4

@@ -43,13 +43,22 @@ from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
+from exudyn.itemInterface import (
+    NodeRigidBody2D,
+    ObjectBeamGeometricallyExact2D,
+    ObjectGenericODE2,
+    SensorNode,
+    VObjectBeamGeometricallyExact2D,
+    VObjectGenericODE2,
+)
 from scipy.sparse import csr_matrix
-from exudyn.itemInterface import (NodeRigidBody2D, ObjectBeamGeometricallyExact2D, ObjectGenericODE2,
-                                  SensorNode, VObjectBeamGeometricallyExact2D, VObjectGenericODE2)
 
-from exu_floatbeam.control import head_force, head_torque, spring_forces, target_state
+from exu_floatbeam._validate import integer as check_int
+from exu_floatbeam._validate import positive as check_positive
 from exu_floatbeam.errors import ParameterError, SolverError
-from exu_floatbeam.parameters import BeamParameters, Scenario, check_int, check_positive
+from exu_floatbeam.model.control import head_force, head_torque, spring_forces, target_state
+from exu_floatbeam.parameters import BeamParameters
+from exu_floatbeam.scenario import Scenario
 
 SOLVERS = ("implicit", "explicit")
 SPRING_RULES = ("shape", "trapezoid")

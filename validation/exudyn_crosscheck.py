@@ -10,19 +10,14 @@ excitation and no loads. Writes ``validation/out/exudyn_crosscheck.md``.
 
 from __future__ import annotations
 
-import argparse
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import write_text  # noqa: E402
-
-import exu_floatbeam as fb  # noqa: E402
-from exu_floatbeam.analysis import agreement  # noqa: E402
+import exu_floatbeam as fb
+from exu_floatbeam.analysis import agreement
+from validation._common import out_dir, parser, report
 
 # DOPRI5 at 1e-10 leaves ~1e-11 absolute errors: 1e-4 of the tiny axial amplitudes (peaks ~1e-9) that only the
 # inertial coupling excites. 1e-12 is too tight for full runs: Exudyn 1.13.6's step control stalls where a
@@ -42,7 +37,7 @@ def cases(fast: bool):
             for shape in ("modal", "nodal"):
                 offsets = dict(initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3) if start == "offset" else {}
                 out.append((f"n={n}, {start} start, {shape}",
-                            dict(n=n, mode="dynamic", t_end=t_end, rtol=RTOL, atol=ATOL, shape_feedback=shape,
+                            dict(n_modes=n, deformation="dynamic", t_end=t_end, rtol=RTOL, atol=ATOL, shape_feedback=shape,
                                  **offsets)))
     return out
 
@@ -76,6 +71,7 @@ def worst_coordinate(qa, qb):
 
 def free_spin(fast: bool):
     import exudyn as exu
+
     from exu_floatbeam.exudyn_model import add_float_beam, integrate
     from exu_floatbeam.galerkin import GalerkinModel
 
@@ -92,7 +88,7 @@ def free_spin(fast: bool):
     t0 = time.perf_counter()
     ex = integrate(mbs, items, t, tolerance=1e-12)
     t1 = time.perf_counter()
-    model = GalerkinModel(fb.Scenario(beam=beam, gains=fb.ControlGains(0, 0, 0, 0, 0), n=n, mode="dynamic",
+    model = GalerkinModel(fb.Scenario(beam=beam, gains=fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0), n_modes=n, deformation="dynamic",
                                       rtol=1e-12, atol=1e-13))
     y0 = np.concatenate([[1.0, -2.0, 0.4], q0, [0.05, -0.02, 0.8], q0_t])
     ref = model.integrate(y0, t)
@@ -138,14 +134,12 @@ def markdown(rows) -> str:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--fast", action="store_true")
-    args = parser.parse_args(argv)
-    rows = compute(fast=args.fast, jobs=args.jobs)
-    text = markdown(rows)
-    print(text)
-    print(f"wrote {write_text('exudyn_crosscheck.md', text)}")
+    p = parser(__doc__)
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--fast", action="store_true")
+    args = p.parse_args(argv)
+    folder = out_dir(args)
+    report({"exudyn_crosscheck.md": markdown(compute(fast=args.fast, jobs=args.jobs))}, folder)
 
 
 if __name__ == "__main__":

@@ -22,25 +22,19 @@ Writes ``validation/out/fine_beam_comparison.md``.
 
 from __future__ import annotations
 
-import argparse
-import sys
-from pathlib import Path
-
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import write_text  # noqa: E402
-from _reference_beam import reference_frequencies, simulate_reference  # noqa: E402
-
-import exu_floatbeam as fb  # noqa: E402
+import exu_floatbeam as fb
+from validation._common import out_dir, parser, report
+from validation._reference_beam import DEFAULT_STEP, reference_frequencies, simulate_reference
 
 STARTS = ((0.02, 0.03), (0.05, 0.075), (0.1, 0.15), (0.2, 0.3))
 POINTS = np.array([0.0, 0.5, 1.0])
 SETTLED = 5.0  # the start transient is over (the windows of the tables)
 
 
-def scenario(offset: float, angle: float, n: int = 1, t_end: float = 30.0):
-    return fb.paper_scenario(mode="dynamic", n=n, t_end=t_end, output_step=0.5, head_feedback="section",
+def scenario(offset: float, angle: float, n_modes: int = 1, t_end: float = 30.0):
+    return fb.paper_scenario(deformation="dynamic", n_modes=n_modes, t_end=t_end, output_step=0.5, head_feedback="section",
                              shape_feedback="nodal", initial_head_offset=(0.0, offset), initial_angle_offset=angle,
                              rtol=1e-9, atol=1e-11)
 
@@ -79,13 +73,13 @@ def compute(fast: bool = False, n_elements: int = 64) -> dict:
     t = next(iter(refs.values())).t
     table_n = {}
     for s in starts[:2]:
-        table_n[s] = {n: windows(t, point_errors(fb.simulate(scenario(*s, n=n, t_end=t_end)), refs[s]), settled)
+        table_n[s] = {n: windows(t, point_errors(fb.simulate(scenario(*s, n_modes=n, t_end=t_end)), refs[s]), settled)
                       for n in ns}
     accuracy = refinement(refs, starts[:2], t_end, mesh, settled)
     n_map = ns[-1] if fast else 4
     validity = {}
     for s in starts[1:]:
-        err = point_errors(fb.simulate(scenario(*s, n=n_map, t_end=t_end)), refs[s])
+        err = point_errors(fb.simulate(scenario(*s, n_modes=n_map, t_end=t_end)), refs[s])
         validity[s] = {**windows(t, err, settled), "points": err.max(axis=0).tolist()}
     beam = fb.paper_beam()
     freqs = {"analytic": fb.bending_frequencies(beam, 5),
@@ -96,7 +90,6 @@ def compute(fast: bool = False, n_elements: int = 64) -> dict:
 
 def refinement(refs: dict, starts, t_end: float, mesh: int, settled: float) -> dict:
     """The mesh's own accuracy: the base runs in ``refs`` against 2x elements and against h/2."""
-    from _reference_beam import DEFAULT_STEP
 
     h = DEFAULT_STEP["implicit"]
     out = {}
@@ -112,7 +105,6 @@ def refinement(refs: dict, starts, t_end: float, mesh: int, settled: float) -> d
 
 def reference_accuracy(fast: bool = False, n_elements: int = 64) -> dict:
     """Only the refinement study of the reference (``--accuracy``)."""
-    from _reference_beam import DEFAULT_STEP
 
     t_end = 3.0 if fast else 30.0
     settled = 1.0 if fast else SETTLED
@@ -171,12 +163,12 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
     """
     import dataclasses
 
-    from exu_floatbeam.body import default_station_count
+    from exu_floatbeam.model.body import default_station_count
 
     t_end = 3.0 if fast else 30.0
     mesh = 16 if fast else n_elements
     settled = 1.0 if fast else SETTLED
-    sc = scenario(*STARTS[0], n=n, t_end=t_end)
+    sc = scenario(*STARTS[0], n_modes=n, t_end=t_end)
     ref = simulate_reference(sc, n_elements=mesh)
     ref_trapezoid = simulate_reference(sc, n_elements=mesh, spring_weights="trapezoid")
     base = point_errors(fb.simulate(sc), ref)
@@ -188,7 +180,7 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
     curvature = {}
     for c in CURVATURES[:2] if fast else CURVATURES:
         for start in ((0.0, 0.0), STARTS[0]):
-            variant = dataclasses.replace(scenario(*start, n=n, t_end=t_end), substrate=fb.PaperPath(coefficient=c))
+            variant = dataclasses.replace(scenario(*start, n_modes=n, t_end=t_end), substrate=fb.PaperPath(coefficient=c))
             err = point_errors(fb.simulate(variant), simulate_reference(variant, n_elements=mesh))
             curvature[c, start] = windows(ref.t, err, settled)
     soft_gains = dataclasses.replace(sc.gains, angle_gain=0.1 * sc.gains.angle_gain,
@@ -201,15 +193,15 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
     line_ref = simulate_reference(line, n_elements=mesh)
     swing = {"mesh": swing_frequency(line_ref.t, line_ref.tail[:, 1], settled)}
     for k in (1, 2) if fast else (2, 4, 8, 12):
-        reduced = fb.simulate(dataclasses.replace(line, n=k))
+        reduced = fb.simulate(dataclasses.replace(line, n_modes=k))
         tail = np.array([reduced.centerline(t, POINTS[:1])[0] for t in reduced.t])
         swing[k] = swing_frequency(reduced.t, tail[:, 1], settled)
     # the paper start after the transient: which frequencies the remaining error carries, at the tail and the head
-    fine = dataclasses.replace(scenario(0.0, 0.0, n=n, t_end=t_end), output_step=0.01)
+    fine = dataclasses.replace(scenario(0.0, 0.0, n_modes=n, t_end=t_end), output_step=0.01)
     fine_ref = simulate_reference(fine, n_elements=mesh)
     plateau = {}
     for k in (2, 4) if fast else (6, 12):
-        reduced = fb.simulate(dataclasses.replace(fine, n=k))
+        reduced = fb.simulate(dataclasses.replace(fine, n_modes=k))
         err = point_errors(reduced, fine_ref)
         late = reduced.t >= settled
         tail = np.array([reduced.centerline(t, POINTS[:1])[0] for t in reduced.t]) - fine_ref.tail
@@ -256,7 +248,6 @@ def diagnosis_markdown(d: dict) -> str:
 
 
 def markdown(r: dict) -> str:
-    from _reference_beam import DEFAULT_STEP
 
     settled = r["settled"]
     ns = list(next(iter(r["table_n"].values())))
@@ -286,26 +277,21 @@ def markdown(r: dict) -> str:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--n-elements", type=int, default=64)
-    parser.add_argument("--fast", action="store_true")
-    parser.add_argument("--accuracy", action="store_true", help="only the reference's mesh/step refinement")
-    parser.add_argument("--diagnose", action="store_true", help="only the perturbed-start diagnosis")
-    args = parser.parse_args(argv)
+    p = parser(__doc__)
+    p.add_argument("--n-elements", type=int, default=64)
+    p.add_argument("--fast", action="store_true")
+    p.add_argument("--accuracy", action="store_true", help="only the reference's mesh/step refinement")
+    p.add_argument("--diagnose", action="store_true", help="only the perturbed-start diagnosis")
+    args = p.parse_args(argv)
+    folder = out_dir(args)
     if args.diagnose:
-        text = diagnosis_markdown(diagnose(fast=args.fast, n_elements=args.n_elements))
-        print(text)
-        print(f"wrote {write_text('fine_beam_diagnosis.md', text)}")
-        return
-    if args.accuracy:
-        text = accuracy_markdown(reference_accuracy(fast=args.fast, n_elements=args.n_elements))
-        print(text)
-        print(f"wrote {write_text('reference_accuracy.md', text)}")
-        return
-    result = compute(fast=args.fast, n_elements=args.n_elements)
-    text = markdown(result)
-    print(text)
-    print(f"wrote {write_text('fine_beam_comparison.md', text)}")
+        tables = {"fine_beam_diagnosis.md": diagnosis_markdown(diagnose(fast=args.fast, n_elements=args.n_elements))}
+    elif args.accuracy:
+        tables = {"reference_accuracy.md": accuracy_markdown(reference_accuracy(fast=args.fast,
+                                                                                n_elements=args.n_elements))}
+    else:
+        tables = {"fine_beam_comparison.md": markdown(compute(fast=args.fast, n_elements=args.n_elements))}
+    report(tables, folder)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,7 @@ K, M the Timoshenko beam's stiffness and mass, K_s the springs ``kb`` per unit
 length on w, K_h and C_h the head gains on w(1) (kd, kbd) and on the section
 angle psi(1) (kt, kbt). Its eigenvalues are computed three ways:
 
-* the truth: the package's FE beam (``exu_floatbeam.fe``, absolute
+* the truth: the package's FE beam (``exu_floatbeam.model.fe``, absolute
   coordinates), on NE and NE/2 elements to state its accuracy;
 * the span of the reduced model linearized: the two rigid motions and the n
   free-free w and psi fields with separate amplitudes (the FFRF kinematics
@@ -42,21 +42,18 @@ writes ``validation/out/head_load_correction.md`` (and ``head_load_trial.md``).
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import sys
-from pathlib import Path
 
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import write_text  # noqa: E402
-
-import exu_floatbeam as fb  # noqa: E402
-from exu_floatbeam.fe import fe_bending_matrices  # noqa: E402
+import exu_floatbeam as fb
+from exu_floatbeam.model.basis import Basis, FieldLayout
+from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw
+from exu_floatbeam.model.fe import fe_bending_matrices
+from validation._common import out_dir, parser, report
 
 N_EIGEN = 4          # lowest oscillatory closed-loop eigenvalues compared
 _XQ, _WQ = np.polynomial.legendre.leggauss(200)
@@ -190,19 +187,20 @@ def _orthonormal_fields(polys, modal, weight):
     return out
 
 
-class HeadAttachmentBasis:
+class HeadAttachmentBasis(Basis):
     """A trial basis, not in the package: per field the n free-free modes and two more shapes (n + 2 amplitudes).
 
     u: the axial mode n + 1 and the axial attachment ``(X1^2 - 1/3) / (2 alpha1)``; w and psi: the fields of the
     head-force and head-moment attachments (:func:`attachment_fields`). Each attachment pair is first made
     mass-orthogonal to the rigid translation (1, 0) and rotation (X1 - 1, 1): split into separate w and psi
     fields otherwise, the two nearly span the rigid rotation and the FFRF mass matrix becomes ill-conditioned.
-    Then every field is orthonormalized against the modal fields of its kind. It has what
-    :func:`exu_floatbeam.body.make_body` reads of a ModalBasis: ``alpha1, alpha2, n, matches, u, w, psi``.
+    Then every field is orthonormalized against the modal fields of its kind. It implements the package's
+    basis protocol (:class:`exu_floatbeam.model.basis.Basis`) with ``n_modes = n + 2`` amplitudes per field.
     """
 
     def __init__(self, beam: fb.BeamParameters, n: int):
-        self.alpha1, self.alpha2, self.n = beam.alpha1, beam.alpha2, n + 2
+        self.alpha1, self.alpha2, self.n_modes = beam.alpha1, beam.alpha2, n + 2
+        self.layout = FieldLayout(n + 2, n + 2, n + 2)
         self._modes, self._axial = fb.modal_basis(beam, n), fb.modal_basis(beam, n + 1)
         x = np.polynomial.Polynomial([0.0, 1.0])
         translation = np.column_stack([np.ones_like(_XQ), np.zeros_like(_XQ)])
@@ -220,9 +218,6 @@ class HeadAttachmentBasis:
         self._u = _orthonormal_fields([(x ** 2 - 1.0 / 3.0) / (2.0 * beam.alpha1)], self._axial.u, 1.0)
         self._w = _orthonormal_fields([p[0] for p in pairs], self._modes.w, 1.0)
         self._psi = _orthonormal_fields([p[1] for p in pairs], self._modes.psi, beam.alpha2)
-
-    def matches(self, beam: fb.BeamParameters) -> bool:
-        return self._modes.matches(beam)
 
     def _fields(self, modal, extra, x, derivative):
         x = np.asarray(x, dtype=float)
@@ -289,14 +284,14 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-class ExactStrains:
-    """Elastic forces from the Reissner beam strains of the body-frame fields, in place of the linear ``Kbar q``.
+class ExactStrainForce(ElasticForce):
+    """Elastic forces from the Reissner beam strains of the body-frame fields, in place of the linear ``-Kbar q``.
 
     With the axis point ``(X1 - 1 + u, w)`` and the section angle ``psi`` in the body frame (both exact in the
     FFRF kinematics), ``eps = (1 + u') cos psi + w' sin psi - 1``, ``gamma = w' cos psi - (1 + u') sin psi``,
     ``kappa = psi'`` and ``U = 1/2 int (alpha1 eps^2 + gamma^2 + alpha1 alpha2 kappa^2) dX1``. The axial force
     then stiffens or softens bending (geometric stiffening), which ``Kbar`` (the linearization of U) leaves out.
-    A trial for this script, not in the package.
+    A trial for this script (through the package's elastic-force protocol), not in the package.
     """
 
     def __init__(self, body, n_quadrature: int = 80):
@@ -304,11 +299,12 @@ class ExactStrains:
         x, self.wq = 0.5 * (x + 1.0), 0.5 * wq
         b = body.basis
         self.du, self.dw, self.p, self.dp = b.u(x, 1), b.w(x, 1), b.psi(x), b.psi(x, 1)
-        self.n, self.a1, self.a2, self.stiffness = body.n, body.beam.alpha1, body.beam.alpha2, body.stiffness
+        self.layout, self.a1, self.a2, self.stiffness = body.layout, body.beam.alpha1, body.beam.alpha2, body.stiffness
 
     def _strains(self, q):
-        n = self.n
-        du, dw, p, dp = self.du @ q[:n], self.dw @ q[n:2 * n], self.p @ q[2 * n:], self.dp @ q[2 * n:]
+        lay = self.layout
+        du, dw = self.du @ q[lay.u], self.dw @ q[lay.w]
+        p, dp = self.p @ q[lay.psi], self.dp @ q[lay.psi]
         c, s = np.cos(p), np.sin(p)
         return (1.0 + du) * c + dw * s - 1.0, dw * c - (1.0 + du) * s, dp, c, s
 
@@ -316,8 +312,8 @@ class ExactStrains:
         eps, gamma, kappa, _, _ = self._strains(q)
         return 0.5 * float(self.wq @ (self.a1 * eps ** 2 + gamma ** 2 + self.a1 * self.a2 * kappa ** 2))
 
-    def forces(self, q) -> np.ndarray:
-        """``-dU/dq``, shape (3n,)."""
+    def force(self, q) -> np.ndarray:
+        """``-dU/dq``, shape (m,)."""
         eps, gamma, kappa, c, s = self._strains(q)
         a1, wq = self.a1, self.wq
         # d eps / d(u', w', psi) = (c, s, gamma), d gamma / d(u', w', psi) = (-s, c, -(1 + eps))
@@ -326,46 +322,30 @@ class ExactStrains:
                                 (wq * (a1 * eps * gamma - gamma * (1.0 + eps))) @ self.p
                                 + (wq * (a1 * self.a2 * kappa)) @ self.dp])
 
-    def correction(self, q) -> np.ndarray:
-        """What the standalone solver adds to its ``-Kbar q``: ``-dU/dq + Kbar q``."""
-        return self.forces(q) + self.stiffness @ q
 
+class ExactStrainTrial(ElasticLaw):
+    """The elastic law of :class:`ExactStrainForce` (``Scenario(elastic=ExactStrainTrial())``)."""
 
-class _LoadsPlus:
-    """The model's FeedbackLoads with the exact-strain correction added to the generalized forces."""
+    name = "exact_strain_trial"
 
-    def __init__(self, loads, strains: ExactStrains):
-        self._loads, self._strains = loads, strains
-
-    def __getattr__(self, name):
-        return getattr(self._loads, name)
-
-    def loads(self, t, zeta, zeta_dot):
-        out = self._loads.loads(t, zeta, zeta_dot)
-        out[3:] += self._strains.correction(zeta[3:])
-        return out
+    def bind(self, body) -> ExactStrainForce:
+        return ExactStrainForce(body)
 
 
 def _reduced(scenario, basis=None, exact_strains: bool = False):
-    """The standalone solver on ``scenario``, optionally with another basis and with :class:`ExactStrains`."""
-    from exu_floatbeam.body import make_body
-    from exu_floatbeam.galerkin import GalerkinModel, output_times, solution_from_states
-
-    if basis is None and not exact_strains:
-        return fb.simulate(scenario)
-    basis = basis if basis is not None else fb.modal_basis(scenario.beam, scenario.n)
-    scenario = dataclasses.replace(scenario, n=basis.n)
-    model = GalerkinModel(scenario, make_body(scenario.beam, basis.n, basis=basis))
+    """The standalone solver on ``scenario``, optionally with another basis and with :class:`ExactStrainTrial`."""
+    changes = {}
+    if basis is not None:
+        changes.update(basis=basis, n_modes=basis.n_modes)
     if exact_strains:
-        model.loads = _LoadsPlus(model.loads, ExactStrains(model.body))
-    t = output_times(scenario)
-    return solution_from_states(model, t, model.integrate(model.initial_state(), t), 0.0)
+        changes["elastic"] = ExactStrainTrial()
+    return fb.simulate(scenario.replace(**changes) if changes else scenario)
 
 
 def nonlinear(fast: bool = False) -> list:
     """The trial basis against the fine mesh: rows (curvature, start, n, free-free error, trial error)."""
-    import fine_beam_comparison as fbc
-    from _reference_beam import simulate_reference
+    from validation import fine_beam_comparison as fbc
+    from validation._reference_beam import simulate_reference
 
     t_end, mesh, settled = (3.0, 16, 1.0) if fast else (30.0, 64, fbc.SETTLED)
     beam = fb.paper_beam()
@@ -381,7 +361,7 @@ def nonlinear(fast: bool = False) -> list:
                                  initial_head_offset=(along, start[0]))
         ref = simulate_reference(sc, n_elements=mesh)
         for n in ns:
-            sc_n = dataclasses.replace(sc, n=n)
+            sc_n = dataclasses.replace(sc, n_modes=n)
             free = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n), ref), settled)
             trial_basis = HeadAttachmentBasis(beam, n)
             trial = fbc.windows(ref.t, fbc.point_errors(_reduced(sc_n, trial_basis), ref), settled)
@@ -412,18 +392,14 @@ def nonlinear_markdown(rows: list) -> str:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--nonlinear", action="store_true", help="also simulate the trial basis against the mesh")
-    args = parser.parse_args(argv)
-    result = compute()
-    text = markdown(result)
-    path = write_text("head_load_correction.md", text)
-    print(text)
-    print(f"wrote {path}")
+    p = parser(__doc__)
+    p.add_argument("--nonlinear", action="store_true", help="also simulate the trial basis against the mesh")
+    args = p.parse_args(argv)
+    folder = out_dir(args)
+    tables = {"head_load_correction.md": markdown(compute())}
     if args.nonlinear:
-        text = nonlinear_markdown(nonlinear())
-        print(text)
-        print(f"wrote {write_text('head_load_trial.md', text)}")
+        tables["head_load_trial.md"] = nonlinear_markdown(nonlinear())
+    report(tables, folder)
 
 
 if __name__ == "__main__":

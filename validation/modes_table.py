@@ -5,17 +5,12 @@ Run ``python validation/modes_table.py`` to write ``validation/out/modes_table.m
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import write_text  # noqa: E402
-
-from exu_floatbeam import BeamParameters, bending_frequencies  # noqa: E402
-from exu_floatbeam.fe import fe_bending_frequencies  # noqa: E402
-from exu_floatbeam.modes import euler_bernoulli_roots  # noqa: E402
+from exu_floatbeam import BeamParameters, bending_frequencies
+from exu_floatbeam.model.fe import fe_bending_frequencies
+from exu_floatbeam.model.modes import euler_bernoulli_roots
+from validation._common import out_dir, parser, report
 
 ALPHA1 = 3.12
 
@@ -37,8 +32,8 @@ def compute(fast: bool = False) -> dict:
 
 def markdown(result: dict) -> str:
     lines = [f"# Free-free Timoshenko bending frequencies (alpha1 = {result['alpha1']}, units 1/t_bar)", "",
-             "analytic: roots of the frequency equation (exu_floatbeam.modes); FE: linear elements, reduced "
-             "shear integration, Richardson-extrapolated over 400/800/1600 elements (exu_floatbeam.fe); "
+             "analytic: roots of the frequency equation (exu_floatbeam.model.modes); FE: linear elements, reduced "
+             "shear integration, Richardson-extrapolated over 400/800/1600 elements (exu_floatbeam.model.fe); "
              "EB: Euler-Bernoulli a_k^2 sqrt(alpha1 alpha2). * marks modes above the cut-off 1/sqrt(alpha2).", "",
              "| l/r | mode | analytic | FE | rel. diff | Euler-Bernoulli |", "|---|---|---|---|---|---|"]
     for row in result["rows"]:
@@ -50,11 +45,9 @@ def markdown(result: dict) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
-    result = compute()
-    path = write_text("modes_table.md", markdown(result))
-    print(markdown(result))
-    print(f"wrote {path}")
+def main(argv=None) -> None:
+    args = parser(__doc__).parse_args(argv)
+    report({"modes_table.md": markdown(compute())}, out_dir(args))
 
 
 if __name__ == "__main__":

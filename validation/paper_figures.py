@@ -7,14 +7,9 @@ a convergence-in-n table of the shape adaptation to ``validation/out/paper_n_con
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import OUT, write_text  # noqa: E402
-
-from exu_floatbeam import paper_scenario  # noqa: E402
-from exu_floatbeam.paper import run_paper, write_paper_outputs  # noqa: E402
+from exu_floatbeam import paper_scenario
+from exu_floatbeam.paper import run_paper, write_paper_outputs
+from validation._common import out_dir, parser, report
 
 
 def compute(fast: bool = False) -> dict:
@@ -23,7 +18,7 @@ def compute(fast: bool = False) -> dict:
     run = run_paper(paper_scenario(t_end=t_end))
     ns = (1, 2) if fast else (1, 2, 4, 6)
     zoom_end = 40.0 if fast else 320.0
-    adaptation = {n: run_paper(paper_scenario(n=n, t_end=zoom_end)).shape for n in ns}
+    adaptation = {n: run_paper(paper_scenario(n_modes=n, t_end=zoom_end)).shape for n in ns}
     return {"run": run, "adaptation": adaptation}
 
 
@@ -37,13 +32,16 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main() -> None:
+def main(argv=None) -> None:
+    args = parser(__doc__).parse_args(argv)
+    folder = out_dir(args)
     result = compute()
-    paths = write_paper_outputs(result["run"], OUT / "paper")
-    paths.append(write_text("paper_n_convergence.md", markdown(result)))
+    import matplotlib
+    matplotlib.use("Agg")
     print(result["run"].summary_text())
-    print(markdown(result))
+    paths = write_paper_outputs(result["run"], folder / "paper")
     print("wrote " + ", ".join(map(str, paths)))
+    report({"paper_n_convergence.md": markdown(result)}, folder)
 
 
 if __name__ == "__main__":

@@ -22,9 +22,9 @@ X = np.linspace(0.0, 1.0, 401)
 
 
 def static(n):
-    model = GalerkinModel(paper_scenario(n=n))
-    f = model.static_load(RIGID)
-    q = model.static_deformation(0.0, RIGID)
+    model = GalerkinModel(paper_scenario(n_modes=n))
+    f = model.quasi_static.static_loads(RIGID[None])[0]
+    q = model.quasi_static.deformation(RIGID)
     basis = model.body.basis
     return -0.5 * f @ q, basis.w(X) @ q[n:2 * n]
 

@@ -25,13 +25,13 @@ def both(scenario, tolerance=1e-11):
 
 
 @pytest.mark.parametrize("kwargs", [
-    dict(n=1),
-    dict(n=3, t_end=10.0),
-    dict(n=1, initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3),
-    dict(n=2, shape_feedback="nodal", initial_head_offset=(0.0, 0.05)),
+    dict(n_modes=1),
+    dict(n_modes=3, t_end=10.0),
+    dict(n_modes=1, initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3),
+    dict(n_modes=2, shape_feedback="nodal", initial_head_offset=(0.0, 0.05)),
 ])
 def test_paper_scenario_variants_agree(kwargs):
-    args = dict(mode="dynamic", t_end=20.0, output_step=0.5) | TIGHT | kwargs
+    args = dict(deformation="dynamic", t_end=20.0, output_step=0.5) | TIGHT | kwargs
     a, b = both(fb.paper_scenario(**args))
     agree = agreement(a, b)
     assert agree.within(head=1e-6, theta=1e-6, modal=1e-5), agree
@@ -39,13 +39,13 @@ def test_paper_scenario_variants_agree(kwargs):
 
 
 @pytest.mark.parametrize("kwargs", [
-    dict(n=2, shape_feedback="modal", initial_head_offset=(0.0, 0.05), initial_angle_offset=0.05),
-    dict(n=1, shape_feedback="nodal", initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3),
+    dict(n_modes=2, shape_feedback="modal", initial_head_offset=(0.0, 0.05), initial_angle_offset=0.05),
+    dict(n_modes=1, shape_feedback="nodal", initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3),
 ])
 def test_section_head_feedback_agrees(kwargs):
     # the section PD makes the system stiff (a real pole near -1e4): explicit DOPRI5 needs ~1e-4 steps,
     # hence the short run; the standalone side switches to Radau
-    args = dict(mode="dynamic", t_end=1.0, output_step=0.25, head_feedback="section") | TIGHT | kwargs
+    args = dict(deformation="dynamic", t_end=1.0, output_step=0.25, head_feedback="section") | TIGHT | kwargs
     a, b = both(fb.paper_scenario(**args), tolerance=1e-9)
     agree = agreement(a, b)
     assert agree.within(head=1e-6, theta=1e-6, modal=1e-5), agree
@@ -65,7 +65,7 @@ def test_free_spin_with_modal_excitation_agrees():
                            angular_velocity=0.8, modal_coordinates=q0, modal_velocities=q0_t)
     mbs.Assemble()
     ex = integrate(mbs, items, t, tolerance=1e-12)
-    model = GalerkinModel(fb.Scenario(beam=beam, gains=fb.ControlGains(0, 0, 0, 0, 0), n=n, mode="dynamic",
+    model = GalerkinModel(fb.Scenario(beam=beam, gains=fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0), n_modes=n, deformation="dynamic",
                                       **TIGHT))
     y0 = np.concatenate([[0.3, -0.2, 0.4], q0, [0.05, -0.02, 0.8], q0_t])
     ref = model.integrate(y0, t)
@@ -122,21 +122,21 @@ def test_bad_input():
     items = add_float_beam(mbs, beam, basis)
     with pytest.raises(fb.ParameterError, match="head_feedback must be one of"):
         add_path_following(mbs, items, fb.PaperPath(), fb.ControlGains(), 0.03, head_feedback="tail")
-    with pytest.raises(fb.ParameterError, match="items must be the FloatBeamItems"):
+    with pytest.raises(fb.ParameterError, match="items must be a FloatBeamItems"):
         add_path_following(mbs, "items", fb.PaperPath(), fb.ControlGains(), 0.03)
-    with pytest.raises(fb.ParameterError, match="supports mode='dynamic' only"):
+    with pytest.raises(fb.ParameterError, match="supports deformation='dynamic' only"):
         fb.simulate(fb.paper_scenario(), "exudyn")
     with pytest.raises(fb.ParameterError, match="engine must be one of"):
         fb.simulate(fb.paper_scenario(), "ansys")
     with pytest.raises(fb.ParameterError, match="solver must be one of 'DOPRI5', 'ODE23', got 'RK4'"):
-        exudyn_simulate(fb.paper_scenario(mode="dynamic", t_end=1.0), solver="RK4")
+        exudyn_simulate(fb.paper_scenario(deformation="dynamic", t_end=1.0), solver="RK4")
 
 
 def test_closest_points_once_per_step_is_a_small_approximation():
     # the tangent-line update within a step errs by O(curvature (speed h)^2): measured 1e-7 in the head and
     # 1.5e-5 of the modal peaks for the nodal springs from a perturbed start at tolerance 1e-10 (2e-6 from
     # the paper start at 1e-11) -- inside the head/angle cross-check bounds, at the modal one
-    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=15.0, shape_feedback="nodal",
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=15.0, shape_feedback="nodal",
                            initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
     exact = exudyn_simulate(sc, tolerance=1e-10)
     cheap = exudyn_simulate(sc, tolerance=1e-10, closest_points="step")
@@ -147,11 +147,11 @@ def test_closest_points_once_per_step_is_a_small_approximation():
 
 def test_engine_default_freezes_the_modal_closest_points_per_step():
     """closest_points="auto": the closed form of FrozenModalFeedback for "modal", exact per stage for "nodal"."""
-    sc = fb.paper_scenario(mode="dynamic", n=2, t_end=15.0, initial_head_offset=(0.0, 0.2),
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=15.0, initial_head_offset=(0.0, 0.2),
                            initial_angle_offset=0.3)
     default = exudyn_simulate(sc, tolerance=1e-10)
     exact = exudyn_simulate(sc, tolerance=1e-10, closest_points="stage")
-    assert default.info["closest_points"] == "step" and exact.info["closest_points"] == "stage"
+    assert default.info.details["closest_points"] == "step" and exact.info.details["closest_points"] == "stage"
     agree = agreement(exact, default)
     # O(curvature (speed h)^2) in the gaps: far inside the cross-check bounds on head and angle, inside the one on the modal
     # coordinates relative to their largest peak; the axial amplitudes (peaks ~1e-6) see it most, relatively
@@ -159,7 +159,7 @@ def test_engine_default_freezes_the_modal_closest_points_per_step():
     assert agree.head < 1e-10 and agree.theta < 1e-10, agree
     assert 0.0 < agree.modal_absolute < 1e-5 * largest_peak, (agree, largest_peak)   # measured 6.5e-6
     nodal = dataclasses.replace(sc, shape_feedback="nodal", t_end=0.5)
-    assert exudyn_simulate(nodal, tolerance=1e-8).info["closest_points"] == "stage"
+    assert exudyn_simulate(nodal, tolerance=1e-8).info.details["closest_points"] == "stage"
     with pytest.raises(fb.ParameterError, match="closest_points must be one of 'auto', 'stage', 'step', got 'x'"):
         exudyn_simulate(nodal, closest_points="x")
 
@@ -201,11 +201,11 @@ def test_closest_points_step_chains_the_users_pre_step_function():
 ], ids=["paper-kink", "line", "arc"])
 def test_symbolic_head_loads_equal_python_ones(substrate, t_end):
     """The C++ (symbolic) head force and torque are the Python ones: the same run to round-off."""
-    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=t_end, substrate=substrate, initial_head_offset=(0.0, 0.1),
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=t_end, substrate=substrate, initial_head_offset=(0.0, 0.1),
                            initial_angle_offset=0.1)
     python = exudyn_simulate(sc, tolerance=1e-10, head_loads="python")
     symbolic = exudyn_simulate(sc, tolerance=1e-10, head_loads="symbolic")
-    assert (python.info["head_loads"], symbolic.info["head_loads"]) == ("python", "symbolic")
+    assert (python.info.details["head_loads"], symbolic.info.details["head_loads"]) == ("python", "symbolic")
     agree = agreement(python, symbolic)
     assert agree.head <= 1e-12 and agree.theta <= 1e-12 and agree.modal_absolute <= 1e-12, agree
     assert np.abs(python.tracking_error[-1]).max() < np.abs(python.tracking_error[0]).max()  # it did steer
@@ -228,15 +228,15 @@ def test_symbolic_head_loads_where_they_do_not_apply(tmp_path):
     with pytest.raises(fb.ParameterError, match="SplineCurve has no closed form"):
         add_path_following(mbs, items, fb.SplineCurve.from_csv(csv), gains, 0.03, head_loads="symbolic")
     auto = add_path_following(mbs, items, path, gains, 0.03, head_feedback="section")
-    assert auto.head_loads == "python" and auto.head_force_load is not None and auto.head_connectors == ()
+    assert auto.head_loads == "python" and auto.loads and auto.head_connectors == ()
 
 
 def test_ode23_solver_agrees():
     """The cheaper explicit solver (the stability-bound lever of bench/bench_exudyn.py) solves the same model."""
-    sc = fb.paper_scenario(mode="dynamic", n=1, t_end=10.0, **TIGHT)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=10.0, **TIGHT)
     a = fb.simulate(sc, "galerkin")
     b = exudyn_simulate(sc, tolerance=1e-11, solver="ODE23", closest_points="stage")
-    assert b.info["solver"] == "ODE23"
+    assert b.info.method == "ODE23"
     agree = agreement(a, b)
     # third order: at 1e-11 the worst coordinate (a tiny axial amplitude) is off by 1.6e-4 of its peak, 5e-11 absolute
     assert agree.within(head=1e-7, theta=1e-7, modal=1e-3) and agree.modal_absolute <= 1e-9, agree
@@ -259,24 +259,33 @@ def test_a_collapsed_step_size_stops_with_the_time_reached():
         integrate(mbs, items, np.linspace(0.0, 2.0, 3), max_steps_per_interval=0)
 
 
-def test_a_coordinate_passing_minus_one_at_tight_tolerance_is_named():
-    """Exudyn 1.13.6's explicit solvers reject their step without end when a coordinate passes through -1.0 at
-    tolerance 1e-12, calling the pre-step function but ignoring a False: the budget raises, and says why."""
+def test_coordinates_and_rates_passing_minus_one_at_tight_tolerance_run():
+    """Exudyn 1.13.6 scales each error by atol + rtol max(y_new, y_old) with signed values, which vanishes where a
+    coordinate passes -atol/rtol (-1.0 for equal tolerances): the step size collapsed there. The engine uses the
+    absolute tolerance only, so angle, position and rate all pass through -1.0 at 1e-12 and match the free motion."""
     beam = fb.paper_beam()
 
-    def run(angle, rate, tolerance, solver="DOPRI5"):
+    def run(position, angle, velocity, rate, solver):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
-        items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), angle=angle, angular_velocity=rate,
-                               modal_coordinates=[0.0, 1e-3, 1e-4])
+        items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=position, angle=angle,
+                               velocity=velocity, angular_velocity=rate)
         mbs.Assemble()
-        return integrate(mbs, items, np.linspace(0.0, 20.0, 41), tolerance=tolerance, solver=solver,
-                         max_steps_per_interval=20_000)
+        return integrate(mbs, items, np.linspace(0.0, 20.0, 41), tolerance=1e-12, solver=solver,
+                         max_steps_per_interval=2_000)
 
+    t = np.linspace(0.0, 20.0, 41)
+    free = fb.Scenario(gains=fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0,
+                                             angular_velocity_gain=0.0, shape_gain=0.0),
+                       deformation="dynamic", rtol=1e-12, atol=1e-13)
+    model = GalerkinModel(free)
+    y0 = np.zeros(2 * model.n_coordinates)
+    y0[[0, 1, 2]], y0[[6, 7, 8]] = (-0.9, 0.5, -0.99), (-0.01, -1.0, -1e-3)
+    reference = model.integrate(y0, t)
     for solver in ("DOPRI5", "ODE23"):
-        with pytest.raises(fb.SolverError, match=r"stopped at t = (9\.9|10\.0).*rotZ \(theta\) = -(1\.0000|0\.9999).*"
-                                                 r"use tolerance 1e-10 or looser"):
-            run(-0.99, -1e-3, 1e-12, solver)
-    # the same crossing at 1e-10, and through +1.0 at 1e-12, pass
-    for angle, rate, tolerance in ((-0.99, -1e-3, 1e-10), (0.99, 1e-3, 1e-12)):
-        assert abs(run(angle, rate, tolerance)[-1, 2] - (angle + 20.0 * rate)) < 1e-6
+        # the angle from -0.99 through -1.0; x from -0.9 through -1.0; the head moving at -1.0 per unit time
+        states = run((-0.9, 0.5), -0.99, (-0.01, -1.0), -1e-3, solver)
+        assert states[:, 2].min() < -1.0 < states[:, 2].max()
+        assert states[:, 0].min() < -1.0 < states[:, 0].max() and states[:, 1].min() < -1.0
+        # 1e-12 per step (absolute): after the ~1e4 steps of ODE23 the modal rates (5e-8) are off by 1e-9
+        np.testing.assert_allclose(states, reference, rtol=0.0, atol=3e-9)

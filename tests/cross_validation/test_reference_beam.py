@@ -1,33 +1,15 @@
 """The Exudyn reference mesh (validation/_reference_beam.py): frequencies, a short controlled run, no files."""
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from exu_floatbeam import ParameterError, bending_frequencies, paper_beam, paper_scenario
-from exu_floatbeam.control import target_state
-
-VALIDATION = Path(__file__).resolve().parents[2] / "validation"
-
-
-def _load():
-    if "_reference_beam" in sys.modules:
-        return sys.modules["_reference_beam"]
-    spec = importlib.util.spec_from_file_location("_reference_beam", VALIDATION / "_reference_beam.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["_reference_beam"] = module     # dataclasses resolve annotations through sys.modules
-    spec.loader.exec_module(module)
-    return module
-
-
-rb = _load()
+from exu_floatbeam.model.control import target_state
+from validation import _reference_beam as rb
 
 
 def physical(**overrides):
     """The paper scenario with the feedback variants the mesh implements."""
-    return paper_scenario(head_feedback="section", shape_feedback="nodal", mode="dynamic", **overrides)
+    return paper_scenario(head_feedback="section", shape_feedback="nodal", deformation="dynamic", **overrides)
 
 
 @pytest.fixture(scope="module")

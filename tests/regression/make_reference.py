@@ -18,12 +18,12 @@ import numpy as np
 import scipy
 
 import exu_floatbeam as fb
-from exu_floatbeam.results import atomic_write_bytes
+from exu_floatbeam._io import atomic_write_bytes
 
 DATA = Path(__file__).resolve().parent / "data"
 CASES = {
     "paper_quasi_static_n1": dict(),
-    "paper_dynamic_n2_offset": dict(mode="dynamic", n=2, t_end=60.0, initial_head_offset=(0.0, 0.05),
+    "paper_dynamic_n2_offset": dict(deformation="dynamic", n_modes=2, t_end=60.0, initial_head_offset=(0.0, 0.05),
                                     initial_angle_offset=0.05),
 }
 

@@ -3,10 +3,10 @@ import numpy as np
 import pytest
 
 from exu_floatbeam import BeamParameters
-from exu_floatbeam.body import make_body
+from exu_floatbeam.model.body import make_body
 
 
-@pytest.mark.parametrize("n, alpha2", [(1, 0.0025), (3, 0.0025), (2, 0.04)])
+@pytest.mark.parametrize("n, alpha2", [(1, 0.0025), (3, 0.0025), (2, 0.025)])
 def test_accelerations_equal_the_dense_solve(n, alpha2):
     body = make_body(BeamParameters.nondimensional(alpha1=3.12, alpha2=alpha2), n)
     rng = np.random.default_rng(11 + n)

@@ -7,9 +7,9 @@ from exu_floatbeam import SolverError, cli
 
 
 def test_paper_command_writes_outputs(tmp_path, capsys, monkeypatch):
-    from exu_floatbeam import parameters
-    real = parameters.paper_scenario
-    monkeypatch.setattr(cli, "paper_scenario", lambda **kw: real(t_end=30.0, **kw))
+    from exu_floatbeam import scenario as scenario_module
+    real = scenario_module.paper_scenario
+    monkeypatch.setattr(scenario_module, "paper_scenario", lambda **kw: real(t_end=30.0, **kw))
     assert cli.main(["paper", "--out", str(tmp_path / "out")]) == 0
     names = sorted(p.name for p in (tmp_path / "out").iterdir())
     assert names == ["fig1_tracking_errors.png", "fig2_snapshots.png", "solution.npz", "summary.json"]
@@ -52,14 +52,15 @@ def test_progress_printer_is_quiet_for_short_runs():
 
 def test_engine_both_cross_checks_the_same_model(tmp_path, monkeypatch, capsys):
     """--engine both: both engines at tight tolerances, Exudyn with exact closest points at every stage."""
-    from exu_floatbeam import paper as paper_module, parameters
+    from exu_floatbeam import paper as paper_module
+    from exu_floatbeam import scenario as scenario_module
 
-    real_scenario, real_simulate, calls = parameters.paper_scenario, paper_module.simulate, []
-    monkeypatch.setattr(cli, "paper_scenario", lambda **kw: real_scenario(t_end=3.0, **kw))
+    real_scenario, real_simulate, calls = scenario_module.paper_scenario, paper_module.simulate, []
+    monkeypatch.setattr(scenario_module, "paper_scenario", lambda **kw: real_scenario(t_end=3.0, **kw))
 
     def recording(scenario, engine, **kwargs):
         solution = real_simulate(scenario, engine, **kwargs)
-        calls.append((engine, scenario.rtol, solution.info.get("closest_points")))
+        calls.append((engine, scenario.rtol, solution.info.details.get("closest_points")))
         return solution
 
     monkeypatch.setattr(paper_module, "simulate", recording)
@@ -73,9 +74,9 @@ def test_engine_both_cross_checks_the_same_model(tmp_path, monkeypatch, capsys):
 def test_simulate_engine_options():
     import exu_floatbeam as fb
 
-    sc = fb.paper_scenario(mode="dynamic", t_end=0.5)
-    assert fb.simulate(sc, "exudyn", closest_points="stage", solver="ODE23").info["solver"] == "ODE23"
-    with pytest.raises(fb.ParameterError, match="engine 'galerkin' takes its settings from the scenario.*tolerance"):
+    sc = fb.paper_scenario(deformation="dynamic", t_end=0.5)
+    assert fb.simulate(sc, "exudyn", closest_points="stage", solver="ODE23").info.method == "ODE23"
+    with pytest.raises(fb.ParameterError, match="engine 'galerkin' has no option tolerance; expected some of"):
         fb.simulate(sc, "galerkin", tolerance=1e-9)
     with pytest.raises(fb.ParameterError, match="engine 'exudyn' has no option rtol; expected some of"):
         fb.simulate(sc, "exudyn", rtol=1e-9)

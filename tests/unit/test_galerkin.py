@@ -6,12 +6,12 @@ from scipy.integrate import solve_ivp
 from exu_floatbeam import BeamParameters, ControlGains, PaperPath, Scenario, SplineCurve, paper_scenario
 from exu_floatbeam.galerkin import GalerkinModel, simulate
 
-NO_LOADS = ControlGains(0.0, 0.0, 0.0, 0.0, 0.0)
+NO_LOADS = ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0)
 BEAM = BeamParameters.nondimensional(alpha1=3.12, alpha2=1.0 / 400.0)
 
 
 def free_model(n=2, **kw):
-    sc = Scenario(beam=BEAM, gains=NO_LOADS, n=n, mode="dynamic", rtol=1e-10, atol=1e-12, **kw)
+    sc = Scenario(beam=BEAM, gains=NO_LOADS, n_modes=n, deformation="dynamic", rtol=1e-10, atol=1e-12, **kw)
     return GalerkinModel(sc)
 
 
@@ -66,7 +66,7 @@ def test_controlled_motion_independent_of_global_origin():
     offset = np.array([100.0, -50.0])
     runs = []
     for sub in (SplineCurve(points), SplineCurve(points + offset)):
-        sc = paper_scenario(substrate=sub, n=2, mode="dynamic", t_end=20.0, output_step=1.0, speed=0.1,
+        sc = paper_scenario(substrate=sub, n_modes=2, deformation="dynamic", t_end=20.0, output_step=1.0, speed=0.1,
                             rtol=1e-11, atol=1e-12, initial_head_offset=(0.05, 0.1), initial_angle_offset=0.1)
         runs.append(simulate(sc))
     a, b = runs

@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from exu_floatbeam import BeamParameters
-from exu_floatbeam.body import make_body
+from exu_floatbeam.model.body import make_body
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +62,7 @@ def test_paper_M33_is_alpha2_one_plus_psi_squared(lagrange):
     zeta = np.zeros(nc)
     zeta[5] = 0.3  # c: psi only
     m33 = body.mass_matrix(0.0, zeta[3:])[2, 2]
-    psi = body.section_rotation @ zeta[3:]
+    psi = body.basis.psi(body.stations) @ zeta[3:][body.layout.psi]
     x1 = body.stations
     expected = body.weights @ (body.beam.alpha2 * (1.0 + psi ** 2) + (x1 - 1.0) ** 2)
     assert m33 == pytest.approx(expected, rel=1e-13)

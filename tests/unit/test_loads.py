@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 import exu_floatbeam as fb
-from exu_floatbeam.body import make_body
-from exu_floatbeam.loads import FeedbackLoads, FrozenModalFeedback, TangentLineProjector
+from exu_floatbeam.model.body import make_body
+from exu_floatbeam.model.feedback import FeedbackLoads
+from exu_floatbeam.model.shape import FrozenModalFeedback, TangentLineProjector
 
 
 def _feedback(n, gap=(0.0, 0.0), shape_feedback="modal", substrate=None):
@@ -19,11 +20,11 @@ def _feedback(n, gap=(0.0, 0.0), shape_feedback="modal", substrate=None):
                                                (3, (0.1, -0.05), fb.PaperPath()),
                                                (2, (0.0, 0.02), fb.CircularArc((0.0, 0.0), 2.0, -2.0, 2.5))])
 def test_frozen_modal_feedback_equals_the_tangent_line_loads(n, gap, substrate):
-    """C m(d, theta) - kb (g2 W^T 1 + W^T Wbar b) is the quadrature sum of (10c) with the frozen tangent lines."""
+    """C m(d, theta) - kb (g2 W^T l + W^T diag(l) W b) is the quadrature sum of (10c) with the frozen tangent lines."""
     feedback = _feedback(n, gap, substrate=substrate)
     projector = TangentLineProjector(feedback.substrate)
     feedback.projector = projector
-    frozen = FrozenModalFeedback(feedback, projector)
+    frozen = FrozenModalFeedback(feedback.shape_load, projector)
     rng = np.random.default_rng(n)
     head = feedback.substrate.position(1.2)
     angle = float(feedback.substrate.angle(1.2))
@@ -44,5 +45,5 @@ def test_frozen_modal_feedback_equals_the_tangent_line_loads(n, gap, substrate):
 
 def test_frozen_modal_feedback_refuses_the_nodal_variant():
     feedback = _feedback(1, shape_feedback="nodal")
-    with pytest.raises(fb.ParameterError, match="needs shape_feedback='modal', got 'nodal'"):
-        FrozenModalFeedback(feedback, TangentLineProjector(feedback.substrate))
+    with pytest.raises(fb.ParameterError, match="needs the modal shape feedback, got NodalShapeLoad"):
+        FrozenModalFeedback(feedback.shape_load, TangentLineProjector(feedback.substrate))

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from exu_floatbeam import BeamParameters, ParameterError, axial_frequencies, bending_frequencies, modal_basis
-from exu_floatbeam.fe import fe_bending_frequencies
-from exu_floatbeam.modes import euler_bernoulli_roots
+from exu_floatbeam.model.fe import fe_bending_frequencies
+from exu_floatbeam.model.modes import euler_bernoulli_roots
 
 ALPHA1 = 3.12
 EB_ROOTS = np.array([4.730040745, 7.853204624, 10.99560784])
@@ -105,7 +105,7 @@ def test_symmetry_flags_and_sign_convention():
 
 @pytest.mark.parametrize("call, match", [
     (lambda: bending_frequencies(beam(10), 0), "n must be >= 1, got 0"),
-    (lambda: modal_basis(beam(10), 1.5), "n must be an integer >= 1, got 1.5"),
+    (lambda: modal_basis(beam(10), 1.5), "n_modes must be an integer >= 1, got 1.5"),
     (lambda: bending_frequencies("beam", 2), "beam must be a BeamParameters, got str"),
     (lambda: modal_basis(beam(10), 2).w([0.5], derivative=3), "derivative must be 0, 1 or 2, got 3"),
     (lambda: modal_basis(beam(10), 2).w([np.nan]), "x must be a 1-D array of finite X1 values"),

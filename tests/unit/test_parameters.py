@@ -56,18 +56,18 @@ def test_bad_nondimensional_and_gains():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(n=0), "n must be >= 1, got 0"),
+    (dict(n_modes=0), "n_modes must be >= 1, got 0"),
     (dict(speed=0.0), "speed must be finite and > 0, got 0.0"),
     (dict(speed=-0.03), "speed must be finite and > 0, got -0.03"),
     (dict(t_end=-5.0), "t_end must be finite and > 0, got -5.0"),
-    (dict(mode="static"), "mode must be one of 'quasi_static', 'dynamic', got 'static'"),
+    (dict(deformation="static"), "deformation must be one of 'quasi_static', 'dynamic' or a Deformation, got 'static'"),
     (dict(integrator="Euler"), "integrator must be one of"),
-    (dict(head_feedback="tail"), "head_feedback must be one of 'frame', 'section', got 'tail'"),
-    (dict(shape_feedback="x"), "shape_feedback must be one of 'modal', 'nodal', got 'x'"),
+    (dict(head_feedback="tail"), "head_feedback must be one of 'frame', 'section' or a HeadFeedback, got 'tail'"),
+    (dict(shape_feedback="x"), "shape_feedback must be one of 'modal', 'nodal' or a ShapeFeedback, got 'x'"),
     (dict(initial_head_offset=(0.1,)), "initial_head_offset must be a pair of finite real numbers"),
     (dict(output_step=600.0), "output_step must be <= t_end"),
     (dict(substrate="line"), "substrate must be a substrate Curve, got str"),
-    (dict(nonsense=1), "unknown field"),
+    (dict(nonsense=1), "unknown fields"),
 ])
 def test_bad_scenarios(kwargs, match):
     with pytest.raises(ParameterError, match=match):
@@ -76,7 +76,8 @@ def test_bad_scenarios(kwargs, match):
 
 def test_paper_scenario_defaults_are_the_papers():
     sc = paper_scenario()
-    assert (sc.n, sc.mode, sc.speed, sc.t_end) == (1, "quasi_static", 0.03, 500.0)
+    assert (sc.n_modes, sc.deformation, sc.speed, sc.t_end) == (1, "quasi_static", 0.03, 500.0)
+    assert (sc.head_feedback, sc.shape_feedback, sc.basis, sc.elastic) == ("frame", "modal", "free_free", "linear")
     g = sc.gains
     assert (g.position_gain, g.velocity_gain, g.angle_gain, g.angular_velocity_gain, g.shape_gain) == (2, 3, 3, 4, 10)
     assert sc.gap == (0.0, 0.0)
@@ -84,8 +85,9 @@ def test_paper_scenario_defaults_are_the_papers():
 
 
 def test_scenario_round_trip():
-    sc = paper_scenario(n=3, mode="dynamic", substrate=StraightLine((0, 0), (3, 4)), gap=(0.0, 0.01),
+    sc = paper_scenario(n_modes=3, deformation="dynamic", substrate=StraightLine((0, 0), (3, 4)), gap=(0.0, 0.01),
                         gains=ControlGains(shape_gain=4.0), initial_head_offset=(0.1, -0.2))
     back = Scenario.from_dict(sc.to_dict())
     assert back.to_dict() == sc.to_dict()
-    assert back.replace(n=2).n == 2
+    assert back.replace(n_modes=2).n_modes == 2
+    assert back == sc

@@ -13,7 +13,7 @@ def short_run():
 
 def test_shapes(short_run):
     sol = short_run
-    n = sol.scenario.n
+    n = sol.scenario.n_modes
     assert sol.t.shape == (21,) and sol.head.shape == (21, 2) and sol.theta.shape == (21,)
     assert sol.tracking_error.shape == (21, 3) and sol.modal.shape == (21, 3 * n)
     assert sol.velocity.shape == (21, 3 + 3 * n)

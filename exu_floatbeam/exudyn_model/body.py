@@ -1,0 +1,306 @@
+"""The floating Timoshenko beam as an Exudyn ``ObjectFFRFreducedOrder``: :func:`add_float_beam`.
+
+The body: Gauss-Lobatto stations along X1, two mesh nodes per station at
+X2 = -r and +r (``r = sqrt(alpha2)``, the radius of gyration) with half the
+station mass each, the basis' fields as mode vectors with separate u, w, psi
+amplitudes (the same :class:`~exu_floatbeam.model.body.FloatingBody` as the
+standalone solver), reduced stiffness overwritten with the elastic law's
+linear part (the paper's Kbar), a ``RotationRxyz`` rigid node whose z, rotX and
+rotY are constrained to keep the motion planar. The rigid node's position is
+the frame origin, the head X1 = 1; its rotZ is theta. Exudyn forms the FFRF
+inertia terms itself from the nodal masses and modes.
+
+Distributed loads (the shape feedback, a nonlinear elastic law, later contact)
+all go through the object's one ``forceUserFunction``: :class:`ForceComposer`
+sums the contributions registered on it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+import scipy.sparse as sp
+from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+
+from .._validate import finite_float, instance, real_vector, vector2
+from ..errors import ParameterError
+from ..model.basis import Basis
+from ..model.body import FloatingBody, make_body
+from ..model.elastic import ElasticForce, ElasticLaw
+from ..parameters import BeamParameters
+
+OVT = exu.OutputVariableType
+PLANE = (0, 1, 5)  # rigid-node coordinates of (d1, d2, theta)
+
+
+class ForceComposer:
+    """The FFRF object's one ``forceUserFunction``, as the sum of registered contributions.
+
+    A contribution is ``f(t, q, q_t, out)`` that adds its generalized forces to
+    ``out`` (the object's coordinates: 6 rigid-node coordinates, then the
+    modal ones) in place. The user function is installed on the object when
+    the first contribution is added.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    object_number : int
+        The ``ObjectFFRFreducedOrder``.
+    size : int
+        Its coordinates, ``6 + m``.
+    """
+
+    def __init__(self, mbs, object_number: int, size: int):
+        self.mbs, self.object_number, self.size = mbs, object_number, size
+        self.contributions: list[tuple[str, Callable]] = []
+        self.claims: set[str] = set()
+        self._out = np.zeros(size)
+
+    def claim(self, what: str) -> None:
+        """Record that ``what`` (e.g. ``"path following"``) was added to this body; refused the second time.
+
+        Parameters
+        ----------
+        what : str
+        """
+        if what in self.claims:
+            raise ParameterError(f"this body already has {what}; adding it twice would sum the loads")
+        self.claims.add(what)
+
+    def add(self, name: str, contribution: Callable) -> None:
+        """Register ``contribution(t, q, q_t, out)`` under ``name`` (refused if the name is taken).
+
+        Parameters
+        ----------
+        name : str
+            What it is (e.g. ``"shape feedback"``); names must be unique per body.
+        contribution : callable
+            Adds its forces into ``out`` (ndarray, shape (6 + m,)).
+        """
+        if any(n == name for n, _ in self.contributions):
+            raise ParameterError(f"the body already has a {name} contribution to its forceUserFunction; "
+                                 f"a second one would add the same loads twice")
+        self.contributions.append((name, contribution))
+        self.mbs.SetObjectParameter(self.object_number, "forceUserFunction", self._force)
+
+    def names(self) -> tuple[str, ...]:
+        """Names of the registered contributions.
+
+        Returns
+        -------
+        tuple of str
+        """
+        return tuple(n for n, _ in self.contributions)
+
+    def _force(self, mbs, t, item_index, q, q_t):
+        out = self._out
+        out[:] = 0.0
+        for _, contribution in self.contributions:
+            contribution(t, q, q_t, out)
+        return out
+
+
+@dataclass(frozen=True)
+class FloatBeamItems:
+    """Indices of the Exudyn items that :func:`add_float_beam` added.
+
+    Attributes
+    ----------
+    body : FloatingBody
+        The discrete body (stations, point cloud, Kbar) the object was built from.
+    elastic : ElasticForce
+        The elastic law bound to the body (its linear part is the object's reduced stiffness).
+    forces : ForceComposer
+        The object's ``forceUserFunction`` (register distributed loads on it).
+    rigid_node, modal_node, object, ground_node : int
+        ``NodeRigidBodyRxyz`` (frame), ``NodeGenericODE2`` (m modal coordinates),
+        ``ObjectFFRFreducedOrder``, and the ground node of the planar constraints.
+    constraints : tuple of int
+        ``ObjectConnectorCoordinate`` fixing z, rotX, rotY of the rigid node.
+    rigid_marker : int
+        ``MarkerNodeRigid`` of the frame (its origin is the undeformed head point p(1)).
+    head_marker : int
+        ``MarkerSuperElementPosition`` of the head axis point (X1 = 1, X2 = 0).
+    station_markers : tuple of int
+        ``MarkerSuperElementPosition`` of every station's axis point, tail (X1 = 0) first.
+    head_node_markers : tuple of int
+        ``MarkerSuperElementPosition`` of the two head mesh nodes (X2 = -r, +r).
+    rigid_sensor, modal_sensor, rigid_velocity_sensor, modal_velocity_sensor : int
+        ``SensorNode`` of coordinates and velocities (stored internally, never written to disk).
+    """
+
+    body: FloatingBody
+    elastic: ElasticForce
+    forces: ForceComposer
+    rigid_node: int
+    modal_node: int
+    object: int
+    ground_node: int
+    constraints: tuple
+    rigid_marker: int
+    head_marker: int
+    station_markers: tuple
+    head_node_markers: tuple
+    rigid_sensor: int
+    modal_sensor: int
+    rigid_velocity_sensor: int
+    modal_velocity_sensor: int
+
+    def coordinates(self, mbs) -> tuple[np.ndarray, np.ndarray]:
+        """Current ``(zeta, zeta_dot)`` of the body in the package's layout (d1, d2, theta, q).
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            The system the items belong to.
+
+        Returns
+        -------
+        zeta, zeta_dot : ndarray, shape (3 + m,)
+        """
+        c = mbs.GetNodeOutput(self.rigid_node, OVT.Coordinates)
+        c_t = mbs.GetNodeOutput(self.rigid_node, OVT.Coordinates_t)
+        q = mbs.GetNodeOutput(self.modal_node, OVT.Coordinates)
+        q_t = mbs.GetNodeOutput(self.modal_node, OVT.Coordinates_t)
+        return (np.concatenate([np.asarray(c)[list(PLANE)], q]),
+                np.concatenate([np.asarray(c_t)[list(PLANE)], q_t]))
+
+    def belongs_to(self, mbs) -> bool:
+        """True when these items are in ``mbs`` (the object at ``self.object`` is this body's FFRF object).
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+
+        Returns
+        -------
+        bool
+        """
+        if self.object >= mbs.systemData.NumberOfObjects():
+            return False
+        return mbs.GetObject(self.object)["objectType"] == "FFRFreducedOrder" and \
+            mbs.GetObject(self.object)["nodeNumbers"] == [self.rigid_node, self.modal_node]
+
+
+def check_mbs(mbs) -> None:
+    """Raise a ParameterTypeError unless ``mbs`` is an Exudyn MainSystem.
+
+    Parameters
+    ----------
+    mbs : object
+    """
+    instance("mbs", mbs, exu.MainSystem, "exudyn MainSystem (SystemContainer().AddSystem())")
+
+
+def _sensor(mbs, node, variable):
+    return mbs.AddSensor(eii.SensorNode(nodeNumber=node, outputVariableType=variable, storeInternal=True,
+                                        writeToFile=False))
+
+
+def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.0), angle: float = 0.0,
+                   velocity=(0.0, 0.0), angular_velocity: float = 0.0, modal_coordinates=None,
+                   modal_velocities=None, n_stations: int | None = None,
+                   elastic: ElasticLaw | str = "linear") -> FloatBeamItems:
+    """Add a floating Timoshenko beam to the user's ``mbs``.
+
+    Nothing else happens: no SystemContainer is created, nothing is assembled,
+    solved, plotted or written. Every argument is checked before the first item is added.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    beam : BeamParameters
+    basis : Basis
+        Built for ``beam`` (e.g. :func:`exu_floatbeam.modal_basis`); its layout sets the m modal coordinates.
+    position : (float, float)
+        Initial global head position (the frame origin), nondimensional.
+    angle : float
+        Initial body angle theta [rad]; the body lies along -e1 behind the head.
+    velocity : (float, float)
+        Initial head (frame origin) velocity, global.
+    angular_velocity : float
+        Initial theta_dot.
+    modal_coordinates, modal_velocities : array_like, shape (m,), optional
+        Initial modal amplitudes (a, b, c) and their rates; default zero.
+    n_stations : int, optional
+        Gauss-Lobatto stations (default as the standalone solver).
+    elastic : {"linear"} or ElasticLaw
+        The elastic law; its linear part becomes the object's reduced stiffness, the rest a
+        ``forceUserFunction`` contribution.
+
+    Returns
+    -------
+    FloatBeamItems
+    """
+    check_mbs(mbs)
+    instance("beam", beam, BeamParameters)
+    instance("basis", basis, Basis, "Basis (e.g. exu_floatbeam.modal_basis(beam, n))")
+    body = make_body(beam, basis, n_stations=n_stations)       # raises if the basis is another beam's
+    law = ElasticLaw.resolve("elastic", elastic)
+    m = body.n_elastic
+    pos, vel = vector2("position", position), vector2("velocity", velocity)
+    theta0, omega0 = finite_float("angle", angle), finite_float("angular_velocity", angular_velocity)
+    q0 = np.zeros(m) if modal_coordinates is None else real_vector("modal_coordinates", modal_coordinates, m)
+    q0_t = np.zeros(m) if modal_velocities is None else real_vector("modal_velocities", modal_velocities, m)
+    elastic_force = law.bind(body)
+    rigid, modal, obj = _add_object(mbs, body, elastic_force, vel, omega0)
+    mbs.SetNodeParameter(rigid, "initialCoordinates", [pos[0], pos[1], 0.0, 0.0, 0.0, theta0])
+    mbs.SetNodeParameter(modal, "initialCoordinates", list(q0))
+    mbs.SetNodeParameter(modal, "initialCoordinates_t", list(q0_t))
+    ground = mbs.AddNode(eii.NodePointGround())
+    ground_marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    constraints = tuple(
+        mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[
+            ground_marker, mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=rigid, coordinate=i))]))
+        for i in (2, 3, 4))
+    n_st = len(body.stations)
+
+    def axis_marker(j):  # the two nodes of station j; their mean is the axis point (X2 = 0)
+        return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[j, n_st + j],
+                                                            weightingFactors=[0.5, 0.5]))
+
+    stations = tuple(axis_marker(j) for j in range(n_st))
+    head_nodes = tuple(mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[k],
+                                                                    weightingFactors=[1.0]))
+                       for k in (n_st - 1, 2 * n_st - 1))
+    forces = ForceComposer(mbs, obj, 6 + m)
+    if not elastic_force.linear:
+        _add_nonlinear_elasticity(forces, elastic_force)
+    return FloatBeamItems(
+        body=body, elastic=elastic_force, forces=forces, rigid_node=rigid, modal_node=modal, object=obj,
+        ground_node=ground, constraints=constraints,
+        rigid_marker=mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=rigid)), head_marker=stations[-1],
+        station_markers=stations, head_node_markers=head_nodes,
+        rigid_sensor=_sensor(mbs, rigid, OVT.Coordinates), modal_sensor=_sensor(mbs, modal, OVT.Coordinates),
+        rigid_velocity_sensor=_sensor(mbs, rigid, OVT.Coordinates_t),
+        modal_velocity_sensor=_sensor(mbs, modal, OVT.Coordinates_t))
+
+
+def _add_object(mbs, body: FloatingBody, elastic: ElasticForce, velocity, angular_velocity):
+    """The FEM interface of the point cloud and the ObjectFFRFreducedOrder built from it."""
+    n_points, m = len(body.point_mass), body.n_elastic
+    fem = FEMinterface()
+    fem.nodes = {"Position": np.column_stack([body.local_positions, np.zeros(n_points)])}
+    fem.massMatrix = sp.csr_matrix(sp.diags(np.repeat(body.point_mass, 3)))
+    fem.stiffnessMatrix = sp.csr_matrix((3 * n_points, 3 * n_points))  # unused: the reduced one is set below
+    modes = np.zeros((3 * n_points, m))
+    modes[0::3] = body.shapes[:, 0, :]
+    modes[1::3] = body.shapes[:, 1, :]
+    fem.modeBasis = {"matrix": modes, "type": "NormalModes"}
+    cms = ObjectFFRFreducedOrderInterface(fem, rigidBodyNodeType=exu.NodeType.RotationRxyz)
+    cms.stiffnessMatrixReduced = elastic.stiffness
+    handles = cms.AddObjectFFRFreducedOrder(mbs, positionRef=[0.0, 0.0, 0.0],
+                                            initialVelocity=[velocity[0], velocity[1], 0.0],
+                                            initialAngularVelocity=[0.0, 0.0, angular_velocity])
+    return handles["nRigidBody"], handles["nGenericODE2"], handles["oFFRFreducedOrder"]
+
+
+def _add_nonlinear_elasticity(forces: ForceComposer, elastic: ElasticForce) -> None:
+    """The part of a nonlinear elastic law beyond its reduced stiffness, as a force contribution."""
+    def contribution(t, q, q_t, out):
+        out[6:] += elastic.nonlinear_part(np.asarray(q)[6:])
+    forces.add("elastic law", contribution)

@@ -1,0 +1,136 @@
+"""A Scenario in Exudyn: :func:`build_system` and :func:`simulate` (``engine="exudyn"``).
+
+The engine never imports the standalone solver: the output grid and the
+target timing come from the Scenario, the body and the feedback from the
+model layer, the result assembly from :meth:`Solution.from_coordinates`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import exudyn as exu
+
+from .._validate import instance
+from ..errors import ParameterError
+from ..model.system import build_body
+from ..results import RunInfo, Solution, package_versions
+from ..scenario import Scenario
+from .body import FloatBeamItems, add_float_beam
+from .loads import PathFollowingItems, add_path_following
+from .solver import ExudynOptions, integrate
+
+_SUPPORTED_DEFORMATIONS = ("dynamic",)
+
+
+@dataclass(frozen=True, eq=False)
+class ExudynSystem:
+    """The Exudyn system of one scenario (:func:`build_system`); keep it alive while ``mbs`` is used.
+
+    Attributes
+    ----------
+    container : exudyn.SystemContainer
+    mbs : exudyn.MainSystem
+        Assembled.
+    items : FloatBeamItems
+    following : PathFollowingItems
+    scenario : Scenario
+    options : ExudynOptions
+    """
+
+    container: object
+    mbs: object
+    items: FloatBeamItems
+    following: PathFollowingItems
+    scenario: Scenario
+    options: ExudynOptions
+
+
+def build_system(scenario: Scenario, options: ExudynOptions | None = None, **kwargs) -> ExudynSystem:
+    """The floating beam of ``scenario`` with its path following in a new, assembled Exudyn system.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        ``deformation="dynamic"`` (the FFRF object carries the modal inertia).
+    options : ExudynOptions, optional
+    **kwargs
+        Fields of :class:`ExudynOptions` (instead of ``options``).
+
+    Returns
+    -------
+    ExudynSystem
+    """
+    instance("scenario", scenario, Scenario)
+    options = _options(options, kwargs)
+    if scenario.deformation.name not in _SUPPORTED_DEFORMATIONS:
+        raise ParameterError(
+            f"engine 'exudyn' integrates the full dynamics (the FFRF object carries the modal inertia), so it "
+            f"supports deformation='dynamic' only, got {scenario.deformation.name!r}; use engine='galerkin' for "
+            f"'quasi_static'")
+    body = build_body(scenario)
+    container = exu.SystemContainer()
+    mbs = container.AddSystem()
+    head, angle = scenario.initial_placement()
+    items = add_float_beam(mbs, scenario.beam, body.basis, position=head, angle=angle, n_stations=scenario.n_stations,
+                           elastic=scenario.elastic)
+    following = add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
+                                   head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
+                                   gap=scenario.gap, closest_points=options.closest_points,
+                                   head_loads=options.head_loads)
+    mbs.Assemble()
+    return ExudynSystem(container=container, mbs=mbs, items=items, following=following, scenario=scenario,
+                        options=options)
+
+
+def _options(options: ExudynOptions | None, kwargs: dict) -> ExudynOptions:
+    if options is not None and kwargs:
+        raise ParameterError(f"give options= or keyword settings, not both (got {', '.join(sorted(kwargs))})")
+    if options is not None:
+        return instance("options", options, ExudynOptions)
+    fields = set(ExudynOptions.__dataclass_fields__)
+    unknown = sorted(set(kwargs) - fields)
+    if unknown:
+        raise ParameterError(f"engine 'exudyn' has no option {', '.join(unknown)}; expected some of "
+                             f"{', '.join(sorted(fields))}")
+    return ExudynOptions(**kwargs)
+
+
+def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
+             options: ExudynOptions | None = None, **kwargs) -> Solution:
+    """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
+
+    An adaptive explicit solver integrates each output interval, so the
+    outputs sit exactly on the scenario's time grid.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        ``deformation="dynamic"``.
+    progress : callable, optional
+        Called as ``progress(t)`` at every output time.
+    options : ExudynOptions, optional
+    **kwargs
+        Fields of :class:`ExudynOptions` (``tolerance``, ``max_step``, ``closest_points``, ``head_loads``,
+        ``solver``, ``max_steps_per_interval``) instead of ``options``.
+
+    Returns
+    -------
+    Solution
+    """
+    system = build_system(scenario, options, **kwargs)
+    opts = system.options
+    t_eval = scenario.output_times()
+    tol = scenario.rtol if opts.tolerance is None else opts.tolerance
+    start = time.perf_counter()
+    states = integrate(system.mbs, system.items, t_eval, tolerance=tol, max_step=opts.max_step, progress=progress,
+                       solver=opts.solver, max_steps_per_interval=opts.max_steps_per_interval)
+    wall = time.perf_counter() - start
+    nc = system.items.body.n_coordinates
+    info = RunInfo(engine="exudyn", deformation=scenario.deformation.name, method=opts.solver, rtol=0.0, atol=tol,
+                   wall_time=wall, versions=package_versions(),
+                   details={"max_step": opts.max_step, "head_loads": system.following.head_loads,
+                            "closest_points": system.following.closest_points})
+    return Solution.from_coordinates(scenario, t_eval, states[:, :nc], states[:, nc:], info)

@@ -1,0 +1,94 @@
+"""The discrete model of one Scenario, as both engines build it: body, elastic forces, feedback.
+
+:func:`discrete_model` is the one place where a
+:class:`~exu_floatbeam.parameters.Scenario`'s variants turn into the objects
+the engines use: the basis (``scenario.basis``), the body on its Gauss-Lobatto
+stations, the bound elastic law (``scenario.elastic``), the feedback loads
+(``scenario.head_feedback``, ``scenario.shape_feedback``) and, for the
+quasi-static deformation, its static solver.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validate import instance
+from ..scenario import Scenario
+from .body import FloatingBody, make_body
+from .elastic import ElasticForce
+from .feedback import FeedbackLoads
+from .quasi_static import QuasiStaticDeformation
+
+
+@dataclass(frozen=True, eq=False)
+class DiscreteModel:
+    """The objects both engines build from a Scenario (see :func:`discrete_model`).
+
+    Attributes
+    ----------
+    scenario : Scenario
+    body : FloatingBody
+    elastic : ElasticForce
+    feedback : FeedbackLoads
+    quasi_static : QuasiStaticDeformation or None
+        The static solver (``deformation="quasi_static"`` only).
+    """
+
+    scenario: Scenario
+    body: FloatingBody
+    elastic: ElasticForce
+    feedback: FeedbackLoads
+    quasi_static: QuasiStaticDeformation | None
+
+    def initial_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
+        """At rest and undeformed at the scenario's initial placement.
+
+        Returns
+        -------
+        zeta, zeta_dot : ndarray, shape (3+m,)
+        """
+        head, angle = self.scenario.initial_placement()
+        zeta = np.zeros(self.body.n_coordinates)
+        zeta[:3] = head[0], head[1], angle
+        return zeta, np.zeros_like(zeta)
+
+
+def build_body(scenario: Scenario) -> FloatingBody:
+    """The discrete body of ``scenario``: its basis built for its beam, on its stations.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    FloatingBody
+    """
+    instance("scenario", scenario, Scenario)
+    basis = scenario.basis.build(scenario.beam, scenario.n_modes)
+    return make_body(scenario.beam, basis, n_stations=scenario.n_stations)
+
+
+def discrete_model(scenario: Scenario, body: FloatingBody | None = None) -> DiscreteModel:
+    """Everything an engine needs of ``scenario`` (the body rebuilt unless given).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    body : FloatingBody, optional
+        A body already built for ``scenario`` (:func:`build_body`).
+
+    Returns
+    -------
+    DiscreteModel
+    """
+    instance("scenario", scenario, Scenario)
+    body = build_body(scenario) if body is None else instance("body", body, FloatingBody)
+    elastic = scenario.elastic.bind(body)
+    feedback = FeedbackLoads(body, scenario.substrate, scenario.gains, scenario.speed,
+                             head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
+                             gap=scenario.gap)
+    quasi = None if scenario.deformation.inertia else QuasiStaticDeformation(feedback, elastic)
+    return DiscreteModel(scenario=scenario, body=body, elastic=elastic, feedback=feedback, quasi_static=quasi)

@@ -1,0 +1,301 @@
+"""The simulation scenario: everything that defines one run, shared by both engines.
+
+A :class:`Scenario` names its model variants by string or object
+(``head_feedback="section"``); they are converted once, in
+``Scenario.__post_init__``, into the variant objects of
+:mod:`exu_floatbeam.model` that the engines ask for what they need. The
+target timing ``s = speed * t`` (:meth:`Scenario.path_parameter`) and the output
+grid (:meth:`Scenario.output_times`) live here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from . import _validate
+from ._compat import deprecated_attribute, keyword_only_dataclass, renamed_keywords
+from ._validate import finite_float, integer, positive, vector2
+from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
+from .model.basis import Basis, BasisFamily, resolve_basis
+from .model.deformation import Deformation
+from .model.elastic import ElasticLaw
+from .model.head import HeadFeedback
+from .model.shape import ShapeFeedback
+from .parameters import BeamParameters, ControlGains, known_fields, paper_beam
+from .substrate import Curve, PaperPath, curve_from_dict
+
+INTEGRATORS = ("auto", "DOP853", "RK45", "Radau", "BDF", "LSODA")
+MAX_MODES = 64
+MAX_OUTPUT_TIMES = 5_000_000
+
+
+_VARIANT_FIELDS = {"deformation": Deformation, "head_feedback": HeadFeedback, "shape_feedback": ShapeFeedback,
+                   "elastic": ElasticLaw}
+
+
+@keyword_only_dataclass(aliases={"n": "n_modes", "mode": "deformation"})
+@dataclass(frozen=True, kw_only=True)
+class Scenario:
+    """Everything that defines one simulation, shared by both engines.
+
+    The defaults are the package's recommended settings; :func:`paper_scenario`
+    pins the paper's Sec. 5 choices (today they coincide).
+
+    Parameters
+    ----------
+    beam : BeamParameters
+        The robot body.
+    substrate : Curve
+        The path eta(s) (global coordinates, nondimensional).
+    gains : ControlGains
+        Feedback gains.
+    n_modes : int
+        Modes per field (u, w, psi) of the basis (the old name ``n`` is deprecated).
+    deformation : {"quasi_static", "dynamic"} or Deformation
+        ``"dynamic"`` integrates eq. (9); ``"quasi_static"`` drops the
+        deformation inertia (paper Sec. 5). The old name ``mode`` is deprecated.
+    speed : float
+        Forward speed ``s_dot`` of the target point, ``s = speed * t`` (:meth:`path_parameter`).
+    t_end : float
+        End time (nondimensional, units of t_bar).
+    output_step : float
+        Spacing of the stored output times (:meth:`output_times`).
+    rtol, atol : float
+        Tolerances of the time integrator.
+    integrator : str
+        ``scipy.integrate.solve_ivp`` method of the standalone solver, or
+        ``"auto"``: BDF for ``quasi_static`` (the closed loop has a fast real
+        pole near -56 for the paper's gains, which makes explicit methods take
+        ~20x more steps), DOP853 for ``dynamic`` (undamped elastic modes),
+        Radau for ``dynamic`` with a stiff head feedback (``"section"``: the PD
+        acting on the head section's small rotary inertia puts a pole near -1e4).
+    n_stations : int or None
+        Gauss-Lobatto stations along X1 for the inertia and load quadrature
+        (None: the basis' choice, which integrates the mode products to ~1e-12).
+    gap : (float, float)
+        The gap vector g in body-frame components (paper Sec. 4).
+    initial_head_offset : (float, float)
+        Head start offset from eta(0) along the unit tangent and along its left normal.
+    initial_angle_offset : float
+        Added to theta_eta(0) for the initial body angle [rad].
+    head_feedback : {"frame", "section"} or HeadFeedback
+        Where (10a, 10b) measure and act: the reference frame (paper) or the head cross-section.
+    shape_feedback : {"modal", "nodal"} or ShapeFeedback
+        (10c) as a generalized force on the w-amplitudes (paper) or as physical
+        springs at the stations pulling the axis toward the substrate.
+    basis : {"free_free"}, BasisFamily or Basis
+        The fields' basis: the paper's free-free modes, another family, or a
+        basis object built for ``beam`` (:class:`~exu_floatbeam.model.basis.Basis`).
+    elastic : {"linear"} or ElasticLaw
+        The elastic forces: the paper's ``-Kbar q``, or another law.
+    """
+
+    beam: BeamParameters = field(default_factory=paper_beam)
+    substrate: Curve = field(default_factory=PaperPath)
+    gains: ControlGains = field(default_factory=ControlGains)
+    n_modes: int = 1
+    deformation: Literal["quasi_static", "dynamic"] | Deformation = "quasi_static"
+    speed: float = 0.03
+    t_end: float = 500.0
+    output_step: float = 0.5
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    integrator: Literal["auto", "DOP853", "RK45", "Radau", "BDF", "LSODA"] = "auto"
+    n_stations: int | None = None
+    gap: tuple[float, float] = (0.0, 0.0)
+    initial_head_offset: tuple[float, float] = (0.0, 0.0)
+    initial_angle_offset: float = 0.0
+    head_feedback: Literal["frame", "section"] | HeadFeedback = "frame"
+    shape_feedback: Literal["modal", "nodal"] | ShapeFeedback = "modal"
+    basis: Literal["free_free"] | BasisFamily | Basis = "free_free"
+    elastic: Literal["linear"] | ElasticLaw = "linear"
+
+    def __post_init__(self) -> None:
+        _validate.instance("beam", self.beam, BeamParameters)
+        _validate.instance("substrate", self.substrate, Curve, "substrate Curve")
+        _validate.instance("gains", self.gains, ControlGains)
+        integer("n_modes", self.n_modes, 1, MAX_MODES)
+        for name, family in _VARIANT_FIELDS.items():
+            object.__setattr__(self, name, family.resolve(name, getattr(self, name)))
+        object.__setattr__(self, "basis", resolve_basis(self.basis))
+        self.deformation.check(self.head_feedback, self.shape_feedback, self.elastic)
+        _validate.choice("integrator", self.integrator, INTEGRATORS)
+        for name in ("speed", "t_end", "output_step", "rtol", "atol"):
+            object.__setattr__(self, name, positive(name, getattr(self, name)))
+        if self.output_step > self.t_end:
+            raise ParameterError(f"output_step must be <= t_end={self.t_end!r}, got {self.output_step!r}")
+        if self.t_end / self.output_step > MAX_OUTPUT_TIMES:
+            raise ParameterError(f"t_end / output_step = {self.t_end / self.output_step:.3g} output times, more than "
+                                 f"{MAX_OUTPUT_TIMES:.0e}; raise output_step")
+        if self.n_stations is not None:
+            integer("n_stations", self.n_stations, 3, 100_000)
+        object.__setattr__(self, "gap", vector2("gap", self.gap))
+        object.__setattr__(self, "initial_head_offset", vector2("initial_head_offset", self.initial_head_offset))
+        object.__setattr__(self, "initial_angle_offset", finite_float("initial_angle_offset",
+                                                                      self.initial_angle_offset))
+
+    n = deprecated_attribute("n", "Scenario.n_modes", lambda self: self.n_modes)
+    mode = deprecated_attribute("mode", "Scenario.deformation", lambda self: self.deformation.name)
+
+    # ------------------------------------------------------------------ timing
+    def path_parameter(self, t):
+        """The target's path parameter ``s = speed * t``.
+
+        Parameters
+        ----------
+        t : float or ndarray
+
+        Returns
+        -------
+        float or ndarray
+        """
+        return self.speed * np.asarray(t, dtype=float) if np.ndim(t) else self.speed * float(t)
+
+    def output_times(self) -> np.ndarray:
+        """Output grid ``0, dt, 2 dt, ..., t_end`` (``t_end`` always included).
+
+        Returns
+        -------
+        ndarray, shape (N,)
+        """
+        n = int(np.floor(self.t_end / self.output_step + 1e-9))
+        t = np.arange(n + 1) * self.output_step
+        if t[-1] < self.t_end - 1e-12:
+            t = np.append(t, self.t_end)
+        return t
+
+    def breakpoint_times(self) -> tuple[float, ...]:
+        """Times in ``(0, t_end)`` at which the target passes a curvature jump of the substrate.
+
+        Returns
+        -------
+        tuple of float
+        """
+        return tuple(sorted(bp / self.speed for bp in self.substrate.breakpoints if 0.0 < bp / self.speed < self.t_end))
+
+    def initial_placement(self) -> tuple[np.ndarray, float]:
+        """Start head position and body angle: ``eta(0)`` plus the offsets, ``theta_eta(0)`` plus the offset.
+
+        Returns
+        -------
+        head : ndarray, shape (2,)
+        angle : float
+        """
+        s0 = self.path_parameter(0.0)
+        tangent = self.substrate.tangent(s0)
+        normal = np.array([-tangent[1], tangent[0]])
+        along, across = self.initial_head_offset
+        head = self.substrate.position(s0) + along * tangent + across * normal
+        return head, float(self.substrate.angle(s0)) + self.initial_angle_offset
+
+    # ------------------------------------------------------------- variants
+    def replace(self, **changes) -> Scenario:
+        """A copy with some fields changed (``dataclasses.replace``; the deprecated names are accepted).
+
+        Parameters
+        ----------
+        **changes
+            Field names and new values.
+
+        Returns
+        -------
+        Scenario
+        """
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """JSON-serializable dict; inverse :meth:`from_dict`.
+
+        Returns
+        -------
+        dict
+        """
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        d["beam"] = self.beam.to_dict()
+        d["substrate"] = self.substrate.to_dict()
+        d["gains"] = self.gains.to_dict()
+        for name in (*_VARIANT_FIELDS, "basis"):
+            d[name] = d[name].to_dict()
+        d["gap"] = list(self.gap)
+        d["initial_head_offset"] = list(self.initial_head_offset)
+        return d
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Scenario:
+        """A Scenario from :meth:`to_dict` output (also files written before the renaming of ``n`` and ``mode``).
+
+        Parameters
+        ----------
+        data : dict
+
+        Returns
+        -------
+        Scenario
+        """
+        if not isinstance(data, dict):
+            raise ParameterTypeError(f"Scenario data must be a dict, got {type(data).__name__}")
+        d = dict(data)
+        for old, new in (("n", "n_modes"), ("mode", "deformation")):
+            if old in d and new not in d:
+                d[new] = d.pop(old)
+        known_fields(cls, d, "Scenario")
+        if "beam" in d:
+            d["beam"] = BeamParameters.from_dict(d["beam"])
+        if "substrate" in d:
+            d["substrate"] = curve_from_dict(d["substrate"])
+        if "gains" in d:
+            d["gains"] = ControlGains.from_dict(d["gains"])
+        for key in ("gap", "initial_head_offset"):
+            if key in d and isinstance(d[key], list):
+                d[key] = tuple(d[key])
+        return cls(**d)
+
+
+# The paper's Sec. 5 choices (and those the paper left open, docs/model.md); Scenario's defaults are the
+# package's recommended ones, which may move away from these where the evidence says so.
+PAPER_CHOICES = dict(n_modes=1, deformation="quasi_static", speed=0.03, t_end=500.0, head_feedback="frame",
+                     shape_feedback="modal", basis="free_free", elastic="linear", gap=(0.0, 0.0))
+
+
+@renamed_keywords(n="n_modes", mode="deformation")
+def paper_scenario(**overrides: Any) -> Scenario:
+    """The simulation of the paper's Sec. 5, fields overridable.
+
+    It pins the paper's choices whatever :class:`Scenario`'s defaults are: the
+    free-free basis with n = 1, linear elasticity, quasi-static deformation,
+    speed 0.03 (so that s = 10 at t = 333 and s = 15 at t = 500), the head
+    feedback at the frame and the modal shape feedback, gains 2, 3, 3, 4, 10,
+    g = 0, the parabola-then-line path on s in [0, 15], start at rest and
+    undeformed with the head at eta(0) and theta = theta_eta(0). The paper's
+    beam (:func:`paper_beam`): nu = 0.3, k = 5/6, l/h = 10.
+
+    Parameters
+    ----------
+    **overrides
+        Scenario fields to change.
+
+    Returns
+    -------
+    Scenario
+    """
+    known = {f.name for f in dataclasses.fields(Scenario)}
+    unknown = sorted(set(overrides) - known)
+    if unknown:
+        raise ParameterError(f"paper_scenario got unknown fields {unknown}; known fields: {sorted(known)}")
+    return Scenario(**{"beam": paper_beam(), "substrate": PaperPath(), "gains": ControlGains(), **PAPER_CHOICES,
+                       **overrides})
+
+
+
+def __getattr__(name: str):
+    families = {"MODES": Deformation, "HEAD_FEEDBACKS": HeadFeedback, "SHAPE_FEEDBACKS": ShapeFeedback}
+    if name in families:   # the tuples of names these were before the variants became objects
+        warnings.warn(f"exu_floatbeam.{name} is deprecated; use {families[name].__name__}.names()",
+                      FloatBeamDeprecationWarning, stacklevel=2)
+        return families[name].names()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
