@@ -16,7 +16,8 @@ def _rename(owner: str, kwargs: dict, aliases: dict[str, str], stacklevel: int, 
             if new in kwargs and not (every and every <= set(kwargs)):
                 raise ParameterTypeError(f"{owner} got both {old}= and its replacement {new}=; give only {new}=")
             # with every field present this is dataclasses.replace(obj, old=value): the old name is the change
-            warnings.warn(f"{owner}({old}=...) is deprecated; use {new}=", FloatBeamDeprecationWarning, stacklevel=stacklevel)
+            warnings.warn(f"{owner}({old}=...) is deprecated; use {new}=", FloatBeamDeprecationWarning,
+                          stacklevel=stacklevel)
             kwargs[new] = kwargs.pop(old)
 
 

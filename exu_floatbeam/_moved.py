@@ -31,7 +31,8 @@ def forward(old: str, new: str, renamed: dict | None = None):
         target = importlib.import_module(module)
         if not hasattr(target, attribute):
             raise AttributeError(f"module {old!r} has no attribute {name!r}")
-        warnings.warn(f"{old}.{name} is deprecated; use {module}.{attribute}", FloatBeamDeprecationWarning, stacklevel=2)
+        warnings.warn(f"{old}.{name} is deprecated; use {module}.{attribute}", FloatBeamDeprecationWarning,
+                      stacklevel=2)
         return getattr(target, attribute)
 
     return __getattr__

@@ -120,13 +120,13 @@ def shape_adaptation(solution: Solution, t: float, n_points: int = 201) -> Shape
     undeformed = body.axis_points(rigid, x1)
     e2 = np.array([-np.sin(zeta[2]), np.cos(zeta[2])])
 
-    def gaps(points):
+    def _gaps(points):
         s_bar = sub.closest(points)
         diff = sub.position(s_bar) - points
         return s_bar, np.linalg.norm(diff, axis=1), diff @ e2
 
-    s_bar, dist_def, gap_def = gaps(deformed)
-    _, dist_und, gap_und = gaps(undeformed)
+    s_bar, dist_def, gap_def = _gaps(deformed)
+    _, dist_und, gap_und = _gaps(undeformed)
     return ShapeAdaptation(t=float(t), axis_curvature=float(np.mean(kappa)),
                            substrate_curvature=float(np.mean(sub.curvature(s_bar))),
                            rms_gap_deformed=float(np.sqrt(np.mean(dist_def ** 2))),

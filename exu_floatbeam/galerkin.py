@@ -76,19 +76,67 @@ def resolve_integrator(scenario: Scenario) -> str:
     return "Radau" if scenario.head_feedback.stiff else "DOP853"
 
 
-class _DynamicRows:
-    """State ``y = (zeta, zeta_dot)``; the full equations of motion."""
+class DeformationRows:
+    """The standalone solver's adapter of a deformation variant: its state vector and right-hand side.
+
+    Parameters
+    ----------
+    model : GalerkinModel
+    """
 
     def __init__(self, model: GalerkinModel):
         self.model = model
 
-    def size(self) -> int:
-        return 2 * self.model.n_coordinates
+    def initial_state(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
+        """The integrator state of the generalized coordinates and velocities.
 
-    def initial_state(self, zeta, zeta_dot) -> np.ndarray:
-        return np.concatenate([zeta, zeta_dot])
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (3 + m,)
+
+        Returns
+        -------
+        ndarray, shape (n_state,)
+        """
+        raise NotImplementedError
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        """The state's rate.
+
+        Parameters
+        ----------
+        t : float
+        y : ndarray, shape (n_state,)
+
+        Returns
+        -------
+        ndarray, shape (n_state,)
+        """
+        raise NotImplementedError
+
+    def coordinates(self, states: np.ndarray):
+        """``(zeta, zeta_dot)`` of integrator states.
+
+        Parameters
+        ----------
+        states : ndarray, shape (T, n_state)
+
+        Returns
+        -------
+        zeta, zeta_dot : ndarray, shape (T, 3 + m)
+        """
+        raise NotImplementedError
+
+
+class DynamicRows(DeformationRows):
+    """State ``y = (zeta, zeta_dot)``; the full equations of motion."""
+
+    def initial_state(self, zeta, zeta_dot):
+        """See :meth:`DeformationRows.initial_state`."""
+        return np.concatenate([zeta, zeta_dot])
+
+    def rhs(self, t, y):
+        """See :meth:`DeformationRows.rhs`."""
         m, nc = self.model, self.model.n_coordinates
         zeta, zeta_dot = y[:nc], y[nc:]
         q = zeta[3:]
@@ -96,24 +144,21 @@ class _DynamicRows:
         force[3:] += m.elastic.force(q)
         return np.concatenate([zeta_dot, m.body.accelerations(zeta[2], q, force)])
 
-    def coordinates(self, states: np.ndarray):
+    def coordinates(self, states):
+        """See :meth:`DeformationRows.coordinates`."""
         nc = self.model.n_coordinates
         return states[:, :nc], states[:, nc:]
 
 
-class _QuasiStaticRows:
+class QuasiStaticRows(DeformationRows):
     """State ``y = (d1, d2, theta, rates)``; the deformation is the static response (paper Sec. 5)."""
 
-    def __init__(self, model: GalerkinModel):
-        self.model = model
-
-    def size(self) -> int:
-        return 6
-
-    def initial_state(self, zeta, zeta_dot) -> np.ndarray:
+    def initial_state(self, zeta, zeta_dot):
+        """See :meth:`DeformationRows.initial_state`."""
         return np.concatenate([zeta[:3], zeta_dot[:3]])
 
-    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+    def rhs(self, t, y):
+        """See :meth:`DeformationRows.rhs`."""
         m = self.model
         rigid, rigid_dot = y[:3], y[3:]
         q = m.quasi_static.deformation(rigid)
@@ -124,7 +169,8 @@ class _QuasiStaticRows:
         force[2] += head_torque
         return np.concatenate([rigid_dot, np.linalg.solve(mass, force)])
 
-    def coordinates(self, states: np.ndarray):
+    def coordinates(self, states):
+        """See :meth:`DeformationRows.coordinates`."""
         nc = self.model.n_coordinates
         zeta = np.column_stack([states[:, :3], self.model.quasi_static.deformations(states[:, :3])])
         # the deformation is slaved to the rigid state and has no state velocity
@@ -132,7 +178,7 @@ class _QuasiStaticRows:
         return zeta, zeta_dot
 
 
-DEFORMATION_ADAPTERS = {Dynamic: _DynamicRows, QuasiStatic: _QuasiStaticRows}
+DEFORMATION_ADAPTERS = {Dynamic: DynamicRows, QuasiStatic: QuasiStaticRows}
 
 
 class GalerkinModel:
@@ -286,9 +332,21 @@ class _Budget:
         self.start(0.0)
 
     def start(self, t0: float) -> None:
+        """Begin counting at ``t0``.
+
+        Parameters
+        ----------
+        t0 : float
+        """
         self.mark, self.since, self.t_max = t0 + self.step, 0, t0
 
     def count(self, t: float) -> None:
+        """Count one right-hand side at ``t``; raise a SolverError once the budget of the interval is spent.
+
+        Parameters
+        ----------
+        t : float
+        """
         self.t_max = max(self.t_max, t)
         if self.t_max >= self.mark:
             self.mark, self.since = self.t_max + self.step, 0

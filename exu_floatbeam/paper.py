@@ -37,11 +37,13 @@ class PaperRun:
         sc = self.solution.scenario
         p, s = self.peaks, self.shape
         return {
-            "engine": self.solution.engine, "deformation": sc.deformation.name, "n_modes": sc.n_modes, "speed": sc.speed, "t_end": sc.t_end,
+            "engine": self.solution.engine, "deformation": sc.deformation.name, "n_modes": sc.n_modes,
+            "speed": sc.speed, "t_end": sc.t_end,
             "change_of_curvature_time": p.t_split,
             "peak_error_before": {"e1": p.before[0], "e2": p.before[1], "angle": p.before[2]},
             "peak_error_before_after_start_transient": {
-                "t_from": p.t_settle, "e1": p.before_settled[0], "e2": p.before_settled[1], "angle": p.before_settled[2]},
+                "t_from": p.t_settle, "e1": p.before_settled[0], "e2": p.before_settled[1],
+                "angle": p.before_settled[2]},
             "peak_error_after": {"e1": p.after[0], "e2": p.after[1], "angle": p.after[2]},
             "shape_adaptation": {"t": s.t, "mean_curvature_axis": s.axis_curvature,
                                  "mean_curvature_substrate": s.substrate_curvature,

@@ -27,7 +27,20 @@ QUESTIONABLE_SLENDERNESS = 6.0
 
 
 def known_fields(cls, data, what: str) -> dict:
-    """``data`` if it is a dict whose keys are fields of the dataclass ``cls``, else a ParameterError."""
+    """``data`` if it is a dict whose keys are fields of the dataclass ``cls``, else a ParameterError.
+
+    Parameters
+    ----------
+    cls : type
+        A dataclass.
+    data : dict
+    what : str
+        Its name, for the message.
+
+    Returns
+    -------
+    dict
+    """
     if not isinstance(data, dict):
         raise ParameterTypeError(f"{what} data must be a dict, got {type(data).__name__}")
     known = {f.name for f in dataclasses.fields(cls)}
@@ -263,7 +276,8 @@ _DEPRECATED_CHECKS = {"check_finite": finite_float, "check_positive": positive, 
 
 def __getattr__(name: str):
     if name in _DEPRECATED_CHECKS:
-        warnings.warn(f"exu_floatbeam.parameters.{name} is deprecated (an internal helper)", FloatBeamDeprecationWarning,
+        warnings.warn(f"exu_floatbeam.parameters.{name} is deprecated (an internal helper)",
+                      FloatBeamDeprecationWarning,
                       stacklevel=2)
         return _DEPRECATED_CHECKS[name]
     if name in ("Scenario", "paper_scenario", "INTEGRATORS", "MODES", "HEAD_FEEDBACKS", "SHAPE_FEEDBACKS"):

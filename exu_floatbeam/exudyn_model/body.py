@@ -259,11 +259,11 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
         for i in (2, 3, 4))
     n_st = len(body.stations)
 
-    def axis_marker(j):  # the two nodes of station j; their mean is the axis point (X2 = 0)
+    def _axis_marker(j):  # the two nodes of station j; their mean is the axis point (X2 = 0)
         return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[j, n_st + j],
                                                             weightingFactors=[0.5, 0.5]))
 
-    stations = tuple(axis_marker(j) for j in range(n_st))
+    stations = tuple(_axis_marker(j) for j in range(n_st))
     head_nodes = tuple(mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[k],
                                                                     weightingFactors=[1.0]))
                        for k in (n_st - 1, 2 * n_st - 1))
@@ -301,6 +301,6 @@ def _add_object(mbs, body: FloatingBody, elastic: ElasticForce, velocity, angula
 
 def _add_nonlinear_elasticity(forces: ForceComposer, elastic: ElasticForce) -> None:
     """The part of a nonlinear elastic law beyond its reduced stiffness, as a force contribution."""
-    def contribution(t, q, q_t, out):
+    def _contribution(t, q, q_t, out):
         out[6:] += elastic.nonlinear_part(np.asarray(q)[6:])
-    forces.add("elastic law", contribution)
+    forces.add("elastic law", _contribution)

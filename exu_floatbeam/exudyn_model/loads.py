@@ -139,15 +139,15 @@ class SectionHeadAdapter:
         self.connectors, self.functions = (), ()
         arm = 2.0 * items.body.radius
 
-        def couple(sign):
-            def uf(mbs_, t, load_vector):
+        def _couple(sign):
+            def _user_function(mbs_, t, load_vector):
                 e1 = rotation(law.state.value[0][2])[:, 0]
                 f = sign * law(t)[1] / arm
                 return [f * e1[0], f * e1[1], 0.0]
-            return uf
+            return _user_function
 
         force = _force_vector_load(mbs, items.head_marker, lambda mbs_, t, v: [*law(t)[0], 0.0])
-        self.loads = (force,) + tuple(_force_vector_load(mbs, mk, couple(sign))
+        self.loads = (force,) + tuple(_force_vector_load(mbs, mk, _couple(sign))
                                       for mk, sign in zip(items.head_node_markers, (1.0, -1.0)))
 
 
@@ -310,7 +310,8 @@ def _resolve_head_loads(head_loads: str, feedback: FeedbackLoads, adapter) -> st
     if not adapter.symbolic_capable:
         reason = f"head_feedback={feedback.head.name!r} (Python only)"
     elif np.any(feedback.gap != 0.0):
-        reason = f"gap={tuple(float(v) for v in feedback.gap)} (a nonzero gap makes the force depend on theta: Python only)"
+        gap = tuple(float(v) for v in feedback.gap)
+        reason = f"gap={gap} (a nonzero gap makes the force depend on theta: Python only)"
     elif not has_closed_form(feedback.substrate):
         reason = f"the substrate {type(feedback.substrate).__name__} has no closed form (frame_expressions)"
     if reason is None:

@@ -115,12 +115,12 @@ def chain_pre_step(mbs, first: Callable) -> Callable | None:
     previous = mbs.GetPreStepUserFunction(asDict=True)  # 0 when none is set
     previous = previous.get("function") if isinstance(previous, dict) else None
 
-    def pre_step(mbs_, t):
+    def _pre_step(mbs_, t):
         if not first(mbs_, t):
             return False
         return previous(mbs_, t) if callable(previous) else True
 
-    mbs.SetPreStepUserFunction(pre_step)
+    mbs.SetPreStepUserFunction(_pre_step)
     return previous
 
 

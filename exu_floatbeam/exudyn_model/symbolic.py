@@ -84,25 +84,25 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
     kd, kbd = gains.position_gain, gains.velocity_gain
     kt, kbt = gains.angle_gain, gains.angular_velocity_gain
 
-    def target(t):
+    def _target(t):
         x, y, dx, dy, angle, rate = substrate.frame_expressions(speed * t, SymbolicOps)
         return x, y, speed * dx, speed * dy, angle, speed * rate
 
-    def head_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-        x, y, vx, vy, _, _ = target(t)
+    def _head_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        x, y, vx, vy, _, _ = _target(t)
         return [kd * (displacement[0] - x) + kbd * (velocity[0] - vx),
                 kd * (displacement[1] - y) + kbd * (velocity[1] - vy), 0.0]
 
-    def head_torque(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-        _, _, _, _, angle, angular_velocity = target(t)
+    def _head_torque(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        _, _, _, _, angle, angular_velocity = _target(t)
         return kt * (displacement - angle) + kbt * (velocity - angular_velocity)
 
     recording = _esym.GetRecording()
     _esym.SetRecording(True)
     try:
-        force_fn = CreateSymbolicUserFunction(mbs, head_force, "springForceUserFunction",
+        force_fn = CreateSymbolicUserFunction(mbs, _head_force, "springForceUserFunction",
                                               itemTypeName="ObjectConnectorCartesianSpringDamper")
-        torque_fn = CreateSymbolicUserFunction(mbs, head_torque, "springForceUserFunction",
+        torque_fn = CreateSymbolicUserFunction(mbs, _head_torque, "springForceUserFunction",
                                                itemTypeName="ObjectConnectorCoordinateSpringDamper")
     finally:
         _esym.SetRecording(recording)

@@ -174,19 +174,19 @@ class Basis(abc.ABC):
         du, dw = self.u(x, 1), self.w(x, 1)
         p, dp = self.psi(x), self.psi(x, 1)
 
-        def inner(f, g):
+        def _inner(f, g):
             return (f * wq[:, None]).T @ g
 
         k = np.zeros((lay.size, lay.size))
-        k[lay.u, lay.u] = a1 * inner(du, du)
-        k[lay.w, lay.w] = inner(dw, dw)
-        k[lay.w, lay.psi] = -inner(dw, p)
-        k[lay.psi, lay.w] = -inner(p, dw)
-        k[lay.psi, lay.psi] = a1 * a2 * inner(dp, dp) + inner(p, p)
+        k[lay.u, lay.u] = a1 * _inner(du, du)
+        k[lay.w, lay.w] = _inner(dw, dw)
+        k[lay.w, lay.psi] = -_inner(dw, p)
+        k[lay.psi, lay.w] = -_inner(p, dw)
+        k[lay.psi, lay.psi] = a1 * a2 * _inner(dp, dp) + _inner(p, p)
         return 0.5 * (k + k.T)
 
     def check(self, beam: BeamParameters, n_modes: int | None = None) -> Basis:
-        """Raise a ParameterError unless the basis fits ``beam`` (and ``n_modes``) and its fields have the layout's shapes.
+        """Raise a ParameterError unless the basis fits ``beam`` (and ``n_modes``) and its fields have its layout.
 
         Parameters
         ----------

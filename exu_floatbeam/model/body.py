@@ -8,15 +8,15 @@ point (X1, X2) sits at
     chi = d + A(theta) ubar,   ubar = ubar0 + S q,   ubar0 = (X1 - 1, X2),
     S q = (u - X2 psi, w),     q = (a, b, c),   u = ubar . a, w = wbar . b, psi = psibar . c
 
-(separate amplitudes a, b, c of the axial, transverse and rotation fields as in
-the paper's Sec. 4, laid out by the basis' :class:`~exu_floatbeam.model.basis.FieldLayout`).
-Any :class:`~exu_floatbeam.model.basis.Basis` serves: the couplings below are
-formed from its fields, mass-orthogonal to the rigid motions or not. The cross-section integral of the kinetic energy is exact
-with two points per station at ``X2 = +-r``, ``r = sqrt(alpha2)`` (the radius of
-gyration), each carrying half the station's mass: ``sum m X2 = 0`` and
-``sum m X2^2 = alpha2`` per unit length. Stations are Gauss-Lobatto points in
-X1 with masses equal to the quadrature weights, so every inertia integral
-below is the same finite sum the Exudyn FFRF object forms from its nodes.
+(separate amplitudes a, b, c as in the paper's Sec. 4, laid out by the basis'
+:class:`~exu_floatbeam.model.basis.FieldLayout`; any
+:class:`~exu_floatbeam.model.basis.Basis` serves, the couplings below are formed
+from its fields). The cross-section integral of the kinetic energy is exact
+with two points per station at ``X2 = +-r``, ``r = sqrt(alpha2)`` (the radius
+of gyration), each with half the station's mass. Stations are Gauss-Lobatto
+points in X1 with masses equal to the quadrature weights
+(:mod:`~exu_floatbeam.model.kinematics`), so every inertia integral below is
+the same finite sum the Exudyn FFRF object forms from its nodes.
 
 Generalized coordinates ``zeta = (d1, d2, theta, q)``. With ``J`` the rotation by
 +90 degrees, d'Alembert's principle for the point cloud gives (equivalently the
@@ -45,70 +45,14 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from scipy.special import eval_legendre, roots_jacobi
 
 from .._compat import renamed_keywords
 from .._validate import instance, integer
 from ..errors import ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout
+from .kinematics import J, axis_shape_rows, default_station_count, gauss_lobatto, reduced_stiffness, rotation  # noqa: F401 (re-exported)
 from .modes import modal_basis
-
-J = np.array([[0.0, -1.0], [1.0, 0.0]])
-
-
-def gauss_lobatto(n_points: int):
-    """Gauss-Lobatto nodes and weights on [0, 1].
-
-    Parameters
-    ----------
-    n_points : int
-        Number of nodes (>= 3), both ends included.
-
-    Returns
-    -------
-    x : ndarray, shape (n_points,)
-        Increasing nodes, ``x[0] = 0``, ``x[-1] = 1``.
-    weights : ndarray, shape (n_points,)
-        Positive weights summing to 1; exact for polynomials of degree <= 2 n_points - 3.
-    """
-    n = integer("n_points", n_points, 3)
-    interior, _ = roots_jacobi(n - 2, 1.0, 1.0)  # roots of P'_{n-1}
-    xi = np.concatenate(([-1.0], np.sort(interior), [1.0]))
-    w = 2.0 / (n * (n - 1) * eval_legendre(n - 1, xi) ** 2)
-    return 0.5 * (xi + 1.0), 0.5 * w
-
-
-def default_station_count(n: int) -> int:
-    """Gauss-Lobatto stations that integrate the mode products of an n-mode basis to ~1e-13.
-
-    Parameters
-    ----------
-    n : int
-        Modes per field.
-
-    Returns
-    -------
-    int
-        ``10 + 6 n``.
-    """
-    return 10 + 6 * integer("n", n, 1)
-
-
-def rotation(theta: float) -> np.ndarray:
-    """Planar rotation matrix ``A(theta)``.
-
-    Parameters
-    ----------
-    theta : float
-        Angle [rad].
-
-    Returns
-    -------
-    ndarray, shape (2, 2)
-    """
-    c, s = np.cos(theta), np.sin(theta)
-    return np.array([[c, -s], [s, c]])
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,7 +108,19 @@ class FloatingBody:
         return 3 + self.layout.size
 
     def mass_matrix(self, theta: float, q: np.ndarray) -> np.ndarray:
-        """``M(theta, q)``, shape (3+m, 3+m)."""
+        """The mass matrix ``M(theta, q)``.
+
+        Parameters
+        ----------
+        theta : float
+            Frame angle [rad].
+        q : ndarray, shape (m,)
+            Elastic amplitudes.
+
+        Returns
+        -------
+        ndarray, shape (3+m, 3+m)
+        """
         a = rotation(theta)
         c = self.first_moment + self.shape_sum @ q
         m = self.n_coordinates
@@ -180,7 +136,19 @@ class FloatingBody:
         return mat
 
     def quadratic_velocity(self, theta: float, q: np.ndarray, theta_dot: float, q_dot: np.ndarray) -> np.ndarray:
-        """``Q_v``: centrifugal and Coriolis generalized forces, shape (3+m,)."""
+        """``Q_v``: centrifugal and Coriolis generalized forces.
+
+        Parameters
+        ----------
+        theta, theta_dot : float
+            Frame angle and its rate.
+        q, q_dot : ndarray, shape (m,)
+            Elastic amplitudes and their rates.
+
+        Returns
+        -------
+        ndarray, shape (3+m,)
+        """
         cos, sin = math.cos(theta), math.sin(theta)
         cx, cy = self.first_moment + self.shape_sum @ q
         vx, vy = self.shape_sum @ q_dot
@@ -194,7 +162,22 @@ class FloatingBody:
         return out
 
     def rigid_rows(self, theta: float, q: np.ndarray, theta_dot: float):
-        """``M_rr(theta, q)`` (3, 3) and the rigid rows of ``Q_v`` at ``q_dot = 0`` (3,) (the quasi-static rows, docs/model.md)."""
+        """The rigid rows of the quasi-static deformation (docs/model.md).
+
+        Parameters
+        ----------
+        theta, theta_dot : float
+            Frame angle and its rate.
+        q : ndarray, shape (m,)
+            The (static) elastic amplitudes.
+
+        Returns
+        -------
+        mass : ndarray, shape (3, 3)
+            ``M_rr(theta, q)``.
+        force : ndarray, shape (3,)
+            The rigid rows of ``Q_v`` at ``q_dot = 0``.
+        """
         a = rotation(theta)
         c = a @ (self.first_moment + self.shape_sum @ q)
         ajc = np.array([-c[1], c[0]])                               # A J c = J A c
@@ -211,6 +194,18 @@ class FloatingBody:
         rows ``[m I, J c, Sbar]`` do not depend on theta, so the 2x2 block
         ``m I - Sbar M_ff^-1 Sbar^T`` of the Schur complement is constant and the
         3x3 solve reduces to two scalar eliminations.
+
+        Parameters
+        ----------
+        theta : float
+        q : ndarray, shape (m,)
+        force : ndarray, shape (3+m,)
+            Generalized forces.
+
+        Returns
+        -------
+        ndarray, shape (3+m,)
+            ``zeta_ddot``.
         """
         cos, sin = math.cos(theta), math.sin(theta)
         f_d1, f_d2, f_theta = force[0], force[1], force[2]
@@ -243,7 +238,7 @@ class FloatingBody:
 
     @cached_property
     def _shape_sum_inv_t(self) -> np.ndarray:
-        """``M_ff^-1 Sbar^T``, shape (3n, 2)."""
+        """``M_ff^-1 Sbar^T``, shape (m, 2)."""
         return self._modal_mass_inv @ self.shape_sum.T
 
     @cached_property
@@ -252,20 +247,45 @@ class FloatingBody:
         return np.linalg.inv(self.mass * np.eye(2) - self.shape_sum @ self._shape_sum_inv_t)
 
     def kinetic_energy(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> float:
-        """``1/2 zeta_dot^T M zeta_dot``."""
+        """``1/2 zeta_dot^T M zeta_dot``.
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (3+m,)
+            Generalized coordinates (d1, d2, theta, q) and velocities.
+
+        Returns
+        -------
+        float
+        """
         return 0.5 * zeta_dot @ self.mass_matrix(zeta[2], zeta[3:]) @ zeta_dot
 
-    def strain_energy(self, q: np.ndarray) -> float:
-        """``1/2 q^T Kbar q``."""
-        return 0.5 * q @ self.stiffness @ q
-
     def point_positions(self, zeta: np.ndarray) -> np.ndarray:
-        """Global positions of the cloud points, shape (P, 2)."""
+        """Global positions of the cloud points.
+
+        Parameters
+        ----------
+        zeta : ndarray, shape (3+m,)
+
+        Returns
+        -------
+        ndarray, shape (P, 2)
+        """
         ubar = self.local_positions + self.shapes @ zeta[3:]
         return zeta[:2] + ubar @ rotation(zeta[2]).T
 
     def point_velocities(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
-        """Global velocities of the cloud points, shape (P, 2) (eq. (5))."""
+        """Global velocities of the cloud points (eq. (5)).
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (3+m,)
+            Generalized coordinates (d1, d2, theta, q) and velocities.
+
+        Returns
+        -------
+        ndarray, shape (P, 2)
+        """
         ubar = self.local_positions + self.shapes @ zeta[3:]
         local = zeta_dot[2] * ubar @ J.T + self.shapes @ zeta_dot[3:]
         return zeta_dot[:2] + local @ rotation(zeta[2]).T
@@ -278,6 +298,10 @@ class FloatingBody:
         zeta : ndarray, shape (3+m,)
         x1 : array_like, shape (k,), optional
             Material coordinates; default the stations.
+
+        Returns
+        -------
+        ndarray, shape (k, 2)
         """
         if x1 is None:
             shapes = self.axis_shapes
@@ -288,7 +312,20 @@ class FloatingBody:
         return zeta[:2] + ubar @ rotation(zeta[2]).T
 
     def point_jacobian(self, zeta: np.ndarray, local_position: np.ndarray, shape: np.ndarray) -> np.ndarray:
-        """``d chi / d zeta`` of one material point, shape (2, 3+m): maps a global force to Q."""
+        """``d chi / d zeta`` of one material point: maps a global force to generalized forces.
+
+        Parameters
+        ----------
+        zeta : ndarray, shape (3+m,)
+        local_position : ndarray, shape (2,)
+            ``ubar0`` of the point.
+        shape : ndarray, shape (2, m)
+            ``S`` of the point.
+
+        Returns
+        -------
+        ndarray, shape (2, 3+m)
+        """
         a = rotation(zeta[2])
         ubar = local_position + shape @ zeta[3:]
         jac = np.empty((2, self.n_coordinates))
@@ -298,50 +335,36 @@ class FloatingBody:
         return jac
 
     def linear_momentum(self, zeta, zeta_dot) -> np.ndarray:
-        """Total linear momentum from the point cloud, shape (2,)."""
+        """Total linear momentum from the point cloud.
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (3+m,)
+            Generalized coordinates (d1, d2, theta, q) and velocities.
+
+        Returns
+        -------
+        ndarray, shape (2,)
+        """
         return self.point_mass @ self.point_velocities(zeta, zeta_dot)
 
     def angular_momentum(self, zeta, zeta_dot, about=(0.0, 0.0)) -> float:
-        """Angular momentum about the global point ``about`` from the point cloud (includes section spin)."""
+        """Angular momentum about the global point ``about`` from the point cloud (includes section spin).
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (3+m,)
+            Generalized coordinates (d1, d2, theta, q) and velocities.
+        about : (float, float)
+            Global reference point.
+
+        Returns
+        -------
+        float
+        """
         r = self.point_positions(zeta) - np.asarray(about, dtype=float)
         v = self.point_velocities(zeta, zeta_dot)
         return float(self.point_mass @ (r[:, 0] * v[:, 1] - r[:, 1] * v[:, 0]))
-
-
-def axis_shape_rows(basis: Basis, x1: np.ndarray) -> np.ndarray:
-    """``S`` of axis points (X2 = 0) at ``x1``, rows (u, w).
-
-    Parameters
-    ----------
-    basis : Basis
-    x1 : ndarray, shape (k,)
-        Material coordinates.
-
-    Returns
-    -------
-    ndarray, shape (k, 2, m)
-    """
-    lay = basis.layout
-    out = np.zeros((len(x1), 2, lay.size))
-    out[:, 0, lay.u] = basis.u(x1)
-    out[:, 1, lay.w] = basis.w(x1)
-    return out
-
-
-def reduced_stiffness(basis: Basis, n_quadrature: int | None = None) -> np.ndarray:
-    """The paper's Kbar (Sec. 4) of ``basis`` (:meth:`~exu_floatbeam.model.basis.Basis.reduced_stiffness`).
-
-    Parameters
-    ----------
-    basis : Basis
-    n_quadrature : int, optional
-        Gauss-Legendre points.
-
-    Returns
-    -------
-    ndarray, shape (m, m)
-    """
-    return basis.reduced_stiffness(n_quadrature)
 
 
 # The FFRF mass matrix of a basis whose fields (nearly) repeat a rigid motion or each other is singular.

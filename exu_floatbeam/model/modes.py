@@ -51,6 +51,11 @@ _EB_TOL = 1e-14
 def euler_bernoulli_roots(n: int) -> np.ndarray:
     """First ``n`` positive roots of ``cos(a) cosh(a) = 1`` (free-free Euler-Bernoulli beam).
 
+    Parameters
+    ----------
+    n : int
+        How many (>= 1).
+
     Returns
     -------
     ndarray, shape (n,)
@@ -58,18 +63,24 @@ def euler_bernoulli_roots(n: int) -> np.ndarray:
     """
     n = integer("n", n, 1)
 
-    def f(a):  # cos a cosh a - 1, scaled by 1/cosh a to stay O(1)
+    def _f(a):  # cos a cosh a - 1, scaled by 1/cosh a to stay O(1)
         return np.cos(a) - 1.0 / np.cosh(a)
 
     roots = []
     for k in range(1, n + 1):
         centre = (k + 0.5) * np.pi  # each root lies within pi/2 of (k + 1/2) pi
-        roots.append(brentq(f, centre - 0.5 * np.pi + 1e-9, centre + 0.5 * np.pi - 1e-9, xtol=_EB_TOL, rtol=_EB_TOL))
+        roots.append(brentq(_f, centre - 0.5 * np.pi + 1e-9, centre + 0.5 * np.pi - 1e-9, xtol=_EB_TOL, rtol=_EB_TOL))
     return np.array(roots)
 
 
 def axial_frequencies(beam: BeamParameters, n: int) -> np.ndarray:
     """First ``n`` elastic free-free axial frequencies ``k pi sqrt(alpha1)``, units 1/t_bar.
+
+    Parameters
+    ----------
+    beam : BeamParameters
+    n : int
+        How many (>= 1).
 
     Returns
     -------
@@ -168,6 +179,12 @@ def bending_frequencies(beam: BeamParameters, n: int) -> np.ndarray:
     a fine grid and refined by Brent's method; valid below and above the
     cut-off frequency ``1/sqrt(alpha2)``.
 
+    Parameters
+    ----------
+    beam : BeamParameters
+    n : int
+        How many (>= 1).
+
     Returns
     -------
     ndarray, shape (n,)
@@ -219,17 +236,17 @@ def _eval_bending(modes, x, derivative):
     c2, s2 = _cs(lam2, xi)
     # For each basis pair the derivative cycles S -> C -> L S -> L C ...; encode
     # "w = even part" (symmetric) and "w = L * odd part" (antisymmetric).
-    def even(c, s, lam, k):   # k-th derivative of C
+    def _even(c, s, lam, k):   # k-th derivative of C
         return [c, lam * s, lam * c, lam * lam * s][k]
 
-    def odd(c, s, lam, k):    # k-th derivative of S
+    def _odd(c, s, lam, k):    # k-th derivative of S
         return [s, c, lam * s, lam * c][k]
 
     d = derivative
-    w_sym = a * even(c1, s1, lam1, d) + b * even(c2, s2, lam2, d)
-    psi_sym = p1 * a * odd(c1, s1, lam1, d) + p2 * b * odd(c2, s2, lam2, d)
-    w_anti = a * lam1 * odd(c1, s1, lam1, d) + b * lam2 * odd(c2, s2, lam2, d)
-    psi_anti = p1 * a * even(c1, s1, lam1, d) + p2 * b * even(c2, s2, lam2, d)
+    w_sym = a * _even(c1, s1, lam1, d) + b * _even(c2, s2, lam2, d)
+    psi_sym = p1 * a * _odd(c1, s1, lam1, d) + p2 * b * _odd(c2, s2, lam2, d)
+    w_anti = a * lam1 * _odd(c1, s1, lam1, d) + b * lam2 * _odd(c2, s2, lam2, d)
+    psi_anti = p1 * a * _even(c1, s1, lam1, d) + p2 * b * _even(c2, s2, lam2, d)
     return np.where(sym, w_sym, w_anti), np.where(sym, psi_sym, psi_anti)
 
 

@@ -61,6 +61,14 @@ class PaperPath(Curve):
         three), polished by one Newton step and clipped to the arch; the
         straight part (with its extension) and the ray before s = 0 are
         projected directly; the nearest of the five candidates wins.
+
+        Parameters
+        ----------
+        points : ndarray, shape (P, 2) or (2,)
+
+        Returns
+        -------
+        ndarray of shape (P,), or float
         """
         p, shape = _query_points(points)
         try:
@@ -69,6 +77,7 @@ class PaperPath(Curve):
             return super().closest(points)
 
     def project(self, points):
+        """See :meth:`Curve.project` (here with the closed-form closest points)."""
         p, shape = _query_points(points)
         try:
             s, foot = self._closest_foot(p)[:2]
@@ -78,6 +87,7 @@ class PaperPath(Curve):
         return s, foot.reshape(s.shape + (2,))
 
     def project_derivative(self, points):
+        """See :meth:`Curve.project_derivative` (here with the closed-form closest points)."""
         p = np.asarray(points, dtype=float)
         if p.ndim != 2 or p.shape[1] != 2:
             return super().project_derivative(points)

@@ -1,19 +1,13 @@
-"""The curve interface, its general closest-point search, and shared helpers (see :mod:`exu_floatbeam.substrate`)."""
+"""The curve interface and shared helpers (see :mod:`exu_floatbeam.substrate`); the general search is in ``_search``."""
 import abc
 import dataclasses
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .._validate import finite_float
 from ..errors import CurveError
-
-_TWO_PI = 2.0 * math.pi
-_MAX_TURN = 0.02         # rad, largest tangent turn between closest-point samples
-_ARC_FRACTION = 2000     # at least this many samples along the arclength
-_MAX_SAMPLES = 400_000
-_NEWTON_ITERATIONS = 8
+from ._search import _TWO_PI, _query_points, build_table, closest_on_table  # noqa: F401 (_query_points re-exported)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,32 +44,6 @@ class CurveFrame:
     angle_rate: float
 
 
-@dataclasses.dataclass(frozen=True)
-class _SampleTable:
-    """Dense samples for `Curve.closest` and `Curve.angle`.
-
-    Plane points are complex numbers x + iy: that halves the number of NumPy
-    calls on the closest-point hot path. Per-sample arrays have shape (n,);
-    ``end_*`` arrays have shape (2,) for (s_start, s_end).
-    """
-
-    s: np.ndarray            # increasing; includes the ends and the breakpoints
-    s_prev: np.ndarray       # s[max(i - 1, 0)]
-    s_next: np.ndarray       # s[min(i + 1, n - 1)]
-    z: np.ndarray            # eta
-    dz_conj: np.ndarray      # conj(eta')
-    ddz_conj: np.ndarray     # conj(eta'')
-    speed2: np.ndarray       # |eta'|^2
-    theta: np.ndarray        # unwrapped tangent angle
-    end_z: np.ndarray        # eta at the ends
-    end_u: np.ndarray        # outward unit tangents of the extension rays
-    end_s: np.ndarray        # s_start, s_end
-    end_rate: np.ndarray     # ds per unit length along the rays: -1/|eta'|, +1/|eta'|
-    tree: cKDTree            # over the sample positions
-    step_tolerance: float    # Newton step accepted as converged
-    max_chord: float         # largest distance between neighbouring samples
-
-
 class ScalarOps:
     """The ``ops`` of :meth:`Curve.frame_expressions` for Python floats (:meth:`Curve.frame` uses them)."""
 
@@ -109,16 +77,6 @@ def _parameter(s):
     if not np.all(np.isfinite(arr)):
         raise CurveError("s must be finite, got non-finite values")
     return arr.reshape(-1), arr.shape
-
-
-def _query_points(points):
-    """Closest-point query points as a contiguous (P, 2) float array, and their leading shape."""
-    p = np.asarray(points, dtype=float)
-    if p.ndim == 0 or p.shape[-1] != 2:
-        raise CurveError(f"points must have shape (P, 2) or (2,), got shape {p.shape}")
-    if not np.isfinite(p).all():
-        raise CurveError("points must be finite, got non-finite values")
-    return np.ascontiguousarray(p.reshape(-1, 2)), p.shape[:-1]
 
 
 def _vectors(z, shape):
@@ -191,22 +149,62 @@ class Curve(abc.ABC):
         return CurvePoint(*(_vectors(v, shape) for v in self._eval_extended(flat)))
 
     def position(self, s):
-        """eta(s), ndarray of shape s.shape + (2,)."""
+        """The position eta(s).
+
+        Parameters
+        ----------
+        s : float or ndarray, any shape
+            Curve parameter (the extensions beyond the ends included).
+
+        Returns
+        -------
+        ndarray, shape s.shape + (2,)
+        """
         flat, shape = _parameter(s)
         return _vectors(self._eval_extended(flat)[0], shape)
 
     def derivative(self, s):
-        """d eta/ds, ndarray of shape s.shape + (2,)."""
+        """The derivative d eta/ds.
+
+        Parameters
+        ----------
+        s : float or ndarray, any shape
+            Curve parameter (the extensions beyond the ends included).
+
+        Returns
+        -------
+        ndarray, shape s.shape + (2,)
+        """
         flat, shape = _parameter(s)
         return _vectors(self._eval_extended(flat)[1], shape)
 
     def second_derivative(self, s):
-        """d^2 eta/ds^2 (zero on the extensions), ndarray of shape s.shape + (2,)."""
+        """The second derivative d^2 eta/ds^2 (zero on the extensions).
+
+        Parameters
+        ----------
+        s : float or ndarray, any shape
+            Curve parameter (the extensions beyond the ends included).
+
+        Returns
+        -------
+        ndarray, shape s.shape + (2,)
+        """
         flat, shape = _parameter(s)
         return _vectors(self._eval_extended(flat)[2], shape)
 
     def tangent(self, s):
-        """Unit tangent eta'/|eta'|, ndarray of shape s.shape + (2,)."""
+        """The unit tangent eta'/|eta'|.
+
+        Parameters
+        ----------
+        s : float or ndarray, any shape
+            Curve parameter (the extensions beyond the ends included).
+
+        Returns
+        -------
+        ndarray, shape s.shape + (2,)
+        """
         flat, shape = _parameter(s)
         dz = self._eval_extended(flat)[1]
         return _vectors(dz / np.abs(dz), shape)
@@ -217,6 +215,15 @@ class Curve(abc.ABC):
         ``angle(s_start)`` lies in (-pi, pi]; along the curve the angle is
         unwrapped (a full circle ends at angle(s_start) +- 2 pi), and it is
         constant on the extensions.
+
+        Parameters
+        ----------
+        s : float or ndarray, any shape
+            Curve parameter (the extensions beyond the ends included).
+
+        Returns
+        -------
+        float or ndarray, shape s.shape
         """
         flat, shape = _parameter(s)
         raw = np.angle(self._eval_extended(flat)[1])
@@ -227,6 +234,15 @@ class Curve(abc.ABC):
         """Exact tangent-angle rate, shape s.shape (rad per unit s, erratum E7).
 
         d theta_eta/ds = (eta1' eta2'' - eta2' eta1'') / |eta'|^2, zero on the extensions.
+
+        Parameters
+        ----------
+        s : float or ndarray, any shape
+            Curve parameter (the extensions beyond the ends included).
+
+        Returns
+        -------
+        float or ndarray, shape s.shape
         """
         flat, shape = _parameter(s)
         _, dz, ddz = self._eval_extended(flat)
@@ -236,6 +252,15 @@ class Curve(abc.ABC):
         """Signed curvature per unit arclength, angle_rate / |eta'|; shape s.shape.
 
         Positive where the curve turns counter-clockwise.
+
+        Parameters
+        ----------
+        s : float or ndarray, any shape
+            Curve parameter (the extensions beyond the ends included).
+
+        Returns
+        -------
+        float or ndarray, shape s.shape
         """
         flat, shape = _parameter(s)
         _, dz, ddz = self._eval_extended(flat)
@@ -246,6 +271,11 @@ class Curve(abc.ABC):
 
         The same values as ``position(s)``, ``derivative(s)``, ``angle(s)`` and
         ``angle_rate(s)``, for hot loops (the feedback's moving target).
+
+        Parameters
+        ----------
+        s : float
+            One curve parameter.
 
         Returns
         -------
@@ -291,7 +321,18 @@ class Curve(abc.ABC):
         return None
 
     def project(self, points):
-        """Closest points: ``(s_bar, eta(s_bar))`` for points (P, 2) -> ((P,), (P, 2)); see :meth:`closest`."""
+        """Closest points and their feet on the curve (see :meth:`closest`).
+
+        Parameters
+        ----------
+        points : ndarray, shape (P, 2) or (2,)
+
+        Returns
+        -------
+        s_bar : ndarray, shape (P,)
+        feet : ndarray, shape (P, 2)
+            ``eta(s_bar)``.
+        """
         s_bar = np.atleast_1d(self.closest(points))
         foot = self._eval_extended(s_bar.reshape(-1))[0]
         return s_bar, np.stack([foot.real, foot.imag], axis=-1).reshape(s_bar.shape + (2,))
@@ -312,51 +353,8 @@ class Curve(abc.ABC):
         return s_bar, _vectors(z, s_bar.shape), _vectors(dz, s_bar.shape)
 
     def _build_table(self):
-        """Sample the curve densely and build the k-d tree (once, at construction).
-
-        Coarse nodes (uniform, plus `_nodes`) are subdivided so that between
-        samples the tangent turns by at most ``_MAX_TURN`` and the arclength
-        is at most 1/``_ARC_FRACTION`` of the curve length.
-        """
-        s0, s1 = self.s_start, self.s_end
-        nodes = np.unique(np.concatenate([np.linspace(s0, s1, 513), self._nodes()]))
-        nodes = nodes[(nodes >= s0) & (nodes <= s1)]
-        probe = np.concatenate([nodes, 0.5 * (nodes[:-1] + nodes[1:])])
-        _, dz, ddz = self._eval(probe)
-        speed = np.abs(dz)
-        if not np.all(speed > 0.0):  # also catches NaN
-            raise CurveError(f"the curve derivative vanishes at s={probe[np.argmin(speed)]:.6g}; "
-                             "a regular parametrization (eta' != 0) is expected")
-        rate = np.abs((dz.conj() * ddz).imag) / speed**2
-        m = len(nodes)
-        peak_rate = np.maximum.reduce([rate[:m - 1], rate[1:m], rate[m:]])
-        arc = np.diff(nodes) * np.maximum.reduce([speed[:m - 1], speed[1:m], speed[m:]])
-        n_sub = np.ceil(np.maximum(np.diff(nodes) * peak_rate / _MAX_TURN,
-                                   arc * _ARC_FRACTION / arc.sum()))
-        n_sub = np.maximum(n_sub, 1)
-        if n_sub.sum() > _MAX_SAMPLES:
-            n_sub = np.maximum(np.floor(n_sub * _MAX_SAMPLES / n_sub.sum()), 1)
-        s = np.concatenate([np.linspace(a, b, int(k), endpoint=False)
-                            for a, b, k in zip(nodes[:-1], nodes[1:], n_sub)] + [nodes[-1:]])
-        z, dz, ddz = self._eval(s)
-        if not (np.isfinite(z).all() and np.isfinite(dz).all() and np.isfinite(ddz).all()):
-            raise CurveError("the curve evaluates to non-finite values")
-        theta = np.unwrap(np.angle(dz))
-        if theta[0] <= -math.pi:
-            theta = theta + _TWO_PI
-        end_speed = np.abs(dz[[0, -1]])
-        table = _SampleTable(
-            s=s, s_prev=np.concatenate([s[:1], s[:-1]]), s_next=np.concatenate([s[1:], s[-1:]]),
-            z=z, dz_conj=dz.conj(), ddz_conj=ddz.conj(), speed2=np.abs(dz) ** 2, theta=theta,
-            end_z=z[[0, -1]], end_u=np.array([-dz[0], dz[-1]]) / end_speed, end_s=s[[0, -1]],
-            end_rate=np.array([-1.0, 1.0]) / end_speed,
-            tree=cKDTree(np.stack([z.real, z.imag], axis=1), leafsize=32, balanced_tree=False),
-            step_tolerance=1e-9 * max(abs(s0), abs(s1), s1 - s0),
-            max_chord=float(np.max(np.abs(np.diff(z)))))
-        for value in vars(table).values():
-            if isinstance(value, np.ndarray):
-                value.flags.writeable = False
-        object.__setattr__(self, "_table", table)
+        """Sample the curve densely and build the k-d tree (once, at construction; :func:`_search.build_table`)."""
+        object.__setattr__(self, "_table", build_table(self))
 
     def closest(self, points):
         """Global closest point on the extended curve, s_bar = argmin_s |p - eta(s)|.
@@ -379,54 +377,7 @@ class Curve(abc.ABC):
         ndarray of shape (P,), or float
             s_bar, possibly outside [s_start, s_end] (on the extensions).
         """
-        p, shape = _query_points(points)
-        if p.size == 0:
-            return np.empty(shape)
-        q = p.view(np.complex128)[:, 0]
-        t = self._table
-        d_near, k = t.tree.query(p)
-        k = np.minimum(k, len(t.s) - 1)  # the tree reports len(s) when a distance overflows (absurdly far points)
-        s_k = t.s[k]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # f(s_k) < 0: |eta - p| decreases at s_k, the minimizer is right of s_k.
-            # The first Newton step uses the tabulated eta, eta', eta'' at s_k.
-            r = t.z[k] - q
-            f = (r * t.dz_conj[k]).real
-            right = f < 0.0
-            lo = np.where(right, s_k, t.s_prev[k])
-            hi = np.where(right, t.s_next[k], s_k)
-            s = s_k - f / (t.speed2[k] + (r * t.ddz_conj[k]).real)
-            s = np.fmin(np.fmax(s, lo), hi)  # fmax/fmin also replace NaN
-            for _ in range(_NEWTON_ITERATIONS):
-                z, dz, ddz = self._eval(s)
-                r = z - q
-                dz_conj = dz.conj()
-                f = (r * dz_conj).real
-                fp = (dz * dz_conj).real + (r * ddz.conj()).real
-                s_new = np.fmin(np.fmax(s - f / fp, lo), hi)
-                converged = np.abs(s_new - s).max() <= t.step_tolerance
-                s = s_new
-                if converged:
-                    break
-            else:  # not converged (pathological): measure the distance at the final s
-                r = self._eval(s)[0] - q
-        # once converged, |r| at the last evaluated s differs from the distance at
-        # the returned s only by O(step^2), far below round-off
-        distance = np.abs(r)
-        use_sample = d_near < distance  # only where the refinement failed
-        if use_sample.any():
-            s = np.where(use_sample, s_k, s)
-            distance = np.fmin(distance, d_near)
-        # extension rays; tau: distance of the foot beyond the end along the ray.
-        # With tau = 0 the foot is an end sample, never nearer than s_k.
-        rel = q[:, None] - t.end_z  # (P, 2)
-        tau = np.fmax((rel * t.end_u.conj()).real, 0.0)
-        if tau.any():
-            ray_distance = np.abs(rel - tau * t.end_u)
-            rows, end = np.arange(len(q)), ray_distance.argmin(axis=1)
-            use_ray = ray_distance[rows, end] < distance
-            s = np.where(use_ray, (t.end_s + tau * t.end_rate)[rows, end], s)
-        return s.reshape(shape)[()]
+        return closest_on_table(self, points)
 
     def to_dict(self):
         """JSON-serializable description ``{'type': class name, **constructor arguments}``."""
