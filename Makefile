@@ -20,7 +20,7 @@ test: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m pytest -q
 
 bench: $(STAMP)
-	MPLBACKEND=Agg $(PY) bench/bench_galerkin.py
+	@for script in bench/bench_*.py; do echo "== $$script"; MPLBACKEND=Agg $(PY) $$script || exit 1; done
 
 clean:
-	rm -rf $(VENV) results .pytest_cache
+	rm -rf $(VENV) results .pytest_cache .hypothesis .ruff_cache *.egg-info build

@@ -19,14 +19,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import tempfile
+import os
 import time
-
-import exudyn as exu
 
 import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
-from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, simulate, simulation_settings
+from exu_floatbeam.exudyn_model import build_system, simulate, simulation_settings
 
 # (closest_points, head_loads, solver); DEFAULT is what exudyn_model.simulate does for the paper scenario
 DEFAULT = ("step", "auto", "DOPRI5")
@@ -38,18 +36,12 @@ RATIO_CONFIGS = (("stage", "python", True), ("stage", "auto", True), ("stage", "
 
 def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "stage", head_loads: str = "auto",
                    shape: bool = True) -> float:
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    head, angle = scenario.initial_placement()
-    items = add_float_beam(mbs, scenario.beam, fb.modal_basis(scenario.beam, scenario.n_modes), position=head, angle=angle)
-    if loads:
-        gains = scenario.gains if shape else dataclasses.replace(scenario.gains, shape_gain=0.0)
-        add_path_following(mbs, items, scenario.substrate, gains, scenario.speed,
-                           closest_points=closest_points, head_loads=head_loads)
-    mbs.Assemble()
+    if not shape:
+        scenario = scenario.replace(gains=dataclasses.replace(scenario.gains, shape_gain=0.0))
+    system = build_system(scenario, path_following=loads, closest_points=closest_points, head_loads=head_loads)
     settings = simulation_settings(scenario.t_end, max_step=step, solver="RK67")
     start = time.perf_counter()
-    mbs.SolveDynamic(settings)
+    system.mbs.SolveDynamic(settings)
     return time.perf_counter() - start
 
 
@@ -58,7 +50,7 @@ def main(argv=None) -> None:
     parser.add_argument("--n", type=int, default=1)
     parser.add_argument("--step", type=float, default=0.02, help="fixed RK67 step of the overhead comparison")
     args = parser.parse_args(argv)
-    exu.config.outputDirectory = tempfile.mkdtemp(prefix="bench_exudyn_")
+    print(f"machine load (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores", flush=True)
     sc = fb.paper_scenario(deformation="dynamic", n_modes=args.n)
 
     start = time.perf_counter()

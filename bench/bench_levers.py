@@ -32,9 +32,8 @@ import numpy as np
 
 import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
+from exu_floatbeam.exudyn_model import build_system, integrate, simulate, simulation_settings
 from exu_floatbeam.model.control import target_state
-from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, integrate, simulate, simulation_settings
-
 from exu_floatbeam.substrate import Curve
 
 
@@ -61,14 +60,6 @@ def closed_forms() -> None:
               f"general search {per_call(lambda: Curve.project(path, pts)):.1f} us")
 
 
-def _beam_system(sc):
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    head, angle = sc.initial_placement()
-    items = add_float_beam(mbs, sc.beam, fb.modal_basis(sc.beam, sc.n_modes), position=head, angle=angle)
-    return SC, mbs, items
-
-
 def empty_user_function(t_end=500.0, repeat=3) -> None:
     sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=t_end)
     zeros = np.zeros(6 + 3 * sc.n_modes)
@@ -77,10 +68,11 @@ def empty_user_function(t_end=500.0, repeat=3) -> None:
                      ("asarray", lambda mbs, t, i, q, q_t: (np.asarray(q), zeros)[1])):
         runs = []
         for _ in range(repeat):
-            SC, mbs, items = _beam_system(sc)
+            system = build_system(sc, path_following=False)
+            mbs = system.mbs
             if uf is not None:
-                mbs.SetObjectParameter(items.object, "forceUserFunction", uf)
-            mbs.Assemble()
+                mbs.SetObjectParameter(system.items.object, "forceUserFunction", uf)
+                mbs.Assemble()
             start = time.perf_counter()
             mbs.SolveDynamic(simulation_settings(t_end, max_step=0.02, solver="RK67"))
             runs.append(time.perf_counter() - start)
@@ -93,8 +85,8 @@ def empty_user_function(t_end=500.0, repeat=3) -> None:
 def evaluations(t_end=100.0) -> None:
     sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=t_end)
     for solver, tol in (("DOPRI5", 1e-6), ("DOPRI5", 1e-8), ("DOPRI5", 1e-10), ("ODE23", 1e-8)):
-        SC, mbs, items = _beam_system(sc)
-        following = add_path_following(mbs, items, sc.substrate, sc.gains, sc.speed)
+        system = build_system(sc, closest_points="stage")   # every stage evaluates the feedback
+        following = system.following
         count = [0]
         shape_loads = following.feedback.shape_loads
 
@@ -103,8 +95,7 @@ def evaluations(t_end=100.0) -> None:
             return shape_loads(zeta)
 
         following.feedback.shape_loads = counted
-        mbs.Assemble()
-        integrate(mbs, items, sc.output_times(), tolerance=tol, max_step=0.5, solver=solver)
+        integrate(system.mbs, system.items, sc.output_times(), tolerance=tol, max_step=0.5, solver=solver)
         print(f"{solver} tol {tol:g}, t in [0, {t_end:g}]: {count[0]} shape-feedback evaluations", flush=True)
 
 

@@ -15,24 +15,21 @@ Without ``--out`` nothing is written (the figure is only built).
 from __future__ import annotations
 
 import argparse
-import tempfile
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
 import exudyn as exu  # noqa: E402
 import exudyn.itemInterface as eii  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 import exu_floatbeam as fb  # noqa: E402
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following  # noqa: E402
 
 
 def build_and_run(t_end: float = 60.0):
-    exu.config.outputDirectory = tempfile.mkdtemp(prefix="exu_floatbeam_example_")  # nothing lands in the cwd
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
 

@@ -15,20 +15,18 @@ Without ``--out`` nothing is written (the figure is only built).
 from __future__ import annotations
 
 import argparse
-import tempfile
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
+import exudyn as exu  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-import exudyn as exu  # noqa: E402
-
 import exu_floatbeam as fb  # noqa: E402
-from exu_floatbeam.model.control import tracking_errors  # noqa: E402
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following  # noqa: E402
+from exu_floatbeam.model.control import tracking_errors  # noqa: E402
 
 SUBSTRATES = {"arch": fb.PaperPath(), "arc": fb.CircularArc(center=(8.0, 7.0), radius=2.0, start_angle=np.pi,
                                                              sweep=-1.5 * np.pi)}
@@ -38,7 +36,6 @@ N_MODES = 2
 
 def build_and_run(t_end: float = 100.0):
     """Simulate both robots; returns {name: (substrate, items, head track (T, 3) with t, x, y)} and the mbs."""
-    exu.config.outputDirectory = tempfile.mkdtemp(prefix="exu_floatbeam_example_")  # nothing lands in the cwd
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     beam = fb.paper_beam()

@@ -142,6 +142,8 @@ class DynamicRows(DeformationRows):
         q = zeta[3:]
         force = m.body.quadratic_velocity(zeta[2], q, zeta_dot[2], zeta_dot[3:]) + m.loads.loads(t, zeta, zeta_dot)
         force[3:] += m.elastic.force(q)
+        if m.model.loads:
+            force += m.model.load_forces(t, zeta, zeta_dot)
         return np.concatenate([zeta_dot, m.body.accelerations(zeta[2], q, force)])
 
     def coordinates(self, states):
@@ -190,9 +192,12 @@ class GalerkinModel:
     body : FloatingBody, optional
         A body already built for ``scenario`` (its basis and stations).
     options : GalerkinOptions, optional
+    loads : tuple of BodyLoad
+        Loads beyond the feedback and the scenario's (:mod:`exu_floatbeam.model.loads`).
     """
 
-    def __init__(self, scenario: Scenario, body: FloatingBody | None = None, options: GalerkinOptions | None = None):
+    def __init__(self, scenario: Scenario, body: FloatingBody | None = None, options: GalerkinOptions | None = None,
+                 loads: tuple = ()):
         instance("scenario", scenario, Scenario)
         adapter = DEFORMATION_ADAPTERS.get(type(scenario.deformation))
         if adapter is None:
@@ -200,7 +205,7 @@ class GalerkinModel:
                                  f"it supports {', '.join(c.name for c in DEFORMATION_ADAPTERS)}")
         self.scenario = scenario
         self.options = options or GalerkinOptions()
-        self.model = discrete_model(scenario, body)
+        self.model = discrete_model(scenario, body, loads)
         self.body, self.loads, self.elastic = self.model.body, self.model.feedback, self.model.elastic
         self.quasi_static = self.model.quasi_static
         self.n_coordinates = self.body.n_coordinates

@@ -2,7 +2,6 @@
 import importlib
 import importlib.util
 import sys
-import warnings
 from pathlib import Path
 
 import matplotlib

@@ -1,8 +1,21 @@
-"""The examples run (shortened) and write nothing unless asked."""
+"""The examples run (shortened) and write nothing unless asked, neither in the current nor in the temp folder."""
+import tempfile
+from pathlib import Path
+
 import numpy as np
+import pytest
 
 
-def test_towed_payload_example(tmp_path, monkeypatch, load_script):
+@pytest.fixture
+def temp_folder_untouched():
+    """Fails a test whose code leaves anything new in the system's temporary folder."""
+    before = set(Path(tempfile.gettempdir()).iterdir())
+    yield
+    added = [p for p in set(Path(tempfile.gettempdir()).iterdir()) - before if "exu" in p.name or "floatbeam" in p.name]
+    assert not added, f"left in the temp folder: {added}"
+
+
+def test_towed_payload_example(tmp_path, monkeypatch, load_script, temp_folder_untouched):
     monkeypatch.chdir(tmp_path)
     mod = load_script("examples", "towed_payload")
     head, payload = mod.main(["--t-end", "8"])
@@ -31,7 +44,8 @@ def test_readme_exudyn_snippet_runs(tmp_path, monkeypatch):
     assert data[-1, 0] == 2.0 and np.all(np.isfinite(data))
 
 
-def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch, load_script):
+def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch, load_script,
+                                                          temp_folder_untouched):
     """Two robots with closest points per step in one system: their pre-step refreshes chain, and each robot
     ends where the standalone solver puts it alone on its substrate."""
     import exu_floatbeam as fb

@@ -24,9 +24,9 @@ step budget), :mod:`~exu_floatbeam.exudyn_model.run` (:func:`build_system`,
 """
 
 from .body import FloatBeamItems, ForceComposer, add_float_beam
-from .loads import PathFollowingItems, add_path_following
+from .loads import PathFollowingItems, add_body_load, add_path_following
 from .run import ExudynSystem, build_system, simulate
 from .solver import ExudynOptions, integrate, simulation_settings
 
-__all__ = ["add_float_beam", "add_path_following", "build_system", "simulate", "integrate", "simulation_settings",
+__all__ = ["add_float_beam", "add_path_following", "add_body_load", "build_system", "simulate", "integrate", "simulation_settings",
            "FloatBeamItems", "PathFollowingItems", "ExudynSystem", "ExudynOptions", "ForceComposer"]

@@ -15,11 +15,11 @@ import exudyn as exu
 
 from .._validate import instance
 from ..errors import ParameterError
-from ..model.system import build_body
+from ..model.system import build_body, scenario_loads
 from ..results import RunInfo, Solution, package_versions
 from ..scenario import Scenario
 from .body import FloatBeamItems, add_float_beam
-from .loads import PathFollowingItems, add_path_following
+from .loads import PathFollowingItems, add_body_load, add_path_following
 from .solver import ExudynOptions, integrate
 
 _SUPPORTED_DEFORMATIONS = ("dynamic",)
@@ -35,7 +35,8 @@ class ExudynSystem:
     mbs : exudyn.MainSystem
         Assembled.
     items : FloatBeamItems
-    following : PathFollowingItems
+    following : PathFollowingItems or None
+        None when built with ``path_following=False``.
     scenario : Scenario
     options : ExudynOptions
     """
@@ -43,12 +44,13 @@ class ExudynSystem:
     container: object
     mbs: object
     items: FloatBeamItems
-    following: PathFollowingItems
+    following: PathFollowingItems | None
     scenario: Scenario
     options: ExudynOptions
 
 
-def build_system(scenario: Scenario, options: ExudynOptions | None = None, **kwargs) -> ExudynSystem:
+def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, path_following: bool = True,
+                 **kwargs) -> ExudynSystem:
     """The floating beam of ``scenario`` with its path following in a new, assembled Exudyn system.
 
     Parameters
@@ -56,6 +58,8 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, **kwa
     scenario : Scenario
         ``deformation="dynamic"`` (the FFRF object carries the modal inertia).
     options : ExudynOptions, optional
+    path_following : bool
+        False: the body alone, at the scenario's start (e.g. to measure what the feedback costs).
     **kwargs
         Fields of :class:`ExudynOptions` (instead of ``options``).
 
@@ -76,10 +80,14 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, **kwa
     head, angle = scenario.initial_placement()
     items = add_float_beam(mbs, scenario.beam, body.basis, position=head, angle=angle, n_stations=scenario.n_stations,
                            elastic=scenario.elastic)
-    following = add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
-                                   head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
-                                   gap=scenario.gap, closest_points=options.closest_points,
-                                   head_loads=options.head_loads)
+    following = None
+    if path_following:
+        following = add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
+                                       head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
+                                       gap=scenario.gap, closest_points=options.closest_points,
+                                       head_loads=options.head_loads)
+    for load in scenario_loads(scenario, items.body):
+        add_body_load(mbs, items, load)
     mbs.Assemble()
     return ExudynSystem(container=container, mbs=mbs, items=items, following=following, scenario=scenario,
                         options=options)

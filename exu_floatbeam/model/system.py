@@ -15,10 +15,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import instance
+from ..errors import ParameterError
 from ..scenario import Scenario
 from .body import FloatingBody, make_body
 from .elastic import ElasticForce
 from .feedback import FeedbackLoads
+from .loads import BodyLoad
 from .quasi_static import QuasiStaticDeformation
 
 
@@ -34,6 +36,8 @@ class DiscreteModel:
     feedback : FeedbackLoads
     quasi_static : QuasiStaticDeformation or None
         The static solver (``deformation="quasi_static"`` only).
+    loads : tuple of BodyLoad
+        Loads beyond the feedback (the load seam, :mod:`exu_floatbeam.model.loads`).
     """
 
     scenario: Scenario
@@ -41,6 +45,24 @@ class DiscreteModel:
     elastic: ElasticForce
     feedback: FeedbackLoads
     quasi_static: QuasiStaticDeformation | None
+    loads: tuple[BodyLoad, ...] = ()
+
+    def load_forces(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
+        """The sum of :attr:`loads`' generalized forces.
+
+        Parameters
+        ----------
+        t : float
+        zeta, zeta_dot : ndarray, shape (3 + m,)
+
+        Returns
+        -------
+        ndarray, shape (3 + m,)
+        """
+        out = np.zeros(self.body.n_coordinates)
+        for load in self.loads:
+            out += load.generalized_force(t, zeta, zeta_dot)
+        return out
 
     def initial_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
         """At rest and undeformed at the scenario's initial placement.
@@ -71,7 +93,23 @@ def build_body(scenario: Scenario) -> FloatingBody:
     return make_body(scenario.beam, basis, n_stations=scenario.n_stations)
 
 
-def discrete_model(scenario: Scenario, body: FloatingBody | None = None) -> DiscreteModel:
+def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ...]:
+    """The loads beyond the feedback that ``scenario`` asks for (none in the paper's model).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    body : FloatingBody
+
+    Returns
+    -------
+    tuple of BodyLoad
+    """
+    return ()
+
+
+def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
+                   loads: tuple[BodyLoad, ...] = ()) -> DiscreteModel:
     """Everything an engine needs of ``scenario`` (the body rebuilt unless given).
 
     Parameters
@@ -79,6 +117,8 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None) -> Disc
     scenario : Scenario
     body : FloatingBody, optional
         A body already built for ``scenario`` (:func:`build_body`).
+    loads : tuple of BodyLoad
+        Loads beyond the feedback and those the scenario asks for (:func:`scenario_loads`).
 
     Returns
     -------
@@ -91,4 +131,9 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None) -> Disc
                              head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
                              gap=scenario.gap)
     quasi = None if scenario.deformation.inertia else QuasiStaticDeformation(feedback, elastic)
-    return DiscreteModel(scenario=scenario, body=body, elastic=elastic, feedback=feedback, quasi_static=quasi)
+    all_loads = scenario_loads(scenario, body) + tuple(instance("loads", load, BodyLoad) for load in loads)
+    if all_loads and quasi is not None:
+        raise ParameterError(f"deformation='quasi_static' carries the feedback only; the loads "
+                             f"{', '.join(load.name for load in all_loads)} need deformation='dynamic'")
+    return DiscreteModel(scenario=scenario, body=body, elastic=elastic, feedback=feedback, quasi_static=quasi,
+                         loads=all_loads)

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from exu_floatbeam.errors import ParameterError, SolverError
-from exu_floatbeam.model.fe import (fe_axial_frequencies, fe_bending_frequencies,
-                              fe_bending_matrices)
+from exu_floatbeam.model.fe import fe_axial_frequencies, fe_bending_frequencies, fe_bending_matrices
 
 ALPHA1 = 3.12
 N_MODES = 5

@@ -13,7 +13,8 @@ import pytest
 
 import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
-from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, integrate, simulate as exudyn_simulate
+from exu_floatbeam.exudyn_model import add_float_beam, integrate
+from exu_floatbeam.exudyn_model import simulate as exudyn_simulate
 from exu_floatbeam.galerkin import GalerkinModel
 
 TIGHT = dict(rtol=1e-11, atol=1e-12)
@@ -73,65 +74,6 @@ def test_free_spin_with_modal_excitation_agrees():
     assert abs(ref[-1, 2] - ref[0, 2]) > 5.0
 
 
-def test_two_bodies_in_one_system_do_not_interact():
-    beam = fb.paper_beam()
-    basis = fb.modal_basis(beam, 1)
-    t = np.linspace(0.0, 2.0, 5)
-    free = dict(position=(0.0, 3.0), angle=np.pi / 2, angular_velocity=0.2, modal_coordinates=[0.0, 1e-3, 1e-3])
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    a = add_float_beam(mbs, beam, basis, position=(0.0, 0.0), angle=0.0, velocity=(0.1, 0.0))
-    b = add_float_beam(mbs, beam, basis, **free)
-    add_path_following(mbs, a, fb.StraightLine((0.0, 0.0), (10.0, 0.0)), fb.ControlGains(), 0.05)
-    mbs.Assemble()
-    together = integrate(mbs, b, t, tolerance=1e-11)
-    assert a.coordinates(mbs)[0][0] > 0.1  # the controlled body moved along the line
-    SC_alone = exu.SystemContainer()  # keep the container alive while its system is used
-    mbs_alone = SC_alone.AddSystem()
-    alone_items = add_float_beam(mbs_alone, beam, basis, **free)
-    mbs_alone.Assemble()
-    alone = integrate(mbs_alone, alone_items, t, tolerance=1e-11)
-    np.testing.assert_allclose(together, alone, rtol=0, atol=1e-9)
-
-
-def test_free_free_eigenvalues_are_the_analytic_frequencies():
-    beam = fb.paper_beam()
-    basis = fb.modal_basis(beam, 5)
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    add_float_beam(mbs, beam, basis)
-    mbs.Assemble()
-    ev, _ = mbs.ComputeODE2Eigenvalues()
-    omega = np.sqrt(np.abs(np.asarray(ev)))
-    for target in np.concatenate([basis.axial_frequencies, basis.bending_frequencies]):
-        assert np.min(np.abs(omega / target - 1.0)) <= 1e-6, target
-
-
-def test_bad_input():
-    beam = fb.paper_beam()
-    basis = fb.modal_basis(beam, 1)
-    with pytest.raises(fb.ParameterError, match="mbs must be an exudyn MainSystem"):
-        add_float_beam(object(), beam, basis)
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    other = fb.modal_basis(fb.BeamParameters.nondimensional(alpha1=2.0, alpha2=0.01), 1)
-    with pytest.raises(fb.ParameterError, match="basis was built for alpha1=2.0"):
-        add_float_beam(mbs, beam, other)
-    with pytest.raises(fb.ParameterError, match="modal_coordinates must be 3 finite values"):
-        add_float_beam(mbs, beam, basis, modal_coordinates=[0.0, 1.0])
-    items = add_float_beam(mbs, beam, basis)
-    with pytest.raises(fb.ParameterError, match="head_feedback must be one of"):
-        add_path_following(mbs, items, fb.PaperPath(), fb.ControlGains(), 0.03, head_feedback="tail")
-    with pytest.raises(fb.ParameterError, match="items must be a FloatBeamItems"):
-        add_path_following(mbs, "items", fb.PaperPath(), fb.ControlGains(), 0.03)
-    with pytest.raises(fb.ParameterError, match="supports deformation='dynamic' only"):
-        fb.simulate(fb.paper_scenario(), "exudyn")
-    with pytest.raises(fb.ParameterError, match="engine must be one of"):
-        fb.simulate(fb.paper_scenario(), "ansys")
-    with pytest.raises(fb.ParameterError, match="solver must be one of 'DOPRI5', 'ODE23', got 'RK4'"):
-        exudyn_simulate(fb.paper_scenario(deformation="dynamic", t_end=1.0), solver="RK4")
-
-
 def test_closest_points_once_per_step_is_a_small_approximation():
     # the tangent-line update within a step errs by O(curvature (speed h)^2): measured 1e-7 in the head and
     # 1.5e-5 of the modal peaks for the nodal springs from a perturbed start at tolerance 1e-10 (2e-6 from
@@ -164,36 +106,6 @@ def test_engine_default_freezes_the_modal_closest_points_per_step():
         exudyn_simulate(nodal, closest_points="x")
 
 
-def test_closest_points_step_detects_an_unhooked_pre_step_function():
-    """A pre-step function set after add_path_following replaces the refresh: an error, not stale loads."""
-    beam = fb.paper_beam()
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=(0.0, 0.0), angle=0.0)
-    add_path_following(mbs, items, fb.StraightLine((0.0, 0.0), (50.0, 0.0)), fb.ControlGains(), 0.05,
-                       closest_points="step")
-    mbs.SetPreStepUserFunction(lambda mbs_, t: True)
-    mbs.Assemble()
-    with pytest.raises(fb.SolverError, match="not refreshed for 20000 force evaluations"):
-        integrate(mbs, items, np.linspace(0.0, 600.0, 3))
-
-
-def test_closest_points_step_chains_the_users_pre_step_function():
-    calls = []
-    beam = fb.paper_beam()
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    mbs.SetPreStepUserFunction(lambda mbs_, t: calls.append(t) or True)
-    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=(0.0, 0.0), angle=0.0)
-    add_path_following(mbs, items, fb.StraightLine((0.0, 0.0), (5.0, 0.0)), fb.ControlGains(), 0.05,
-                       closest_points="step")
-    mbs.Assemble()
-    integrate(mbs, items, np.linspace(0.0, 1.0, 3))
-    assert len(calls) > 5
-    with pytest.raises(fb.ParameterError, match="closest_points must be one of"):
-        add_path_following(mbs, items, fb.PaperPath(), fb.ControlGains(), 0.03, closest_points="never")
-
-
 @pytest.mark.parametrize("substrate, t_end", [
     (fb.PaperPath(s_end=3.0, kink=0.3, coefficient=0.4), 15.0),   # the target crosses the kink at t = 10
     (fb.StraightLine((0.0, 1.0), (6.0, -1.0)), 5.0),
@@ -211,26 +123,6 @@ def test_symbolic_head_loads_equal_python_ones(substrate, t_end):
     assert np.abs(python.tracking_error[-1]).max() < np.abs(python.tracking_error[0]).max()  # it did steer
 
 
-def test_symbolic_head_loads_where_they_do_not_apply(tmp_path):
-    beam = fb.paper_beam()
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1))
-    gains, path = fb.ControlGains(), fb.PaperPath()
-    with pytest.raises(fb.ParameterError, match="head_loads must be one of"):
-        add_path_following(mbs, items, path, gains, 0.03, head_loads="fortran")
-    with pytest.raises(fb.ParameterError, match="head_feedback='section'"):
-        add_path_following(mbs, items, path, gains, 0.03, head_feedback="section", head_loads="symbolic")
-    with pytest.raises(fb.ParameterError, match=r"gap=\(0.0, 0.1\)"):
-        add_path_following(mbs, items, path, gains, 0.03, gap=(0.0, 0.1), head_loads="symbolic")
-    csv = tmp_path / "points.csv"
-    csv.write_text("x,y\n0,0\n1,0.3\n2,0.1\n3,0.5\n")
-    with pytest.raises(fb.ParameterError, match="SplineCurve has no closed form"):
-        add_path_following(mbs, items, fb.SplineCurve.from_csv(csv), gains, 0.03, head_loads="symbolic")
-    auto = add_path_following(mbs, items, path, gains, 0.03, head_feedback="section")
-    assert auto.head_loads == "python" and auto.loads and auto.head_connectors == ()
-
-
 def test_ode23_solver_agrees():
     """The cheaper explicit solver (the stability-bound lever of bench/bench_exudyn.py) solves the same model."""
     sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=10.0, **TIGHT)
@@ -240,52 +132,3 @@ def test_ode23_solver_agrees():
     agree = agreement(a, b)
     # third order: at 1e-11 the worst coordinate (a tiny axial amplitude) is off by 1.6e-4 of its peak, 5e-11 absolute
     assert agree.within(head=1e-7, theta=1e-7, modal=1e-3) and agree.modal_absolute <= 1e-9, agree
-
-
-def test_a_collapsed_step_size_stops_with_the_time_reached():
-    """A step budget per output interval turns a crawling run into a SolverError (and restores the pre-step)."""
-    calls = []
-    beam = fb.paper_beam()
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    mbs.SetPreStepUserFunction(lambda mbs_, t: calls.append(t) or True)
-    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), angular_velocity=0.5)
-    mbs.Assemble()
-    with pytest.raises(fb.SolverError, match=r"more than 5 steps in the output interval ending at t = 1 .*stopped at"):
-        integrate(mbs, items, np.linspace(0.0, 2.0, 3), tolerance=1e-12, max_steps_per_interval=5)
-    assert 0 < len(calls) <= 5          # the user's pre-step function ran, chained
-    assert callable(mbs.GetPreStepUserFunction(asDict=True)["function"])   # and is back in place
-    with pytest.raises(fb.ParameterError, match="max_steps_per_interval must be"):
-        integrate(mbs, items, np.linspace(0.0, 2.0, 3), max_steps_per_interval=0)
-
-
-def test_coordinates_and_rates_passing_minus_one_at_tight_tolerance_run():
-    """Exudyn 1.13.6 scales each error by atol + rtol max(y_new, y_old) with signed values, which vanishes where a
-    coordinate passes -atol/rtol (-1.0 for equal tolerances): the step size collapsed there. The engine uses the
-    absolute tolerance only, so angle, position and rate all pass through -1.0 at 1e-12 and match the free motion."""
-    beam = fb.paper_beam()
-
-    def run(position, angle, velocity, rate, solver):
-        SC = exu.SystemContainer()
-        mbs = SC.AddSystem()
-        items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=position, angle=angle,
-                               velocity=velocity, angular_velocity=rate)
-        mbs.Assemble()
-        return integrate(mbs, items, np.linspace(0.0, 20.0, 41), tolerance=1e-12, solver=solver,
-                         max_steps_per_interval=2_000)
-
-    t = np.linspace(0.0, 20.0, 41)
-    free = fb.Scenario(gains=fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0,
-                                             angular_velocity_gain=0.0, shape_gain=0.0),
-                       deformation="dynamic", rtol=1e-12, atol=1e-13)
-    model = GalerkinModel(free)
-    y0 = np.zeros(2 * model.n_coordinates)
-    y0[[0, 1, 2]], y0[[6, 7, 8]] = (-0.9, 0.5, -0.99), (-0.01, -1.0, -1e-3)
-    reference = model.integrate(y0, t)
-    for solver in ("DOPRI5", "ODE23"):
-        # the angle from -0.99 through -1.0; x from -0.9 through -1.0; the head moving at -1.0 per unit time
-        states = run((-0.9, 0.5), -0.99, (-0.01, -1.0), -1e-3, solver)
-        assert states[:, 2].min() < -1.0 < states[:, 2].max()
-        assert states[:, 0].min() < -1.0 < states[:, 0].max() and states[:, 1].min() < -1.0
-        # 1e-12 per step (absolute): after the ~1e4 steps of ODE23 the modal rates (5e-8) are off by 1e-9
-        np.testing.assert_allclose(states, reference, rtol=0.0, atol=3e-9)

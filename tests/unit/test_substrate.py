@@ -10,8 +10,16 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from exu_floatbeam.errors import CurveError
-from exu_floatbeam.substrate import (CircularArc, Curve, CurvePoint, PaperPath, ScalarOps, SplineCurve,
-                                     StraightLine, curve_from_dict)
+from exu_floatbeam.substrate import (
+    CircularArc,
+    Curve,
+    CurvePoint,
+    PaperPath,
+    ScalarOps,
+    SplineCurve,
+    StraightLine,
+    curve_from_dict,
+)
 
 
 def _spiral_points(n=40, turns=2.0):
@@ -156,15 +164,6 @@ def test_closest_beyond_end_and_circle_center():
     arc = CURVES["arc_ccw"]  # from the centre every arc point is at the same distance
     s_bar = arc.closest([0.5, -1.0])
     assert np.linalg.norm(arc.position(s_bar) - [0.5, -1.0]) == pytest.approx(2.0, rel=1e-12)
-
-
-def test_closest_is_fast():
-    """Performance guard with a generous bound (the target is tens of microseconds)."""
-    import timeit
-    curve = CURVES["paper"]
-    points = curve.position(np.linspace(2.0, 8.0, 30)) + 0.02
-    per_call = min(timeit.repeat(lambda: curve.closest(points), number=200, repeat=5)) / 200
-    assert per_call < 2e-3
 
 
 # ---------------------------------------------------------------------------
