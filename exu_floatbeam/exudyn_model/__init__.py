@@ -24,7 +24,8 @@ step budget), :mod:`~exu_floatbeam.exudyn_model.run` (:func:`build_system`,
 """
 
 from .body import FloatBeamItems, ForceComposer, add_float_beam
-from .loads import PathFollowingItems, add_body_load, add_path_following
+from .body_loads import add_body_load
+from .loads import PathFollowingItems, add_path_following
 from .run import ExudynSystem, build_system, simulate
 from .solver import ExudynOptions, integrate, simulation_settings
 

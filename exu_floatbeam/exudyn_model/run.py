@@ -19,7 +19,8 @@ from ..model.system import build_body, scenario_loads
 from ..results import RunInfo, Solution, package_versions
 from ..scenario import Scenario
 from .body import FloatBeamItems, add_float_beam
-from .loads import PathFollowingItems, add_body_load, add_path_following
+from .body_loads import add_body_load
+from .loads import PathFollowingItems, add_path_following
 from .solver import ExudynOptions, integrate
 
 _SUPPORTED_DEFORMATIONS = ("dynamic",)
