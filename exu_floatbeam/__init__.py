@@ -13,6 +13,7 @@ from .parameters import BeamParameters, ControlGains, Scenario, paper_beam, pape
 from .results import Solution
 from .simulation import ENGINES, simulate
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
+from .sweep import SweepResult, grid, latin_hypercube, sweep  # fb.sweep is the function
 
 __version__ = "0.1.0"
 
@@ -22,4 +23,5 @@ __all__ = [
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
     "Solution", "simulate", "ENGINES",
     "FloatBeamError", "ParameterError", "CurveError", "SolverError",
+    "sweep", "grid", "latin_hypercube", "SweepResult",
 ]

@@ -1,0 +1,364 @@
+"""The outcome of a sweep: :class:`SweepResult`, its table, figures and Parquet export."""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import numbers
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ..errors import ParameterError
+from ._errors import require
+from .store import HEAD, TAIL, atomic_write_bytes, decode, read_file, sidecar_path
+
+_TEXT = set(HEAD) | set(TAIL)
+
+
+def _column(name: str, cells: Sequence[str], metric: bool) -> np.ndarray:
+    if name in _TEXT:
+        return np.array(list(cells), dtype=object)
+    if metric:
+        return np.array([float(c) if c != "" else math.nan for c in cells], dtype=float)
+    values = [decode(c) for c in cells]
+    if values and all(isinstance(v, numbers.Integral) and not isinstance(v, bool) for v in values):
+        return np.array(values, dtype=np.int64)
+    if values and all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in values):
+        return np.array(values, dtype=float)
+    out = np.empty(len(values), dtype=object)
+    out[:] = values
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """The runs of a sweep as columns (one entry per run).
+
+    Attributes
+    ----------
+    columns : tuple of str
+        Column names in file order: ``run_id, status``, the point keys, the metric columns, then
+        ``engine, base_hash, versions, host, finished, error``.
+    data : dict of str to ndarray, each shape (n_runs,)
+        Numeric columns as float (int for integer point values), others as object arrays.
+    point_keys : tuple of str
+        The swept dotted keys.
+    metric_columns : tuple of str
+    path : Path or None
+        The result file (None for a sweep run without ``out``).
+    meta : dict
+        The sidecar: base scenario dict, engine, engine options, base_hash.
+    """
+
+    columns: tuple[str, ...]
+    data: dict[str, np.ndarray]
+    point_keys: tuple[str, ...]
+    metric_columns: tuple[str, ...]
+    path: Path | None = None
+    meta: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_rows(cls, header: Sequence[str], rows: Sequence[Mapping[str, str]], *, point_keys: Sequence[str],
+                  metric_columns: Sequence[str], path=None, meta: Mapping | None = None,
+                  order: Sequence[str] | None = None) -> "SweepResult":
+        """Build from CSV rows (text cells); the last row of a run id wins.
+
+        Parameters
+        ----------
+        header : sequence of str
+        rows : sequence of mapping of str to str
+        point_keys, metric_columns : sequence of str
+        path : str or Path, optional
+        meta : mapping, optional
+        order : sequence of str, optional
+            Run ids to keep, in this order (default: every run, in the order of first appearance).
+
+        Returns
+        -------
+        SweepResult
+        """
+        last = {}
+        for row in rows:
+            last.pop(row["run_id"], None)
+            last[row["run_id"]] = row
+        if order is not None:
+            chosen = [last[rid] for rid in order if rid in last]
+        else:
+            chosen = list(last.values())
+        metric = set(metric_columns)
+        data = {c: _column(c, [r[c] for r in chosen], c in metric) for c in header}
+        return cls(columns=tuple(header), data=data, point_keys=tuple(point_keys),
+                   metric_columns=tuple(metric_columns), path=None if path is None else Path(path),
+                   meta=dict(meta or {}))
+
+    @classmethod
+    def load(cls, path) -> "SweepResult":
+        """Read a result file (and its ``<out>.json`` sidecar when present).
+
+        Parameters
+        ----------
+        path : str or Path
+            The CSV written by :func:`~exu_floatbeam.sweep.sweep`.
+
+        Returns
+        -------
+        SweepResult
+        """
+        header, rows = read_file(path)
+        try:
+            meta = json.loads(sidecar_path(path).read_text())
+        except (OSError, ValueError):
+            meta = {}
+        middle = [c for c in header if c not in _TEXT]
+        point_keys = meta.get("point_keys", [])
+        metric_columns = meta.get("metric_columns")
+        if metric_columns is None:  # no sidecar: every numeric column not a point key counts as a metric
+            metric_columns = [c for c in middle if c not in point_keys]
+        return cls.from_rows(header, rows, point_keys=[k for k in point_keys if k in header],
+                             metric_columns=[c for c in metric_columns if c in header], path=path, meta=meta)
+
+    def __len__(self) -> int:
+        return len(self.data["run_id"]) if "run_id" in self.data else 0
+
+    def column(self, name: str) -> np.ndarray:
+        """One column.
+
+        Parameters
+        ----------
+        name : str
+
+        Returns
+        -------
+        ndarray, shape (n_runs,)
+        """
+        if name not in self.data:
+            raise ParameterError(f"no column {name!r}; columns: {', '.join(self.columns)}")
+        return self.data[name]
+
+    def counts(self) -> dict[str, int]:
+        """Number of runs per status (``ok``, ``failed``, ``crashed``).
+
+        Returns
+        -------
+        dict of str to int
+        """
+        status = self.column("status")
+        return {s: int(np.sum(status == s)) for s in ("ok", "failed", "crashed")}
+
+    @property
+    def table(self):
+        """The runs as a ``pandas.DataFrame`` if pandas is installed, else a numpy structured array.
+
+        Returns
+        -------
+        pandas.DataFrame or ndarray, shape (n_runs,)
+        """
+        try:
+            import pandas as pd
+        except ImportError:
+            return self.to_numpy()
+        return pd.DataFrame({c: self.data[c] for c in self.columns})
+
+    def to_numpy(self) -> np.ndarray:
+        """The runs as a numpy structured array (field names = column names).
+
+        Returns
+        -------
+        ndarray, shape (n_runs,)
+        """
+        dtype = [(c, self.data[c].dtype) for c in self.columns]
+        out = np.empty(len(self), dtype=dtype)
+        for c in self.columns:
+            out[c] = self.data[c]
+        return out
+
+    def records(self) -> list[dict]:
+        """The runs as one dict per run.
+
+        Returns
+        -------
+        list of dict
+        """
+        return [{c: self.data[c][i].item() if hasattr(self.data[c][i], "item") else self.data[c][i]
+                 for c in self.columns} for i in range(len(self))]
+
+    def select(self, where: Mapping[str, Any] | None = None, *, ok_only: bool = False) -> np.ndarray:
+        """Mask of the runs whose columns equal the given values.
+
+        Parameters
+        ----------
+        where : mapping, optional
+            ``{column: value}``; floats compare with a relative tolerance of 1e-12.
+        ok_only : bool
+            Keep only runs with status ``ok``.
+
+        Returns
+        -------
+        ndarray of bool, shape (n_runs,)
+        """
+        mask = np.ones(len(self), dtype=bool)
+        for name, value in (where or {}).items():
+            col = self.column(name)
+            if col.dtype.kind in "fi" and isinstance(value, numbers.Real):
+                mask &= np.isclose(col.astype(float), float(value), rtol=1e-12, atol=0.0)
+            else:
+                mask &= np.array([v == value for v in col], dtype=bool)
+        if ok_only:
+            mask &= self.column("status") == "ok"
+        return mask
+
+    def grid_values(self, x: str, y: str, value: str, *, where: Mapping[str, Any] | None = None,
+                    reduce: str | None = None) -> tuple[list, list, np.ndarray]:
+        """The value on the (x, y) grid of the selected runs.
+
+        Parameters
+        ----------
+        x, y : str
+            Columns of the two grid axes.
+        value : str
+            A metric column.
+        where : mapping, optional
+            See :meth:`select`.
+        reduce : {"min", "max", "mean", "median"}, optional
+            How to combine runs that share an (x, y) cell (when other keys vary); required then.
+
+        Returns
+        -------
+        xs : list, shape (n_x,)
+            Sorted distinct x values.
+        ys : list, shape (n_y,)
+        values : ndarray, shape (n_y, n_x)
+            NaN where no run (or only failed runs) fell.
+        """
+        reducers = {"min": np.nanmin, "max": np.nanmax, "mean": np.nanmean, "median": np.nanmedian}
+        if reduce is not None and reduce not in reducers:
+            raise ParameterError(f"reduce must be one of {', '.join(reducers)} or None, got {reduce!r}")
+        mask = self.select(where)
+        cx, cy = self.column(x)[mask], self.column(y)[mask]
+        cv = self.column(value)[mask].astype(float)
+        xs, ys = sorted(set(cx.tolist()), key=_sort_key), sorted(set(cy.tolist()), key=_sort_key)
+        ix, iy = {v: i for i, v in enumerate(xs)}, {v: i for i, v in enumerate(ys)}
+        cells: dict[tuple[int, int], list[float]] = {}
+        for a, b, v in zip(cx.tolist(), cy.tolist(), cv.tolist()):
+            cells.setdefault((iy[b], ix[a]), []).append(v)
+        out = np.full((len(ys), len(xs)), np.nan)
+        for (j, i), vals in cells.items():
+            if len(vals) > 1 and reduce is None:
+                others = [k for k in self.point_keys if k not in (x, y)
+                          and len(set(self.column(k)[mask].tolist())) > 1]
+                raise ParameterError(f"{len(vals)} runs share the cell {x} = {xs[i]!r}, {y} = {ys[j]!r} (other "
+                                     f"swept keys vary: {', '.join(others) or 'none'}); pass where={{...}} to "
+                                     f"fix them or reduce='min'|'max'|'mean'|'median'")
+            finite = [v for v in vals if math.isfinite(v)]
+            out[j, i] = reducers[reduce or "mean"](finite) if finite else math.nan
+        return xs, ys, out
+
+    def heatmap(self, x: str, y: str, value: str, *, where: Mapping[str, Any] | None = None,
+                reduce: str | None = None, log: bool | str = "auto", ax=None, cmap: str = "viridis",
+                annotate: bool | None = None, title: str | None = None):
+        """A heat map of ``value`` over the grid of ``x`` and ``y`` (failed runs grey).
+
+        Parameters
+        ----------
+        x, y : str
+            Point keys (or any columns) that form the grid.
+        value : str
+            The metric column that colours the cells.
+        where : mapping, optional
+            Fix other swept keys, e.g. ``{"speed": 0.03}`` (see :meth:`select`).
+        reduce : {"min", "max", "mean", "median"}, optional
+            Combine runs that share a cell (see :meth:`grid_values`).
+        log : bool or "auto"
+            Log colour scale; "auto" when the values span two decades or more.
+        ax : matplotlib Axes, optional
+            Draw into it; default a new ``matplotlib.figure.Figure``.
+        cmap : str
+        annotate : bool, optional
+            Print the values in the cells (default for grids up to 12 x 12).
+        title : str, optional
+            Default: the engine and the number of runs.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import heatmap
+
+        xs, ys, values = self.grid_values(x, y, value, where=where, reduce=reduce)
+        return heatmap(xs, ys, values, x_label=x, y_label=y, value_label=value, log=log, ax=ax, cmap=cmap,
+                       annotate=annotate, title=self._title() if title is None else title)
+
+    def scatter(self, x: str, y: str, value: str | None = None, *, where: Mapping[str, Any] | None = None,
+                log: bool | str = "auto", xlog: bool = False, ylog: bool = False, ax=None, cmap: str = "viridis",
+                title: str | None = None):
+        """A scatter plot of the runs at (x, y), coloured by ``value`` (for samples that are not a grid).
+
+        Parameters
+        ----------
+        x, y : str
+            Numeric columns.
+        value : str, optional
+            The metric column that colours the points; None: plain points.
+        where : mapping, optional
+            See :meth:`select`.
+        log : bool or "auto"
+            Log colour scale.
+        xlog, ylog : bool
+            Log axes.
+        ax : matplotlib Axes, optional
+        cmap : str
+        title : str, optional
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import scatter
+
+        mask = self.select(where)
+        for name in (x, y):
+            if self.column(name).dtype.kind not in "fi":
+                raise ParameterError(f"scatter needs numeric columns, {name!r} holds {self.column(name)[:3]!r}")
+        values = None if value is None else self.column(value)[mask].astype(float)
+        return scatter(self.column(x)[mask], self.column(y)[mask], values, x_label=x, y_label=y,
+                       value_label=value or "", log=log, xlog=xlog, ylog=ylog, ax=ax, cmap=cmap,
+                       title=self._title() if title is None else title)
+
+    def _title(self) -> str:
+        c = self.counts()
+        engine = self.meta.get("engine", "")
+        bad = ", ".join(f"{v} {k}" for k, v in c.items() if k != "ok" and v)
+        return f"{engine} engine, {len(self)} runs" + (f" ({bad})" if bad else "")
+
+    def to_parquet(self, path) -> Path:
+        """Write the table as a Parquet file (atomically). Needs pandas and pyarrow.
+
+        Parameters
+        ----------
+        path : str or Path
+            Must end in ``.parquet``.
+
+        Returns
+        -------
+        Path
+        """
+        path = Path(path)
+        if path.suffix != ".parquet":
+            raise ParameterError(f"path must end in .parquet, got {str(path)!r}")
+        pd = require("pandas", "SweepResult.to_parquet", "pip install pandas pyarrow")
+        require("pyarrow", "SweepResult.to_parquet", "pip install pyarrow")
+        frame = pd.DataFrame({c: self.data[c] for c in self.columns})
+        for c in self.columns:                      # mixed point values (lists, strings) as their JSON text
+            if frame[c].dtype == object:
+                frame[c] = [v if isinstance(v, str) else json.dumps(v) for v in frame[c]]
+        buf = io.BytesIO()
+        frame.to_parquet(buf, engine="pyarrow", index=False)
+        return atomic_write_bytes(path, buf.getvalue())
+
+
+def _sort_key(v: Any):
+    return (0, float(v), "") if isinstance(v, numbers.Real) and not isinstance(v, bool) else (1, 0.0, str(v))
