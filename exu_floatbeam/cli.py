@@ -1,4 +1,5 @@
-"""Command line: ``exu-floatbeam paper [--mode quasi_static|dynamic] [--n N] [--engine galerkin|exudyn|both] [--out DIR]``."""
+"""Command line: ``exu-floatbeam paper [--mode quasi_static|dynamic] [--n N] [--engine galerkin|exudyn|both] [--out DIR]``
+and ``exu-floatbeam sweep SPEC.toml [--executor local|dask|mpi] [--workers N] [--resume]``."""
 
 from __future__ import annotations
 
@@ -50,11 +51,23 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--engine", choices=("galerkin", "exudyn", "both"), default="galerkin",
                        help="standalone solver, the Exudyn FFRF model (dynamic only), or both with a cross-check")
     paper.add_argument("--out", default="results/paper", help="output folder (default results/paper)")
+    _add_sweep(sub)
     return parser
+
+
+def _add_sweep(sub) -> None:
+    """The ``sweep`` subcommand (exu_floatbeam.sweep.cli)."""
+    from .sweep.cli import add_parser
+
+    add_parser(sub)
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command == "sweep":
+        from .sweep.cli import run as run_sweep
+
+        return run_sweep(args)
     from .paper import cross_check_text, run_paper, write_paper_outputs
 
     try:
