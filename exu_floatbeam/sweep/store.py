@@ -238,13 +238,10 @@ class ResultFile:
             self._lock(fd)
             data = _read_all(fd)
             complete = data.rfind(b"\n") + 1
-            if complete < len(data):
-                os.ftruncate(fd, complete)     # the incomplete last line of a killed sweep
-                self.repaired = len(data) - complete
-                warnings.warn(f"{self.path}: removed an incomplete last line ({self.repaired} bytes) left by an "
-                              f"interrupted sweep; its run is rerun", stacklevel=3)
-                data = data[:complete]
-            header, rows = _parse(data, self.path)
+            if data and not complete and not _line(columns).startswith(data):
+                raise SweepFileError(f"{str(self.path)!r} is not a sweep result file (it starts with "
+                                     f"{data[:40]!r}); choose another out file")
+            header, rows = _parse(data[:complete], self.path)    # refuses a file that is not a sweep's
             if rows and not resume:
                 raise SweepFileError(f"out {str(self.path)!r} already holds {len(rows)} runs; pass resume=True "
                                      f"(--resume) to continue that sweep, or choose another file")
@@ -256,12 +253,17 @@ class ResultFile:
                         f"{missing or 'none'}, the file has {extra or 'none'} in addition): other point keys or "
                         f"metrics; use another out file")
                 self.columns = header
-            else:
+            self._check_base(rows)
+            if complete < len(data):
+                os.ftruncate(fd, complete)     # the incomplete last line of a killed sweep
+                self.repaired = len(data) - complete
+                warnings.warn(f"{self.path}: removed an incomplete last line ({self.repaired} bytes) left by an "
+                              f"interrupted sweep; its run is rerun", stacklevel=3)
+            if not header:
                 self.columns = tuple(columns)
                 _write_all(fd, _line(self.columns))
                 os.fsync(fd)
                 _fsync_dir(self.path.parent)
-            self._check_base(rows)
             self.rows = rows
             self.fd = fd
         except BaseException:

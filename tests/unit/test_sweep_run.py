@@ -112,6 +112,17 @@ def test_truncated_last_line_is_repaired_and_its_run_rerun(tmp_path, base):
     assert out.read_bytes().startswith(complete)
 
 
+def test_a_file_that_is_not_a_sweeps_is_refused_untouched(tmp_path, base):
+    notes = tmp_path / "notes.csv"
+    notes.write_bytes(b"a,b\n1,2\nno newline at the end")
+    with pytest.raises(SweepFileError, match="is not a sweep result file"):
+        fb.sweep(base, [{"speed": 0.02}], METRICS, out=notes, progress=False)
+    notes.write_bytes(b"no line at all")
+    with pytest.raises(SweepFileError, match="is not a sweep result file"):
+        fb.sweep(base, [{"speed": 0.02}], METRICS, out=notes, progress=False)
+    assert notes.read_bytes() == b"no line at all"
+
+
 def test_failures_are_rows_and_the_sweep_goes_on(tmp_path, base):
     out = tmp_path / "a.csv"
     pts = [{"t_end": 20.0}, {"t_end": -1.0}, {"t_end": 15.0}]
