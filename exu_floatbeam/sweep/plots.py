@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import ParameterError
 from .store import atomic_write_bytes
 
-LOG_SPAN = 100.0   # values whose max/min reaches this use a log colour scale (log="auto")
+LOG_SPAN = 10.0   # values whose max/min reaches this (a decade or more) use a log colour scale (log="auto")
 
 
 def use_log(values: np.ndarray, log: bool | str) -> bool:
@@ -27,7 +27,7 @@ def use_log(values: np.ndarray, log: bool | str) -> bool:
     ----------
     values : ndarray, shape (k,)
     log : bool or "auto"
-        "auto": when every finite value is > 0 and they span at least two decades.
+        "auto": when every finite value is > 0 and they span a decade or more.
 
     Returns
     -------
@@ -61,6 +61,14 @@ def _norm(values: np.ndarray, log: bool):
 
 def _label(v: Any) -> str:
     return f"{v:.3g}" if isinstance(v, (float, np.floating)) else str(v)
+
+
+def _short(v: float) -> str:
+    """A cell annotation: two significant digits, ``4.6e-4`` style below 0.01 and from 1000."""
+    if v == 0 or 0.01 <= abs(v) < 1000:
+        return f"{v:.2g}"
+    mantissa, exponent = f"{v:.1e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
 
 
 def heatmap(xs: Sequence, ys: Sequence, values: np.ndarray, *, x_label: str, y_label: str, value_label: str,
@@ -109,7 +117,7 @@ def heatmap(xs: Sequence, ys: Sequence, values: np.ndarray, *, x_label: str, y_l
         for (j, i), v in np.ndenumerate(values):
             if math.isfinite(v):
                 shade = norm(v)
-                ax.text(i, j, f"{v:.2g}", ha="center", va="center", fontsize=7,
+                ax.text(i, j, _short(v), ha="center", va="center", fontsize=7,
                         color="white" if shade < 0.5 else "black")
             else:
                 ax.text(i, j, "-", ha="center", va="center", fontsize=7, color="0.3")

@@ -273,7 +273,7 @@ class SweepResult:
         reduce : {"min", "max", "mean", "median"}, optional
             Combine runs that share a cell (see :meth:`grid_values`).
         log : bool or "auto"
-            Log colour scale; "auto" when the values span two decades or more.
+            Log colour scale; "auto" when the values are positive and span a decade or more.
         ax : matplotlib Axes, optional
             Draw into it; default a new ``matplotlib.figure.Figure``.
         cmap : str

@@ -133,9 +133,35 @@ def _signal_text(exitcode: int | None) -> str:
     return f"worker process died with exit code {exitcode}"
 
 
-def _worker_main(conn, parent_pid: int) -> None:
-    """Loop of a LocalPool worker: receive a task, send its result; stop on None, EOF or an orphaned parent."""
+def limit_blas_threads(threads: int) -> bool:
+    """Limit the BLAS/OpenMP thread pools of this process to ``threads`` (via threadpoolctl).
+
+    Parallel workers with multithreaded BLAS oversubscribe the cores: on the 2-core
+    reference machine a t = 20 paper run took 0.36 s per point in a 2-worker pool
+    with numpy's default OpenBLAS threads and 0.12 s with one thread each.
+
+    Parameters
+    ----------
+    threads : int
+
+    Returns
+    -------
+    bool
+        False if threadpoolctl is not installed (nothing was limited).
+    """
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        return False
+    threadpool_limits(limits=threads)
+    return True
+
+
+def _worker_main(conn, parent_pid: int, function, blas_threads: int | None) -> None:
+    """Loop of a LocalPool worker: receive a task, send ``function(task)``; stop on None, EOF or an orphaned parent."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)     # Ctrl-C is the driver's business: it ends the workers
+    if blas_threads is not None:
+        limit_blas_threads(blas_threads)
     while True:
         try:
             while not conn.poll(0.5):
@@ -146,13 +172,13 @@ def _worker_main(conn, parent_pid: int) -> None:
             return
         if task is None:
             return
-        conn.send(run_point(task))
+        conn.send(function(task))
 
 
 class _Worker:
-    def __init__(self, ctx):
+    def __init__(self, ctx, function, blas_threads):
         parent, child = ctx.Pipe(duplex=True)
-        self.process = ctx.Process(target=_worker_main, args=(child, os.getpid()), daemon=True,
+        self.process = ctx.Process(target=_worker_main, args=(child, os.getpid(), function, blas_threads), daemon=True,
                                    name="exu_floatbeam-sweep-worker")
         self.process.start()
         child.close()
@@ -186,10 +212,17 @@ class LocalPool:
         ``multiprocessing`` start method; None takes the platform default (as
         ``ProcessPoolExecutor`` does). With "spawn", a script that calls
         :func:`sweep` must guard it with ``if __name__ == "__main__":``.
+    function : callable
+        What a worker does with a task (default :func:`run_point`); picklable, and it must not raise.
+    blas_threads : int or None
+        BLAS threads per worker (:func:`limit_blas_threads`; needs threadpoolctl); None leaves them.
     """
 
-    def __init__(self, workers: int, start_method: str | None = None):
+    def __init__(self, workers: int, start_method: str | None = None, function=run_point,
+                 blas_threads: int | None = 1):
         self.ctx = mp.get_context(start_method)
+        self.function = function
+        self.blas_threads = blas_threads
         self.size = workers
         self.workers: list[_Worker] = []
         self.queue: collections.deque[tuple[int, dict]] = collections.deque()
@@ -208,7 +241,7 @@ class LocalPool:
                 w.stop(abort=True)
                 self.workers.remove(w)
         while self.queue and len(self.workers) < self.size:
-            self.workers.append(_Worker(self.ctx))
+            self.workers.append(_Worker(self.ctx, self.function, self.blas_threads))
         for w in self.workers:
             if w.key is None and self.queue:
                 key, task = self.queue.popleft()

@@ -40,7 +40,6 @@ nested keys (``gains.shape_gain = ...``); both mean the same field.
 from __future__ import annotations
 
 import json
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -127,6 +126,11 @@ def load_spec(path) -> Spec:
     """
     import exu_floatbeam as fb
 
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        from ._errors import require
+        tomllib = require("tomli", "reading a sweep spec on Python 3.10", "pip install tomli")
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text())

@@ -26,3 +26,10 @@ def broken(solution):
 def text(solution):
     """A metric that returns no number."""
     return "abc"
+
+
+def blas_threads(task):
+    """The largest BLAS thread count of this (worker) process, for LocalPool(function=...)."""
+    import numpy  # noqa: F401  (loads OpenBLAS)
+    from threadpoolctl import threadpool_info
+    return max(info["num_threads"] for info in threadpool_info())

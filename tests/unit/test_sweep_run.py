@@ -228,3 +228,28 @@ def test_progress_line_reports_counts_and_time_left(tmp_path, base, capsys):
     p.update("ok")
     p.update("failed")
     assert "2/4 runs (1 failed)" in stream.getvalue() and "left" in stream.getvalue()
+
+
+def test_local_pool_workers_run_single_threaded_blas():
+    from exu_floatbeam.sweep import LocalPool
+    pytest.importorskip("threadpoolctl")
+    counts = {}
+    for threads in (1, None):
+        pool = LocalPool(1, function=helpers.blas_threads, blas_threads=threads)
+        try:
+            pool.submit(0, 0)
+            outcomes = []
+            while pool.pending():
+                outcomes += pool.wait(5.0)
+        finally:
+            pool.close()
+        counts[threads] = outcomes[0].result
+    assert counts[1] == 1 and counts[None] >= 1
+
+
+def test_spawned_workers_give_the_same_rows(tmp_path, base):
+    pts = fb.grid(speed=[0.02, 0.03])
+    forked = fb.sweep(base, pts, METRICS, out=tmp_path / "f.csv", workers=2, progress=False, start_method="fork")
+    spawned = fb.sweep(base, pts, METRICS, out=tmp_path / "s.csv", workers=2, progress=False, start_method="spawn")
+    for column in forked.metric_columns:
+        assert list(forked.column(column)) == list(spawned.column(column))
