@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import pickle
+from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Iterable, Mapping
@@ -179,12 +180,18 @@ def sweep(base, points: Iterable[Mapping], metrics=DEFAULT, *, out=None, executo
         store = ResultFile(Path(out), columns, meta, resume=resume)
     else:
         store = _MemoryStore(columns)
-    base_json = json.dumps(base_dict, sort_keys=True, separators=(",", ":"))
+    plan = _Plan(points=pts, ids=ids, base=base_dict, engine=engine, options=options, metrics=metric_objs,
+                 point_keys=point_keys, base_hash=base_hash)
     try:
         done = store.done_ids(("ok",) if retry_failed else STATUSES)
         todo = [i for i, rid in enumerate(ids) if rid not in done]
-        _run(todo, pts, ids, base_dict, base_json, engine, options, metric_objs, point_keys, base_hash,
-             store, executor, workers, max_pending, start_method, progress, len(pts) - len(todo))
+        progress_bar = Progress(len(todo), len(pts) - len(todo), mode=progress)
+        if todo:
+            runner = (LocalPool(min(workers or default_workers(), len(todo)), start_method) if executor is None
+                      else ExecutorRunner(executor, max_pending))
+            _run(plan, todo, runner, store, progress_bar)
+        else:
+            progress_bar.close()
     finally:
         store.close()
     header, rows = (read_file(out) if out is not None else (columns, store.rows))
@@ -192,47 +199,60 @@ def sweep(base, points: Iterable[Mapping], metrics=DEFAULT, *, out=None, executo
                                  path=out, meta=meta, order=ids)
 
 
-def _run(todo, pts, ids, base_dict, base_json, engine, options, metric_objs, point_keys, base_hash, store,
-         executor, workers, max_pending, start_method, progress_mode, skipped) -> None:
-    """Run the points ``todo`` (indices into ``pts``) and append their rows to ``store``."""
-    progress = Progress(len(todo), skipped, mode=progress_mode)
-    if not todo:
-        progress.close()
-        return
-    if executor is None:
-        runner = LocalPool(min(workers or default_workers(), len(todo)), start_method)
-    else:
-        runner = ExecutorRunner(executor, max_pending)
+@dataclass(frozen=True)
+class _Plan:
+    """What every run of one sweep shares, and how a point becomes a task and an outcome a row."""
 
-    def handle(outcome: Outcome) -> None:
-        i = outcome.key
-        if outcome.kind == "lost":      # cancelled or interrupted: no row, rerun on resume
-            return
-        res = outcome.result or {}
+    points: list
+    ids: list
+    base: dict
+    engine: str
+    options: dict
+    metrics: tuple
+    point_keys: list
+    base_hash: str
+    base_json: str = field(init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "base_json", json.dumps(self.base, sort_keys=True, separators=(",", ":")))
+
+    def task(self, i: int) -> dict:
+        """The task of point ``i`` for :func:`~exu_floatbeam.sweep.runner.run_point` (under 2 KB)."""
+        return {"base": self.base_json, "point": self.points[i], "engine": self.engine, "options": self.options,
+                "metrics": self.metrics}
+
+    def row(self, outcome: Outcome) -> dict:
+        """The CSV row of a finished or crashed point."""
+        i, res = outcome.key, outcome.result or {}
         status = res.get("status", "crashed") if outcome.kind == "result" else "crashed"
-        row = {"run_id": ids[i], "status": status, **point_cells(base_dict, pts[i], point_keys),
-               "engine": engine, "base_hash": base_hash, "versions": res.get("versions", ""),
+        row = {"run_id": self.ids[i], "status": status, **point_cells(self.base, self.points[i], self.point_keys),
+               "engine": self.engine, "base_hash": self.base_hash, "versions": res.get("versions", ""),
                "host": res.get("host", ""), "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
                "error": res.get("error", "") if outcome.kind == "result" else outcome.error}
         if status == "ok":
             row.update(res["metrics"])
-        store.append(row)
-        progress.update(status)
+        return row
 
+
+def _run(plan: _Plan, todo: list[int], runner, store, progress: Progress) -> None:
+    """Run the points ``todo`` on ``runner`` and append their rows to ``store`` as they finish."""
     for i in todo:
-        runner.submit(i, {"base": base_json, "point": pts[i], "engine": engine, "options": options,
-                          "metrics": metric_objs})
+        runner.submit(i, plan.task(i))
     finished = False
     try:
         while runner.pending():
             for outcome in runner.wait(0.5):
-                handle(outcome)
+                if outcome.kind == "lost":      # cancelled or interrupted: no row, rerun on resume
+                    continue
+                row = plan.row(outcome)
+                store.append(row)
+                progress.update(row["status"])
         finished = True
     finally:
         runner.close(abort=not finished)
-        where = f" in {store.path}" if store.path is not None else ""
         if finished:
             progress.close()
         else:
+            where = f" in {store.path}" if store.path is not None else ""
             progress.close(f"sweep stopped: {progress.done} of {len(todo)} runs finished and kept{where}; "
                            f"run the same sweep again to resume")
