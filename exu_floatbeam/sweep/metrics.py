@@ -126,6 +126,17 @@ class PeakError:
     side: str = "before"
 
     def __call__(self, solution) -> dict[str, float]:
+        """The three peaks of one run.
+
+        Parameters
+        ----------
+        solution : Solution
+
+        Returns
+        -------
+        dict of str to float
+            ``peak_error_<side>_e1``, ``_e2``, ``_angle``; NaN after the change if the run ends before it.
+        """
         before, after = _peaks(solution)
         values = before if self.side == "before" else after
         return {f"peak_error_{self.side}_{c}": float(v) for c, v in zip(("e1", "e2", "angle"), values)}
@@ -138,6 +149,16 @@ class LatePositionError:
     fraction: float = 0.1
 
     def __call__(self, solution) -> float:
+        """The late position error of one run.
+
+        Parameters
+        ----------
+        solution : Solution
+
+        Returns
+        -------
+        float
+        """
         t = np.asarray(solution.t)
         late = t >= t[-1] - self.fraction * (t[-1] - t[0])
         e = np.asarray(solution.tracking_error)[late]
@@ -151,6 +172,17 @@ class ShapeGap:
     t: float | None = None
 
     def __call__(self, solution) -> dict[str, float]:
+        """The two RMS gaps of one run.
+
+        Parameters
+        ----------
+        solution : Solution
+
+        Returns
+        -------
+        dict of str to float
+            ``shape_gap`` (deformed axis) and ``shape_gap_rigid`` (undeformed).
+        """
         from .. import analysis
 
         t = float(solution.t[-1]) if self.t is None else min(self.t, float(solution.t[-1]))

@@ -148,14 +148,33 @@ def _is_real(v: Any) -> bool:
 
 
 def check_key(key: Any) -> str:
-    """``key`` if it is a non-empty dotted key (no empty parts), else raise ParameterError."""
+    """``key`` if it is a non-empty dotted key (no empty parts), else raise ParameterError.
+
+    Parameters
+    ----------
+    key : object
+
+    Returns
+    -------
+    str
+    """
     if not isinstance(key, str) or not key or any(part == "" for part in key.split(".")):
         raise ParameterError(f"a point key must be a dotted field name such as 'gains.shape_gain', got {key!r}")
     return key
 
 
 def plain(value: Any) -> Any:
-    """``value`` as plain JSON-able Python (numpy scalars and arrays, tuples -> float/int/list)."""
+    """``value`` as plain JSON-able Python (numpy scalars and arrays, tuples -> float/int/list).
+
+    Parameters
+    ----------
+    value : object
+
+    Returns
+    -------
+    object
+        None, bool, int, float, str, list or dict; anything else raises ParameterError.
+    """
     if isinstance(value, np.ndarray):
         return [plain(v) for v in value.tolist()]
     if isinstance(value, np.generic):

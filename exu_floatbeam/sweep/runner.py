@@ -228,11 +228,24 @@ class LocalPool:
         self.queue: collections.deque[tuple[int, dict]] = collections.deque()
 
     def submit(self, key: int, task: dict) -> None:
-        """Queue ``task`` under ``key``."""
+        """Queue ``task`` under ``key``.
+
+        Parameters
+        ----------
+        key : int
+            Comes back in the task's :class:`Outcome`.
+        task : dict
+            The argument of the worker function.
+        """
         self.queue.append((key, task))
 
     def pending(self) -> int:
-        """Points queued or running."""
+        """Points queued or running.
+
+        Returns
+        -------
+        int
+        """
         return len(self.queue) + sum(w.key is not None for w in self.workers)
 
     def _dispatch(self) -> None:
@@ -287,7 +300,13 @@ class LocalPool:
         return out
 
     def close(self, *, abort: bool = False) -> None:
-        """Stop the workers: after their current point (``abort=False``) or at once (``abort=True``)."""
+        """Stop the workers.
+
+        Parameters
+        ----------
+        abort : bool
+            End running points at once (Ctrl-C) instead of letting the idle workers finish cleanly.
+        """
         for w in self.workers:
             w.stop(abort=abort or w.key is not None)
         self.workers.clear()
@@ -311,11 +330,24 @@ class ExecutorRunner:
         self.futures: dict[cf.Future, int] = {}
 
     def submit(self, key: int, task: dict) -> None:
-        """Queue ``task`` under ``key``."""
+        """Queue ``task`` under ``key``.
+
+        Parameters
+        ----------
+        key : int
+            Comes back in the task's :class:`Outcome`.
+        task : dict
+            The argument of the worker function.
+        """
         self.queue.append((key, task))
 
     def pending(self) -> int:
-        """Points queued or submitted and not finished."""
+        """Points queued or submitted and not finished.
+
+        Returns
+        -------
+        int
+        """
         return len(self.queue) + len(self.futures)
 
     def wait(self, timeout: float) -> list[Outcome]:
@@ -356,7 +388,13 @@ class ExecutorRunner:
         return out
 
     def close(self, *, abort: bool = False) -> None:
-        """Cancel what has not started (``abort=True``); the executor itself stays open."""
+        """Forget the submitted points; the executor itself stays open.
+
+        Parameters
+        ----------
+        abort : bool
+            Cancel the submitted points that have not started.
+        """
         if abort:
             for fut in self.futures:
                 fut.cancel()
@@ -406,17 +444,33 @@ class Progress:
 
     @property
     def done(self) -> int:
-        """Runs finished in this call."""
+        """Runs finished in this call.
+
+        Returns
+        -------
+        int
+        """
         return sum(self.counts.values())
 
     def eta(self) -> float:
-        """Estimated seconds left (NaN before the first run finished)."""
+        """Estimated seconds left: the mean wall time per finished run times the runs left.
+
+        Returns
+        -------
+        float
+            NaN before the first run finished.
+        """
         if not self.done:
             return math.nan
         return (time.perf_counter() - self.start) / self.done * (self.total - self.done)
 
     def update(self, status: str) -> None:
-        """Count one finished run with ``status``."""
+        """Count one finished run.
+
+        Parameters
+        ----------
+        status : {"ok", "failed", "crashed"}
+        """
         self.counts[status] = self.counts.get(status, 0) + 1
         if self.bar is not None:
             self.bar.update(1)
@@ -430,7 +484,12 @@ class Progress:
             self._print(self.line())
 
     def line(self) -> str:
-        """One progress line: counts, time per run, time left."""
+        """One progress line: counts, elapsed time, time left.
+
+        Returns
+        -------
+        str
+        """
         elapsed = time.perf_counter() - self.start
         bad = ", ".join(f"{v} {k}" for k, v in self.counts.items() if k != "ok" and v)
         left = self.eta()
@@ -439,7 +498,13 @@ class Progress:
                 + f", {_duration(elapsed)} elapsed" + eta)
 
     def close(self, note: str = "") -> None:
-        """Close the bar; print ``note`` (e.g. how to resume)."""
+        """Close the bar.
+
+        Parameters
+        ----------
+        note : str
+            Printed last (e.g. how to resume), unless progress is off.
+        """
         if self.bar is not None:
             self.bar.close()
             self.bar = None
@@ -456,7 +521,12 @@ def _duration(seconds: float) -> str:
 
 
 def default_workers() -> int:
-    """CPUs this process may use."""
+    """CPUs this process may use.
+
+    Returns
+    -------
+    int
+    """
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not Linux
@@ -464,7 +534,12 @@ def default_workers() -> int:
 
 
 def check_executor(executor: Any) -> None:
-    """Raise ParameterError unless ``executor`` is None or a ``concurrent.futures.Executor``."""
+    """Raise ParameterError unless ``executor`` is None or a ``concurrent.futures.Executor``.
+
+    Parameters
+    ----------
+    executor : object
+    """
     if executor is not None and not isinstance(executor, cf.Executor):
         raise ParameterError(f"executor must be a concurrent.futures.Executor (e.g. dask's Client.get_executor(), "
                              f"mpi4py.futures.MPIPoolExecutor()) or None for the local pool, got {executor!r}")

@@ -78,7 +78,17 @@ def columns_for(point_keys: Sequence[str], metric_columns: Sequence[str]) -> tup
 
 
 def encode(value: Any) -> str:
-    """A cell's text: numbers as ``repr`` (exact round trip), strings as they are, lists/dicts as JSON."""
+    """A cell's text: numbers as ``repr`` (exact round trip), strings on one line, lists/dicts as JSON.
+
+    Parameters
+    ----------
+    value : object
+
+    Returns
+    -------
+    str
+        ``""`` for None.
+    """
     if value is None:
         return ""
     if isinstance(value, bool):
@@ -91,7 +101,17 @@ def encode(value: Any) -> str:
 
 
 def decode(text: str) -> Any:
-    """Inverse of :func:`encode` for point values (``""`` -> None)."""
+    """Inverse of :func:`encode` for point values.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    object
+        None for ``""``; bool, int, float, list or dict where the text reads as one; else the text.
+    """
     if text == "":
         return None
     if text in ("true", "false", "null") or text[0] in "[{":
@@ -156,7 +176,17 @@ def atomic_write_bytes(path, data: bytes) -> Path:
 
 
 def sidecar_path(path) -> Path:
-    """``<out>.json`` beside the CSV."""
+    """The sidecar ``<out>.json`` beside the CSV.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV.
+
+    Returns
+    -------
+    Path
+    """
     path = Path(path)
     return path.with_name(path.name + ".json")
 

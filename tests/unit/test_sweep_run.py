@@ -27,6 +27,19 @@ def base():
     return fb.paper_scenario(t_end=20.0)
 
 
+def group_members(pgid):
+    """Live processes of process group ``pgid`` (from /proc)."""
+    members = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            members.append(int(stat.parent.name))
+    return members
+
+
 def rows(path):
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
@@ -83,7 +96,7 @@ def test_interrupted_sweep_resumes_without_losing_or_duplicating_runs(tmp_path):
     _, kept = read_file(out)
     assert 2 <= len(kept) < 8 and len({r["run_id"] for r in kept}) == len(kept)
     time.sleep(0.3)
-    assert subprocess.run(["pgrep", "-g", str(proc.pid)], capture_output=True).stdout == b""   # no orphans
+    assert group_members(proc.pid) == []              # no worker left behind
 
     sys.path.insert(0, str(HERE))
     pts = fb.grid(**{"gains.shape_gain": (4.0, 18.0, 8)})
