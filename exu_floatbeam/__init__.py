@@ -12,15 +12,8 @@ substrate curves (:mod:`exu_floatbeam.substrate`), :func:`simulate`,
 __version__ = "0.2.0"
 
 from .analysis import Agreement, agreement
-from .errors import (
-                     CurveError,
-                     FloatBeamError,
-                     OutputError,
-                     ParameterError,
-                     ParameterTypeError,
-                     SolutionFileError,
-                     SolverError,
-)
+from .errors import (CurveError, FloatBeamError, OutputError, ParameterError, ParameterTypeError, SolutionFileError,
+                     SolverError)
 from .model.basis import Basis, FieldLayout
 from .model.fe import fe_axial_frequencies, fe_bending_frequencies
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
@@ -29,6 +22,7 @@ from .results import RunInfo, Solution
 from .scenario import Scenario, paper_scenario
 from .simulation import ENGINES, simulate
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
+from .sweeps import SweepResult, grid, latin_hypercube, sweep
 
 __all__ = [
     "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario",
@@ -37,5 +31,5 @@ __all__ = [
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
-    "OutputError",
+    "OutputError", "sweep", "grid", "latin_hypercube", "SweepResult",
 ]

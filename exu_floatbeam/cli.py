@@ -1,4 +1,5 @@
-"""The command line: ``exu-floatbeam paper`` reproduces the paper's simulation (Figs. 1 and 2)."""
+"""The command line: ``exu-floatbeam paper`` reproduces the paper's simulation (Figs. 1 and 2),
+``exu-floatbeam sweep SPEC.toml`` runs a parameter study (:mod:`exu_floatbeam.sweeps`)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ DESCRIPTION = """Floating Timoshenko beam (slender snake robot) for the Exudyn m
 
   exu-floatbeam paper [--deformation quasi_static|dynamic] [--n-modes N]
                       [--engine galerkin|exudyn|both] [--out DIR]
+  exu-floatbeam sweep SPEC.toml [--executor local|dask|mpi] [--workers N] [--resume]
 """
 
 
@@ -80,6 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--engine", choices=("galerkin", "exudyn", "both"), default="galerkin",
                        help="standalone solver, the Exudyn FFRF model (dynamic only), or both with a cross-check")
     paper.add_argument("--out", default="results/paper", help="output folder (default results/paper)")
+    from .sweeps.cli import add_parser   # the sweep subcommand
+    add_parser(sub)
     return parser
 
 
@@ -97,6 +101,9 @@ def main(argv=None) -> int:
         0 on success, 2 for bad input or a failed run or write, 130 when interrupted.
     """
     args = build_parser().parse_args(argv)
+    if args.command == "sweep":
+        from .sweeps.cli import run as run_sweep
+        return run_sweep(args)
     import matplotlib
     matplotlib.use("Agg")   # the command line draws into files only
     current: dict = {}    # the running job's ProgressPrinter, for the interrupt message
