@@ -10,6 +10,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
+from .._validate import integer
 from ..errors import ParameterError
 from .metrics import DEFAULT, resolve_metrics
 from .points import check_point_keys, normalize_points, plain, run_id
@@ -49,12 +50,6 @@ def _base_dict(base: Any) -> dict:
                                  f"build one: {err}") from err
     raise ParameterError(f"base must be a Scenario (e.g. paper_scenario()) or its to_dict(), got "
                          f"{type(base).__name__}")
-
-
-def _positive_int(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise ParameterError(f"{name} must be an integer >= 1, got {value!r}")
-    return value
 
 
 def sweep(base, points: Iterable[Mapping], metrics=DEFAULT, *, out=None, executor=None,
@@ -122,20 +117,36 @@ def sweep(base, points: Iterable[Mapping], metrics=DEFAULT, *, out=None, executo
     KeyboardInterrupt
         On Ctrl-C: the workers are stopped and ``out`` holds every run finished so far.
     """
+    options, progress = _check_settings(engine, engine_options, executor, workers, max_pending, progress,
+                                        start_method)
+    plan = _make_plan(_base_dict(base), points, resolve_metrics(metrics), engine, options)
+    if out is not None:
+        if not isinstance(out, (str, os.PathLike)):
+            raise ParameterError(f"out must be a file path or None, got {out!r}")
+        store = ResultFile(Path(out), plan.columns, plan.meta, resume=resume)
+    else:
+        store = _MemoryStore(plan.columns)
+    try:
+        done = store.done_ids(("ok",) if retry_failed else STATUSES)
+        todo = [i for i, rid in enumerate(plan.ids) if rid not in done]
+        progress_bar = Progress(len(todo), len(plan.ids) - len(todo), mode=progress)
+        if todo:
+            runner = (LocalPool(min(workers or default_workers(), len(todo)), start_method) if executor is None
+                      else ExecutorRunner(executor, max_pending))
+            _run(plan, todo, runner, store, progress_bar)
+        else:
+            progress_bar.close()
+    finally:
+        store.close()
+    header, rows = (read_file(out) if out is not None else (plan.columns, store.rows))
+    return SweepResult.from_rows(header, rows, point_keys=plan.point_keys, metric_columns=plan.metric_columns,
+                                 path=out, meta=plan.meta, order=plan.ids)
+
+
+def _check_settings(engine, engine_options, executor, workers, max_pending, progress, start_method):
+    """The checked engine options and progress mode of :func:`sweep` (the other settings raise if wrong)."""
     import exu_floatbeam as fb
 
-    base_dict = _base_dict(base)
-    pts = normalize_points(points)
-    if not pts:
-        raise ParameterError("points must hold at least one point, got none")
-    check_point_keys(base_dict, pts)
-    ids = [run_id(p) for p in pts]
-    first: dict[str, int] = {}
-    for i, rid in enumerate(ids):
-        if rid in first:
-            raise ParameterError(f"points[{first[rid]}] and points[{i}] are the same point {pts[i]!r}")
-        first[rid] = i
-    metric_objs = resolve_metrics(metrics)
     if engine not in fb.ENGINES:
         raise ParameterError(f"engine must be one of {', '.join(map(repr, fb.ENGINES))}, got {engine!r}")
     if engine_options is None:
@@ -149,54 +160,39 @@ def sweep(base, points: Iterable[Mapping], metrics=DEFAULT, *, out=None, executo
         raise ParameterError(f"workers applies to the local pool only; with an executor, size the executor "
                              f"instead (got workers={workers!r})")
     if workers is not None:
-        _positive_int("workers", workers)
+        integer("workers", workers, 1)
     if max_pending is not None:
-        _positive_int("max_pending", max_pending)
-    if progress is True:
-        progress = "auto"
-    elif progress is False:
-        progress = "off"
+        integer("max_pending", max_pending, 1)
+    progress = {True: "auto", False: "off"}.get(progress, progress) if isinstance(progress, bool) else progress
     if progress not in PROGRESS_MODES:
         raise ParameterError(f"progress must be True, False or one of {', '.join(PROGRESS_MODES)}, got {progress!r}")
     if start_method is not None and start_method not in ("fork", "spawn", "forkserver"):
         raise ParameterError(f"start_method must be 'fork', 'spawn', 'forkserver' or None, got {start_method!r}")
+    return options, progress
+
+
+def _make_plan(base_dict: dict, points, metric_objs, engine: str, options: dict) -> "_Plan":
+    """The checked points, their run ids, the columns and the file metadata of a sweep."""
+    pts = normalize_points(points)
+    if not pts:
+        raise ParameterError("points must hold at least one point, got none")
+    check_point_keys(base_dict, pts)
+    ids = [run_id(p) for p in pts]
+    first: dict[str, int] = {}
+    for i, rid in enumerate(ids):
+        if rid in first:
+            raise ParameterError(f"points[{first[rid]}] and points[{i}] are the same point {pts[i]!r}")
+        first[rid] = i
     for m in metric_objs:
         try:
             pickle.dumps(m)
         except Exception as err:
             raise ParameterError(f"metric {m.name!r} cannot be sent to worker processes ({err}); define its "
                                  f"function at module level (not a lambda or a nested function)") from err
-
     point_keys = list(dict.fromkeys(k for p in pts for k in p))
-    metric_columns = [c for m in metric_objs for c in m.columns]
-    columns = columns_for(point_keys, metric_columns)
     base_hash = fingerprint(base_dict, engine, options)
-    meta = {"base": base_dict, "engine": engine, "engine_options": options, "base_hash": base_hash,
-            "point_keys": point_keys, "metric_columns": metric_columns,
-            "metrics": [m.name for m in metric_objs]}
-    if out is not None:
-        if not isinstance(out, (str, os.PathLike)):
-            raise ParameterError(f"out must be a file path or None, got {out!r}")
-        store = ResultFile(Path(out), columns, meta, resume=resume)
-    else:
-        store = _MemoryStore(columns)
-    plan = _Plan(points=pts, ids=ids, base=base_dict, engine=engine, options=options, metrics=metric_objs,
+    return _Plan(points=pts, ids=ids, base=base_dict, engine=engine, options=options, metrics=tuple(metric_objs),
                  point_keys=point_keys, base_hash=base_hash)
-    try:
-        done = store.done_ids(("ok",) if retry_failed else STATUSES)
-        todo = [i for i, rid in enumerate(ids) if rid not in done]
-        progress_bar = Progress(len(todo), len(pts) - len(todo), mode=progress)
-        if todo:
-            runner = (LocalPool(min(workers or default_workers(), len(todo)), start_method) if executor is None
-                      else ExecutorRunner(executor, max_pending))
-            _run(plan, todo, runner, store, progress_bar)
-        else:
-            progress_bar.close()
-    finally:
-        store.close()
-    header, rows = (read_file(out) if out is not None else (columns, store.rows))
-    return SweepResult.from_rows(header, rows, point_keys=point_keys, metric_columns=metric_columns,
-                                 path=out, meta=meta, order=ids)
 
 
 @dataclass(frozen=True)
@@ -212,9 +208,19 @@ class _Plan:
     point_keys: list
     base_hash: str
     base_json: str = field(init=False)
+    metric_columns: list = field(init=False)
+    columns: list = field(init=False)
+    meta: dict = field(init=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "base_json", json.dumps(self.base, sort_keys=True, separators=(",", ":")))
+        metric_columns = [c for m in self.metrics for c in m.columns]
+        object.__setattr__(self, "metric_columns", metric_columns)
+        object.__setattr__(self, "columns", columns_for(self.point_keys, metric_columns))
+        object.__setattr__(self, "meta", {"base": self.base, "engine": self.engine, "engine_options": self.options,
+                                          "base_hash": self.base_hash, "point_keys": self.point_keys,
+                                          "metric_columns": metric_columns,
+                                          "metrics": [m.name for m in self.metrics]})
 
     def task(self, i: int) -> dict:
         """The task of point ``i`` for :func:`~exu_floatbeam.sweeps.runner.run_point` (under 2 KB)."""

@@ -254,6 +254,8 @@ def leaf_keys(data: Any, prefix: str = "") -> list[str]:
     ----------
     data : dict
         E.g. ``Scenario.to_dict()``.
+    prefix : str
+        Prepended to every key (the recursion's path so far).
 
     Returns
     -------

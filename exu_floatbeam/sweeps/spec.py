@@ -124,14 +124,33 @@ def load_spec(path) -> Spec:
     -------
     Spec
     """
-    import exu_floatbeam as fb
+    path = Path(path)
+    data = _read_toml(path)
+    folder = path.resolve().parent
+    metrics = data.get("metrics", list(DEFAULT))
+    if isinstance(metrics, str):
+        metrics = [metrics]
+    if not isinstance(metrics, list) or not all(isinstance(m, str) for m in metrics):
+        raise ParameterError(f"metrics must be a list of metric names, got {metrics!r}")
+    if "out" not in data:
+        raise ParameterError("a spec needs out = \"FILE.csv\", the result file")
+    options = data.get("engine_options", {})
+    if not isinstance(options, dict):
+        raise ParameterError(f"engine_options must be a table, got {options!r}")
+    workers = data.get("workers")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+    return Spec(path=path, base=_base(data, folder), points=_points(data), metrics=tuple(metrics),
+                out=_path(folder, "out", data["out"]), engine=data.get("engine", "galerkin"), engine_options=options,
+                workers=workers, figures=_figures(data, folder))
 
+
+def _read_toml(path: Path) -> dict:
     try:
         import tomllib
     except ModuleNotFoundError:  # Python 3.10
         from ._errors import require
         tomllib = require("tomli", "reading a sweep spec on Python 3.10", "pip install tomli")
-    path = Path(path)
     try:
         data = tomllib.loads(path.read_text())
     except OSError as err:
@@ -141,7 +160,14 @@ def load_spec(path) -> Spec:
     unknown = sorted(set(data) - set(TOP_KEYS))
     if unknown:
         raise ParameterError(f"unknown spec keys {unknown}; expected some of {', '.join(TOP_KEYS)}")
-    folder = path.resolve().parent
+    return data
+
+
+def _base(data: dict, folder: Path):
+    """The spec's base scenario with its overrides."""
+    import exu_floatbeam as fb
+
+    from .points import apply_point, check_point_keys, normalize_points
 
     base_name = data.get("base", "paper")
     if base_name == "paper":
@@ -156,15 +182,16 @@ def load_spec(path) -> Spec:
     overrides = data.get("overrides", {})
     if not isinstance(overrides, dict):
         raise ParameterError(f"overrides must be a table of dotted keys, got {overrides!r}")
-    from .points import apply_point, check_point_keys, normalize_points
-
     over = normalize_points([_flatten(overrides)])[0]
     check_point_keys(base_dict, [over])
     try:
-        base = fb.Scenario.from_dict(apply_point(base_dict, over))
+        return fb.Scenario.from_dict(apply_point(base_dict, over))
     except (TypeError, ValueError) as err:
         raise ParameterError(f"the base scenario with the overrides is invalid: {err}") from err
 
+
+def _points(data: dict) -> list:
+    """The spec's points: from [grid], [latin_hypercube] or [[points]] (exactly one)."""
     kinds = [k for k in ("grid", "latin_hypercube", "points") if k in data]
     if len(kinds) != 1:
         raise ParameterError(f"a spec needs exactly one of [grid], [latin_hypercube] or [[points]], got "
@@ -174,35 +201,22 @@ def load_spec(path) -> Spec:
         if not isinstance(data["grid"], dict):
             raise ParameterError(f"grid must be a table of axes, got {data['grid']!r}")
         axes = _flatten(data["grid"], keep=lambda v: set(v) <= RANGE_KEYS)
-        points = grid(**{k: _axis(k, v) for k, v in axes.items()})
-    elif kind == "latin_hypercube":
+        return grid(**{k: _axis(k, v) for k, v in axes.items()})
+    if kind == "latin_hypercube":
         lhs = data["latin_hypercube"]
         if not isinstance(lhs, dict) or set(lhs) != {"n", "seed", "ranges"}:
             raise ParameterError(f"latin_hypercube must have n, seed and a ranges table, got {lhs!r}")
         if not isinstance(lhs["ranges"], dict):
             raise ParameterError(f"latin_hypercube.ranges must be a table, got {lhs['ranges']!r}")
         ranges = {k: tuple(v) if isinstance(v, list) else v for k, v in _flatten(lhs["ranges"]).items()}
-        points = latin_hypercube(lhs["n"], lhs["seed"], **ranges)
-    else:
-        if not isinstance(data["points"], list):
-            raise ParameterError(f"points must be an array of tables ([[points]]), got {data['points']!r}")
-        points = [_flatten(p) if isinstance(p, dict) else p for p in data["points"]]
+        return latin_hypercube(lhs["n"], lhs["seed"], **ranges)
+    if not isinstance(data["points"], list):
+        raise ParameterError(f"points must be an array of tables ([[points]]), got {data['points']!r}")
+    return [_flatten(p) if isinstance(p, dict) else p for p in data["points"]]
 
-    metrics = data.get("metrics", list(DEFAULT))
-    if isinstance(metrics, str):
-        metrics = [metrics]
-    if not isinstance(metrics, list) or not all(isinstance(m, str) for m in metrics):
-        raise ParameterError(f"metrics must be a list of metric names, got {metrics!r}")
-    if "out" not in data:
-        raise ParameterError("a spec needs out = \"FILE.csv\", the result file")
-    engine = data.get("engine", "galerkin")
-    options = data.get("engine_options", {})
-    if not isinstance(options, dict):
-        raise ParameterError(f"engine_options must be a table, got {options!r}")
-    workers = data.get("workers")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
 
+def _figures(data: dict, folder: Path) -> tuple:
+    """The spec's [[heatmap]] and [[scatter]] entries, checked."""
     figures = []
     for kind_name in ("heatmap", "scatter"):
         entries = data.get(kind_name, [])
@@ -220,5 +234,4 @@ def load_spec(path) -> Spec:
             if "where" in fig:
                 fig["where"] = _flatten(fig["where"])
             figures.append(fig)
-    return Spec(path=path, base=base, points=points, metrics=tuple(metrics), out=_path(folder, "out", data["out"]),
-                engine=engine, engine_options=options, workers=workers, figures=tuple(figures))
+    return tuple(figures)
