@@ -206,7 +206,7 @@ def test_a_second_sweep_into_the_same_file_is_refused(tmp_path, base):
     ({"metrics": ["late_position_error", "late_position_error"]}, "more than once"),
     ({"engine": "ansys"}, "engine must be one of 'galerkin', 'exudyn', got 'ansys'"),
     ({"executor": "dask"}, "executor must be a concurrent.futures.Executor"),
-    ({"workers": 0}, "workers must be an integer >= 1, got 0"),
+    ({"workers": 0}, "workers must be >= 1, got 0"),
     ({"progress": "bar"}, "progress must be True, False or one of"),
     ({"engine_options": ["tolerance"]}, "engine_options must be a dict"),
     ({"start_method": "thread"}, "start_method must be"),
