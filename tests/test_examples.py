@@ -75,5 +75,5 @@ def test_readme_python_snippet_runs(monkeypatch):
     namespace = {}
     exec(compile(code, "README.md", "exec"), namespace)
     assert sorted(p.name for p in root.iterdir()) == before          # nothing written
-    assert namespace["axis"].shape == (101, 2) and namespace["sol"].t[-1] == 10.0
+    assert namespace["axis"].shape == (101, 2) and namespace["sol"].t[-1] == 20.0   # the spline run
     assert namespace["curve"].s_end > 10.0
