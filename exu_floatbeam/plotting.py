@@ -52,8 +52,51 @@ def _axes(axes, count: int, **figure):
     return axes[0].figure, axes
 
 
+_ENGINE_NAMES = {"galerkin": "standalone solver", "exudyn": "Exudyn FFRF model"}
+_DEFORMATION_NAMES = {"quasi_static": "quasi-static deformation", "dynamic": "dynamic deformation"}
+
+
+def _run_title(solution: Solution) -> str:
+    sc = solution.scenario
+    return (f"{_ENGINE_NAMES.get(solution.engine, solution.engine)}, "
+            f"{_DEFORMATION_NAMES.get(sc.deformation.name, sc.deformation.name)}, n = {sc.n_modes} modes per field, "
+            f"target speed {sc.speed:g}")
+
+
+def _clip_start_transient(ax, t: np.ndarray, values: np.ndarray) -> None:
+    """Scale ``ax`` to the errors after the start transient, and say where the transient went off scale.
+
+    The start (the target moving off while the body is at rest) is a spike 100x the errors that follow; on a
+    linear axis it would hide the change of curvature, which is the paper's point.
+    """
+    settle = min(50.0, 0.1 * (t[-1] - t[0])) + t[0]
+    late = np.abs(values[t >= settle])
+    if late.size == 0 or not np.isfinite(late).any():
+        return
+    top = 1.15 * float(np.nanmax(late)) or 1.0
+    ax.set_ylim(-top, top)
+    peak = float(np.nanmax(np.abs(values[t < settle]))) if np.any(t < settle) else 0.0
+    if peak > top:
+        ax.annotate(f"start transient, peak {peak:.1e}\n(off scale)", (t[0], top), xytext=(8, -4),
+                    textcoords="offset points", ha="left", va="top", fontsize=7.5, color="0.35",
+                    arrowprops=dict(arrowstyle="->", color="0.5", lw=0.8))
+
+
+def _mark_curvature_changes(solution: Solution, axes) -> None:
+    for tc in _curvature_change_time(solution):
+        for ax in axes:
+            ax.axvline(tc, color="0.45", lw=0.9, ls=":")
+            ax.annotate(f"change of curvature\nt = {tc:.1f}", (tc, 1.0), xycoords=("data", "axes fraction"),
+                        xytext=(-4, -4), textcoords="offset points", ha="right", va="top", fontsize=7.5,
+                        color="0.35")
+
+
 def plot_tracking_errors(solution: Solution, *, axes=None):
     """Fig. 1: (a) ``(eta(s_t) - p(1,t)) . e_i`` (solid i = 1, dashed i = 2), (b) ``theta_eta(s_t) - theta(t)``.
+
+    The axes are scaled to the errors after the start transient (whose peak, 100x larger, is stated on the
+    plot), so that the perturbation at the change of curvature, the paper's point, is visible; the change of
+    curvature is marked in both panels.
 
     Parameters
     ----------
@@ -65,35 +108,91 @@ def plot_tracking_errors(solution: Solution, *, axes=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, (ax_a, ax_b) = _axes(axes, 2, figsize=(7.0, 5.5), sharex=True)
+    fig, (ax_a, ax_b) = _axes(axes, 2, figsize=(7.5, 6.0), sharex=True)
     e = solution.tracking_error
-    ax_a.plot(solution.t, e[:, 0], "k-", lw=1.2, label=r"$(\eta(s_t)-p(1,t))\cdot e_1$")
-    ax_a.plot(solution.t, e[:, 1], "k--", lw=1.2, label=r"$(\eta(s_t)-p(1,t))\cdot e_2$")
-    ax_b.plot(solution.t, e[:, 2], "k-", lw=1.2, label=r"$\theta_\eta(s_t)-\theta(t)$")
-    for tc in _curvature_change_time(solution):
-        for ax in (ax_a, ax_b):
-            ax.axvline(tc, color="0.6", lw=0.8, ls=":")
-        ax_b.annotate(f"change of curvature, t = {tc:.0f}", (tc, 0), xytext=(-5, 8), ha="right",
-                      textcoords="offset points", fontsize=8, color="0.4")   # left of the line: clear of the legend
-    ax_a.set_ylabel("position error")
-    ax_b.set_ylabel("angle error [rad]")
+    ax_a.plot(solution.t, e[:, 0], "k-", lw=1.1, label=r"along $e_1$: $(\eta(s_t)-p(1,t))\cdot e_1$")
+    ax_a.plot(solution.t, e[:, 1], "C3--", lw=1.1, label=r"along $e_2$: $(\eta(s_t)-p(1,t))\cdot e_2$")
+    ax_b.plot(solution.t, e[:, 2], "k-", lw=1.1, label=r"$\theta_\eta(s_t)-\theta(t)$")
+    _clip_start_transient(ax_a, solution.t, e[:, :2])
+    _clip_start_transient(ax_b, solution.t, e[:, 2])
+    _mark_curvature_changes(solution, (ax_a, ax_b))
+    ax_a.set_ylabel(r"head position error [$\ell$]")
+    ax_b.set_ylabel("orientation error [rad]")
     ax_b.set_xlabel(r"time $t$ [$\bar t$]")
-    ax_a.set_title("(a) head tracking errors")
-    ax_b.set_title("(b) orientation tracking error")
+    ax_a.set_title("(a) head position error in the body frame", fontsize=10)
+    ax_b.set_title("(b) orientation error of the body frame", fontsize=10)
     for ax in (ax_a, ax_b):
         ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=8)
-    sc = solution.scenario
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
+        ax.legend(loc="lower left", fontsize=8)
     if axes is None:
-        fig.suptitle(f"Fig. 1 - {solution.engine}, {sc.deformation}, n = {sc.n_modes}, speed = {sc.speed:g}",
-                     fontsize=10)
+        fig.suptitle(f"Tracking errors (paper Fig. 1): {_run_title(solution)}", fontsize=10)
         fig.tight_layout()
     return fig
 
 
+def _deformation_scale(solution: Solution, t: float) -> float:
+    """A magnification that makes the largest elastic displacement at ``t`` about 8 % of the body length."""
+    zeta = solution.state_at(t)
+    rigid = zeta.copy()
+    rigid[3:] = 0.0
+    x1 = np.linspace(0.0, 1.0, 101)
+    largest = np.abs(solution.body.axis_points(zeta, x1) - solution.body.axis_points(rigid, x1)).max()
+    if largest == 0.0:
+        return 1.0
+    raw = 0.08 / largest
+    return float(10.0 ** np.floor(np.log10(raw)) * (5.0 if raw / 10.0 ** np.floor(np.log10(raw)) >= 5 else 1.0))
+
+
+def _snapshots_panel(ax, solution: Solution, times) -> None:
+    sc, sub = solution.scenario, solution.scenario.substrate
+    s = np.linspace(sub.s_start - 1.0, sub.s_end, 600)
+    path = sub.position(s)
+    ax.plot(path[:, 0], path[:, 1], color="0.55", lw=1.0, label=r"substrate $\eta(s)$")
+    colors = plt.cm.viridis(np.linspace(0.0, 0.85, len(times)))
+    for t, c in zip(times, colors):
+        if not solution.t[0] <= t <= solution.t[-1]:
+            continue
+        line = solution.centerline(t)
+        ax.plot(line[:, 0], line[:, 1], color=c, lw=3.0, solid_capstyle="round", label=f"body at t = {t:g}")
+        ax.plot(*line[-1], "o", mfc="none", mec=c, ms=9, mew=1.5)
+        ax.plot(*sub.position(sc.path_parameter(t)), "x", color="k", ms=5, mew=1.2)
+    ax.plot([], [], "o", mfc="none", mec="0.3", ms=9, mew=1.5, label="head (X1 = 1)")
+    ax.plot([], [], "x", color="k", ms=5, mew=1.2, label=r"target $\eta(s_t)$")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel(r"$x_1$ [$\ell$]")
+    ax.set_ylabel(r"$x_2$ [$\ell$]")
+    ax.set_title("(a) snapshots on the substrate (true scale)", fontsize=10)
+    ax.legend(fontsize=7.5, loc="upper right", ncol=2)
+    ax.grid(alpha=0.3)
+
+
+def _zoom_panel(ax, solution: Solution, zoom_time: float, magnification: float, label: str) -> None:
+    sub, body = solution.scenario.substrate, solution.body
+    zeta = solution.state_at(zoom_time)
+    rigid = zeta.copy()
+    rigid[3:] = 0.0
+    x1 = np.linspace(0.0, 1.0, 101)
+    undeformed = body.axis_points(rigid, x1)
+    deformed = body.axis_points(rigid + magnification * (zeta - rigid), x1)
+    s_near = sub.closest(undeformed)
+    near = sub.position(np.linspace(s_near.min() - 0.3, s_near.max() + 0.3, 200))
+    ax.plot(near[:, 0], near[:, 1], color="0.55", lw=1.5, label="substrate")
+    ax.plot(undeformed[:, 0], undeformed[:, 1], "k--", lw=1.0, label="undeformed axis (rigid placement)")
+    scale = "true scale" if magnification == 1.0 else f"deformation x {magnification:g}"
+    ax.plot(deformed[:, 0], deformed[:, 1], "C3-", lw=2.0, label=f"deformed axis ({scale})")
+    ax.plot(*deformed[-1], "o", mfc="none", mec="C3", ms=7)
+    ax.set_aspect("equal", adjustable="datalim")   # true shapes; the panel keeps its size
+    ax.set_xlabel(r"$x_1$ [$\ell$]")
+    ax.set_ylabel(r"$x_2$ [$\ell$]")
+    ax.set_title(f"{label} t = {zoom_time:g}, {scale}", fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3)
+
+
 def plot_snapshots(solution: Solution, times=(0.0, 200.0, 320.0, 500.0), zoom_time: float = 310.0,
-                   magnification: float = 1.0, *, axes=None):
-    """Fig. 2: (a) snapshots on the substrate, (b) zoom at ``zoom_time``, (c) gap to the substrate along X1.
+                   magnification: float | None = None, *, axes=None):
+    """Fig. 2: (a) snapshots, (b) zoom at ``zoom_time`` at true scale, (c) magnified, (d) gap along X1.
 
     Parameters
     ----------
@@ -101,76 +200,41 @@ def plot_snapshots(solution: Solution, times=(0.0, 200.0, 320.0, 500.0), zoom_ti
     times : sequence of float
         Snapshot times of panel (a) (those outside the solution are skipped).
     zoom_time : float
-        Time of the zoom (b) and gap plot (c).
-    magnification : float
-        Factor applied to the elastic displacement in (b) (1: true scale).
-    axes : sequence of three matplotlib Axes, optional
-        Where to draw (panels a, b, c); a new figure if omitted.
+        Time of the zooms (b), (c) and the gap plot (d).
+    magnification : float, optional
+        Factor applied to the elastic displacement in (c) (stated in its title); default one that makes the
+        largest displacement about 8 % of the body length.
+    axes : sequence of four matplotlib Axes, optional
+        Where to draw (panels a, b, c, d); a new figure if omitted.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    sc = solution.scenario
-    sub = sc.substrate
     if axes is None:
-        fig = plt.figure(figsize=(11.0, 7.5))
-        grid = fig.add_gridspec(2, 2, height_ratios=[1.15, 1.0])
-        ax_a, ax_b, ax_c = fig.add_subplot(grid[0, :]), fig.add_subplot(grid[1, 0]), fig.add_subplot(grid[1, 1])
+        fig = plt.figure(figsize=(13.0, 8.5))
+        grid = fig.add_gridspec(2, 6)
+        ax_a, ax_d = fig.add_subplot(grid[0, :4]), fig.add_subplot(grid[0, 4:])
+        ax_b, ax_c = fig.add_subplot(grid[1, :3]), fig.add_subplot(grid[1, 3:])
     else:
-        fig, (ax_a, ax_b, ax_c) = _axes(axes, 3)
-    s = np.linspace(sub.s_start - 1.0, sub.s_end, 600)
-    path = sub.position(s)
-    ax_a.plot(path[:, 0], path[:, 1], color="0.55", lw=1.0, label="substrate $\\eta$")
-    x1 = np.linspace(0.0, 1.0, 101)
-    colors = plt.cm.viridis(np.linspace(0.0, 0.85, len(times)))
-    for t, c in zip(times, colors):
-        if not solution.t[0] <= t <= solution.t[-1]:
-            continue
-        line = solution.centerline(t, x1)
-        ax_a.plot(line[:, 0], line[:, 1], color=c, lw=3.0, solid_capstyle="round", label=f"t = {t:g}")
-        ax_a.plot(*line[-1], "o", color=c, ms=4)
-        target = sub.position(sc.path_parameter(t))
-        ax_a.plot(*target, "x", color="k", ms=5)
-    ax_a.set_aspect("equal")
-    ax_a.set_xlabel("$x_1$")
-    ax_a.set_ylabel("$x_2$")
-    ax_a.set_title("(a) snapshots (dot: head, x: target point $\\eta(s_t)$)")
-    ax_a.legend(fontsize=8, loc="upper right")
-    ax_a.grid(alpha=0.3)
-
+        fig, (ax_a, ax_b, ax_c, ax_d) = _axes(axes, 4)
+    factor = _deformation_scale(solution, zoom_time) if magnification is None else float(magnification)
+    _snapshots_panel(ax_a, solution, times)
+    _zoom_panel(ax_b, solution, zoom_time, 1.0, "(b) zoom at")
+    _zoom_panel(ax_c, solution, zoom_time, factor, "(c) zoom at")
     shape = shape_adaptation(solution, zoom_time)
-    zeta = solution.state_at(zoom_time)
-    rigid = zeta.copy()
-    rigid[3:] = 0.0
-    body = solution.body
-    deformed = body.axis_points(rigid + magnification * (zeta - rigid), x1)
-    undeformed = body.axis_points(rigid, x1)
-    s_near = sub.closest(undeformed)
-    s_zoom = np.linspace(s_near.min() - 0.3, s_near.max() + 0.3, 200)
-    near = sub.position(s_zoom)
-    ax_b.plot(near[:, 0], near[:, 1], color="0.55", lw=1.5, label="substrate")
-    ax_b.plot(undeformed[:, 0], undeformed[:, 1], "k--", lw=1.0, label="undeformed axis (rigid placement)")
-    mag = "true scale" if magnification == 1.0 else f"deformation x{magnification:g}"
-    ax_b.plot(deformed[:, 0], deformed[:, 1], "C3-", lw=2.0, label=f"deformed axis ({mag})")
-    ax_b.plot(*deformed[-1], "C3o", ms=4)
-    ax_b.set_aspect("equal")
-    ax_b.set_title(f"(b) zoom at t = {zoom_time:g}: deformed shape, {mag}")
-    ax_b.legend(fontsize=7, loc="best")
-    ax_b.grid(alpha=0.3)
-
-    ax_c.plot(shape.x1, shape.gap_undeformed, "k--", lw=1.0,
-              label=f"undeformed, RMS {shape.rms_gap_undeformed:.2e}")
-    ax_c.plot(shape.x1, shape.gap_deformed, "C3-", lw=1.5, label=f"deformed, RMS {shape.rms_gap_deformed:.2e}")
-    ax_c.axhline(0.0, color="0.6", lw=0.8)
-    ax_c.set_xlabel("$X_1$ (tail 0, head 1)")
-    ax_c.set_ylabel("normal gap to substrate")
-    ax_c.set_title(f"(c) gap at t = {zoom_time:g}; mean curvature axis {shape.axis_curvature:.4f}, "
-                   f"substrate {shape.substrate_curvature:.4f}", fontsize=9)
-    ax_c.legend(fontsize=8)
-    ax_c.grid(alpha=0.3)
+    ax_d.plot(shape.x1, shape.gap_undeformed, "k--", lw=1.0, label=f"undeformed, RMS {shape.rms_gap_undeformed:.2e}")
+    ax_d.plot(shape.x1, shape.gap_deformed, "C3-", lw=1.5, label=f"deformed, RMS {shape.rms_gap_deformed:.2e}")
+    ax_d.axhline(0.0, color="0.6", lw=0.8)
+    ax_d.set_xlabel("$X_1$ (tail 0, head 1)")
+    ax_d.set_ylabel(r"gap $(\eta(\bar s) - x)\cdot e_2$ [$\ell$]")
+    ax_d.set_title(f"(d) gap to the substrate at t = {zoom_time:g}\n(> 0: the substrate lies on the $e_2$ side)",
+                   fontsize=9)
+    ax_d.legend(fontsize=7.5, title=f"mean curvature: axis {shape.axis_curvature:.3f}, substrate "
+                                    f"{shape.substrate_curvature:.3f}", title_fontsize=7.5)
+    ax_d.grid(alpha=0.3)
     if axes is None:
-        fig.suptitle(f"Fig. 2 - {solution.engine}, {sc.deformation}, n = {sc.n_modes}", fontsize=10)
+        fig.suptitle(f"Snapshots and shape adaptation (paper Fig. 2): {_run_title(solution)}", fontsize=10)
         fig.tight_layout()
     return fig
 
