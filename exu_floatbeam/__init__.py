@@ -12,8 +12,15 @@ substrate curves (:mod:`exu_floatbeam.substrate`), :func:`simulate`,
 __version__ = "0.2.0"
 
 from .analysis import Agreement, agreement
-from .errors import (CurveError, FloatBeamError, OutputError, ParameterError, ParameterTypeError, SolutionFileError,
-                     SolverError)
+from .errors import (
+                     CurveError,
+                     FloatBeamError,
+                     OutputError,
+                     ParameterError,
+                     ParameterTypeError,
+                     SolutionFileError,
+                     SolverError,
+)
 from .model.basis import Basis, FieldLayout
 from .model.fe import fe_axial_frequencies, fe_bending_frequencies
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis

@@ -82,7 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--engine", choices=("galerkin", "exudyn", "both"), default="galerkin",
                        help="standalone solver, the Exudyn FFRF model (dynamic only), or both with a cross-check")
     paper.add_argument("--out", default="results/paper", help="output folder (default results/paper)")
-    from .sweeps.cli import add_parser   # the sweep subcommand
+    from .sweeps.cli import add_parser  # the sweep subcommand
     add_parser(sub)
     return parser
 

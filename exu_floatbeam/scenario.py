@@ -32,6 +32,7 @@ from .substrate import Curve, PaperPath, curve_from_dict
 INTEGRATORS = ("auto", "DOP853", "RK45", "Radau", "BDF", "LSODA")
 MAX_MODES = 64
 MAX_OUTPUT_TIMES = 5_000_000
+MIN_RTOL = 100 * float(np.finfo(float).eps)
 
 
 _VARIANT_FIELDS = {"deformation": Deformation, "head_feedback": HeadFeedback, "shape_feedback": ShapeFeedback,
@@ -127,6 +128,9 @@ class Scenario:
         _validate.choice("integrator", self.integrator, INTEGRATORS)
         for name in ("speed", "t_end", "output_step", "rtol", "atol"):
             object.__setattr__(self, name, positive(name, getattr(self, name)))
+        if self.rtol < MIN_RTOL:
+            raise ParameterError(f"rtol must be >= {MIN_RTOL:.3g} (100 machine epsilons; below it no integrator "
+                                 f"can deliver the tolerance), got {self.rtol!r}")
         if self.output_step > self.t_end:
             raise ParameterError(f"output_step must be <= t_end={self.t_end!r}, got {self.output_step!r}")
         if self.t_end / self.output_step > MAX_OUTPUT_TIMES:

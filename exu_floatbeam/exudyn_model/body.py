@@ -35,6 +35,29 @@ from ..parameters import BeamParameters
 
 OVT = exu.OutputVariableType
 PLANE = (0, 1, 5)  # rigid-node coordinates of (d1, d2, theta)
+# The last exception raised inside one of the package's user functions: Exudyn turns it into a RuntimeError with
+# its own trace text; the solver driver raises the original (exudyn_model.solver) with the time reached.
+USER_FUNCTION_ERRORS: list = []
+
+
+def recording_errors(function: Callable) -> Callable:
+    """``function`` as an Exudyn user function whose exceptions are also kept in :data:`USER_FUNCTION_ERRORS`.
+
+    Parameters
+    ----------
+    function : callable
+
+    Returns
+    -------
+    callable
+    """
+    def wrapper(*args):
+        try:
+            return function(*args)
+        except BaseException as err:
+            USER_FUNCTION_ERRORS[:] = [err]
+            raise
+    return wrapper
 
 
 class ForceComposer:
@@ -85,7 +108,7 @@ class ForceComposer:
             raise ParameterError(f"the body already has a {name} contribution to its forceUserFunction; "
                                  f"a second one would add the same loads twice")
         self.contributions.append((name, contribution))
-        self.mbs.SetObjectParameter(self.object_number, "forceUserFunction", self._force)
+        self.mbs.SetObjectParameter(self.object_number, "forceUserFunction", recording_errors(self._force))
 
     def names(self) -> tuple[str, ...]:
         """Names of the registered contributions.

@@ -188,6 +188,7 @@ class ShapeFeedbackForce:
         """
         self.unrefreshed = 0
         zeta, _ = self.items.coordinates(mbs)
+        _check_finite(zeta, t)
         self.projector.refresh(self.feedback.shape_points(zeta))
         return True
 
@@ -245,7 +246,9 @@ class ModalShapeFeedbackForce(ShapeFeedbackForce):
         bool
         """
         self.unrefreshed = 0
-        self.frozen.refresh(mbs.GetNodeOutput(self.items.rigid_node, OVT.Coordinates)[list(PLANE)])
+        pose = mbs.GetNodeOutput(self.items.rigid_node, OVT.Coordinates)[list(PLANE)]
+        _check_finite(pose, t)
+        self.frozen.refresh(pose)
         return True
 
     def __call__(self, t, q, q_t, out) -> None:
@@ -258,6 +261,12 @@ class ModalShapeFeedbackForce(ShapeFeedbackForce):
 
 
 SHAPE_ADAPTERS = {ModalShape: ModalShapeFeedbackForce, NodalShape: ShapeFeedbackForce}
+
+
+def _check_finite(state, t: float) -> None:
+    if not np.all(np.isfinite(state)):
+        raise SolverError(f"the body's state became non-finite by t = {t:.6g}: the motion diverged (feedback gains "
+                          f"too stiff for an explicit solver at this tolerance, or an unstable setting)")
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ import numpy as np
 
 from .._validate import choice, instance, integer, positive
 from ..errors import FloatBeamError, ParameterError, SolverError
-from .body import FloatBeamItems, check_mbs
+from .body import USER_FUNCTION_ERRORS, FloatBeamItems, check_mbs, recording_errors
 
 ADAPTIVE_SOLVERS = ("DOPRI5", "ODE23")
 FIXED_STEP_SOLVERS = ("RK67",)
@@ -120,7 +120,7 @@ def chain_pre_step(mbs, first: Callable) -> Callable | None:
             return False
         return previous(mbs_, t) if callable(previous) else True
 
-    mbs.SetPreStepUserFunction(_pre_step)
+    mbs.SetPreStepUserFunction(recording_errors(_pre_step))
     return previous
 
 
@@ -239,6 +239,7 @@ def _solve_interval(mbs, explicit, settings, guard: StepBudget, t_next: float) -
     settings.timeIntegration.endTime = t_next
     explicit.it.endTime = t_next  # the explicit solver keeps its own copy from InitializeSolver
     guard.steps, guard.interval_end = 0, t_next
+    USER_FUNCTION_ERRORS.clear()
     try:
         ok = explicit.SolveSteps(mbs, settings)
     except KeyboardInterrupt:
@@ -246,10 +247,14 @@ def _solve_interval(mbs, explicit, settings, guard: StepBudget, t_next: float) -
     except (RuntimeError, ValueError, FloatBeamError) as err:
         if guard.message is not None:    # raised by the step budget inside the solver
             raise SolverError(guard.message) from err
-        if "KeyboardInterrupt" in str(err):
+        cause = USER_FUNCTION_ERRORS[0] if USER_FUNCTION_ERRORS else None
+        if isinstance(cause, KeyboardInterrupt) or "KeyboardInterrupt" in str(err):
             raise KeyboardInterrupt from err
+        if isinstance(cause, SolverError):
+            raise cause from err
+        what = f"{type(cause).__name__}: {cause}" if cause is not None else str(err)
         raise SolverError(f"Exudyn {guard.method} failed at t = {mbs.systemData.GetTime():.6g} "
-                          f"(of {guard.t_end:.6g}): {err}") from err
+                          f"(of {guard.t_end:.6g}) in a user function: {what}") from (cause or err)
     if not ok or mbs.systemData.GetTime() < t_next - 1e-9 * (1 + t_next):
         raise SolverError(f"Exudyn {guard.method} failed at t = {mbs.systemData.GetTime():.6g} (of "
                           f"{guard.t_end:.6g}): {explicit.GetErrorString() or 'non-finite state or stopped'}")

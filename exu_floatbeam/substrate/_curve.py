@@ -73,7 +73,10 @@ def _vector2(name, value):
 
 def _parameter(s):
     """s as a flat float array, and its shape."""
-    arr = np.asarray(s, dtype=float)
+    try:
+        arr = np.asarray(s, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise CurveError(f"s must be real numbers, got {s!r}") from err
     if not np.all(np.isfinite(arr)):
         raise CurveError("s must be finite, got non-finite values")
     return arr.reshape(-1), arr.shape

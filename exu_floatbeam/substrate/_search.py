@@ -16,7 +16,10 @@ _NEWTON_ITERATIONS = 8
 
 def _query_points(points):
     """Closest-point query points as a contiguous (P, 2) float array, and their leading shape."""
-    p = np.asarray(points, dtype=float)
+    try:
+        p = np.asarray(points, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise CurveError(f"points must be real numbers of shape (P, 2) or (2,), got {points!r}") from err
     if p.ndim == 0 or p.shape[-1] != 2:
         raise CurveError(f"points must have shape (P, 2) or (2,), got shape {p.shape}")
     if not np.isfinite(p).all():

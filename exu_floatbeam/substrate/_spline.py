@@ -1,6 +1,7 @@
 """A smooth curve through user points (natural cubic spline), also read from CSV."""
 
 import dataclasses
+import re
 from pathlib import Path
 
 import numpy as np
@@ -88,15 +89,21 @@ class SplineCurve(Curve):
         return f"SplineCurve(<{len(self.points)} points>, s_end={self.s_end:.6g})"
 
     @classmethod
-    def from_csv(cls, path):
-        """Read the points from a CSV file of two numeric columns x, y.
+    def from_csv(cls, path, *, header: bool | None = None):
+        """Read the points from a text file of two numeric columns x, y, one point per line.
 
-        Comma separated; an optional one-line header; blank lines ignored.
+        The columns are separated by a comma, a semicolon, tabs or spaces; blank
+        lines and lines starting with ``#`` are ignored. A header line is the first
+        data line when every one of its fields is non-numeric (``x,y``); a line
+        with a number and a typo (``0,O``) is an error naming the line, not a header.
 
         Parameters
         ----------
         path : str or os.PathLike
-            The CSV file.
+            The file.
+        header : bool, optional
+            True: the first data line is a header (skipped whatever it holds); False: there is none;
+            None (default): decide by the rule above.
 
         Returns
         -------
@@ -107,24 +114,34 @@ class SplineCurve(Curve):
             lines = path.read_text(encoding="utf-8").splitlines()
         except (OSError, UnicodeDecodeError) as err:
             raise CurveError(f"cannot read curve file '{path}': {err}") from err
+        if header not in (None, True, False):
+            raise CurveError(f"header must be True, False or None, got {header!r}")
         rows, labels, first = [], [], True
         for number, line in enumerate(lines, start=1):
-            if not line.strip():
+            text = line.strip()
+            if not text or text.startswith("#"):
                 continue
-            try:
-                values = [float(v) for v in line.split(",")]
-            except ValueError as err:
-                if first:  # the one optional header line
-                    first = False
-                    continue
-                raise CurveError(f"line {number} of '{path}' is not numeric: "
-                                 f"{line.strip()!r}") from err
+            fields = [f for f in re.split(r"[,;\s]+", text) if f]
+            numeric = [_is_number(f) for f in fields]
+            if first and (header is True or (header is None and not any(numeric))):
+                first = False
+                continue
             first = False
-            if len(values) != 2:
-                raise CurveError(f"line {number} of '{path}' has {len(values)} columns, "
-                                 "expected 2 (x, y)")
-            rows.append(values)
+            if not all(numeric):
+                raise CurveError(f"line {number} of '{path}' is not numeric: {text!r} (a header is accepted only "
+                                 f"as the first line, with no numeric field)")
+            if len(fields) != 2:
+                raise CurveError(f"line {number} of '{path}' has {len(fields)} columns, expected 2 (x, y)")
+            rows.append([float(f) for f in fields])
             labels.append(f"line {number}")
         if not rows:
             raise CurveError(f"curve file '{path}' contains no data rows")
         return cls(_validate_points(rows, name=f"curve file '{path}'", labels=labels))
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True

@@ -238,3 +238,26 @@ def test_force_composer_sums_contributions_and_refuses_a_second_of_a_kind():
     states = integrate(mbs, items, np.linspace(0.0, 1.0, 3), tolerance=1e-12)
     # a constant force 2 on a body of unit mass: x = t^2 (the frame origin is the head; no rotation)
     np.testing.assert_allclose(states[:, 0], np.linspace(0.0, 1.0, 3) ** 2, atol=1e-9)
+
+
+def test_an_error_in_a_user_function_is_reported_with_its_own_message():
+    beam = fb.paper_beam()
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1))
+
+    def broken(t, q, q_t, out):
+        if t > 0.3:
+            raise ValueError("the sensor read a negative mass")
+
+    items.forces.add("broken", broken)
+    mbs.Assemble()
+    with pytest.raises(fb.SolverError, match=r"failed at t = 0\.\d+ \(of 1\) in a user function: ValueError: the "
+                                             r"sensor read a negative mass$"):
+        integrate(mbs, items, np.linspace(0.0, 1.0, 3))
+
+
+def test_diverging_stiff_gains_stop_at_once_with_a_clear_error():
+    stiff = fb.ControlGains(position_gain=1e8, velocity_gain=1e8, angle_gain=1e8, angular_velocity_gain=1e8)
+    with pytest.raises(fb.SolverError, match="the motion diverged|collapsed|minimum step size"):
+        exudyn_simulate(fb.paper_scenario(gains=stiff, deformation="dynamic", t_end=5.0))

@@ -3,7 +3,16 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from exu_floatbeam import BeamParameters, ControlGains, PaperPath, Scenario, SplineCurve, paper_scenario
+from exu_floatbeam import (
+    BeamParameters,
+    ControlGains,
+    PaperPath,
+    ParameterError,
+    Scenario,
+    SolverError,
+    SplineCurve,
+    paper_scenario,
+)
 from exu_floatbeam.galerkin import GalerkinModel, simulate
 
 NO_LOADS = ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0)
@@ -165,3 +174,15 @@ def test_quasi_static_refuses_physical_variants():
     from exu_floatbeam import ParameterError
     with pytest.raises(ParameterError, match="quasi_static.*supports only head_feedback='frame'"):
         GalerkinModel(paper_scenario(shape_feedback="nodal"))
+
+
+def test_a_crawling_run_stops_with_the_time_reached_and_a_hint():
+    from exu_floatbeam.galerkin import GalerkinOptions
+    from exu_floatbeam.galerkin import simulate as galerkin_simulate
+    stiff = ControlGains(position_gain=1e8, velocity_gain=1e8, angle_gain=1e8, angular_velocity_gain=1e8)
+    with pytest.raises(SolverError, match=r"DOP853 took more than 2000 right-hand sides to advance by one output "
+                                          r"step \(0.5\) and was stopped at t = .* use an implicit integrator"):
+        galerkin_simulate(paper_scenario(gains=stiff, deformation="dynamic", t_end=5.0),
+                          options=GalerkinOptions(max_evaluations_per_interval=2000))
+    with pytest.raises(ParameterError, match="max_evaluations_per_interval must be >= 1, got 0"):
+        GalerkinOptions(max_evaluations_per_interval=0)

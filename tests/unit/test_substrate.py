@@ -473,3 +473,27 @@ def test_project_derivative_is_project_with_the_derivative_there(name):
     np.testing.assert_allclose(derivative, curve.derivative(s_bar), rtol=0.0, atol=1e-13)
     s_general, foot_general, derivative_general = Curve.project_derivative(curve, points[:3])
     np.testing.assert_allclose(derivative_general, curve.derivative(s_general), rtol=0.0, atol=1e-13)
+
+
+def test_from_csv_takes_a_header_only_when_no_field_is_numeric(tmp_path):
+    typo = tmp_path / "typo.csv"
+    typo.write_text("0,O\n1,1\n2,0\n")                  # a letter O for a zero: not a header
+    with pytest.raises(CurveError, match=r"line 1 of .* is not numeric: '0,O'"):
+        SplineCurve.from_csv(typo)
+    spaced = tmp_path / "spaced.txt"
+    spaced.write_text("# x y\nx; y\n0 0\n1\t1\n2;0\n")    # comment, header, three separators
+    assert SplineCurve.from_csv(spaced).points == ((0.0, 0.0), (1.0, 1.0), (2.0, 0.0))
+    forced = tmp_path / "forced.csv"
+    forced.write_text("10,20\n0,0\n1,1\n2,0\n")
+    assert SplineCurve.from_csv(forced, header=True).points[0] == (0.0, 0.0)
+    with pytest.raises(CurveError, match="line 1 of .* is not numeric: 'x,y'"):
+        spaced_header = tmp_path / "h.csv"
+        spaced_header.write_text("x,y\n0,0\n1,1\n")
+        SplineCurve.from_csv(spaced_header, header=False)
+
+
+def test_non_numeric_queries_are_curve_errors():
+    with pytest.raises(CurveError, match="points must be real numbers of shape"):
+        CURVES["paper"].closest("abc")
+    with pytest.raises(CurveError, match="s must be real numbers, got 'x'"):
+        CURVES["paper"].position("x")

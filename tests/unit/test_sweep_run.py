@@ -7,6 +7,7 @@ import sys
 import time
 from pathlib import Path
 
+import _sweep_helpers as helpers
 import numpy as np
 import pytest
 
@@ -15,8 +16,6 @@ from exu_floatbeam import ParameterError
 from exu_floatbeam.sweeps import Metric, SweepFileError, run_id
 from exu_floatbeam.sweeps.metrics import evaluate, resolve_metrics
 from exu_floatbeam.sweeps.store import read_file
-
-import _sweep_helpers as helpers
 
 HERE = Path(__file__).resolve().parent
 METRICS = ("peak_error_before", "late_position_error")
@@ -233,8 +232,9 @@ def test_progress_line_reports_counts_and_time_left(tmp_path, base, capsys):
              progress="line")
     err = capsys.readouterr().err
     assert "sweep: 2 runs to do" in err and "sweep: 2/2 runs" in err
-    from exu_floatbeam.sweeps.runner import Progress
     import io
+
+    from exu_floatbeam.sweeps.runner import Progress
     stream = io.StringIO()
     p = Progress(4, 1, mode="line", interval=0.0, stream=stream)
     p.update("ok")

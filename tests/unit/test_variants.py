@@ -105,3 +105,10 @@ def test_the_solutions_info_is_typed_and_the_old_keys_still_read():
     assert sol.info.rtol == 1e-8 and sol.info.wall_time > 0.0 and "numpy" in sol.info.versions
     with pytest.warns(FloatBeamDeprecationWarning, match=r"Solution.info\['n_rhs'\] is deprecated .*details"):
         assert sol.info["n_rhs"] == sol.info.details["n_rhs"] > 0
+
+
+def test_tolerances_an_integrator_cannot_deliver_are_refused():
+    with pytest.raises(fb.ParameterError, match=r"rtol must be >= 2.22e-14 \(100 machine epsilons"):
+        fb.paper_scenario(rtol=1e-20)
+    with pytest.raises(fb.ParameterError, match="max_step must be finite and > 0, got 0"):
+        fb.simulate(fb.paper_scenario(deformation="dynamic", t_end=1.0), "exudyn", max_step=0)
