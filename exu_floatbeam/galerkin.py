@@ -269,6 +269,22 @@ class GalerkinModel:
         """
         return self.rows.coordinates(np.atleast_2d(states))
 
+    def static_deformations(self, rigid: np.ndarray) -> np.ndarray:
+        """Deprecated: ``model.quasi_static.deformations(rigid)`` (the static solve moved to the model layer).
+
+        Parameters
+        ----------
+        rigid : ndarray, shape (T, 3)
+
+        Returns
+        -------
+        ndarray, shape (T, m)
+        """
+        import warnings
+        warnings.warn("GalerkinModel.static_deformations is deprecated; use model.quasi_static.deformations",
+                      FloatBeamDeprecationWarning, stacklevel=2)
+        return self.quasi_static.deformations(rigid)
+
     def energy(self, y: np.ndarray) -> float:
         """Kinetic plus strain energy of a dynamic state.
 
@@ -394,6 +410,29 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
                    rtol=scenario.rtol, atol=scenario.atol, wall_time=wall, versions=package_versions(),
                    details={"n_rhs": model.n_rhs})
     return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info)
+
+
+def solution_from_states(model: GalerkinModel, t_eval: np.ndarray, states: np.ndarray, wall_time: float) -> Solution:
+    """Deprecated: a Solution from integrator states; use ``Solution.from_coordinates``.
+
+    Parameters
+    ----------
+    model : GalerkinModel
+    t_eval : ndarray, shape (T,)
+    states : ndarray, shape (T, n_state)
+    wall_time : float
+
+    Returns
+    -------
+    Solution
+    """
+    import warnings
+    warnings.warn("galerkin.solution_from_states is deprecated; use Solution.from_coordinates(scenario, t, "
+                  "*model.coordinates(states), info)", FloatBeamDeprecationWarning, stacklevel=2)
+    zeta, zeta_dot = model.coordinates(states)
+    info = RunInfo(engine="galerkin", deformation=model.scenario.deformation.name, method=model.integrator,
+                   rtol=model.scenario.rtol, atol=model.scenario.atol, wall_time=wall_time)
+    return Solution.from_coordinates(model.scenario, t_eval, zeta, zeta_dot, info)
 
 
 def __getattr__(name: str):

@@ -29,5 +29,6 @@ from .loads import PathFollowingItems, add_path_following
 from .run import ExudynSystem, build_system, simulate
 from .solver import ExudynOptions, integrate, simulation_settings
 
-__all__ = ["add_float_beam", "add_path_following", "add_body_load", "build_system", "simulate", "integrate", "simulation_settings",
-           "FloatBeamItems", "PathFollowingItems", "ExudynSystem", "ExudynOptions", "ForceComposer"]
+__all__ = ["add_float_beam", "add_path_following", "add_body_load", "build_system", "simulate", "integrate",
+           "simulation_settings", "FloatBeamItems", "PathFollowingItems", "ExudynSystem", "ExudynOptions",
+           "ForceComposer"]

@@ -41,6 +41,7 @@ paper's reduced stiffness Kbar (Sec. 4), integrated with high-order Gauss-Legend
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -48,7 +49,7 @@ import numpy as np
 
 from .._compat import renamed_keywords
 from .._validate import instance, integer
-from ..errors import ParameterError
+from ..errors import FloatBeamDeprecationWarning, ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout
 from .kinematics import J, axis_shape_rows, default_station_count, gauss_lobatto, reduced_stiffness, rotation  # noqa: F401 (re-exported)
@@ -395,6 +396,8 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
     if isinstance(n_modes, Basis):
         basis = n_modes.check(beam)
     elif basis is not None:
+        warnings.warn("make_body(beam, n, basis=basis) is deprecated; pass make_body(beam, basis)",
+                      FloatBeamDeprecationWarning, stacklevel=3)
         basis = instance("basis", basis, Basis).check(beam, integer("n_modes", n_modes, 1))
     else:
         basis = modal_basis(beam, integer("n_modes", n_modes, 1))

@@ -45,6 +45,10 @@ class HeadMeasurement:
     angle: float
     angular_velocity: float
 
+    def __iter__(self):
+        """Unpacks as ``position, velocity, angle, angular_velocity`` (the tuple ``head_state`` returned before)."""
+        return iter((self.position, self.velocity, self.angle, self.angular_velocity))
+
 
 class HeadFeedback(Variant):
     """A head-feedback variant (``Scenario(head_feedback=...)``).

@@ -20,11 +20,12 @@ from __future__ import annotations
 
 import abc
 import math
+import warnings
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import FloatBeamDeprecationWarning, ParameterError
 from .control import shape_load, spring_forces, substrate_gap
 from .variants import Variant
 
@@ -316,6 +317,10 @@ class FrozenModalFeedback:
     """
 
     def __init__(self, load: ModalShapeLoad, projector: TangentLineProjector):
+        if hasattr(load, "shape_load") and hasattr(load, "head"):     # the FeedbackLoads it took before
+            warnings.warn("FrozenModalFeedback(feedback_loads, ...) is deprecated; pass feedback_loads.shape_load",
+                          FloatBeamDeprecationWarning, stacklevel=2)
+            load = load.shape_load
         if not isinstance(load, ModalShapeLoad):
             raise ParameterError(f"FrozenModalFeedback needs the modal shape feedback, got {type(load).__name__}")
         self.load, self.projector = load, projector

@@ -5,10 +5,11 @@ from __future__ import annotations
 import json
 import os
 import pickle
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any
 
 from .._validate import integer
 from ..errors import ParameterError
@@ -171,7 +172,7 @@ def _check_settings(engine, engine_options, executor, workers, max_pending, prog
     return options, progress
 
 
-def _make_plan(base_dict: dict, points, metric_objs, engine: str, options: dict) -> "_Plan":
+def _make_plan(base_dict: dict, points, metric_objs, engine: str, options: dict) -> _Plan:
     """The checked points, their run ids, the columns and the file metadata of a sweep."""
     pts = normalize_points(points)
     if not pts:

@@ -42,7 +42,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--executor", choices=EXECUTORS, default="local",
                    help="local process pool (default), dask (a LocalCluster, or --scheduler) or mpi "
                         "(MPIPoolExecutor; start with mpiexec -n N python -m mpi4py.futures ...)")
-    p.add_argument("--workers", type=_workers, default=None, help="worker processes (default: the spec's, else the CPUs)")
+    p.add_argument("--workers", type=_workers, default=None,
+                   help="worker processes (default: the spec's, else the CPUs)")
     p.add_argument("--scheduler", default=None, help="with --executor dask: the address of a running scheduler")
     p.add_argument("--resume", action="store_true", help="continue the spec's result file if it exists")
     return p

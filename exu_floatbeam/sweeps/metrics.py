@@ -26,8 +26,9 @@ Named metrics (strings accepted by :func:`~exu_floatbeam.sweeps.sweep`):
 from __future__ import annotations
 
 import numbers
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -55,7 +56,7 @@ class Metric:
     """
 
     name: str
-    function: Callable[["Solution"], Any]
+    function: Callable[[Solution], Any]
     columns: tuple[str, ...] = field(default=())
 
     def __post_init__(self) -> None:

@@ -6,9 +6,10 @@ import io
 import json
 import math
 import numbers
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -64,7 +65,7 @@ class SweepResult:
     @classmethod
     def from_rows(cls, header: Sequence[str], rows: Sequence[Mapping[str, str]], *, point_keys: Sequence[str],
                   metric_columns: Sequence[str], path=None, meta: Mapping | None = None,
-                  order: Sequence[str] | None = None) -> "SweepResult":
+                  order: Sequence[str] | None = None) -> SweepResult:
         """Build from CSV rows (text cells); the last row of a run id wins.
 
         Parameters
@@ -96,7 +97,7 @@ class SweepResult:
                    meta=dict(meta or {}))
 
     @classmethod
-    def load(cls, path) -> "SweepResult":
+    def load(cls, path) -> SweepResult:
         """Read a result file (and its ``<out>.json`` sidecar when present).
 
         Parameters

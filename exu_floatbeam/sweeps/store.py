@@ -24,8 +24,9 @@ import json
 import os
 import tempfile
 import warnings
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any
 
 from ..errors import ParameterError
 from ._errors import SweepFileError
@@ -386,7 +387,7 @@ class ResultFile:
             os.close(self.fd)
             self.fd = None
 
-    def __enter__(self) -> "ResultFile":
+    def __enter__(self) -> ResultFile:
         return self
 
     def __exit__(self, *exc) -> None:
