@@ -17,7 +17,7 @@ from .api import sweep
 from .metrics import DEFAULT as DEFAULT_METRICS
 from .metrics import NAMED as NAMED_METRICS
 from .metrics import LatePositionError, Metric, PeakError, ShapeGap
-from .plots import save_figure
+from .plotting import save_figure
 from .points import grid, latin_hypercube, run_id
 from .result import SweepResult
 from .runner import LocalPool

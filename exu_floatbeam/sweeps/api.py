@@ -29,9 +29,27 @@ class _MemoryStore:
         self.columns, self.rows, self.path = tuple(columns), [], None
 
     def done_ids(self, statuses=STATUSES):
+        """None: nothing is kept between calls.
+
+        Parameters
+        ----------
+        statuses : tuple of str
+            The statuses that count as done.
+
+        Returns
+        -------
+        set
+        """
         return set()
 
     def append(self, row):
+        """Keep ``row``.
+
+        Parameters
+        ----------
+        row : dict
+            Column name -> value.
+        """
         self.rows.append({c: encode(row.get(c)) for c in self.columns})
 
     def close(self):
@@ -224,12 +242,31 @@ class _Plan:
                                           "metrics": [m.name for m in self.metrics]})
 
     def task(self, i: int) -> dict:
-        """The task of point ``i`` for :func:`~exu_floatbeam.sweeps.runner.run_point` (under 2 KB)."""
+        """The task of point ``i`` for :func:`~exu_floatbeam.sweeps.runner.run_point` (under 2 KB).
+
+        Parameters
+        ----------
+        i : int
+            Index of the point.
+
+        Returns
+        -------
+        dict
+        """
         return {"base": self.base_json, "point": self.points[i], "engine": self.engine, "options": self.options,
                 "metrics": self.metrics}
 
     def row(self, outcome: Outcome) -> dict:
-        """The CSV row of a finished or crashed point."""
+        """The CSV row of a finished or crashed point.
+
+        Parameters
+        ----------
+        outcome : Outcome
+
+        Returns
+        -------
+        dict
+        """
         i, res = outcome.key, outcome.result or {}
         status = res.get("status", "crashed") if outcome.kind == "result" else "crashed"
         row = {"run_id": self.ids[i], "status": status, **point_cells(self.base, self.points[i], self.point_keys),

@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         0 on success, 2 for bad input (a one-line message on stderr), 130 after Ctrl-C.
     """
     from .api import sweep
-    from .plots import save_figure
+    from .plotting import save_figure
     from .spec import load_spec
 
     if args.scheduler and args.executor != "dask":

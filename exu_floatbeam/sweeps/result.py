@@ -287,7 +287,7 @@ class SweepResult:
         -------
         matplotlib.figure.Figure
         """
-        from .plots import heatmap
+        from .plotting import heatmap
 
         xs, ys, values = self.grid_values(x, y, value, where=where, reduce=reduce)
         return heatmap(xs, ys, values, x_label=x, y_label=y, value_label=value, log=log, ax=ax, cmap=cmap,
@@ -318,7 +318,7 @@ class SweepResult:
         -------
         matplotlib.figure.Figure
         """
-        from .plots import scatter
+        from .plotting import scatter
 
         mask = self.select(where)
         for name in (x, y):

@@ -187,6 +187,13 @@ class _Worker:
         self.key: int | None = None
 
     def stop(self, *, abort: bool) -> None:
+        """End the worker process.
+
+        Parameters
+        ----------
+        abort : bool
+            True: kill it at once; False: ask it to finish, then wait up to 5 s.
+        """
         if not abort and self.process.is_alive():
             try:
                 self.conn.send(None)

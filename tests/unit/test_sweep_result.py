@@ -8,7 +8,7 @@ import exu_floatbeam as fb
 from exu_floatbeam import ParameterError
 from exu_floatbeam.sweeps import Metric, MissingDependencyError, SweepResult, save_figure
 from exu_floatbeam.sweeps.metrics import evaluate, resolve_metrics
-from exu_floatbeam.sweeps.plots import use_log
+from exu_floatbeam.sweeps.plotting import use_log
 from exu_floatbeam.sweeps.store import HEAD, TAIL
 
 PNG = b"\x89PNG\r\n\x1a\n"
