@@ -78,22 +78,6 @@ def test_swing_frequency_of_a_damped_tone_beside_another(load_script):
         assert abs(mod.swing_frequency(t, y, 5.0) - omega) < 1e-4
 
 
-def test_head_load_attachment_fields_solve_the_statics(load_script):
-    mod = load_script("validation", "head_load_correction")
-    import exu_floatbeam as fb
-    beam = fb.BeamParameters.nondimensional(alpha1=2.5, alpha2=0.004)
-    x = np.linspace(0.0, 1.0, 7)
-    for force, moment in ((1.0, 0.0), (0.0, 1.0), (0.7, -0.3)):
-        w, psi = mod.attachment_fields(beam, force, moment)
-        shear, bending = w.deriv() - psi, beam.alpha1 * beam.alpha2 * psi.deriv()
-        alpha = (moment + 0.5 * force) / (1.0 / 12.0 + beam.alpha2)
-        assert abs(shear(0.0)) < 1e-12 and abs(bending(0.0)) < 1e-12
-        assert shear(1.0) == pytest.approx(force, abs=1e-12) and bending(1.0) == pytest.approx(moment, abs=1e-12)
-        # V' = -q = a + alpha (X - 1/2) and M' + V = -m = alpha2 alpha: the rigid-body inertia of the end loads
-        np.testing.assert_allclose(shear.deriv()(x), force + alpha * (x - 0.5), atol=1e-12)
-        np.testing.assert_allclose(bending.deriv()(x) + shear(x), beam.alpha2 * alpha, atol=1e-12)
-
-
 def test_head_load_correction_fast(load_script):
     mod = load_script("validation", "head_load_correction")
     r = mod.compute(fast=True)
@@ -103,57 +87,5 @@ def test_head_load_correction_fast(load_script):
     assert np.all(corrected < free / 50.0)                    # the head loads' static shapes are what is missing
     assert rows[("free-free", 4)][1] < rows[("free-free", 2)][1]   # the free-free basis converges, slowly
     assert "| free-free + attachment | 4 | 14 |" in mod.markdown(r)
-
-
-def test_head_attachment_trial_basis_is_a_well_posed_ffrf_basis(load_script):
-    """The trial basis spans the attachment pairs up to rigid motions and keeps the FFRF mass well conditioned."""
-    mod = load_script("validation", "head_load_correction")
-    import exu_floatbeam as fb
-    from exu_floatbeam.model.body import make_body
-    beam = fb.paper_beam()
-    n = 3
-    trial = mod.HeadAttachmentBasis(beam, n)
-    x, wq = np.polynomial.legendre.leggauss(120)
-    x, wq = 0.5 * (x + 1.0), 0.5 * wq
-    modes = fb.modal_basis(beam, n)
-    # the extra w and psi fields are orthonormal to the modal fields of their kind
-    for extra, modal, weight in ((trial.w(x)[:, n:], modes.w(x), 1.0), (trial.psi(x)[:, n:], modes.psi(x), beam.alpha2)):
-        np.testing.assert_allclose(weight * (extra * wq[:, None]).T @ modal, 0.0, atol=1e-10)
-        np.testing.assert_allclose(weight * (extra * wq[:, None]).T @ extra, np.eye(2), atol=1e-10)
-    # each attachment pair (w, psi) lies in span{rigid motions, w fields, psi fields}
-    rigid = [np.concatenate([np.ones_like(x), 0 * x]), np.concatenate([x - 1.0, np.ones_like(x)])]
-    columns = np.column_stack(rigid + [np.concatenate([c, 0 * x]) for c in trial.w(x).T]
-                              + [np.concatenate([0 * x, c]) for c in trial.psi(x).T])
-    for force, moment in ((1.0, 0.0), (0.0, 1.0)):
-        w, psi = mod.attachment_fields(beam, force, moment)
-        target = np.concatenate([w(x), psi(x)])
-        residual = target - columns @ np.linalg.lstsq(columns, target, rcond=None)[0]
-        assert np.linalg.norm(residual) < 1e-9 * np.linalg.norm(target)
-    body = make_body(beam, trial)
-    assert np.linalg.cond(body.mass_matrix(0.4, np.zeros(body.n_elastic))) < 1e3
-    assert np.linalg.eigvalsh(body.stiffness).min() > 0.0
-
-
-def test_head_load_trial_fast(load_script):
-    mod = load_script("validation", "head_load_correction")
-    rows = mod.nonlinear(fast=True)
-    assert rows and all(np.isfinite(r["trial"]["all"]) and r["trial"]["all"] < 0.05 for r in rows)
-    assert "| 0.1 | 0.02, 0.03 | 0 | 2 |" in mod.nonlinear_markdown(rows)
-
-
-def test_exact_strains_are_the_gradient_of_their_energy_and_linearize_to_kbar(load_script):
-    mod = load_script("validation", "head_load_correction")
-    import exu_floatbeam as fb
-    from exu_floatbeam.model.body import make_body
-    beam = fb.paper_beam()
-    trial = mod.HeadAttachmentBasis(beam, 3)
-    body = make_body(beam, trial)
-    strains = mod.ExactStrainTrial().bind(body)
-    m = body.n_elastic
-    q = 0.02 * np.random.default_rng(1).normal(size=m) / np.arange(1, m + 1)
-    h = 1e-6
-    gradient = np.array([(strains.energy(q + h * d) - strains.energy(q - h * d)) / (2 * h) for d in np.eye(len(q))])
-    np.testing.assert_allclose(-strains.force(q), gradient, atol=1e-6 * np.abs(gradient).max())
-    # the correction to Kbar q is of second order: a hundredth of q, a ten-thousandth of the correction
-    ratio = np.abs(strains.nonlinear_part(0.01 * q)).max() / np.abs(strains.nonlinear_part(q)).max()
-    assert 0.5e-4 < ratio < 2e-4
+    package = rows[('basis="attachment" (its w and psi fields)', 4)]
+    assert np.all(package < free / 10.0)   # the package's basis (its pairs made rigid-free) fixes it as well

@@ -299,6 +299,7 @@ class GivenBasis(BasisFamily):
     """
 
     name = "custom"
+    listed = False          # not a name a user can give: it wraps an object
 
     def __init__(self, basis: Basis):
         if not isinstance(basis, Basis):

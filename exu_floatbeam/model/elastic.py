@@ -175,3 +175,98 @@ class LinearElasticity(ElasticLaw):
         LinearElasticForce
         """
         return LinearElasticForce(body.stiffness)
+
+
+class ExactStrainForce(ElasticForce):
+    """Elastic forces from the exact (Reissner) strains of the body-frame fields.
+
+    With the axis point ``(X1 - 1 + u, w)`` and the section angle ``psi`` in the
+    body frame (both exact in the FFRF kinematics) the strains are
+    ``eps = (1 + u') cos psi + w' sin psi - 1``, ``gamma = w' cos psi - (1 + u') sin psi``,
+    ``kappa = psi'`` and ``U = 1/2 int (alpha1 eps^2 + gamma^2 + alpha1 alpha2 kappa^2) dX1``
+    (Gauss-Legendre quadrature). An axial force then stiffens or softens bending
+    (geometric stiffening), which ``Kbar``, the linearization of U at q = 0, leaves out.
+
+    Parameters
+    ----------
+    body : FloatingBody
+    n_quadrature : int, optional
+        Gauss-Legendre points (default ``64 + 16 n_modes``).
+    """
+
+    def __init__(self, body: "FloatingBody", n_quadrature: int | None = None):
+        x, wq = np.polynomial.legendre.leggauss(n_quadrature or 64 + 16 * body.basis.n_modes)
+        x, self.wq = 0.5 * (x + 1.0), 0.5 * wq
+        b = body.basis
+        self.du, self.dw, self.p, self.dp = b.u(x, 1), b.w(x, 1), b.psi(x), b.psi(x, 1)
+        self.layout, self.a1, self.a2 = body.layout, body.beam.alpha1, body.beam.alpha2
+        self.stiffness = body.stiffness
+
+    def strains(self, q: np.ndarray):
+        """The strains at the quadrature points.
+
+        Parameters
+        ----------
+        q : ndarray, shape (m,)
+
+        Returns
+        -------
+        eps, gamma, kappa, cos_psi, sin_psi : ndarray, shape (n_quadrature,)
+        """
+        lay = self.layout
+        du, dw = self.du @ q[lay.u], self.dw @ q[lay.w]
+        p, dp = self.p @ q[lay.psi], self.dp @ q[lay.psi]
+        c, s = np.cos(p), np.sin(p)
+        return (1.0 + du) * c + dw * s - 1.0, dw * c - (1.0 + du) * s, dp, c, s
+
+    def energy(self, q: np.ndarray) -> float:
+        """``U(q)`` from the exact strains.
+
+        Parameters
+        ----------
+        q : ndarray, shape (m,)
+
+        Returns
+        -------
+        float
+        """
+        eps, gamma, kappa, _, _ = self.strains(q)
+        return 0.5 * float(self.wq @ (self.a1 * eps ** 2 + gamma ** 2 + self.a1 * self.a2 * kappa ** 2))
+
+    def force(self, q: np.ndarray) -> np.ndarray:
+        """``-dU/dq``.
+
+        Parameters
+        ----------
+        q : ndarray, shape (m,)
+
+        Returns
+        -------
+        ndarray, shape (m,)
+        """
+        eps, gamma, kappa, c, s = self.strains(q)
+        a1, wq = self.a1, self.wq
+        # d eps / d(u', w', psi) = (c, s, gamma), d gamma / d(u', w', psi) = (-s, c, -(1 + eps))
+        return -np.concatenate([(wq * (a1 * eps * c - gamma * s)) @ self.du,
+                                (wq * (a1 * eps * s + gamma * c)) @ self.dw,
+                                (wq * (a1 * eps * gamma - gamma * (1.0 + eps))) @ self.p
+                                + (wq * (a1 * self.a2 * kappa)) @ self.dp])
+
+
+class ExactStrain(ElasticLaw):
+    """``elastic="exact_strain"``: the elastic forces of the exact strains of the fields (:class:`ExactStrainForce`)."""
+
+    name = "exact_strain"
+
+    def bind(self, body: "FloatingBody") -> ElasticForce:
+        """:class:`ExactStrainForce` of ``body``.
+
+        Parameters
+        ----------
+        body : FloatingBody
+
+        Returns
+        -------
+        ExactStrainForce
+        """
+        return ExactStrainForce(body)

@@ -28,7 +28,7 @@ class Variant:
         super().__init_subclass__(**kwargs)
         if "_registry" in cls.__dict__:      # a family base: starts its own registry
             return
-        if cls.__dict__.get("name"):
+        if cls.__dict__.get("name") and cls.__dict__.get("listed", True):
             cls._registry[cls.name] = cls
 
     # ------------------------------------------------------------ identity

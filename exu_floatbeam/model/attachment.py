@@ -1,0 +1,264 @@
+"""Attachment fields: the free-free basis plus the static responses to point loads (``basis="attachment"``).
+
+A force and a moment at a free end are what free-free modes represent worst:
+every mode has zero bending moment and zero shear there, so a truncated
+free-free basis converges only like 1/n under the head feedback. The
+attachment basis adds, per load point X_a (the head by default), the
+inertia-relief static response of the free-free beam to a unit axial force, a
+unit transverse force and a unit moment at X_a:
+
+* the rigid-body accelerations balance the load: a = F, and about the centre of
+  mass ``alpha = (M + F (X_a - 1/2)) / (1/12 + alpha2)``; their inertia is the
+  distributed load ``q = -(a + alpha (X1 - 1/2))`` and moment ``m = -alpha2 alpha``;
+* shear ``V = w' - psi`` and moment ``M = alpha1 alpha2 psi'`` obey ``V' = -q``,
+  ``M' + V = -m`` with free ends and jumps ``-F``, ``-M`` at X_a; the axial force
+  ``N = alpha1 u'`` obeys ``N' = a_u`` with a jump ``-F_u``;
+* the fields are polynomials on [0, X_a] and [X_a, 1] (degree 2 for u, 5 for w,
+  4 for psi), exact closed forms.
+
+Each transverse pair (w, psi) is made mass-orthogonal to the rigid translation
+(1, 0) and rotation (X1 - 1, 1) in ``int (w w~ + alpha2 psi psi~)``: split into
+separate w and psi amplitudes otherwise, the pair nearly spans the rigid
+rotation and the FFRF mass matrix becomes ill-conditioned (condition 3e7
+instead of 45 in a trial). Then every field is orthonormalized against the
+modal fields of its kind and the fields before it (Gram-Schmidt, twice).
+
+Layout: ``n`` free-free modes per field plus one axial and two transverse
+fields per load point, so ``(n_u, n_w, n_psi) = (n + p, n + 2p, n + 2p)`` for
+``p`` load points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .._validate import finite_float, integer
+from ..errors import ParameterError
+from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
+
+if TYPE_CHECKING:
+    from ..parameters import BeamParameters
+
+_QUADRATURE_POINTS = 120     # Gauss-Legendre points per piece for the inner products of the construction
+_X = np.polynomial.Polynomial([0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class _PiecewiseField:
+    """``P(X1) + [X1 > cut] D(X1 - cut) - modal(X1) . coefficients`` (one kind of field: u, w or psi)."""
+
+    left: np.polynomial.Polynomial
+    jump: np.polynomial.Polynomial
+    cut: float
+    coefficients: np.ndarray
+
+    def __call__(self, x: np.ndarray, derivative: int, modal) -> np.ndarray:
+        left = self.left.deriv(derivative) if derivative else self.left
+        jump = self.jump.deriv(derivative) if derivative else self.jump
+        values = left(x) + np.where(x > self.cut, jump(x - self.cut), 0.0)
+        return values - modal(x, derivative) @ self.coefficients
+
+    def combine(self, scale: float, other: "_PiecewiseField") -> "_PiecewiseField":
+        """``self - scale * other`` (both with the same cut)."""
+        return _PiecewiseField(self.left - scale * other.left, self.jump - scale * other.jump, self.cut,
+                               self.coefficients - scale * other.coefficients)
+
+    def scaled(self, factor: float) -> "_PiecewiseField":
+        return _PiecewiseField(self.left * factor, self.jump * factor, self.cut, self.coefficients * factor)
+
+    def shifted(self, polynomial: np.polynomial.Polynomial) -> "_PiecewiseField":
+        """``self + polynomial`` on the whole beam."""
+        return _PiecewiseField(self.left + polynomial, self.jump, self.cut, self.coefficients)
+
+
+def _quadrature(cuts):
+    """Gauss-Legendre points and weights on [0, 1], split at the ``cuts`` (the fields' kinks)."""
+    x, w = np.polynomial.legendre.leggauss(_QUADRATURE_POINTS)
+    edges = sorted({0.0, 1.0, *cuts})
+    pieces = list(zip(edges[:-1], edges[1:]))
+    xs = [0.5 * (b - a) * (x + 1.0) + a for a, b in pieces]
+    ws = [0.5 * (b - a) * w for a, b in pieces]
+    return np.concatenate(xs), np.concatenate(ws)
+
+
+def point_load_fields(beam: "BeamParameters", point: float):
+    """The inertia-relief static responses to unit loads at ``point`` (see the module docstring).
+
+    Parameters
+    ----------
+    beam : BeamParameters
+    point : float
+        The load point X_a, 0 <= X_a <= 1.
+
+    Returns
+    -------
+    axial : tuple of Polynomial
+        ``(left, jump)`` of u for a unit axial force.
+    transverse : list of tuple
+        For a unit transverse force and a unit moment: ``(w_left, w_jump, psi_left, psi_jump)``.
+    """
+    a1, a2, c = beam.alpha1, beam.alpha2, point
+    y = _X                                    # the jump polynomials are in y = X1 - c
+    axial = (_X ** 2 / (2.0 * a1), -(y ** 2) / (2.0 * a1))
+    transverse = []
+    for force, moment in ((1.0, 0.0), (0.0, 1.0)):
+        alpha = (moment + force * (c - 0.5)) / (1.0 / 12.0 + a2)
+        shear = force * _X + alpha * (_X ** 2 / 2.0 - _X / 2.0)
+        bending = -(shear.integ() - a2 * alpha * _X)                            # M = -int (V + m), m = -a2 alpha
+        psi_left = (bending / (a1 * a2)).integ()
+        psi_jump = (force * y ** 2 / 2.0 - moment * y) / (a1 * a2)
+        w_left = (shear + psi_left).integ()
+        w_jump = -force * y + (force * y ** 3 / 6.0 - moment * y ** 2 / 2.0) / (a1 * a2)
+        transverse.append((w_left, w_jump, psi_left, psi_jump))
+    return axial, transverse
+
+
+def _rigid_free(beam, w: _PiecewiseField, psi: _PiecewiseField, x, wq, no_modal):
+    """The pair (w, psi) less its mass-weighted projection on the rigid translation and rotation."""
+    a2 = beam.alpha2
+    rigid = [(np.ones_like(x), np.zeros_like(x)), (x - 1.0, np.ones_like(x))]
+    gram = np.array([[wq @ (ri[0] * rj[0] + a2 * ri[1] * rj[1]) for rj in rigid] for ri in rigid])
+    wv, pv = w(x, 0, no_modal), psi(x, 0, no_modal)
+    c = np.linalg.solve(gram, [wq @ (r[0] * wv + a2 * r[1] * pv) for r in rigid])
+    return (w.shifted(-c[0] - c[1] * (_X - 1.0)), psi.shifted(np.polynomial.Polynomial([-c[1]])))
+
+
+def _orthonormal(fields, modal, weight: float, x, wq, previous=()):
+    """Gram-Schmidt (twice) of ``fields`` against the modal fields and ``previous`` in ``weight int f g``."""
+    sqrt_w = np.sqrt(wq)
+    g = sqrt_w[:, None] * modal(x, 0)
+    out = list(previous)
+    for f in fields:
+        for _ in range(2):
+            fit = np.linalg.lstsq(g, sqrt_w * f(x, 0, modal), rcond=None)[0]
+            f = _PiecewiseField(f.left, f.jump, f.cut, f.coefficients + fit)
+            for e in out:
+                f = f.combine(weight * (wq @ (f(x, 0, modal) * e(x, 0, modal))), e)
+        norm = np.sqrt(weight * (wq @ f(x, 0, modal) ** 2))
+        if not norm > 1e-10:
+            raise ParameterError("the attachment fields repeat the modal fields or each other (two load points "
+                                 "too close together?)")
+        out.append(f.scaled(1.0 / norm))
+    return out[len(previous):]
+
+
+class AttachmentBasis(Basis):
+    """The free-free modes plus the attachment fields of point loads (build with :class:`Attachment`).
+
+    Parameters
+    ----------
+    beam : BeamParameters
+    n_modes : int
+        Free-free modes per field (>= 1).
+    points : sequence of float
+        Load points X_a in [0, 1] (default the head, 1.0).
+    """
+
+    def __init__(self, beam: "BeamParameters", n_modes: int, points=(1.0,)):
+        from .modes import modal_basis
+        self.n_modes = integer("n_modes", n_modes, 1)
+        self.points = _check_points(points)
+        self.alpha1, self.alpha2 = beam.alpha1, beam.alpha2
+        self.modes = modal_basis(beam, self.n_modes)
+        p = len(self.points)
+        self.layout = FieldLayout(self.n_modes + p, self.n_modes + 2 * p, self.n_modes + 2 * p)
+        self._u, self._w, self._psi = [], [], []
+        zero = np.zeros(self.n_modes)
+
+        def no_modal(x, d):
+            return np.zeros((len(x), self.n_modes))
+
+        x, wq = _quadrature(self.points)
+        for c in self.points:
+            axial, transverse = point_load_fields(beam, c)
+            u = _PiecewiseField(axial[0], axial[1], c, zero)
+            u = u.shifted(np.polynomial.Polynomial([-(wq @ u(x, 0, no_modal))]))      # less its mean (rigid)
+            self._u += _orthonormal([u], self.modes.u, 1.0, x, wq, self._u)
+            pairs = [_rigid_free(beam, _PiecewiseField(wl, wj, c, zero), _PiecewiseField(pl, pj, c, zero), x, wq,
+                                 no_modal) for wl, wj, pl, pj in transverse]
+            self._w += _orthonormal([w for w, _ in pairs], self.modes.w, 1.0, x, wq, self._w)
+            self._psi += _orthonormal([s for _, s in pairs], self.modes.psi, beam.alpha2, x, wq, self._psi)
+
+    def default_station_count(self) -> int:
+        """``10 + 6 (n_modes + 2)``: the polynomials need a few stations more than the modes alone.
+
+        Returns
+        -------
+        int
+        """
+        return 10 + 6 * (self.n_modes + 2)
+
+    def _fields(self, modal, extra, x, derivative):
+        x = check_stations(x)
+        d = check_derivative(derivative)
+        return np.column_stack([modal(x, d)] + [f(x, d, modal) for f in extra])
+
+    def u(self, x, derivative: int = 0) -> np.ndarray:
+        """See :meth:`Basis.u`."""
+        return self._fields(self.modes.u, self._u, x, derivative)
+
+    def w(self, x, derivative: int = 0) -> np.ndarray:
+        """See :meth:`Basis.w`."""
+        return self._fields(self.modes.w, self._w, x, derivative)
+
+    def psi(self, x, derivative: int = 0) -> np.ndarray:
+        """See :meth:`Basis.psi`."""
+        return self._fields(self.modes.psi, self._psi, x, derivative)
+
+
+def _check_points(points) -> tuple[float, ...]:
+    if isinstance(points, (int, float)):
+        points = (points,)
+    values = tuple(finite_float(f"points[{i}]", p) for i, p in enumerate(points))
+    if not values:
+        raise ParameterError("points must name at least one load point X_a in [0, 1], got none")
+    bad = [p for p in values if not 0.0 <= p <= 1.0]
+    if bad:
+        raise ParameterError(f"attachment points must lie in [0, 1] (X1 along the body, 1 = head), got {bad}")
+    if len(set(values)) != len(values):
+        raise ParameterError(f"attachment points must be distinct, got {list(values)}")
+    return values
+
+
+@dataclass(frozen=True, eq=False)
+class Attachment(BasisFamily):
+    """``basis="attachment"``: free-free modes plus the attachment fields of loads at ``points`` (the head).
+
+    Parameters
+    ----------
+    points : tuple of float
+        Load points X_a in [0, 1].
+    """
+
+    name = "attachment"
+    points: tuple = (1.0,)
+
+    def __post_init__(self):
+        object.__setattr__(self, "points", _check_points(self.points))
+
+    def build(self, beam: "BeamParameters", n_modes: int) -> AttachmentBasis:
+        """The attachment basis of ``beam``.
+
+        Parameters
+        ----------
+        beam : BeamParameters
+        n_modes : int
+            Free-free modes per field.
+
+        Returns
+        -------
+        AttachmentBasis
+        """
+        return AttachmentBasis(beam, n_modes, self.points)
+
+    def to_dict(self):
+        """The name for the head alone, else ``{"name": "attachment", "points": [...]}``.
+
+        Returns
+        -------
+        str or dict
+        """
+        return self.name if self.points == (1.0,) else {"name": self.name, "points": list(self.points)}

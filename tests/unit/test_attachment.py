@@ -1,0 +1,105 @@
+"""The attachment basis: the static responses to point loads, made rigid-free and orthonormal, added to the modes."""
+import numpy as np
+import pytest
+import scipy.linalg as la
+
+import exu_floatbeam as fb
+from exu_floatbeam.model.attachment import Attachment, AttachmentBasis, point_load_fields
+from exu_floatbeam.model.body import make_body
+
+BEAM = fb.BeamParameters.nondimensional(alpha1=3.12, alpha2=1 / 600)   # non-degenerate numbers
+X, WQ = np.polynomial.legendre.leggauss(200)
+X, WQ = 0.5 * (X + 1.0), 0.5 * WQ
+
+
+@pytest.mark.parametrize("point", [1.0, 0.35])
+def test_the_raw_fields_are_the_inertia_relieved_statics_of_a_unit_load(point):
+    """V' = -q, M' + V = -m with q, m the rigid-body inertia of the load; free at both ends."""
+    a1, a2 = BEAM.alpha1, BEAM.alpha2
+    _, transverse = point_load_fields(BEAM, point)
+    for (wl, wj, pl, pj), (force, moment) in zip(transverse, ((1.0, 0.0), (0.0, 1.0))):
+        alpha = (moment + force * (point - 0.5)) / (1.0 / 12.0 + a2)
+
+        def field(left, jump, x, d=0):
+            return (left.deriv(d) if d else left)(x) + np.where(x > point, (jump.deriv(d) if d else jump)(x - point), 0)
+
+        x = np.linspace(0.0, 1.0, 1001)
+        shear = field(wl, wj, x, 1) - field(pl, pj, x)
+        bending = a1 * a2 * field(pl, pj, x, 1)
+        q = -(force + alpha * (x - 0.5))
+        away = np.abs(x - point) > 1e-3
+        np.testing.assert_allclose(np.gradient(shear, x)[away][2:-2], -q[away][2:-2], atol=1e-4)
+        np.testing.assert_allclose(np.gradient(bending, x)[away][2:-2] + shear[away][2:-2],
+                                   a2 * alpha, atol=1e-4)
+        assert abs(shear[0]) < 1e-12 and abs(bending[0]) < 1e-12        # free tail
+        if point == 1.0:
+            assert shear[-1] == pytest.approx(force, abs=1e-12) and bending[-1] == pytest.approx(moment, abs=1e-12)
+        else:
+            assert abs(shear[-1]) < 1e-12 and abs(bending[-1]) < 1e-12   # free head; the load jumps at X_a
+
+
+def test_layout_orthonormality_and_a_well_conditioned_body():
+    basis = AttachmentBasis(BEAM, 3)
+    assert (basis.layout.n_u, basis.layout.n_w, basis.layout.n_psi) == (4, 5, 5)
+    for field, weight in ((basis.u, 1.0), (basis.psi, BEAM.alpha2)):
+        gram = weight * (field(X) * WQ[:, None]).T @ field(X)
+        extra = gram[3:, 3:]
+        np.testing.assert_allclose(extra, np.eye(len(extra)), atol=1e-10)
+        np.testing.assert_allclose(gram[3:, :3], 0.0, atol=1e-10)
+    body = make_body(BEAM, basis)
+    assert np.linalg.cond(body.mass_matrix(0.4, np.zeros(body.n_elastic))) < 1e3
+    two = make_body(BEAM, AttachmentBasis(BEAM, 2, points=(1.0, 0.5)))
+    assert two.layout == fb.FieldLayout(4, 6, 6)
+
+
+def test_the_basis_spans_the_exact_static_response_to_a_head_force():
+    basis = AttachmentBasis(BEAM, 2)
+    _, transverse = point_load_fields(BEAM, 1.0)
+    wl, _, pl, _ = transverse[0]
+    rigid = [np.concatenate([np.ones_like(X), 0 * X]), np.concatenate([X - 1.0, np.ones_like(X)])]
+    columns = np.column_stack(rigid + [np.concatenate([c, 0 * X]) for c in basis.w(X).T]
+                              + [np.concatenate([0 * X, c]) for c in basis.psi(X).T])
+    target = np.concatenate([wl(X), pl(X)])
+    residual = target - columns @ np.linalg.lstsq(columns, target, rcond=None)[0]
+    assert np.linalg.norm(residual) < 1e-10 * np.linalg.norm(target)
+
+
+def test_free_body_frequencies_keep_the_modes_and_bound_the_rest_from_above():
+    fe = np.sort(np.concatenate([fb.fe_bending_frequencies(BEAM.alpha1, BEAM.alpha2, 8),
+                                 fb.fe_axial_frequencies(BEAM.alpha1, 3)]))
+    for n in (1, 2, 3, 4):
+        body = make_body(BEAM, AttachmentBasis(BEAM, n))
+        mass = body.mass_matrix(0.0, np.zeros(body.n_elastic))
+        stiffness = np.zeros_like(mass)
+        stiffness[3:, 3:] = body.stiffness
+        ritz = np.sqrt(np.abs(la.eigh(stiffness, mass, eigvals_only=True)))[3:]
+        modal = np.sort(np.concatenate([fb.bending_frequencies(BEAM, n), fb.axial_frequencies(BEAM, n)]))
+        for w in modal:                                      # the free-free modes stay exact ...
+            assert np.min(np.abs(ritz - w)) < 1e-9 * w
+        k = min(len(ritz), len(fe))
+        assert np.all(ritz[:k] >= fe[:k] * (1 - 1e-9))       # ... and Ritz values bound the FE beam's from above
+
+
+def test_bad_attachment_points():
+    with pytest.raises(fb.ParameterError, match=r"attachment points must lie in \[0, 1\].*got \[1.5\]"):
+        Attachment(points=(1.5,))
+    with pytest.raises(fb.ParameterError, match="must be distinct"):
+        fb.Scenario(basis={"name": "attachment", "points": [1.0, 1.0]})
+    with pytest.raises(fb.ParameterError, match="points must name at least one load point"):
+        Attachment(points=())
+    assert fb.Scenario(basis={"name": "attachment", "points": [0.5]}).basis == Attachment(points=(0.5,))
+
+
+def test_exact_strain_forces_are_the_gradient_of_their_energy_and_linearize_to_kbar():
+    from exu_floatbeam.model.elastic import ExactStrain
+    body = make_body(BEAM, AttachmentBasis(BEAM, 3))
+    strains = ExactStrain().bind(body)
+    m = body.n_elastic
+    q = 0.02 * np.random.default_rng(1).normal(size=m) / np.arange(1, m + 1)
+    h = 1e-6
+    gradient = np.array([(strains.energy(q + h * d) - strains.energy(q - h * d)) / (2 * h) for d in np.eye(m)])
+    np.testing.assert_allclose(-strains.force(q), gradient, atol=1e-6 * np.abs(gradient).max())
+    # the difference to -Kbar q is of second order: a hundredth of q, a ten-thousandth of the difference
+    ratio = np.abs(strains.nonlinear_part(0.01 * q)).max() / np.abs(strains.nonlinear_part(q)).max()
+    assert 0.5e-4 < ratio < 2e-4
+    assert strains.energy(q) == pytest.approx(0.5 * q @ body.stiffness @ q, rel=0.05)
