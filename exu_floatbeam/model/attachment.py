@@ -102,7 +102,7 @@ def point_load_fields(beam: "BeamParameters", point: float):
     """
     a1, a2, c = beam.alpha1, beam.alpha2, point
     y = _X                                    # the jump polynomials are in y = X1 - c
-    axial = (_X ** 2 / (2.0 * a1), -(y ** 2) / (2.0 * a1))
+    axial = (_X ** 2 / (2.0 * a1), -y / a1)              # N = alpha1 u' = X1 - [X1 > X_a]
     transverse = []
     for force, moment in ((1.0, 0.0), (0.0, 1.0)):
         alpha = (moment + force * (c - 0.5)) / (1.0 / 12.0 + a2)

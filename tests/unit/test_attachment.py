@@ -16,7 +16,10 @@ X, WQ = 0.5 * (X + 1.0), 0.5 * WQ
 def test_the_raw_fields_are_the_inertia_relieved_statics_of_a_unit_load(point):
     """V' = -q, M' + V = -m with q, m the rigid-body inertia of the load; free at both ends."""
     a1, a2 = BEAM.alpha1, BEAM.alpha2
-    _, transverse = point_load_fields(BEAM, point)
+    axial, transverse = point_load_fields(BEAM, point)
+    x = np.linspace(0.0, 1.0, 1001)
+    normal = a1 * (axial[0].deriv()(x) + np.where(x > point, axial[1].deriv()(x - point), 0.0))
+    np.testing.assert_allclose(normal, x - (x > point), atol=1e-12)          # N' = a = 1, jump -1 at X_a
     for (wl, wj, pl, pj), (force, moment) in zip(transverse, ((1.0, 0.0), (0.0, 1.0))):
         alpha = (moment + force * (point - 0.5)) / (1.0 / 12.0 + a2)
 
