@@ -178,10 +178,10 @@ def rigid_body_through_minus_one(timeout=30.0) -> None:
 def integrators(t_end=50.0) -> None:
     from scipy.integrate import solve_ivp
 
-    from exu_floatbeam.galerkin import GalerkinModel
+    from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
 
     sc = fb.paper_scenario(deformation="dynamic", n_modes=4, t_end=t_end)
-    model = GalerkinModel(sc)
+    model = GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))   # the levers of the numpy implementation
     y0, t_eval, nc = model.initial_state(), sc.output_times(), model.n_coordinates
     ref = solve_ivp(model.rhs, (0.0, t_end), y0, method="DOP853", t_eval=t_eval, rtol=1e-12, atol=1e-14).y.T
     for method in ("DOP853", "RK45", "RK23", "LSODA"):

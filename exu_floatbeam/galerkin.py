@@ -23,19 +23,22 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ._validate import instance, integer
+from ._validate import choice, instance, integer
 from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
 from .model.body import FloatingBody
 from .model.deformation import Dynamic, QuasiStatic
+from ._galerkin_support import EXPLICIT, Budget, compiled_for_backend  # noqa: F401 (EXPLICIT re-exported)
 from .model.system import discrete_model
 from .results import RunInfo, Solution, package_versions
 from .scenario import Scenario
 
-EXPLICIT = ("DOP853", "RK45")
+IMPLICIT = ("Radau", "BDF", "LSODA")
+BACKENDS = ("auto", "compiled", "numpy")
 
 
 @dataclass(frozen=True)
@@ -50,20 +53,33 @@ class GalerkinOptions:
         collapsed (stiff gains with an explicit method, or tolerances beyond
         what the motion allows), and the run stops with a SolverError that
         names the time reached instead of crawling for minutes.
+    backend : {"auto", "compiled", "numpy"}
+        How the right-hand side is evaluated. ``"numpy"``: the reference
+        implementation of :mod:`exu_floatbeam.model`; ``"compiled"``: the numba
+        kernels (:mod:`exu_floatbeam.model.compiled`) and, for DOP853, a compiled
+        step loop (:mod:`exu_floatbeam._integrator`), an error naming what they do
+        not cover if the scenario has such a part; ``"auto"``: compiled where
+        covered, else numpy. The kernels are compiled once per machine and cached
+        (the first run after installing takes several seconds more).
     """
 
     max_evaluations_per_interval: int = 50_000
+    backend: Literal["auto", "compiled", "numpy"] = "auto"
 
     def __post_init__(self):
         integer("max_evaluations_per_interval", self.max_evaluations_per_interval, 1)
+        choice("backend", self.backend, BACKENDS)
 
 
-def resolve_integrator(scenario: Scenario) -> str:
-    """The scipy method of ``scenario`` (``"auto"`` resolved; see :class:`~exu_floatbeam.Scenario`).
+def resolve_integrator(scenario: Scenario, compiled: bool = False) -> str:
+    """The method of ``scenario`` (``"auto"`` resolved; see :class:`~exu_floatbeam.Scenario`).
 
     Parameters
     ----------
     scenario : Scenario
+    compiled : bool
+        The compiled backend runs: ``"auto"`` then takes its DOP853 loop for the quasi-static deformation
+        too (at the paper's settings faster and more accurate than BDF, whose per-step cost is Python's).
 
     Returns
     -------
@@ -71,9 +87,9 @@ def resolve_integrator(scenario: Scenario) -> str:
     """
     if scenario.integrator != "auto":
         return scenario.integrator
-    if not scenario.deformation.inertia:
-        return "BDF"
-    return "Radau" if scenario.head_feedback.stiff else "DOP853"
+    if scenario.head_feedback.stiff:
+        return "Radau"
+    return "DOP853" if scenario.deformation.inertia or compiled else "BDF"
 
 
 class DeformationRows:
@@ -209,11 +225,13 @@ class GalerkinModel:
         self.body, self.loads, self.elastic = self.model.body, self.model.feedback, self.model.elastic
         self.quasi_static = self.model.quasi_static
         self.n_coordinates = self.body.n_coordinates
-        self.integrator = resolve_integrator(scenario)
         self.rows = adapter(self)
+        self.compiled = compiled_for_backend(self.options.backend, self.model)
+        self.backend = "numpy" if self.compiled is None else "compiled"
+        self.integrator = resolve_integrator(scenario, self.compiled is not None)
         self.n_rhs = 0
         self._progress: Callable[[float], None] | None = None
-        self._budget = _Budget(self)
+        self._budget = Budget(self)
 
     # -------------------------------------------------------------------- rhs
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
@@ -240,11 +258,32 @@ class GalerkinModel:
         self._budget.count(t)
         if self._progress is not None:
             self._progress(t)
-        y_dot = self.rows.rhs(t, y)
+        y_dot = self.rows.rhs(t, y) if self.compiled is None else self.compiled.rhs(t, y)
         if not np.isfinite(y_dot).all():
             raise SolverError(f"the state's rate became non-finite at t = {t:.6g} (of {self.scenario.t_end:.6g}); "
                               f"the motion diverged")
         return y_dot
+
+    def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Forward-difference Jacobian of the compiled right-hand side (the implicit methods' ``jac``).
+
+        Parameters
+        ----------
+        t : float
+        y : ndarray, shape (n_state,)
+
+        Returns
+        -------
+        ndarray, shape (n_state, n_state)
+        """
+        from . import _integrator
+
+        c = self.compiled
+        out = np.empty((c.n_state, c.n_state))
+        _integrator.jacobian((c.kind, c.body, c.feedback, c.static), float(t), np.asarray(y, dtype=float),
+                             c.rhs(t, y), out)
+        self.n_rhs += c.n_state + 1
+        return out
 
     # --------------------------------------------------------------- helpers
     def initial_state(self) -> np.ndarray:
@@ -303,7 +342,10 @@ class GalerkinModel:
         t_eval = np.asarray(t_eval, dtype=float)
         t0, t1 = float(t_eval[0]), float(t_eval[-1])
         cuts = [tb for tb in sc.breakpoint_times() if t0 < tb < t1]
+        if self.compiled is not None and self.integrator == "DOP853":
+            return self._integrate_compiled(y0, t_eval, cuts, progress)
         edges = [t0, *cuts, t1]
+        jac = {"jac": self.jacobian} if self.compiled is not None and self.integrator in IMPLICIT else {}
         out = np.empty((len(t_eval), len(y0)))
         out[0] = y0
         y = np.asarray(y0, dtype=float)
@@ -316,7 +358,7 @@ class GalerkinModel:
                 if seg_t.size == 0 or seg_t[-1] < hi:
                     seg_t = np.append(seg_t, hi)  # the next segment restarts from the exact end state
                 sol = solve_ivp(self.rhs, (lo, hi), y, method=self.integrator, t_eval=seg_t,
-                                rtol=sc.rtol, atol=sc.atol)
+                                rtol=sc.rtol, atol=sc.atol, **jac)
                 if sol.status != 0:
                     reached = sol.t[-1] if sol.t.size else lo
                     raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
@@ -326,47 +368,24 @@ class GalerkinModel:
             self._progress = None
         return out
 
+    def _integrate_compiled(self, y0, t_eval, cuts, progress):
+        """:meth:`integrate` with the compiled DOP853 loop."""
+        from . import _integrator
 
-class _Budget:
-    """Counts right-hand sides while the integrator advances by one output step; raises when they run out."""
-
-    def __init__(self, model: GalerkinModel):
-        self.model = model
-        self.limit = model.options.max_evaluations_per_interval
-        self.step = model.scenario.output_step
-        self.start(0.0)
-
-    def start(self, t0: float) -> None:
-        """Begin counting at ``t0``.
-
-        Parameters
-        ----------
-        t0 : float
-        """
-        self.mark, self.since, self.t_max = t0 + self.step, 0, t0
-
-    def count(self, t: float) -> None:
-        """Count one right-hand side at ``t``; raise a SolverError once the budget of the interval is spent.
-
-        Parameters
-        ----------
-        t : float
-        """
-        self.t_max = max(self.t_max, t)
-        if self.t_max >= self.mark:
-            self.mark, self.since = self.t_max + self.step, 0
-        self.since += 1
-        if self.since > self.limit:
-            raise SolverError(self._message())
-
-    def _message(self) -> str:
-        m = self.model
-        hint = (f"; the system is stiff for the explicit {m.integrator}: use an implicit integrator "
-                f"(Scenario(integrator='Radau') or 'BDF'), or smaller gains" if m.integrator in EXPLICIT else
-                "; the step size collapsed (tolerances too tight for the motion, or the motion diverges)")
-        return (f"{m.integrator} took more than {self.limit} right-hand sides to advance by one output step "
-                f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}; "
-                f"the budget is GalerkinOptions.max_evaluations_per_interval")
+        stats = np.zeros(3, dtype=np.int64)
+        atol = np.full(len(y0), self.scenario.atol)
+        states, status, reached = _integrator.integrate(
+            self.compiled, np.asarray(y0, dtype=float), t_eval, cuts, rtol=self.scenario.rtol, atol=atol,
+            budget=self._budget.limit, stats=stats, progress=progress)
+        self.n_rhs += int(stats[0])
+        self.steps = (int(stats[1]), int(stats[2]))
+        if status == _integrator.BUDGET:
+            raise self._budget.stopped(reached)
+        if status != _integrator.OK:
+            why = ("the state's rate became non-finite; the motion diverged" if status == _integrator.NON_FINITE
+                   else "the required step size is less than the spacing between numbers")
+            raise SolverError(f"DOP853 failed at t = {reached:.6g} (of {float(t_eval[-1]):.6g}): {why}")
+        return states
 
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
@@ -392,7 +411,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     zeta, zeta_dot = model.coordinates(states)
     info = RunInfo(engine="galerkin", deformation=scenario.deformation.name, method=model.integrator,
                    rtol=scenario.rtol, atol=scenario.atol, wall_time=wall, versions=package_versions(),
-                   details={"n_rhs": model.n_rhs})
+                   details={"n_rhs": model.n_rhs, "backend": model.backend})
     return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info)
 
 

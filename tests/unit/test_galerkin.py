@@ -4,7 +4,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from exu_floatbeam import BeamParameters, ControlGains, PaperPath, Scenario, SplineCurve, paper_scenario
-from exu_floatbeam.galerkin import GalerkinModel, simulate
+from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions, simulate
 
 NO_LOADS = ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0)
 BEAM = BeamParameters.nondimensional(alpha1=3.12, alpha2=1.0 / 400.0)
@@ -149,7 +149,7 @@ def test_zero_shape_gain_is_the_rigid_body_under_head_force_and_torque():
 def test_solver_failure_names_the_time_reached(monkeypatch):
     from exu_floatbeam import SolverError
     sc = paper_scenario(t_end=10.0, output_step=1.0)
-    model = GalerkinModel(sc)
+    model = GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))   # the patch below is of the numpy objects
     real = model.loads.head_force_torque
 
     def blow_up(t, zeta, zeta_dot):

@@ -101,7 +101,10 @@ def test_moved_modules_forward_with_a_warning():
 
 def test_the_solutions_info_is_typed_and_the_old_keys_still_read():
     sol = fb.simulate(fb.paper_scenario(t_end=1.0))
-    assert (sol.info.engine, sol.info.deformation, sol.info.method) == ("galerkin", "quasi_static", "BDF")
+    # integrator="auto": the compiled DOP853 loop (BDF on the numpy backend)
+    assert (sol.info.engine, sol.info.deformation, sol.info.method) == ("galerkin", "quasi_static", "DOP853")
+    assert sol.info.details["backend"] == "compiled"
+    assert fb.simulate(fb.paper_scenario(t_end=1.0), backend="numpy").info.method == "BDF"
     assert sol.info.rtol == 1e-8 and sol.info.wall_time > 0.0 and "numpy" in sol.info.versions
     with pytest.warns(FloatBeamDeprecationWarning, match=r"Solution.info\['n_rhs'\] is deprecated .*details"):
         assert sol.info["n_rhs"] == sol.info.details["n_rhs"] > 0

@@ -1,0 +1,92 @@
+"""Helpers of the standalone solver (:mod:`exu_floatbeam.galerkin`): the backend choice and the evaluation budget."""
+
+from __future__ import annotations
+
+from .errors import ParameterError, SolverError
+
+EXPLICIT = ("DOP853", "RK45")
+
+
+def compiled_for_backend(backend: str, model):
+    """The compiled twin of ``model`` for ``backend`` (None: the numpy path); numba missing falls back unless forced.
+
+    Parameters
+    ----------
+    backend : {"auto", "compiled", "numpy"}
+    model : DiscreteModel
+
+    Returns
+    -------
+    CompiledModel or None
+    """
+    if backend == "numpy":
+        return None
+    try:
+        from .model.compiled import compiled_for
+    except ImportError as err:
+        if backend == "compiled":
+            raise ParameterError(f"backend='compiled' needs numba, which cannot be imported ({err}); "
+                                 f"use backend='numpy' or 'auto'") from err
+        return None
+    return compiled_for(backend, model)
+
+
+class Budget:
+    """Counts right-hand sides while the integrator advances by one output step; raises when they run out.
+
+    Parameters
+    ----------
+    model : GalerkinModel
+    """
+
+    def __init__(self, model):
+        self.model = model
+        self.limit = model.options.max_evaluations_per_interval
+        self.step = model.scenario.output_step
+        self.start(0.0)
+
+    def start(self, t0: float) -> None:
+        """Begin counting at ``t0``.
+
+        Parameters
+        ----------
+        t0 : float
+        """
+        self.mark, self.since, self.t_max = t0 + self.step, 0, t0
+
+    def count(self, t: float) -> None:
+        """Count one right-hand side at ``t``; raise a SolverError once the budget of the interval is spent.
+
+        Parameters
+        ----------
+        t : float
+        """
+        self.t_max = max(self.t_max, t)
+        if self.t_max >= self.mark:
+            self.mark, self.since = self.t_max + self.step, 0
+        self.since += 1
+        if self.since > self.limit:
+            raise SolverError(self._message())
+
+    def stopped(self, t: float) -> SolverError:
+        """The error of a budget spent at ``t`` (for a loop that counts by itself).
+
+        Parameters
+        ----------
+        t : float
+
+        Returns
+        -------
+        SolverError
+        """
+        self.t_max = t
+        return SolverError(self._message())
+
+    def _message(self) -> str:
+        m = self.model
+        hint = (f"; the system is stiff for the explicit {m.integrator}: use an implicit integrator "
+                f"(Scenario(integrator='Radau') or 'BDF'), or smaller gains" if m.integrator in EXPLICIT else
+                "; the step size collapsed (tolerances too tight for the motion, or the motion diverges)")
+        return (f"{m.integrator} took more than {self.limit} right-hand sides to advance by one output step "
+                f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}; "
+                f"the budget is GalerkinOptions.max_evaluations_per_interval")

@@ -1,0 +1,366 @@
+"""Compiled (numba) kernels of the discrete model: the right-hand sides of both deformation variants.
+
+The same equations as the numpy reference (:class:`~exu_floatbeam.model.body.FloatingBody`,
+:class:`~exu_floatbeam.model.feedback.FeedbackLoads`, the head and shape variants of
+:mod:`~exu_floatbeam.model.head` and :mod:`~exu_floatbeam.model.shape`, the linear elastic law and the
+quasi-static solve of :mod:`~exu_floatbeam.model.quasi_static`), written as loops over the small arrays
+(no allocation of temporaries beyond a few vectors of length m). :mod:`exu_floatbeam.model.compiled`
+packs a model into the tuples these kernels take and says what it does not cover.
+
+``body`` tuple: ``(scalars = [mass, I0], I1 (2,), Sbar (2, m), M_ff (m, m), h0 (m,), g0 (m,), G (m, m),
+M_ff^-1 (m, m), M_ff^-1 Sbar^T (m, 2), (m I - Sbar M_ff^-1 Sbar^T)^-1 (2, 2), head shape (2, m),
+head rotation row (m,), axis shapes (N, 2, m), stations (N,), weights (N,), Kbar (m, m))``.
+
+``feedback`` tuple: ``(kinds = [head, shape, curve] int64, scalars = [kd, kbd, kt, kbt, kb, speed, g1, g2],
+curve parameters (8,), W (N, n_w), diag(l) W (N, n_w), X_i - 1 (N,), w-rows (n_w,) int64)``.
+
+``static`` tuple (quasi-static only): ``(LU (m, m), pivots (m,) int64)`` of ``Kbar + kb W^T diag(l) W``
+(scipy's ``lu_factor``).
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..substrate._compiled import closest, frame
+
+FRAME, SECTION = 0, 1          # head kinds
+MODAL, NODAL = 0, 1            # shape kinds
+DYNAMIC, QUASI_STATIC = 0, 1   # deformation kinds
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _head_loads(t, zeta, zeta_dot, body, feedback, out):
+    """Adds the generalized forces of (10a), (10b) to ``out``; returns nothing."""
+    kinds, sc, curve = feedback[0], feedback[1], feedback[2]
+    kd, kbd, kt, kbt, speed, g1, g2 = sc[0], sc[1], sc[2], sc[3], sc[5], sc[6], sc[7]
+    x, y, dx, dy, angle, rate = frame(kinds[2], curve, speed * t)
+    theta, theta_dot = zeta[2], zeta_dot[2]
+    cos, sin = math.cos(theta), math.sin(theta)
+    gx, gy = cos * g1 - sin * g2, sin * g1 + cos * g2          # A g
+    grx, gry = -theta_dot * gy, theta_dot * gx                 # theta_dot J A g
+    px, py, vx, vy, meas, meas_rate = zeta[0], zeta[1], zeta_dot[0], zeta_dot[1], theta, theta_dot
+    m = zeta.shape[0] - 3
+    shape, rot = body[10], body[11]
+    jlx = jly = 0.0
+    if kinds[0] == SECTION:
+        lx = ly = sx = sy = rq = rqd = 0.0
+        for j in range(m):
+            lx += shape[0, j] * zeta[3 + j]
+            ly += shape[1, j] * zeta[3 + j]
+            sx += shape[0, j] * zeta_dot[3 + j]
+            sy += shape[1, j] * zeta_dot[3 + j]
+            rq += rot[j] * zeta[3 + j]
+            rqd += rot[j] * zeta_dot[3 + j]
+        jlx, jly = -(cos * ly + sin * lx), cos * lx - sin * ly    # A J local
+        px, py = px + cos * lx - sin * ly, py + sin * lx + cos * ly
+        vx += theta_dot * jlx + cos * sx - sin * sy
+        vy += theta_dot * jly + sin * sx + cos * sy
+        meas, meas_rate = theta + rq, theta_dot + rqd
+    fx = kd * (x - px - gx) + kbd * (speed * dx - vx - grx)
+    fy = kd * (y - py - gy) + kbd * (speed * dy - vy - gry)
+    torque = kt * (angle - meas) + kbt * (speed * rate - meas_rate)
+    out[0] += fx
+    out[1] += fy
+    if kinds[0] == SECTION:
+        out[2] += jlx * fx + jly * fy + torque
+        lfx, lfy = cos * fx + sin * fy, cos * fy - sin * fx    # A^T F
+        for j in range(m):
+            out[3 + j] += shape[0, j] * lfx + shape[1, j] * lfy + rot[j] * torque
+    else:
+        out[2] += torque
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _modal_shape(zeta, feedback, out):
+    """Adds the modal (10c) on the w-rows to ``out``."""
+    kinds, sc, curve, w, ww, p_local, rows = feedback[0], feedback[1], feedback[2], feedback[3], feedback[4], \
+        feedback[5], feedback[6]
+    kb, g2 = sc[4], sc[7]
+    cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+    for i in range(p_local.shape[0]):
+        px, py = zeta[0] + p_local[i] * cos, zeta[1] + p_local[i] * sin
+        _, fx, fy, _, _ = closest(kinds[2], curve, px, py)
+        wi = 0.0
+        for j in range(rows.shape[0]):
+            wi += w[i, j] * zeta[3 + rows[j]]
+        load = kb * (((fx - px) * -sin + (fy - py) * cos) - g2 - wi)
+        for j in range(rows.shape[0]):
+            out[3 + rows[j]] += ww[i, j] * load
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _nodal_shape(zeta, body, feedback, out):
+    """Adds the nodal springs' generalized forces to ``out``."""
+    kinds, kb, curve = feedback[0], feedback[1][4], feedback[2]
+    axis, stations, weights = body[12], body[13], body[14]
+    cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+    m = zeta.shape[0] - 3
+    for i in range(stations.shape[0]):
+        ux, uy = stations[i] - 1.0, 0.0
+        for j in range(m):
+            ux += axis[i, 0, j] * zeta[3 + j]
+            uy += axis[i, 1, j] * zeta[3 + j]
+        px, py = zeta[0] + cos * ux - sin * uy, zeta[1] + sin * ux + cos * uy
+        _, fx, fy, _, _ = closest(kinds[2], curve, px, py)
+        k = kb * weights[i]
+        fx, fy = k * (fx - px), k * (fy - py)
+        lx, ly = fx * cos + fy * sin, -fx * sin + fy * cos      # A^T F_i
+        out[0] += fx
+        out[1] += fy
+        out[2] += ux * ly - uy * lx
+        for j in range(m):
+            out[3 + j] += axis[i, 0, j] * lx + axis[i, 1, j] * ly
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def feedback_loads(t, zeta, zeta_dot, body, feedback, out):
+    """All feedback generalized forces (:meth:`FeedbackLoads.loads`), written into ``out``.
+
+    Parameters
+    ----------
+    t : float
+    zeta, zeta_dot : ndarray, shape (3+m,)
+    body, feedback : tuple
+        See the module docstring.
+    out : ndarray, shape (3+m,)
+        Overwritten.
+    """
+    out[:] = 0.0
+    _head_loads(t, zeta, zeta_dot, body, feedback, out)
+    if feedback[1][4] != 0.0:
+        if feedback[0][1] == MODAL:
+            _modal_shape(zeta, feedback, out)
+        else:
+            _nodal_shape(zeta, body, feedback, out)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _matvec(a, x, out):
+    """out = a x for a (m, m), x (m,)."""
+    for i in range(a.shape[0]):
+        acc = 0.0
+        for j in range(a.shape[1]):
+            acc += a[i, j] * x[j]
+        out[i] = acc
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _quadratic_velocity(theta, q, theta_dot, q_dot, body, out):
+    """``Q_v`` (:meth:`FloatingBody.quadratic_velocity`) added to ``out``; returns ``c`` of the body frame."""
+    fm, sbar, mff, h0, gyro = body[1], body[2], body[3], body[4], body[6]
+    m = q.shape[0]
+    cx, cy, vx, vy = fm[0], fm[1], 0.0, 0.0
+    for j in range(m):
+        cx += sbar[0, j] * q[j]
+        cy += sbar[1, j] * q[j]
+        vx += sbar[0, j] * q_dot[j]
+        vy += sbar[1, j] * q_dot[j]
+    w2, w2x2 = theta_dot * theta_dot, 2.0 * theta_dot
+    lx, ly = w2 * cx + w2x2 * vy, w2 * cy - w2x2 * vx
+    cos, sin = math.cos(theta), math.sin(theta)
+    out[0] += cos * lx - sin * ly
+    out[1] += sin * lx + cos * ly
+    hq_qd = 0.0
+    for i in range(m):
+        hq, gq = h0[i], 0.0
+        for j in range(m):
+            hq += mff[i, j] * q[j]
+            gq += gyro[i, j] * q_dot[j]
+        hq_qd += hq * q_dot[i]
+        out[3 + i] += w2 * hq - w2x2 * gq
+    out[2] += -w2x2 * hq_qd
+    return cx, cy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def accelerations(theta, q, force, body, out, work):
+    """Solve ``M(theta, q) zeta_ddot = force`` (:meth:`FloatingBody.accelerations`) into ``out``.
+
+    Parameters
+    ----------
+    theta : float
+    q : ndarray, shape (m,)
+    force : ndarray, shape (3+m,)
+    body : tuple
+    out : ndarray, shape (3+m,)
+    work : ndarray, shape (>= 3 m,)
+        Scratch space.
+    """
+    sc, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur = body[0], body[1], body[2], body[3], body[4], body[5], \
+        body[6], body[7], body[8], body[9]
+    m = q.shape[0]
+    cos, sin = math.cos(theta), math.sin(theta)
+    fx, fy = cos * force[0] + sin * force[1], cos * force[1] - sin * force[0]
+    k, k_inv, f_inv = work[:m], work[m:2 * m], work[2 * m:3 * m]
+    for i in range(m):
+        acc = g0[i]
+        for j in range(m):
+            acc += gyro[i, j] * q[j]
+        k[i] = acc
+    _matvec(minv, k, k_inv)
+    _matvec(minv, force[3:], f_inv)
+    cx, cy, skx, sky, sfx, sfy = fm[0], fm[1], 0.0, 0.0, 0.0, 0.0
+    m_tt, k_k, kf = sc[1], 0.0, 0.0
+    for j in range(m):
+        cx += sbar[0, j] * q[j]
+        cy += sbar[1, j] * q[j]
+        skx += sbar[0, j] * k_inv[j]
+        sky += sbar[1, j] * k_inv[j]
+        sfx += sbar[0, j] * f_inv[j]
+        sfy += sbar[1, j] * f_inv[j]
+        mq = 0.0
+        for i in range(m):
+            mq += mff[j, i] * q[i]
+        m_tt += (h0[j] + h0[j] + mq) * q[j]
+        k_k += k[j] * k_inv[j]
+        kf += k_inv[j] * force[3 + j]
+    m_tt -= k_k
+    bx, by = -cy - skx, cx - sky
+    rx, ry, r_theta = fx - sfx, fy - sfy, force[2] - kf
+    p11, p12, p22 = schur[0, 0], schur[0, 1], schur[1, 1]
+    pbx, pby = p11 * bx + p12 * by, p12 * bx + p22 * by
+    theta_ddot = (r_theta - pbx * rx - pby * ry) / (m_tt - pbx * bx - pby * by)
+    ax = p11 * (rx - bx * theta_ddot) + p12 * (ry - by * theta_ddot)
+    ay = p12 * (rx - bx * theta_ddot) + p22 * (ry - by * theta_ddot)
+    out[0], out[1], out[2] = cos * ax - sin * ay, sin * ax + cos * ay, theta_ddot
+    for i in range(m):
+        out[3 + i] = f_inv[i] - (sinvt[i, 0] * ax + sinvt[i, 1] * ay) - theta_ddot * k_inv[i]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def dynamic_rhs(t, y, body, feedback, out, work):
+    """The dynamic deformation's rate of ``y = (zeta, zeta_dot)`` (:class:`~exu_floatbeam.galerkin.DynamicRows`).
+
+    Parameters
+    ----------
+    t : float
+    y : ndarray, shape (2 (3+m),)
+    body, feedback : tuple
+    out : ndarray, shape (2 (3+m),)
+    work : ndarray, shape (>= 2 len(y),)
+        Scratch space.
+    """
+    nc = y.shape[0] // 2
+    zeta, zeta_dot = y[:nc], y[nc:]
+    q, q_dot = zeta[3:], zeta_dot[3:]
+    force = work[:nc]
+    feedback_loads(t, zeta, zeta_dot, body, feedback, force)
+    _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, body, force)
+    stiffness = body[15]
+    for i in range(nc - 3):
+        acc = 0.0
+        for j in range(nc - 3):
+            acc += stiffness[i, j] * q[j]
+        force[3 + i] -= acc
+    out[:nc] = zeta_dot
+    accelerations(zeta[2], q, force, body, out[nc:], work[nc:])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def static_deformation(rigid, feedback, static, q, work):
+    """The quasi-static amplitudes at the frame pose ``rigid`` (:meth:`QuasiStaticDeformation.deformation`).
+
+    Parameters
+    ----------
+    rigid : ndarray, shape (>= 3,)
+    feedback, static : tuple
+    q : ndarray, shape (m,)
+        Written in place.
+    work : ndarray, shape (>= 2 (3 + m),)
+        Scratch space.
+    """
+    lu, piv = static[0], static[1]
+    q[:] = 0.0
+    if feedback[1][4] != 0.0:
+        n = 3 + q.shape[0]
+        zeta, out = work[:n], work[n:2 * n]
+        zeta[:] = 0.0
+        zeta[:3] = rigid[:3]
+        out[:] = 0.0
+        _modal_shape(zeta, feedback, out)         # the rest load W^T diag(l) kb (gap - g2) at b = 0
+        q[:] = out[3:]
+    for i in range(q.shape[0]):                   # P L U q = rest (LAPACK getrs, no transpose)
+        j = piv[i]
+        if j != i:
+            q[i], q[j] = q[j], q[i]
+    for i in range(q.shape[0]):
+        for j in range(i):
+            q[i] -= lu[i, j] * q[j]
+    for i in range(q.shape[0] - 1, -1, -1):
+        for j in range(i + 1, q.shape[0]):
+            q[i] -= lu[i, j] * q[j]
+        q[i] /= lu[i, i]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def quasi_static_rhs(t, y, body, feedback, static, out, work):
+    """The quasi-static deformation's rate of ``y = (d1, d2, theta, rates)`` (:class:`QuasiStaticRows`).
+
+    Parameters
+    ----------
+    t : float
+    y : ndarray, shape (6,)
+    body, feedback, static : tuple
+    out : ndarray, shape (6,)
+    work : ndarray, shape (>= 3 (3 + m),)
+        Scratch space.
+    """
+    sc, fm, sbar, mff, h0 = body[0], body[1], body[2], body[3], body[4]
+    m = mff.shape[0]
+    q = work[:m]
+    static_deformation(y, feedback, static, q, work[m:])
+    cos, sin = math.cos(y[2]), math.sin(y[2])
+    cx, cy, inertia = fm[0], fm[1], sc[1]
+    for j in range(m):
+        cx += sbar[0, j] * q[j]
+        cy += sbar[1, j] * q[j]
+        mq = 0.0
+        for i in range(m):
+            mq += mff[j, i] * q[i]
+        inertia += (2.0 * h0[j] + mq) * q[j]
+    cgx, cgy = cos * cx - sin * cy, sin * cx + cos * cy            # A c
+    w2 = y[5] * y[5]
+    force = work[m:m + 3]
+    force[:] = 0.0
+    _head_loads(t, y[:3], y[3:], body, feedback, force)
+    f0, f1, f2 = force[0] + w2 * cgx, force[1] + w2 * cgy, force[2]
+    mass, a0, a1 = sc[0], -cgy, cgx                                 # A J c
+    theta_ddot = (f2 - (a0 * f0 + a1 * f1) / mass) / (inertia - (a0 * a0 + a1 * a1) / mass)
+    out[:3] = y[3:]
+    out[3], out[4], out[5] = (f0 - a0 * theta_ddot) / mass, (f1 - a1 * theta_ddot) / mass, theta_ddot
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rhs(kind, t, y, body, feedback, static, out, work):
+    """The rate of either deformation variant (``kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
+
+    Parameters
+    ----------
+    kind : int
+    t : float
+    y, out : ndarray, shape (n_state,)
+    body, feedback, static : tuple
+    work : ndarray, shape (>= work_size(m),)
+        Scratch space (:func:`work_size`).
+    """
+    if kind == DYNAMIC:
+        dynamic_rhs(t, y, body, feedback, out, work)
+    else:
+        quasi_static_rhs(t, y, body, feedback, static, out, work)
+
+
+@njit(cache=True, error_model="numpy")
+def work_size(m):
+    """Scratch values :func:`rhs` needs for ``m`` elastic coordinates.
+
+    Parameters
+    ----------
+    m : int
+
+    Returns
+    -------
+    int
+    """
+    return 4 * (3 + m)
