@@ -360,7 +360,7 @@ class GalerkinModel:
                 sol = solve_ivp(self.rhs, (lo, hi), y, method=self.integrator, t_eval=seg_t,
                                 rtol=sc.rtol, atol=sc.atol, **jac)
                 if sol.status != 0:
-                    reached = sol.t[-1] if sol.t.size else lo
+                    reached = sol.t[-1] if len(sol.t) else lo     # solve_ivp's t is a list when it fails
                     raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
                 out[inside] = sol.y.T[:np.count_nonzero(inside)]
                 y = sol.y[:, -1]

@@ -1,0 +1,162 @@
+"""The compiled (numba) path against the numpy reference: kernels, closest points, fallbacks, errors.
+
+Agreement is asked to 1e-12 relative to the largest entry of each compared vector: the kernels sum the
+same terms in another order, so they differ from numpy by a few ulps of the largest term.
+"""
+import numpy as np
+import pytest
+
+import exu_floatbeam as fb
+from exu_floatbeam import CircularArc, ParameterError, ParameterTypeError, PaperPath, SolverError, SplineCurve, \
+    StraightLine
+from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
+from exu_floatbeam.model.compiled import compile_model, unsupported
+from exu_floatbeam.model.loads import BodyLoad
+from exu_floatbeam.substrate._compiled import curve_spec, project_many
+
+RTOL = 1e-12
+CURVES = {"paper": PaperPath(), "line": StraightLine((-1.0, 2.0), (14.0, -1.5)),
+          "arc": CircularArc((5.0, -3.0), 6.0, 2.4, -1.9)}
+
+
+def _close(a, b, rtol=RTOL):
+    np.testing.assert_allclose(b, a, rtol=0, atol=rtol * np.abs(a).max())
+
+
+def _random_state(model, rng):
+    nc = model.n_coordinates
+    zeta = np.concatenate([[rng.uniform(0.0, 15.0), rng.uniform(-2.0, 3.0), rng.uniform(-1.0, 1.0)],
+                           1e-2 * rng.standard_normal(nc - 3)])
+    zeta_dot = np.concatenate([rng.standard_normal(3), 1e-2 * rng.standard_normal(nc - 3)])
+    return zeta, zeta_dot
+
+
+@pytest.mark.parametrize("curve", sorted(CURVES))
+@pytest.mark.parametrize("head,shape", [("frame", "modal"), ("frame", "nodal"), ("section", "modal"),
+                                        ("section", "nodal")])
+@pytest.mark.parametrize("n", [1, 3])
+def test_dynamic_rhs_and_feedback_match_numpy(curve, head, shape, n):
+    sc = fb.paper_scenario(n_modes=n, deformation="dynamic", head_feedback=head, shape_feedback=shape,
+                           substrate=CURVES[curve], gap=(0.03, -0.02))
+    model = GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))
+    compiled = compile_model(model.model)
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        zeta, zeta_dot = _random_state(model, rng)
+        t = rng.uniform(0.0, 500.0)
+        y = np.concatenate([zeta, zeta_dot])
+        _close(model.rows.rhs(t, y), compiled.rhs(t, y))
+        _close(model.loads.loads(t, zeta, zeta_dot), compiled.feedback_loads(t, zeta, zeta_dot))
+
+
+@pytest.mark.parametrize("curve", sorted(CURVES))
+@pytest.mark.parametrize("n", [1, 4])
+def test_quasi_static_rhs_matches_numpy(curve, n):
+    sc = fb.paper_scenario(n_modes=n, substrate=CURVES[curve], gap=(0.0, 0.05))
+    model = GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))
+    compiled = compile_model(model.model)
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        y = np.concatenate([[rng.uniform(0.0, 15.0), rng.uniform(-2.0, 3.0), rng.uniform(-1.0, 1.0)],
+                            rng.standard_normal(3)])
+        t = rng.uniform(0.0, 500.0)
+        _close(model.rows.rhs(t, y), compiled.rhs(t, y))
+
+
+def _project(curve, points):
+    kind, p = curve_spec(curve)
+    out = np.empty((len(points), 5))
+    project_many(kind, p, np.ascontiguousarray(points), out)
+    return out
+
+
+@pytest.mark.parametrize("curve", sorted(CURVES))
+def test_closest_points_match_numpy(curve):
+    c = CURVES[curve]
+    points = np.random.default_rng(3).uniform((-4.0, -6.0), (19.0, 12.0), size=(2000, 2))
+    s, foot, derivative = c.project_derivative(points)
+    out = _project(c, points)
+    scale = max(np.abs(s).max(), 1.0)
+    np.testing.assert_allclose(out[:, 0], s, rtol=0, atol=RTOL * scale)
+    np.testing.assert_allclose(out[:, 1:3], foot, rtol=0, atol=RTOL * scale)
+    np.testing.assert_allclose(out[:, 3:5], derivative, rtol=0, atol=RTOL * 10)
+
+
+def test_three_root_closest_points_match_numpy():
+    c = PaperPath()
+    # beyond the arch's evolute (above its focus, y > 1 / (2 coefficient) = 5): the cubic has three real roots
+    points = np.random.default_rng(5).uniform((6.0, 5.5), (11.0, 30.0), size=(2000, 2))
+    a = 2.0 * c.coefficient ** 2
+    big_p, big_q = (1.0 - 2.0 * c.coefficient * points[:, 1]) / a, (c.kink - points[:, 0]) / a
+    three = 0.25 * big_q ** 2 + big_p ** 3 / 27.0 <= 0.0
+    assert three.sum() > 500
+    s, foot = c.project(points)
+    out = _project(c, points)
+    np.testing.assert_allclose(out[three, 0], s[three], rtol=0, atol=RTOL * 15.0)
+    np.testing.assert_allclose(out[three, 1:3], foot[three], rtol=0, atol=RTOL * 30.0)
+    on_arch = (out[three, 0] > 0.0) & (out[three, 0] < c.kink)
+    assert on_arch.sum() > 100 and (~on_arch).sum() > 100     # arch roots win for some, the line or the ray for others
+
+
+def test_a_short_run_agrees_with_the_numpy_backend():
+    sc = fb.paper_scenario(n_modes=2, deformation="dynamic", t_end=20.0, initial_head_offset=(0.0, 0.1),
+                           initial_angle_offset=0.1, rtol=1e-10, atol=1e-12)
+    fast, ref = fb.simulate(sc), fb.simulate(sc, backend="numpy")
+    assert (fast.info.details["backend"], ref.info.details["backend"]) == ("compiled", "numpy")
+    np.testing.assert_allclose(fast.head, ref.head, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(fast.modal, ref.modal, rtol=0, atol=1e-9)
+
+
+class _Drag(BodyLoad):
+    name = "drag"
+
+    def generalized_force(self, t, zeta, zeta_dot):
+        return -0.1 * zeta_dot
+
+
+@pytest.mark.parametrize("change,what", [
+    (dict(substrate=SplineCurve(np.column_stack([np.linspace(0, 6, 13), 0.3 * np.sin(np.linspace(0, 6, 13))]))),
+     "substrate SplineCurve"),
+])
+def test_what_is_not_compiled_falls_back_to_numpy(change, what):
+    sc = fb.paper_scenario(deformation="dynamic", t_end=2.0, **change)
+    model = GalerkinModel(sc)
+    assert model.backend == "numpy" and what in unsupported(model.model)
+    with pytest.raises(ParameterError, match=f"backend='compiled' does not cover the {what}"):
+        GalerkinModel(sc, options=GalerkinOptions(backend="compiled"))
+
+
+def test_extra_loads_fall_back_to_numpy():
+    sc = fb.paper_scenario(deformation="dynamic", t_end=2.0)
+    model = GalerkinModel(sc, loads=(_Drag(),))
+    assert model.backend == "numpy" and "extra body loads drag" in unsupported(model.model)
+    with pytest.raises(ParameterError, match="does not cover the extra body loads drag"):
+        GalerkinModel(sc, loads=(_Drag(),), options=GalerkinOptions(backend="compiled"))
+
+
+@pytest.mark.parametrize("value,error", [("fast", ParameterError), (1, ParameterTypeError)])
+def test_bad_backend_is_named(value, error):
+    with pytest.raises(error, match=r"backend must be one of 'auto', 'compiled', 'numpy', got"):
+        GalerkinOptions(backend=value)
+
+
+def test_the_compiled_loop_names_the_time_a_non_finite_rate_appeared():
+    sc = fb.paper_scenario(deformation="dynamic", t_end=10.0, output_step=1.0)
+    model = GalerkinModel(sc)
+    model.compiled.body[15][0, 0] = np.inf          # an infinite stiffness entry: the first rate is non-finite
+    with pytest.raises(SolverError, match=r"DOP853 failed at t = 0 \(of 10\).*non-finite"):
+        model.integrate(model.initial_state(), sc.output_times())
+
+
+def test_the_compiled_loop_stops_when_the_budget_is_spent():
+    sc = fb.paper_scenario(deformation="dynamic", t_end=10.0, output_step=1.0, rtol=1e-13, atol=1e-15)
+    model = GalerkinModel(sc, options=GalerkinOptions(max_evaluations_per_interval=200))
+    with pytest.raises(SolverError, match=r"more than 200 right-hand sides .* stopped at t = "):
+        model.integrate(model.initial_state(), sc.output_times())
+
+
+def test_progress_is_called_at_the_output_times():
+    sc = fb.paper_scenario(deformation="dynamic", t_end=4.0, output_step=1.0)
+    seen = []
+    fb.simulate(sc, progress=seen.append)
+    assert seen == [1.0, 2.0, 3.0, 4.0]
