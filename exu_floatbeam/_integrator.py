@@ -51,7 +51,7 @@ def _rms(x, scale):
 
 
 @njit(cache=True, error_model="numpy")
-def initial_step(model, t0, y0, f0, t_bound, rtol, atol, stats):
+def initial_step(model, t0, y0, f0, t_bound, rtol, atol, stats, order=7):
     """Hairer's starting step size (one extra right-hand side), as in Solving ODEs I, Sec. II.4.
 
     Parameters
@@ -67,6 +67,8 @@ def initial_step(model, t0, y0, f0, t_bound, rtol, atol, stats):
     atol : ndarray, shape (n,)
     stats : ndarray, shape (3,), int64
         ``[right-hand sides, accepted steps, rejected steps]``, incremented.
+    order : int
+        The order of the method's error estimate (7 for DOP853, 3 for Radau IIA).
 
     Returns
     -------
@@ -78,13 +80,14 @@ def initial_step(model, t0, y0, f0, t_bound, rtol, atol, stats):
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound - t0)
     f1 = np.empty(n)
-    rhs(model[0], t0 + h0, y0 + h0 * f0, model[1], model[2], model[3], f1, np.empty(work_size(model[1][4].shape[0])))
+    work = np.empty(work_size(model[1][4].shape[0]))
+    rhs(model[0], t0 + h0, y0 + h0 * f0, model[1], model[2], model[3], f1, work)
     stats[0] += 1
     d2 = _rms(f1 - f0, scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1.0))
     return min(100.0 * h0, h1, t_bound - t0)
 
 
@@ -93,29 +96,35 @@ def _attempt(model, t, y, h, k, y_new, rtol, atol, tableau, work):
     """One DOP853 step of size h from (t, y) (k[0] holds f(t, y)); the error norm, or NaN on a non-finite rate."""
     a, b, c, e3, e5 = tableau
     n = y.shape[0]
-    stage = np.empty(n)
-    for s in range(1, N_STAGES):
+    stage, s5, s3 = work[:n], work[n:2 * n], work[2 * n:3 * n]
+    rhs_work = work[3 * n:]
+    for s in range(1, N_STAGES):          # the sums as vector updates (contiguous, no dependency chain)
+        stage[:] = y
+        for j in range(s):
+            f = h * a[s, j]
+            if f != 0.0:
+                for i in range(n):
+                    stage[i] += f * k[j, i]
+        rhs(model[0], t + c[s] * h, stage, model[1], model[2], model[3], k[s], rhs_work)
+    y_new[:] = y
+    for j in range(N_STAGES):
+        f = h * b[j]
+        if f != 0.0:
+            for i in range(n):
+                y_new[i] += f * k[j, i]
+    rhs(model[0], t + h, y_new, model[1], model[2], model[3], k[N_STAGES], rhs_work)
+    s5[:] = 0.0
+    s3[:] = 0.0
+    for j in range(N_STAGES + 1):
+        f5, f3 = e5[j], e3[j]
         for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += a[s, j] * k[j, i]
-            stage[i] = y[i] + h * acc
-        rhs(model[0], t + c[s] * h, stage, model[1], model[2], model[3], k[s], work)
-    for i in range(n):
-        acc = 0.0
-        for j in range(N_STAGES):
-            acc += b[j] * k[j, i]
-        y_new[i] = y[i] + h * acc
-    rhs(model[0], t + h, y_new, model[1], model[2], model[3], k[N_STAGES], work)
+            s5[i] += f5 * k[j, i]
+            s3[i] += f3 * k[j, i]
     err5 = err3 = 0.0
     for i in range(n):
         scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-        s5 = s3 = 0.0
-        for j in range(N_STAGES + 1):
-            s5 += e5[j] * k[j, i]
-            s3 += e3[j] * k[j, i]
-        err5 += (s5 / scale) ** 2
-        err3 += (s3 / scale) ** 2
+        err5 += (s5[i] / scale) ** 2
+        err3 += (s3[i] / scale) ** 2
     if not (math.isfinite(err5) and math.isfinite(err3)):
         return np.nan
     if err5 == 0.0 and err3 == 0.0:
@@ -124,7 +133,7 @@ def _attempt(model, t, y, h, k, y_new, rtol, atol, tableau, work):
 
 
 @njit(cache=True, error_model="numpy")
-def advance(model, t, y, h, t_out, out, rtol, atol, budget, tableau, stats, beta):
+def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, stats, beta):
     """Integrate from ``(t, y)`` through the output times ``t_out``, storing the states at them.
 
     Parameters
@@ -132,6 +141,9 @@ def advance(model, t, y, h, t_out, out, rtol, atol, budget, tableau, stats, beta
     model : tuple
         ``(kind, body, feedback, static)``.
     t : float
+    t_rate : float
+        The time at which the start rate is evaluated: ``t``, or at a breakpoint of the substrate the first
+        time past it (the rate there is the limit from the side the integration goes).
     y : ndarray, shape (n,)
         The start state; overwritten with the state reached.
     h : float
@@ -164,13 +176,14 @@ def advance(model, t, y, h, t_out, out, rtol, atol, budget, tableau, stats, beta
     exponent, err_old = -(1.0 / 8.0 - 0.2 * beta), 1e-4
     k = np.empty((N_STAGES + 1, n))
     y_new = np.empty(n)
-    work = np.empty(work_size(model[1][4].shape[0]))
-    rhs(model[0], t, y, model[1], model[2], model[3], k[0], work)
+    work = np.empty(3 * n + work_size(model[1][4].shape[0]))
+    rhs(model[0], t_rate, y, model[1], model[2], model[3], k[0], work)
     stats[0] += 1
     for m in range(t_out.shape[0]):
         target, spent = t_out[m], 0
         while t < target:
             min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+            h = max(h, min_step)          # (a starting step may be smaller; only rejections may end the run)
             rejected = False
             while True:
                 if h < min_step:
@@ -206,7 +219,8 @@ def advance(model, t, y, h, t_out, out, rtol, atol, budget, tableau, stats, beta
     return OK, t, h
 
 
-def integrate(compiled, y0, t_eval, cuts, *, rtol, atol, budget, stats, progress=None, beta=BETA):
+def integrate(compiled, y0, t_eval, cuts, *, rtol, atol, budget, stats, progress=None, beta=BETA,
+              method="DOP853", rate_times=None):
     """Integrate a compiled model through ``t_eval``, restarting at the times ``cuts`` (breakpoints).
 
     Parameters
@@ -223,12 +237,17 @@ def integrate(compiled, y0, t_eval, cuts, *, rtol, atol, budget, stats, progress
     atol : ndarray, shape (n,)
     budget : int
         Right-hand sides allowed per output interval.
-    stats : ndarray, shape (3,), int64
-        ``[right-hand sides, accepted steps, rejected steps]``, incremented.
+    stats : ndarray, shape (5,), int64
+        ``[right-hand sides, accepted steps, rejected steps, Jacobians, LU factorizations]``, incremented.
     progress : callable, optional
         ``progress(t)`` at every output time (the loop then returns to Python once per output interval).
     beta : float
-        The step-size control's weight of the last error (see the module docstring).
+        The step-size control's weight of the last error (see the module docstring; DOP853 only).
+    method : {"DOP853", "Radau"}
+        This module's loop, or the Radau IIA loop of :mod:`exu_floatbeam._radau`.
+    rate_times : sequence of float, optional
+        For each segment (``len(cuts) + 1``), the time of its first rate: past a breakpoint the right-hand
+        side must take its value on the segment's side (default: the segment starts).
 
     Returns
     -------
@@ -238,26 +257,34 @@ def integrate(compiled, y0, t_eval, cuts, *, rtol, atol, budget, stats, progress
     t : float
         The time reached.
     """
+    from . import _radau
+
     model = (compiled.kind, compiled.body, compiled.feedback, compiled.static)
     out = np.empty((len(t_eval), len(y0)))
     out[0] = y0
     y = np.array(y0, dtype=float)
     atol = np.ascontiguousarray(atol, dtype=float)
     edges = [float(t_eval[0]), *cuts, float(t_eval[-1])]
-    for lo, hi in zip(edges[:-1], edges[1:]):
+    rate_times = edges[:-1] if rate_times is None else rate_times
+    for lo, hi, t_rate in zip(edges[:-1], edges[1:], rate_times):
         inside = np.flatnonzero((t_eval > lo) & (t_eval <= hi))
         seg_t = t_eval[inside]
         if seg_t.size == 0 or seg_t[-1] < hi:
             seg_t = np.append(seg_t, hi)   # the next segment restarts from the exact end state
-        f0 = compiled.rhs(lo, y)
+        f0 = compiled.rhs(t_rate, y)
         stats[0] += 1
-        h = initial_step(model, lo, y, f0, hi, rtol, atol, stats)
+        h = initial_step(model, lo, y, f0, hi, rtol, atol, stats, 7 if method == "DOP853" else 3)
         seg_out = np.empty((len(seg_t), len(y)))
         chunks = [(0, len(seg_t))] if progress is None else [(i, i + 1) for i in range(len(seg_t))]
         t = lo
         for start, stop in chunks:
-            status, t, h = advance(model, t, y, h, seg_t[start:stop], seg_out[start:stop], rtol, atol, budget,
-                                   TABLEAU, stats, beta)
+            t_first = t_rate if start == 0 else t
+            if method == "DOP853":
+                status, t, h = advance(model, t, t_first, y, h, seg_t[start:stop], seg_out[start:stop], rtol, atol,
+                                       budget, TABLEAU, stats, beta)
+            else:
+                status, t, h = _radau.advance(model, t, t_first, y, h, seg_t[start:stop], seg_out[start:stop], rtol,
+                                              atol, budget, _radau.TABLEAU, stats)
             if status != OK:
                 return out, status, t
             if progress is not None:

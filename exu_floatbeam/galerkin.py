@@ -38,6 +38,7 @@ from .results import RunInfo, Solution, package_versions
 from .scenario import Scenario
 
 IMPLICIT = ("Radau", "BDF", "LSODA")
+COMPILED_LOOPS = ("DOP853", "Radau")     # methods with a compiled step loop (the others: scipy's, compiled rhs)
 BACKENDS = ("auto", "compiled", "numpy")
 
 
@@ -78,8 +79,8 @@ def resolve_integrator(scenario: Scenario, compiled: bool = False) -> str:
     ----------
     scenario : Scenario
     compiled : bool
-        The compiled backend runs: ``"auto"`` then takes its DOP853 loop for the quasi-static deformation
-        too (at the paper's settings faster and more accurate than BDF, whose per-step cost is Python's).
+        The compiled backend runs: ``"auto"`` then takes its Radau loop for the quasi-static deformation
+        (1.4k steps for the paper run against BDF's Python-bound steps on the numpy backend).
 
     Returns
     -------
@@ -89,7 +90,9 @@ def resolve_integrator(scenario: Scenario, compiled: bool = False) -> str:
         return scenario.integrator
     if scenario.head_feedback.stiff:
         return "Radau"
-    return "DOP853" if scenario.deformation.inertia or compiled else "BDF"
+    if scenario.deformation.inertia:
+        return "DOP853"
+    return "Radau" if compiled else "BDF"
 
 
 class DeformationRows:
@@ -228,6 +231,7 @@ class GalerkinModel:
         self.rows = adapter(self)
         self.compiled = compiled_for_backend(self.options.backend, self.model)
         self.backend = "numpy" if self.compiled is None else "compiled"
+        self.counts: dict = {}     # steps, rejections, Jacobians, LU factorizations of a compiled loop
         self.integrator = resolve_integrator(scenario, self.compiled is not None)
         self.n_rhs = 0
         self._progress: Callable[[float], None] | None = None
@@ -342,7 +346,7 @@ class GalerkinModel:
         t_eval = np.asarray(t_eval, dtype=float)
         t0, t1 = float(t_eval[0]), float(t_eval[-1])
         cuts = [tb for tb in sc.breakpoint_times() if t0 < tb < t1]
-        if self.compiled is not None and self.integrator == "DOP853":
+        if self.compiled is not None and self.integrator in COMPILED_LOOPS:
             return self._integrate_compiled(y0, t_eval, cuts, progress)
         edges = [t0, *cuts, t1]
         jac = {"jac": self.jacobian} if self.compiled is not None and self.integrator in IMPLICIT else {}
@@ -368,23 +372,33 @@ class GalerkinModel:
             self._progress = None
         return out
 
+    def _past(self, t_break: float) -> float:
+        """The first float time whose path parameter lies beyond the breakpoint passed at ``t_break``."""
+        s_break = min(self.scenario.substrate.breakpoints, key=lambda bp: abs(bp - self.scenario.path_parameter(
+            t_break)))
+        t = t_break
+        while self.scenario.path_parameter(t) <= s_break:
+            t = float(np.nextafter(t, np.inf))
+        return t
+
     def _integrate_compiled(self, y0, t_eval, cuts, progress):
         """:meth:`integrate` with the compiled DOP853 loop."""
         from . import _integrator
 
-        stats = np.zeros(3, dtype=np.int64)
+        stats = np.zeros(5, dtype=np.int64)
         atol = np.full(len(y0), self.scenario.atol)
         states, status, reached = _integrator.integrate(
             self.compiled, np.asarray(y0, dtype=float), t_eval, cuts, rtol=self.scenario.rtol, atol=atol,
-            budget=self._budget.limit, stats=stats, progress=progress)
+            budget=self._budget.limit, stats=stats, progress=progress, method=self.integrator,
+            rate_times=[float(t_eval[0]), *(self._past(tb) for tb in cuts)])
         self.n_rhs += int(stats[0])
-        self.steps = (int(stats[1]), int(stats[2]))
+        self.counts = dict(zip(("steps", "rejected", "jacobians", "factorizations"), map(int, stats[1:])))
         if status == _integrator.BUDGET:
             raise self._budget.stopped(reached)
         if status != _integrator.OK:
             why = ("the state's rate became non-finite; the motion diverged" if status == _integrator.NON_FINITE
                    else "the required step size is less than the spacing between numbers")
-            raise SolverError(f"DOP853 failed at t = {reached:.6g} (of {float(t_eval[-1]):.6g}): {why}")
+            raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {float(t_eval[-1]):.6g}): {why}")
         return states
 
 
@@ -411,7 +425,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     zeta, zeta_dot = model.coordinates(states)
     info = RunInfo(engine="galerkin", deformation=scenario.deformation.name, method=model.integrator,
                    rtol=scenario.rtol, atol=scenario.atol, wall_time=wall, versions=package_versions(),
-                   details={"n_rhs": model.n_rhs, "backend": model.backend})
+                   details={"n_rhs": model.n_rhs, "backend": model.backend, **model.counts})
     return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info)
 
 

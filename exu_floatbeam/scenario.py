@@ -66,14 +66,23 @@ class Scenario:
     output_step : float
         Spacing of the stored output times (:meth:`output_times`).
     rtol, atol : float
-        Tolerances of the time integrator.
+        Tolerances of the time integrator (for the standalone solver relative and
+        absolute per state component). The defaults were checked by accuracy on
+        the paper scenario (docs/performance.md): against rtol 1e-12 runs the
+        tracking errors stay within 1e-10 and the modal coordinates within 1e-6 of
+        their peak at n = 1 and 4; an atol looser than ~3e-10 lets the rates of the
+        psi-dominated modes of n = 4 drift by more than 1e-6 of the peak.
     integrator : str
         ``scipy.integrate.solve_ivp`` method of the standalone solver, or
-        ``"auto"``: BDF for ``quasi_static`` (the closed loop has a fast real
-        pole near -56 for the paper's gains, which makes explicit methods take
-        ~20x more steps), DOP853 for ``dynamic`` (undamped elastic modes),
-        Radau for ``dynamic`` with a stiff head feedback (``"section"``: the PD
-        acting on the head section's small rotary inertia puts a pole near -1e4).
+        ``"auto"``: DOP853 for ``dynamic`` (undamped elastic modes); for
+        ``quasi_static`` Radau on the compiled backend and BDF on the numpy one
+        (the closed loop has a fast real pole near -56 for the paper's gains, which
+        makes explicit methods take ~20x more steps); Radau for a stiff head
+        feedback (``"section"``: the PD acting on the head section's small rotary
+        inertia puts a pole near -1e4). On the compiled backend DOP853 and Radau
+        are the package's own compiled loops (:mod:`exu_floatbeam._integrator`,
+        :mod:`exu_floatbeam._radau`); the other methods are scipy's with the
+        compiled right-hand side and Jacobian.
     n_stations : int or None
         Gauss-Lobatto stations along X1 for the inertia and load quadrature
         (None: the basis' choice, which integrates the mode products to ~1e-12).

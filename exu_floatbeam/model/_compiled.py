@@ -114,7 +114,7 @@ def _nodal_shape(zeta, body, feedback, out):
             out[3 + j] += axis[i, 0, j] * lx + axis[i, 1, j] * ly
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def feedback_loads(t, zeta, zeta_dot, body, feedback, out):
     """All feedback generalized forces (:meth:`FeedbackLoads.loads`), written into ``out``.
 
@@ -174,7 +174,7 @@ def _quadratic_velocity(theta, q, theta_dot, q_dot, body, out):
     return cx, cy
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def accelerations(theta, q, force, body, out, work):
     """Solve ``M(theta, q) zeta_ddot = force`` (:meth:`FloatingBody.accelerations`) into ``out``.
 
@@ -229,7 +229,7 @@ def accelerations(theta, q, force, body, out, work):
         out[3 + i] = f_inv[i] - (sinvt[i, 0] * ax + sinvt[i, 1] * ay) - theta_ddot * k_inv[i]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def dynamic_rhs(t, y, body, feedback, out, work):
     """The dynamic deformation's rate of ``y = (zeta, zeta_dot)`` (:class:`~exu_floatbeam.galerkin.DynamicRows`).
 
@@ -258,7 +258,7 @@ def dynamic_rhs(t, y, body, feedback, out, work):
     accelerations(zeta[2], q, force, body, out[nc:], work[nc:])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def static_deformation(rigid, feedback, static, q, work):
     """The quasi-static amplitudes at the frame pose ``rigid`` (:meth:`QuasiStaticDeformation.deformation`).
 
@@ -294,7 +294,7 @@ def static_deformation(rigid, feedback, static, q, work):
         q[i] /= lu[i, i]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def quasi_static_rhs(t, y, body, feedback, static, out, work):
     """The quasi-static deformation's rate of ``y = (d1, d2, theta, rates)`` (:class:`QuasiStaticRows`).
 
@@ -332,7 +332,7 @@ def quasi_static_rhs(t, y, body, feedback, static, out, work):
     out[3], out[4], out[5] = (f0 - a0 * theta_ddot) / mass, (f1 - a1 * theta_ddot) / mass, theta_ddot
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def rhs(kind, t, y, body, feedback, static, out, work):
     """The rate of either deformation variant (``kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
 

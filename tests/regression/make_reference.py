@@ -26,10 +26,15 @@ CASES = {
     "paper_dynamic_n2_offset": dict(deformation="dynamic", n_modes=2, t_end=60.0, initial_head_offset=(0.0, 0.05),
                                     initial_angle_offset=0.05),
 }
+# The tolerances the stored data were made with (then the Scenario defaults; the numpy backend, BDF for the
+# quasi-static case). Pinned so that a change of the defaults leaves the regression test guarding the model;
+# the runs take today's default method and backend, which agree with the stored arrays well inside the test's
+# tolerances.
+TOLERANCES = dict(rtol=1e-8, atol=1e-10)
 
 
 def run(name: str) -> fb.Solution:
-    return fb.simulate(fb.paper_scenario(**CASES[name]))
+    return fb.simulate(fb.paper_scenario(**TOLERANCES, **CASES[name]))
 
 
 def main() -> None:

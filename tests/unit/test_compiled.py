@@ -160,3 +160,37 @@ def test_progress_is_called_at_the_output_times():
     seen = []
     fb.simulate(sc, progress=seen.append)
     assert seen == [1.0, 2.0, 3.0, 4.0]
+
+
+@pytest.mark.parametrize("kw", [dict(deformation="dynamic", head_feedback="section", n_modes=2),
+                                dict(deformation="quasi_static", n_modes=2)],
+                         ids=["section head", "quasi-static"])
+def test_the_compiled_radau_loop_agrees_with_scipy_on_numpy(kw):
+    sc = fb.paper_scenario(t_end=15.0, initial_head_offset=(0.0, 0.1), initial_angle_offset=0.1, rtol=1e-10,
+                           atol=1e-12, **kw)
+    fast, ref = fb.simulate(sc), fb.simulate(sc, backend="numpy")
+    assert fast.info.method == "Radau" and fast.info.details["jacobians"] >= 1
+    np.testing.assert_allclose(fast.head, ref.head, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(fast.theta, ref.theta, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(fast.modal, ref.modal, rtol=0, atol=1e-8 * np.abs(ref.modal).max())
+
+
+@pytest.mark.parametrize("integrator", ["DOP853", "Radau"])
+def test_tight_runs_cross_the_curvature_jump(integrator):
+    # The rate at the segment start is taken past the breakpoint: a left-side rate made Radau's error estimate
+    # O(jump) there and shrank its step below the spacing of floats at rtol 1e-12.
+    sc = fb.paper_scenario(deformation="dynamic", head_feedback="section", speed=1.0, t_end=10.5, output_step=0.5,
+                           rtol=1e-12, atol=1e-14, integrator=integrator)
+    if integrator == "DOP853":
+        sc = sc.replace(head_feedback="frame")
+    sol = fb.simulate(sc)
+    assert sol.t[-1] == 10.5 and np.isfinite(sol.modal).all()
+
+
+def test_the_radau_loop_names_the_time_a_non_finite_rate_appeared():
+    sc = fb.paper_scenario(t_end=10.0, output_step=1.0)
+    model = GalerkinModel(sc)
+    assert model.integrator == "Radau"
+    model.compiled.body[0][1] = np.nan              # the rotary inertia I0: every rate is NaN
+    with pytest.raises(SolverError, match=r"Radau failed at t = 0 \(of 10\).*non-finite"):
+        model.integrate(model.initial_state(), sc.output_times())

@@ -101,8 +101,8 @@ def test_moved_modules_forward_with_a_warning():
 
 def test_the_solutions_info_is_typed_and_the_old_keys_still_read():
     sol = fb.simulate(fb.paper_scenario(t_end=1.0))
-    # integrator="auto": the compiled DOP853 loop (BDF on the numpy backend)
-    assert (sol.info.engine, sol.info.deformation, sol.info.method) == ("galerkin", "quasi_static", "DOP853")
+    # integrator="auto": the compiled Radau loop (BDF on the numpy backend)
+    assert (sol.info.engine, sol.info.deformation, sol.info.method) == ("galerkin", "quasi_static", "Radau")
     assert sol.info.details["backend"] == "compiled"
     assert fb.simulate(fb.paper_scenario(t_end=1.0), backend="numpy").info.method == "BDF"
     assert sol.info.rtol == 1e-8 and sol.info.wall_time > 0.0 and "numpy" in sol.info.versions
