@@ -53,7 +53,7 @@ def simulate(scenario: Scenario, engine: Literal["galerkin", "exudyn"] = "galerk
         ``progress(t)`` is called as the integration advances.
     **options
         Engine settings beyond the scenario: the fields of
-        :class:`~exu_floatbeam.galerkin.GalerkinOptions` (``max_evaluations_per_interval``) or of
+        :class:`~exu_floatbeam.galerkin.GalerkinOptions` (``max_evaluations_per_interval``, ``backend``) or of
         :class:`~exu_floatbeam.exudyn_model.ExudynOptions` (``tolerance``, ``max_step``, ``closest_points``,
         ``head_loads``, ``solver``, ``max_steps_per_interval``).
 

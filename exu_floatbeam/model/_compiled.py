@@ -4,7 +4,9 @@ The same equations as the numpy reference (:class:`~exu_floatbeam.model.body.Flo
 :class:`~exu_floatbeam.model.feedback.FeedbackLoads`, the head and shape variants of
 :mod:`~exu_floatbeam.model.head` and :mod:`~exu_floatbeam.model.shape`, the linear elastic law and the
 quasi-static solve of :mod:`~exu_floatbeam.model.quasi_static`), written as loops over the small arrays
-(no allocation of temporaries beyond a few vectors of length m). :mod:`exu_floatbeam.model.compiled`
+(no allocation of temporaries beyond a few vectors of length m). The entry points take the packed tuples
+below and unpack them once; the helpers they inline take single arrays (a tuple handed on to an inlined
+helper is copied, and numba then counts references to all of its arrays at every call). :mod:`exu_floatbeam.model.compiled`
 packs a model into the tuples these kernels take and says what it does not cover.
 
 ``body`` tuple: ``(scalars = [mass, I0], I1 (2,), Sbar (2, m), M_ff (m, m), h0 (m,), g0 (m,), G (m, m),
@@ -30,53 +32,59 @@ MODAL, NODAL = 0, 1            # shape kinds
 DYNAMIC, QUASI_STATIC = 0, 1   # deformation kinds
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _head_loads(t, zeta, zeta_dot, body, feedback, out):
-    """Adds the generalized forces of (10a), (10b) to ``out``; returns nothing."""
-    kinds, sc, curve = feedback[0], feedback[1], feedback[2]
+INLINE = dict(cache=True, error_model="numpy", inline="always")
+
+
+@njit(**INLINE)
+def _section_state(zeta, zeta_dot, shape, rot, cos, sin):
+    """The head section's axis point, velocity, angle and rate, and ``A J local`` (SectionHead.measure)."""
+    lx = ly = sx = sy = rq = rqd = 0.0
+    for j in range(zeta.shape[0] - 3):
+        lx += shape[0, j] * zeta[3 + j]
+        ly += shape[1, j] * zeta[3 + j]
+        sx += shape[0, j] * zeta_dot[3 + j]
+        sy += shape[1, j] * zeta_dot[3 + j]
+        rq += rot[j] * zeta[3 + j]
+        rqd += rot[j] * zeta_dot[3 + j]
+    jlx, jly = -(cos * ly + sin * lx), cos * lx - sin * ly    # A J local
+    theta_dot = zeta_dot[2]
+    return (zeta[0] + cos * lx - sin * ly, zeta[1] + sin * lx + cos * ly,
+            zeta_dot[0] + theta_dot * jlx + cos * sx - sin * sy, zeta_dot[1] + theta_dot * jly + sin * sx + cos * sy,
+            zeta[2] + rq, theta_dot + rqd, jlx, jly)
+
+
+@njit(**INLINE)
+def _head_loads(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, out):
+    """Adds the generalized forces of (10a), (10b) to ``out``."""
     kd, kbd, kt, kbt, speed, g1, g2 = sc[0], sc[1], sc[2], sc[3], sc[5], sc[6], sc[7]
     x, y, dx, dy, angle, rate = frame(kinds[2], curve, speed * t)
     theta, theta_dot = zeta[2], zeta_dot[2]
     cos, sin = math.cos(theta), math.sin(theta)
     gx, gy = cos * g1 - sin * g2, sin * g1 + cos * g2          # A g
     grx, gry = -theta_dot * gy, theta_dot * gx                 # theta_dot J A g
-    px, py, vx, vy, meas, meas_rate = zeta[0], zeta[1], zeta_dot[0], zeta_dot[1], theta, theta_dot
-    m = zeta.shape[0] - 3
-    shape, rot = body[10], body[11]
-    jlx = jly = 0.0
-    if kinds[0] == SECTION:
-        lx = ly = sx = sy = rq = rqd = 0.0
-        for j in range(m):
-            lx += shape[0, j] * zeta[3 + j]
-            ly += shape[1, j] * zeta[3 + j]
-            sx += shape[0, j] * zeta_dot[3 + j]
-            sy += shape[1, j] * zeta_dot[3 + j]
-            rq += rot[j] * zeta[3 + j]
-            rqd += rot[j] * zeta_dot[3 + j]
-        jlx, jly = -(cos * ly + sin * lx), cos * lx - sin * ly    # A J local
-        px, py = px + cos * lx - sin * ly, py + sin * lx + cos * ly
-        vx += theta_dot * jlx + cos * sx - sin * sy
-        vy += theta_dot * jly + sin * sx + cos * sy
-        meas, meas_rate = theta + rq, theta_dot + rqd
+    section = kinds[0] == SECTION
+    if section:
+        px, py, vx, vy, meas, meas_rate, jlx, jly = _section_state(zeta, zeta_dot, shape, rot, cos, sin)
+    else:
+        px, py, vx, vy, meas, meas_rate, jlx, jly = zeta[0], zeta[1], zeta_dot[0], zeta_dot[1], theta, theta_dot, \
+            0.0, 0.0
     fx = kd * (x - px - gx) + kbd * (speed * dx - vx - grx)
     fy = kd * (y - py - gy) + kbd * (speed * dy - vy - gry)
     torque = kt * (angle - meas) + kbt * (speed * rate - meas_rate)
     out[0] += fx
     out[1] += fy
-    if kinds[0] == SECTION:
+    if section:       # the force at the head axis point, the torque on the section angle
         out[2] += jlx * fx + jly * fy + torque
         lfx, lfy = cos * fx + sin * fy, cos * fy - sin * fx    # A^T F
-        for j in range(m):
+        for j in range(out.shape[0] - 3):
             out[3 + j] += shape[0, j] * lfx + shape[1, j] * lfy + rot[j] * torque
     else:
         out[2] += torque
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _modal_shape(zeta, feedback, out):
+@njit(**INLINE)
+def _modal_shape(zeta, kinds, sc, curve, w, ww, p_local, rows, out):
     """Adds the modal (10c) on the w-rows to ``out``."""
-    kinds, sc, curve, w, ww, p_local, rows = feedback[0], feedback[1], feedback[2], feedback[3], feedback[4], \
-        feedback[5], feedback[6]
     kb, g2 = sc[4], sc[7]
     cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
     for i in range(p_local.shape[0]):
@@ -90,11 +98,10 @@ def _modal_shape(zeta, feedback, out):
             out[3 + rows[j]] += ww[i, j] * load
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _nodal_shape(zeta, body, feedback, out):
+@njit(**INLINE)
+def _nodal_shape(zeta, kinds, sc, curve, axis, stations, weights, out):
     """Adds the nodal springs' generalized forces to ``out``."""
-    kinds, kb, curve = feedback[0], feedback[1][4], feedback[2]
-    axis, stations, weights = body[12], body[13], body[14]
+    kb = sc[4]
     cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
     m = zeta.shape[0] - 3
     for i in range(stations.shape[0]):
@@ -114,6 +121,18 @@ def _nodal_shape(zeta, body, feedback, out):
             out[3 + j] += axis[i, 0, j] * lx + axis[i, 1, j] * ly
 
 
+@njit(**INLINE)
+def _feedback(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights, out):
+    """All feedback generalized forces into ``out`` (overwritten)."""
+    out[:] = 0.0
+    _head_loads(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, out)
+    if sc[4] != 0.0:
+        if kinds[1] == MODAL:
+            _modal_shape(zeta, kinds, sc, curve, w, ww, p_local, rows, out)
+        else:
+            _nodal_shape(zeta, kinds, sc, curve, axis, stations, weights, out)
+
+
 @njit(cache=True, error_model="numpy")
 def feedback_loads(t, zeta, zeta_dot, body, feedback, out):
     """All feedback generalized forces (:meth:`FeedbackLoads.loads`), written into ``out``.
@@ -127,29 +146,14 @@ def feedback_loads(t, zeta, zeta_dot, body, feedback, out):
     out : ndarray, shape (3+m,)
         Overwritten.
     """
-    out[:] = 0.0
-    _head_loads(t, zeta, zeta_dot, body, feedback, out)
-    if feedback[1][4] != 0.0:
-        if feedback[0][1] == MODAL:
-            _modal_shape(zeta, feedback, out)
-        else:
-            _nodal_shape(zeta, body, feedback, out)
+    kinds, sc, curve, w, ww, p_local, rows = feedback
+    _feedback(t, zeta, zeta_dot, kinds, sc, curve, body[10], body[11], w, ww, p_local, rows, body[12], body[13],
+              body[14], out)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _matvec(a, x, out):
-    """out = a x for a (m, m), x (m,)."""
-    for i in range(a.shape[0]):
-        acc = 0.0
-        for j in range(a.shape[1]):
-            acc += a[i, j] * x[j]
-        out[i] = acc
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _quadratic_velocity(theta, q, theta_dot, q_dot, body, out):
-    """``Q_v`` (:meth:`FloatingBody.quadratic_velocity`) added to ``out``; returns ``c`` of the body frame."""
-    fm, sbar, mff, h0, gyro = body[1], body[2], body[3], body[4], body[6]
+@njit(**INLINE)
+def _quadratic_velocity(theta, q, theta_dot, q_dot, fm, sbar, mff, h0, gyro, out):
+    """``Q_v`` (:meth:`FloatingBody.quadratic_velocity`) added to ``out``."""
     m = q.shape[0]
     cx, cy, vx, vy = fm[0], fm[1], 0.0, 0.0
     for j in range(m):
@@ -171,25 +175,11 @@ def _quadratic_velocity(theta, q, theta_dot, q_dot, body, out):
         hq_qd += hq * q_dot[i]
         out[3 + i] += w2 * hq - w2x2 * gq
     out[2] += -w2x2 * hq_qd
-    return cx, cy
 
 
-@njit(cache=True, error_model="numpy")
-def accelerations(theta, q, force, body, out, work):
-    """Solve ``M(theta, q) zeta_ddot = force`` (:meth:`FloatingBody.accelerations`) into ``out``.
-
-    Parameters
-    ----------
-    theta : float
-    q : ndarray, shape (m,)
-    force : ndarray, shape (3+m,)
-    body : tuple
-    out : ndarray, shape (3+m,)
-    work : ndarray, shape (>= 3 m,)
-        Scratch space.
-    """
-    sc, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur = body[0], body[1], body[2], body[3], body[4], body[5], \
-        body[6], body[7], body[8], body[9]
+@njit(**INLINE)
+def _accelerations(theta, q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out, work):
+    """Solve ``M(theta, q) zeta_ddot = force`` into ``out`` (see :func:`accelerations`)."""
     m = q.shape[0]
     cos, sin = math.cos(theta), math.sin(theta)
     fx, fy = cos * force[0] + sin * force[1], cos * force[1] - sin * force[0]
@@ -199,10 +189,14 @@ def accelerations(theta, q, force, body, out, work):
         for j in range(m):
             acc += gyro[i, j] * q[j]
         k[i] = acc
-    _matvec(minv, k, k_inv)
-    _matvec(minv, force[3:], f_inv)
+    for i in range(m):
+        a_k = a_f = 0.0
+        for j in range(m):
+            a_k += minv[i, j] * k[j]
+            a_f += minv[i, j] * force[3 + j]
+        k_inv[i], f_inv[i] = a_k, a_f
     cx, cy, skx, sky, sfx, sfy = fm[0], fm[1], 0.0, 0.0, 0.0, 0.0
-    m_tt, k_k, kf = sc[1], 0.0, 0.0
+    m_tt, k_k, kf = bs[1], 0.0, 0.0
     for j in range(m):
         cx += sbar[0, j] * q[j]
         cy += sbar[1, j] * q[j]
@@ -230,56 +224,34 @@ def accelerations(theta, q, force, body, out, work):
 
 
 @njit(cache=True, error_model="numpy")
-def dynamic_rhs(t, y, body, feedback, out, work):
-    """The dynamic deformation's rate of ``y = (zeta, zeta_dot)`` (:class:`~exu_floatbeam.galerkin.DynamicRows`).
+def accelerations(theta, q, force, body, out, work):
+    """Solve ``M(theta, q) zeta_ddot = force`` (:meth:`FloatingBody.accelerations`) into ``out``.
 
     Parameters
     ----------
-    t : float
-    y : ndarray, shape (2 (3+m),)
-    body, feedback : tuple
-    out : ndarray, shape (2 (3+m),)
-    work : ndarray, shape (>= 2 len(y),)
-        Scratch space.
-    """
-    nc = y.shape[0] // 2
-    zeta, zeta_dot = y[:nc], y[nc:]
-    q, q_dot = zeta[3:], zeta_dot[3:]
-    force = work[:nc]
-    feedback_loads(t, zeta, zeta_dot, body, feedback, force)
-    _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, body, force)
-    stiffness = body[15]
-    for i in range(nc - 3):
-        acc = 0.0
-        for j in range(nc - 3):
-            acc += stiffness[i, j] * q[j]
-        force[3 + i] -= acc
-    out[:nc] = zeta_dot
-    accelerations(zeta[2], q, force, body, out[nc:], work[nc:])
-
-
-@njit(cache=True, error_model="numpy")
-def static_deformation(rigid, feedback, static, q, work):
-    """The quasi-static amplitudes at the frame pose ``rigid`` (:meth:`QuasiStaticDeformation.deformation`).
-
-    Parameters
-    ----------
-    rigid : ndarray, shape (>= 3,)
-    feedback, static : tuple
+    theta : float
     q : ndarray, shape (m,)
-        Written in place.
-    work : ndarray, shape (>= 2 (3 + m),)
+    force : ndarray, shape (3+m,)
+    body : tuple
+    out : ndarray, shape (3+m,)
+    work : ndarray, shape (>= 3 m,)
         Scratch space.
     """
-    lu, piv = static[0], static[1]
+    bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur = body[:10]
+    _accelerations(theta, q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out, work)
+
+
+@njit(**INLINE)
+def _static(rigid, kinds, sc, curve, w, ww, p_local, rows, lu, piv, q, work):
+    """The quasi-static amplitudes into ``q`` (see :func:`static_deformation`)."""
     q[:] = 0.0
-    if feedback[1][4] != 0.0:
+    if sc[4] != 0.0:
         n = 3 + q.shape[0]
         zeta, out = work[:n], work[n:2 * n]
         zeta[:] = 0.0
         zeta[:3] = rigid[:3]
         out[:] = 0.0
-        _modal_shape(zeta, feedback, out)         # the rest load W^T diag(l) kb (gap - g2) at b = 0
+        _modal_shape(zeta, kinds, sc, curve, w, ww, p_local, rows, out)   # W^T diag(l) kb (gap - g2) at b = 0
         q[:] = out[3:]
     for i in range(q.shape[0]):                   # P L U q = rest (LAPACK getrs, no transpose)
         j = piv[i]
@@ -295,24 +267,63 @@ def static_deformation(rigid, feedback, static, q, work):
 
 
 @njit(cache=True, error_model="numpy")
-def quasi_static_rhs(t, y, body, feedback, static, out, work):
-    """The quasi-static deformation's rate of ``y = (d1, d2, theta, rates)`` (:class:`QuasiStaticRows`).
+def static_deformation(rigid, feedback, static, q, work):
+    """The quasi-static amplitudes at the frame pose ``rigid`` (:meth:`QuasiStaticDeformation.deformation`).
 
     Parameters
     ----------
-    t : float
-    y : ndarray, shape (6,)
-    body, feedback, static : tuple
-    out : ndarray, shape (6,)
-    work : ndarray, shape (>= 3 (3 + m),)
+    rigid : ndarray, shape (>= 3,)
+    feedback, static : tuple
+    q : ndarray, shape (m,)
+        Written in place.
+    work : ndarray, shape (>= 2 (3 + m),)
         Scratch space.
     """
-    sc, fm, sbar, mff, h0 = body[0], body[1], body[2], body[3], body[4]
+    kinds, sc, curve, w, ww, p_local, rows = feedback
+    _static(rigid, kinds, sc, curve, w, ww, p_local, rows, static[0], static[1], q, work)
+
+
+@njit(cache=True, error_model="numpy")
+def rhs(kind, t, y, body, feedback, static, out, work):
+    """The rate of either deformation variant (``kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
+
+    ``DYNAMIC``: ``y = (zeta, zeta_dot)``, the rate ``(zeta_dot, M^-1 (Q_c + Q_v - Kbar q))``
+    (:class:`~exu_floatbeam.galerkin.DynamicRows`); ``QUASI_STATIC``: ``y = (d1, d2, theta, rates)``, the rigid
+    rows at the static deformation (:class:`~exu_floatbeam.galerkin.QuasiStaticRows`).
+
+    Parameters
+    ----------
+    kind : int
+    t : float
+    y, out : ndarray, shape (n_state,)
+    body, feedback, static : tuple
+        See the module docstring.
+    work : ndarray, shape (>= work_size(m),)
+        Scratch space (:func:`work_size`).
+    """
+    bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, shape, rot, axis, stations, weights, stiffness = body
+    kinds, sc, curve, w, ww, p_local, rows = feedback
     m = mff.shape[0]
+    if kind == DYNAMIC:
+        nc = 3 + m
+        zeta, zeta_dot = y[:nc], y[nc:]
+        q, q_dot = zeta[3:], zeta_dot[3:]
+        force = work[:nc]
+        _feedback(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights,
+                  force)
+        _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, fm, sbar, mff, h0, gyro, force)
+        for i in range(m):
+            acc = 0.0
+            for j in range(m):
+                acc += stiffness[i, j] * q[j]
+            force[3 + i] -= acc
+        out[:nc] = zeta_dot
+        _accelerations(zeta[2], q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out[nc:], work[nc:])
+        return
     q = work[:m]
-    static_deformation(y, feedback, static, q, work[m:])
+    _static(y, kinds, sc, curve, w, ww, p_local, rows, static[0], static[1], q, work[m:])
     cos, sin = math.cos(y[2]), math.sin(y[2])
-    cx, cy, inertia = fm[0], fm[1], sc[1]
+    cx, cy, inertia = fm[0], fm[1], bs[1]
     for j in range(m):
         cx += sbar[0, j] * q[j]
         cy += sbar[1, j] * q[j]
@@ -324,31 +335,12 @@ def quasi_static_rhs(t, y, body, feedback, static, out, work):
     w2 = y[5] * y[5]
     force = work[m:m + 3]
     force[:] = 0.0
-    _head_loads(t, y[:3], y[3:], body, feedback, force)
+    _head_loads(t, y[:3], y[3:], kinds, sc, curve, shape, rot, force)
     f0, f1, f2 = force[0] + w2 * cgx, force[1] + w2 * cgy, force[2]
-    mass, a0, a1 = sc[0], -cgy, cgx                                 # A J c
+    mass, a0, a1 = bs[0], -cgy, cgx                                 # A J c
     theta_ddot = (f2 - (a0 * f0 + a1 * f1) / mass) / (inertia - (a0 * a0 + a1 * a1) / mass)
     out[:3] = y[3:]
     out[3], out[4], out[5] = (f0 - a0 * theta_ddot) / mass, (f1 - a1 * theta_ddot) / mass, theta_ddot
-
-
-@njit(cache=True, error_model="numpy")
-def rhs(kind, t, y, body, feedback, static, out, work):
-    """The rate of either deformation variant (``kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
-
-    Parameters
-    ----------
-    kind : int
-    t : float
-    y, out : ndarray, shape (n_state,)
-    body, feedback, static : tuple
-    work : ndarray, shape (>= work_size(m),)
-        Scratch space (:func:`work_size`).
-    """
-    if kind == DYNAMIC:
-        dynamic_rhs(t, y, body, feedback, out, work)
-    else:
-        quasi_static_rhs(t, y, body, feedback, static, out, work)
 
 
 @njit(cache=True, error_model="numpy")

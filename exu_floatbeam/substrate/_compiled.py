@@ -13,7 +13,8 @@ The same mathematics as the numpy methods of :class:`~exu_floatbeam.substrate.Pa
 
 A curve enters the kernels as ``(kind, parameters)``: :func:`curve_spec` packs it, or returns ``None``
 for a curve these kernels do not cover (a :class:`~exu_floatbeam.substrate.SplineCurve`, a user's Curve),
-which then keeps the numpy path. Kernels are compiled once per machine (``cache=True``).
+which then keeps the numpy path. Kernels are compiled once per machine (``cache=True``); :func:`closest` and
+:func:`frame` are inlined into their callers (a call that passes the parameter array costs reference counting).
 """
 
 import math
@@ -133,7 +134,7 @@ def _ray(px, py, ex, ey, ux, uy, s_end, rate):
     return math.hypot(px - fx, py - fy), s_end + tau * rate, fx, fy
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def closest(kind, p, px, py):
     """Closest point of ``(px, py)`` on the curve ``(kind, p)``: ``(s_bar, foot x, foot y, eta1', eta2')``.
 
@@ -176,7 +177,7 @@ def closest(kind, p, px, py):
     return s, fx, fy, dx, dy
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def frame(kind, p, s):
     """The curve at ``s`` (extensions included): ``(eta1, eta2, eta1', eta2', theta_eta, dtheta_eta/ds)``.
 

@@ -11,6 +11,7 @@ from exu_floatbeam import CircularArc, ParameterError, ParameterTypeError, Paper
     StraightLine
 from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
 from exu_floatbeam.model.compiled import compile_model, unsupported
+from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw
 from exu_floatbeam.model.loads import BodyLoad
 from exu_floatbeam.substrate._compiled import curve_spec, project_many
 
@@ -123,6 +124,32 @@ def test_what_is_not_compiled_falls_back_to_numpy(change, what):
     model = GalerkinModel(sc)
     assert model.backend == "numpy" and what in unsupported(model.model)
     with pytest.raises(ParameterError, match=f"backend='compiled' does not cover the {what}"):
+        GalerkinModel(sc, options=GalerkinOptions(backend="compiled"))
+
+
+class _SofterForce(ElasticForce):
+    def __init__(self, stiffness):
+        self.stiffness = stiffness
+
+    def force(self, q):
+        return -0.9 * (self.stiffness @ q)
+
+    def energy(self, q):
+        return 0.45 * float(q @ self.stiffness @ q)
+
+
+class _Softer(ElasticLaw):
+    name = "softer_compiled_test"
+
+    def bind(self, body):
+        return _SofterForce(body.stiffness)
+
+
+def test_a_users_elastic_law_falls_back_to_numpy():
+    sc = fb.paper_scenario(deformation="dynamic", t_end=2.0, elastic=_Softer())
+    model = GalerkinModel(sc)
+    assert model.backend == "numpy" and "elastic force _SofterForce" in unsupported(model.model)
+    with pytest.raises(ParameterError, match="does not cover the elastic force _SofterForce"):
         GalerkinModel(sc, options=GalerkinOptions(backend="compiled"))
 
 
