@@ -198,41 +198,61 @@ def _predicted(step, h_old, err, err_old):
 
 
 @njit(cache=True, error_model="numpy")
+def _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e, work, stats):
+    """``y_new`` and the scaled local error of a converged step (refined once after a rejection)."""
+    n = y.shape[0]
+    probe = np.empty(n)
+    for i in range(n):
+        y_new[i] = y[i] + z[2, i]
+        err[i] = f0[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
+    _solve(lu_r, piv_r, err)
+    norm = _scaled_rms(err, y, y_new, rtol, atol)
+    if rejected and norm > 1.0:      # Hairer's refined estimate after a rejection
+        rhs(model[0], t, y + err, model[1], model[2], model[3], probe, work)
+        stats[0] += 1
+        for i in range(n):
+            err[i] = probe[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
+        _solve(lu_r, piv_r, err)
+        norm = _scaled_rms(err, y, y_new, rtol, atol)
+    return norm
+
+
+@njit(cache=True, error_model="numpy")
+def _fresh_jacobian(model, t, y, f0, jac, stats):
+    """The Jacobian at ``(t, y)`` into ``jac``; returns the right-hand sides it took."""
+    jacobian(model, t, y, f0, jac)
+    stats[0] += y.shape[0]
+    stats[3] += 1
+    return y.shape[0]
+
+
+@njit(cache=True, error_model="numpy")
+def _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_c, stats):
+    """Factors for ``step`` (unless those of ``h_lu`` are), the stage guess; returns the factors' step size."""
+    if step != h_lu:
+        _factors(jac, step, eig, lu_r, piv_r, lu_c, piv_c)
+        stats[4] += 1
+    if h_prev > 0.0:
+        _guess(z, z_prev, step / h_prev, c)
+    else:
+        z[:] = 0.0
+    return step
+
+
+@njit(cache=True, error_model="numpy")
 def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, stats):
     """Integrate from ``(t, y)`` through the output times ``t_out`` (as :func:`exu_floatbeam._integrator.advance`).
 
-    Parameters
-    ----------
-    model : tuple
-        ``(kind, body, feedback, static)``.
-    t : float
-    t_rate : float
-        The time of the start rate and Jacobian (past a breakpoint: on the integration's side of it).
-    y : ndarray, shape (n,)
-        Overwritten with the state reached.
-    h : float
-        The first step size to try.
-    t_out : ndarray, shape (T,)
-    out : ndarray, shape (T, n)
-    rtol : float
-    atol : ndarray, shape (n,)
-    budget : int
-        Right-hand sides (Jacobian columns included) allowed per output interval.
-    tableau : tuple
-        :data:`TABLEAU`.
-    stats : ndarray, shape (5,), int64
-        ``[right-hand sides, accepted steps, rejected steps, Jacobians, LU pairs]``, incremented.
-
-    Returns
-    -------
-    status : int
-    t, h : float
-        The time reached and the next step size.
+    ``t_rate`` is the time of the start rate and Jacobian (past a breakpoint: on the integration's side of
+    it); ``y`` is overwritten with the state reached, ``out`` (T, n) with the states at ``t_out``; ``budget``
+    counts right-hand sides and Jacobian columns per output interval; ``tableau`` is :data:`TABLEAU`;
+    ``stats`` (5,) int64 accumulates ``[right-hand sides, accepted, rejected, Jacobians, LU pairs]``.
+    Returns ``(status, t reached, next step size)``.
     """
     c, e, _, _, eig = tableau
     n = y.shape[0]
     work = np.empty(work_size(model[1][4].shape[0]))
-    f0, y_new, err, probe = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    f0, y_new, err = np.empty(n), np.empty(n), np.empty(n)
     jac = np.empty((n, n))
     lu_r, lu_c = np.empty((n, n)), np.empty((n, n), np.complex128)
     piv_r, piv_c = np.empty(n, np.int64), np.empty(n, np.int64)
@@ -255,14 +275,7 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
                 shortened = t + step >= target
                 if shortened:
                     step = target - t
-                if step != h_lu:
-                    _factors(jac, step, eig, lu_r, piv_r, lu_c, piv_c)
-                    h_lu = step
-                    stats[4] += 1
-                if h_prev > 0.0:
-                    _guess(z, z_prev, step / h_prev, c)
-                else:
-                    z[:] = 0.0
+                h_lu = _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_c, stats)
                 converged, iterations, rate, bad = _newton(model, t, y, step, z, jac, lu_r, piv_r, lu_c, piv_c,
                                                            rtol, atol, tableau, work, stats)
                 spent += 3 * iterations
@@ -272,28 +285,14 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
                     return BUDGET, t, h
                 if not converged:
                     if not fresh:        # first a Jacobian at this state, then a smaller step
-                        jacobian(model, t, y, f0, jac)
-                        stats[0] += n
-                        stats[3] += 1
-                        spent += n
+                        spent += _fresh_jacobian(model, t, y, f0, jac, stats)
                         fresh, h_lu = True, -1.0
                     else:
                         h, h_lu, rejected = 0.5 * step, -1.0, True
                         stats[2] += 1
                     continue
-                for i in range(n):
-                    y_new[i] = y[i] + z[2, i]
-                    err[i] = f0[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
-                    probe[i] = err[i]
-                _solve(lu_r, piv_r, err)
-                norm = _scaled_rms(err, y, y_new, rtol, atol)
-                if rejected and norm > 1.0:      # Hairer's refined estimate after a rejection
-                    rhs(model[0], t, y + err, model[1], model[2], model[3], probe, work)
-                    stats[0] += 1
-                    for i in range(n):
-                        err[i] = probe[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
-                    _solve(lu_r, piv_r, err)
-                    norm = _scaled_rms(err, y, y_new, rtol, atol)
+                norm = _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e,
+                                   work, stats)
                 safety = 0.9 * (2 * _NEWTON_MAX + 1) / (2 * _NEWTON_MAX + iterations)
                 if not math.isfinite(norm):
                     return NON_FINITE, t, h
@@ -317,9 +316,7 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
             stats[1] += 1
             spent += 1
             if refresh:
-                jacobian(model, t, y, f0, jac)
-                stats[0] += n
-                stats[3] += 1
+                _fresh_jacobian(model, t, y, f0, jac, stats)
                 fresh, h_lu = True, -1.0
             else:
                 fresh = False
