@@ -336,7 +336,8 @@ class GalerkinModel:
         t_eval : ndarray, shape (T,)
             Increasing output times.
         progress : callable, optional
-            ``progress(t)`` at every right-hand side.
+            ``progress(t)`` at every right-hand side (scipy methods), or at every output time (the compiled
+            DOP853 and Radau loops).
 
         Returns
         -------
