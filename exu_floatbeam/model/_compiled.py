@@ -11,7 +11,10 @@ packs a model into the tuples these kernels take and says what it does not cover
 
 ``body`` tuple: ``(scalars = [mass, I0], I1 (2,), Sbar (2, m), M_ff (m, m), h0 (m,), g0 (m,), G (m, m),
 M_ff^-1 (m, m), M_ff^-1 Sbar^T (m, 2), (m I - Sbar M_ff^-1 Sbar^T)^-1 (2, 2), head shape (2, m),
-head rotation row (m,), axis shapes (N, 2, m), stations (N,), weights (N,), Kbar (m, m))``.
+head rotation row (m,), axis shapes (N, 2, m), stations (N,), weights (N,), Kbar (m, m),
+elastic = [kind, u0, nu, w0, nw, p0, np] int64, u' (K, nu), w' (K, nw), psi (K, np), psi' (K, np), quadrature
+weights (K,), [alpha1, alpha2])``: kind 0 is the linear law ``-Kbar q`` (the arrays after it are unused), kind 1
+the exact strains (:class:`~exu_floatbeam.model.elastic.ExactStrainForce`) at K quadrature points.
 
 ``feedback`` tuple: ``(kinds = [head, shape, curve] int64, scalars = [kd, kbd, kt, kbt, kb, speed, g1, g2],
 curve parameters (8,), W (N, n_w), diag(l) W (N, n_w), X_i - 1 (N,), w-rows (n_w,) int64)``.
@@ -282,6 +285,35 @@ def static_deformation(rigid, feedback, static, q, work):
     _static(rigid, kinds, sc, curve, w, ww, p_local, rows, static[0], static[1], q, work)
 
 
+@njit(**INLINE)
+def _exact_strain_force(q, spec, du, dw, pp, dpp, wq, consts, force):
+    """Adds ``-dU/dq`` of the exact strains to ``force`` (m,) (see ExactStrainForce)."""
+    u0, nu, w0, nw, p0, npsi = spec[1], spec[2], spec[3], spec[4], spec[5], spec[6]
+    a1, a2 = consts[0], consts[1]
+    for k in range(len(wq)):
+        eu, ew, ep, edp = 0.0, 0.0, 0.0, 0.0
+        for j in range(nu):
+            eu += du[k, j] * q[u0 + j]
+        for j in range(nw):
+            ew += dw[k, j] * q[w0 + j]
+        for j in range(npsi):
+            ep += pp[k, j] * q[p0 + j]
+            edp += dpp[k, j] * q[p0 + j]
+        c, s = math.cos(ep), math.sin(ep)
+        eps = (1.0 + eu) * c + ew * s - 1.0
+        gam = ew * c - (1.0 + eu) * s
+        fu = wq[k] * (a1 * eps * c - gam * s)
+        fw = wq[k] * (a1 * eps * s + gam * c)
+        fp = wq[k] * (a1 * eps * gam - gam * (1.0 + eps))
+        fdp = wq[k] * a1 * a2 * edp
+        for j in range(nu):
+            force[u0 + j] -= fu * du[k, j]
+        for j in range(nw):
+            force[w0 + j] -= fw * dw[k, j]
+        for j in range(npsi):
+            force[p0 + j] -= fp * pp[k, j] + fdp * dpp[k, j]
+
+
 @njit(cache=True, error_model="numpy")
 def rhs(kind, t, y, body, feedback, static, out, work):
     """The rate of either deformation variant (``kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
@@ -300,7 +332,8 @@ def rhs(kind, t, y, body, feedback, static, out, work):
     work : ndarray, shape (>= work_size(m),)
         Scratch space (:func:`work_size`).
     """
-    bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, shape, rot, axis, stations, weights, stiffness = body
+    bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, shape, rot, axis, stations, weights, stiffness = body[:16]
+    spec, du, dw, pp, dpp, wq, consts = body[16:]
     kinds, sc, curve, w, ww, p_local, rows = feedback
     m = mff.shape[0]
     if kind == DYNAMIC:
@@ -311,11 +344,14 @@ def rhs(kind, t, y, body, feedback, static, out, work):
         _feedback(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights,
                   force)
         _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, fm, sbar, mff, h0, gyro, force)
-        for i in range(m):
-            acc = 0.0
-            for j in range(m):
-                acc += stiffness[i, j] * q[j]
-            force[3 + i] -= acc
+        if spec[0] == 1:
+            _exact_strain_force(q, spec, du, dw, pp, dpp, wq, consts, force[3:])
+        else:
+            for i in range(m):
+                acc = 0.0
+                for j in range(m):
+                    acc += stiffness[i, j] * q[j]
+                force[3 + i] -= acc
         out[:nc] = zeta_dot
         _accelerations(zeta[2], q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out[nc:], work[nc:])
         return

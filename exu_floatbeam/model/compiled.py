@@ -3,7 +3,7 @@
 :func:`compile_model` turns a :class:`~exu_floatbeam.model.system.DiscreteModel` into a
 :class:`CompiledModel` when every part of it has a kernel: the frame or section head feedback, the modal or
 nodal shape feedback projecting onto the substrate itself, a closed-form substrate
-(:func:`~exu_floatbeam.substrate._compiled.curve_spec`), the linear elastic law and no extra body loads.
+(:func:`~exu_floatbeam.substrate._compiled.curve_spec`), the linear and the exact-strain elastic laws and no extra body loads.
 Any basis is covered (the body is arrays). Anything else is named by :func:`unsupported`, and the
 standalone solver keeps the numpy reference path for it.
 """
@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..substrate._compiled import curve_spec
 from . import _compiled as kernels
-from .elastic import LinearElasticForce
+from .elastic import ExactStrainForce, LinearElasticForce
 from .feedback import FeedbackLoads
 from .head import FrameHead, SectionHead
 from .shape import ModalShapeLoad, NodalShapeLoad
@@ -42,7 +42,7 @@ def unsupported(model: DiscreteModel) -> str | None:
     fb = model.feedback
     if model.loads:
         return f"the extra body loads {', '.join(load.name for load in model.loads)}"
-    if type(model.elastic) is not LinearElasticForce:
+    if type(model.elastic) not in (LinearElasticForce, ExactStrainForce):
         return f"the elastic force {type(model.elastic).__name__}"
     if type(fb) is not FeedbackLoads:
         return f"the feedback {type(fb).__name__}"
@@ -122,6 +122,16 @@ def _c(a, dtype=float):
     return np.ascontiguousarray(a, dtype=dtype)
 
 
+def _elastic_arrays(model: DiscreteModel) -> tuple:
+    """The elastic law's part of the ``body`` tuple (see :mod:`exu_floatbeam.model._compiled`)."""
+    e, lay = model.elastic, model.body.layout
+    if isinstance(e, ExactStrainForce):
+        spec = [1, lay.u.start, lay.n_u, lay.w.start, lay.n_w, lay.psi.start, lay.n_psi]
+        return (_c(spec, np.int64), _c(e.du), _c(e.dw), _c(e.p), _c(e.dp), _c(e.wq), _c([e.a1, e.a2]))
+    empty = np.zeros((1, 1))
+    return (_c([0, 0, 0, 0, 0, 0, 0], np.int64), empty, empty, empty, empty, np.zeros(1), _c([0.0, 0.0]))
+
+
 def compile_model(model: DiscreteModel) -> CompiledModel:
     """Pack ``model`` for the kernels.
 
@@ -146,7 +156,7 @@ def compile_model(model: DiscreteModel) -> CompiledModel:
     body = (_c([b.mass, b.inertia0]), _c(b.first_moment), _c(b.shape_sum), _c(b.modal_mass), _c(b.h0), _c(b.g0),
             _c(b.gyro), _c(b._modal_mass_inv), _c(b._shape_sum_inv_t), _c(b._schur_translation_inv),
             _c(b.head_shape), _c(b.head_rotation), _c(b.axis_shapes), _c(b.stations), _c(b.weights),
-            _c(model.elastic.stiffness))
+            _c(model.elastic.stiffness), *_elastic_arrays(model))
     g, kind_curve = fb.gains, curve_spec(fb.substrate)
     load = fb.shape_load
     if isinstance(load, ModalShapeLoad):

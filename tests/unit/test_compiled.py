@@ -50,6 +50,23 @@ def test_dynamic_rhs_and_feedback_match_numpy(curve, head, shape, n):
         _close(model.loads.loads(t, zeta, zeta_dot), compiled.feedback_loads(t, zeta, zeta_dot))
 
 
+@pytest.mark.parametrize("basis", ["free_free", "attachment"])
+@pytest.mark.parametrize("head,shape", [("frame", "modal"), ("section", "nodal")])
+def test_exact_strains_and_the_attachment_basis_match_numpy(basis, head, shape):
+    sc = fb.paper_scenario(n_modes=2, deformation="dynamic", head_feedback=head, shape_feedback=shape,
+                           basis=basis, elastic="exact_strain")
+    model = GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))
+    compiled = compile_model(model.model)
+    rng = np.random.default_rng(9)
+    for _ in range(20):
+        zeta, zeta_dot = _random_state(model, rng)
+        zeta[3:] *= 5.0                     # deformations where the exact strains differ from Kbar q
+        t = rng.uniform(0.0, 500.0)
+        y = np.concatenate([zeta, zeta_dot])
+        _close(model.rows.rhs(t, y), compiled.rhs(t, y))
+    assert GalerkinModel(sc).backend == "compiled"
+
+
 @pytest.mark.parametrize("curve", sorted(CURVES))
 @pytest.mark.parametrize("n", [1, 4])
 def test_quasi_static_rhs_matches_numpy(curve, n):
