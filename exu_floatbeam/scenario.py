@@ -21,7 +21,7 @@ from . import _validate
 from ._compat import deprecated_attribute, keyword_only_dataclass, renamed_keywords
 from ._validate import finite_float, integer, positive, vector2
 from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
-from .model import attachment as _attachment  # noqa: F401 (registers basis="attachment")
+from .model import attachment as _attachment  # noqa: F401 (registers basis="attachment" and "krylov")
 from .model.basis import Basis, BasisFamily, resolve_basis
 from .model.deformation import Deformation
 from .model.elastic import ElasticLaw

@@ -44,15 +44,18 @@ def test_exudyn_crosscheck_fast(load_script):
 def test_fine_beam_comparison_fast(load_script):
     mod = load_script("validation", "fine_beam_comparison")
     r = mod.compute(fast=True)
-    errors = r["table_n"][(0.0, 0.0)]
-    assert all(np.isfinite(v["all"]) and v["settled"] <= v["all"] < 0.05 for v in errors.values())
+    errors = r["table"][(0.0, 0.0)]
+    runs = [v for row in errors.values() for v in row.values()]
+    assert all(np.isfinite(v["all"]) and v["settled"] <= v["all"] < 0.05 and v["cost"] > 0 for v in runs)
     accuracy = r["accuracy"][(0.0, 0.0)]
-    assert 0.0 < accuracy["step"]["all"] < min(v["all"] for v in errors.values())  # the mesh is the finer model
+    assert 0.0 < accuracy["step"]["all"] < min(v["all"] for v in runs)  # the mesh is the finer model
+    assert errors[mod.BEST][2]["all"] < errors[mod.PAPER][2]["all"]     # the enriched basis is the better one
+    assert len(mod.figure(r).axes) == 3
     f = r["frequencies"]
     # the mesh converges toward the analytic frequencies (O(h^2)): finer mesh, smaller error
     assert np.all(np.abs(f["mesh_fine"] / f["analytic"] - 1) < np.abs(f["mesh"] / f["analytic"] - 1))
     text = mod.markdown(r)
-    assert "validity map" in text and "own accuracy" in text
+    assert "Validity map" in text and "own accuracy" in text
 
 
 def test_fine_beam_diagnosis_fast(load_script):

@@ -6,18 +6,20 @@ points toward the substrate (``shape_feedback="nodal"``). Compared: global
 positions of the tail, middle and head axis points (X1 = 0, 0.5, 1) over
 t in [0, 30], as the max over all t and over t >= 5 (after the start
 transient: the target starts moving at t = 0 with the body at rest, a step in
-the head force that a truncated free-free basis cannot follow at the free end).
+the head force).
 
-(a) paper start, (b) head 0.02 off the path and 0.03 rad turned: the max error for n = 1..6, 8, 12,
-    next to the mesh's own accuracy from a mesh (2x elements) and a time-step (h/2) refinement;
-(c) validity map: the same error for starts 0.02/0.03, 0.05/0.075, 0.1/0.15, 0.2/0.3 (offset/angle),
-    split into tail, middle and head;
-and the mesh's free-free bending frequencies against the analytic ones.
-Writes ``validation/out/fine_beam_comparison.md``.
+(a), (b) the paper start and the head 0.02 off the path and 0.03 rad turned: the max error for
+    n = 1, 2, 3, 4, 6, 8 and each basis x elastic law (the paper's free_free/linear; attachment; krylov;
+    linear or exact_strain), with the coordinates and the cost of each run, next to the mesh's own accuracy
+    from a mesh (2x elements) and a time-step (h/2) refinement;
+(c) validity map: the same error for starts 0.02/0.03, 0.05/0.075, 0.1/0.15, 0.2/0.3 (offset/angle), for the
+    best variant and for the paper's, split into tail, middle and head;
+and the mesh's free-free bending frequencies against the analytic ones. Figures: error vs n (log axes) and
+error vs start offset.
 
-    python validation/fine_beam_comparison.py [--n-elements 64] [--fast]
-    python validation/fine_beam_comparison.py --accuracy   # only the refinement study
-    python validation/fine_beam_comparison.py --diagnose   # where the perturbed-start error sits, and what it is not
+    .venv/bin/python -m validation.fine_beam_comparison [--publish] [--jobs 2]   # about 30 min on 2 cores
+    .venv/bin/python -m validation.fine_beam_comparison --accuracy   # only the refinement study
+    .venv/bin/python -m validation.fine_beam_comparison --diagnose   # the free-free model's error, diagnosed
 """
 
 from __future__ import annotations
@@ -62,30 +64,71 @@ def max_error(reduced: fb.Solution, ref) -> float:
     return float(point_errors(reduced, ref).max())
 
 
-def compute(fast: bool = False, n_elements: int = 64) -> dict:
-    """Error tables (fast: t in [0, 3], n = 1, 2, two starts, 16 elements)."""
+VARIANTS = {                         # label: (basis, elastic)
+    "free_free/linear (paper)": ("free_free", "linear"),
+    "free_free/exact_strain": ("free_free", "exact_strain"),
+    "attachment/linear": ("attachment", "linear"),
+    "attachment/exact_strain": ("attachment", "exact_strain"),
+    "krylov/linear": ("krylov", "linear"),
+    "krylov/exact_strain": ("krylov", "exact_strain"),
+}
+PAPER, BEST = "free_free/linear (paper)", "krylov/exact_strain"
+
+
+def _reduced_run(task):
+    """One reduced run against its reference: (label, n, start) -> windows, points, cost, coordinates."""
+    label, n, start, t_end, settled, ref = task
+    basis, elastic = VARIANTS[label]
+    sc = scenario(*start, n_modes=n, t_end=t_end).replace(basis=basis, elastic=elastic)
+    try:
+        sol = fb.simulate(sc)
+    except fb.SolverError as err:
+        return {"failed": str(err)}
+    err = point_errors(sol, ref)
+    return {**windows(ref.t, err, settled), "points": err.max(axis=0).tolist(), "cost": sol.wall_time / t_end,
+            "coordinates": sol.body.n_coordinates}
+
+
+def compute(fast: bool = False, n_elements: int = 64, jobs: int = 1) -> dict:
+    """Error tables (fast: t in [0, 3], n = 1, 2, two variants, two starts, 16 elements).
+
+    Parameters
+    ----------
+    fast : bool
+    n_elements : int
+        Elements of the reference mesh.
+    jobs : int
+        Worker processes for the reduced runs.
+
+    Returns
+    -------
+    dict
+    """
     t_end = 3.0 if fast else 30.0
     settled = 1.0 if fast else SETTLED
-    ns = (1, 2) if fast else (1, 2, 3, 4, 5, 6, 8, 12)
+    ns = (1, 2) if fast else (1, 2, 3, 4, 6, 8)
     mesh = 16 if fast else n_elements
+    labels = (PAPER, BEST) if fast else tuple(VARIANTS)
     starts = ((0.0, 0.0), STARTS[0]) if fast else ((0.0, 0.0), *STARTS)
     refs = {s: simulate_reference(scenario(*s, t_end=t_end), n_elements=mesh) for s in starts}
-    t = next(iter(refs.values())).t
-    table_n = {}
-    for s in starts[:2]:
-        table_n[s] = {n: windows(t, point_errors(fb.simulate(scenario(*s, n_modes=n, t_end=t_end)), refs[s]), settled)
-                      for n in ns}
-    accuracy = refinement(refs, starts[:2], t_end, mesh, settled)
     n_map = ns[-1] if fast else 4
-    validity = {}
-    for s in starts[1:]:
-        err = point_errors(fb.simulate(scenario(*s, n_modes=n_map, t_end=t_end)), refs[s])
-        validity[s] = {**windows(t, err, settled), "points": err.max(axis=0).tolist()}
+    tasks = [(label, n, s, t_end, settled, refs[s]) for s in starts[:2] for label in labels for n in ns]
+    tasks += [(label, n_map, s, t_end, settled, refs[s]) for s in starts[2:] for label in (PAPER, BEST)]
+    if jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(jobs) as pool:
+            results = list(pool.map(_reduced_run, tasks))
+    else:
+        results = [_reduced_run(t) for t in tasks]
+    runs = {(label, n, s): r for (label, n, s, *_), r in zip(tasks, results)}
+    table = {s: {label: {n: runs[label, n, s] for n in ns} for label in labels} for s in starts[:2]}
+    validity = {label: {s: runs[label, n_map, s] for s in starts[1:]} for label in (PAPER, BEST)}
     beam = fb.paper_beam()
     freqs = {"analytic": fb.bending_frequencies(beam, 5),
              "mesh": reference_frequencies(beam, mesh), "mesh_fine": reference_frequencies(beam, 2 * mesh)}
-    return {"t_end": t_end, "settled": settled, "n_elements": mesh, "table_n": table_n, "accuracy": accuracy,
-            "validity": validity, "n_map": n_map, "frequencies": freqs}
+    return {"t_end": t_end, "settled": settled, "n_elements": mesh, "ns": ns, "table": table,
+            "accuracy": refinement(refs, starts[:2], t_end, mesh, settled), "validity": validity, "n_map": n_map,
+            "frequencies": freqs}
 
 
 def refinement(refs: dict, starts, t_end: float, mesh: int, settled: float) -> dict:
@@ -247,27 +290,54 @@ def diagnosis_markdown(d: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def markdown(r: dict) -> str:
+def _cell(run: dict, key: str = "all") -> str:
+    return "failed" if "failed" in run else f"{run[key]:.2e}"
 
-    settled = r["settled"]
-    ns = list(next(iter(r["table_n"].values())))
+
+def markdown(r: dict) -> str:
+    """The tables as markdown.
+
+    Parameters
+    ----------
+    r : dict
+        From :func:`compute`.
+
+    Returns
+    -------
+    str
+    """
+    settled, ns = r["settled"], r["ns"]
     lines = ["# Reduced FFRF model vs ObjectBeamGeometricallyExact2D mesh", "",
              f"Loads: head_feedback='section', shape_feedback='nodal' on both; t in [0, {r['t_end']:g}]; "
              f"mesh {r['n_elements']} elements, generalized-alpha h = {DEFAULT_STEP['implicit']:g}; error = max of "
-             f"the position difference of the tail, middle and head axis points, over all t and over "
-             f"t >= {settled:g} (after the start transient).", "", "## (a), (b): error vs n", "",
-             "| start (offset, angle), window | " + " | ".join(f"n = {n}" for n in ns) + " |",
-             "|---|" + "---|" * len(ns)]
-    for start, row in r["table_n"].items():
-        for key, label in (("all", "all t"), ("settled", f"t >= {settled:g}")):
-            lines.append(f"| {start}, {label} | " + " | ".join(f"{v[key]:.2e}" for v in row.values()) + " |")
-    lines += ["", "The mesh's own accuracy (max difference to a refined reference):", ""]
+             f"the position difference of the tail, middle and head axis points, over all t (and over "
+             f"t >= {settled:g}, after the start transient). Basis: free_free (the paper's), attachment (plus the "
+             f"head loads' static responses), krylov (plus a second Krylov field per head load, 2n axial modes and "
+             f"the free tail's axial end slope); elastic: linear (-Kbar q) or exact_strain (Reissner strains).", ""]
+    for start, rows in r["table"].items():
+        lines += [f"## Start {start} (offset, angle): max error over all t", "",
+                  "| variant | " + " | ".join(f"n = {n}" for n in ns) + " |", "|---|" + "---|" * len(ns)]
+        for label, row in rows.items():
+            lines.append(f"| {label} | " + " | ".join(_cell(row[n]) for n in ns) + " |")
+        lines += ["", f"After the start transient (t >= {settled:g}), coordinates and cost "
+                  f"(wall seconds per simulated unit, standalone solver):", "",
+                  "| variant | " + " | ".join(f"n = {n}" for n in ns) + " |", "|---|" + "---|" * len(ns)]
+        for label, row in rows.items():
+            lines.append(f"| {label} | " + " | ".join(
+                "failed" if "failed" in row[n] else
+                f"{row[n]['settled']:.1e} ({row[n]['coordinates']}, {row[n]['cost']:.2f})" for n in ns) + " |")
+        lines.append("")
+    lines += ["The mesh's own accuracy (max difference to a refined reference):", ""]
     lines += _accuracy_lines(r["accuracy"], r["n_elements"], DEFAULT_STEP["implicit"], settled)
-    lines += ["", f"## (c) validity map (n = {r['n_map']})", "",
-              f"| start (offset, angle) | all t | t >= {settled:g} | tail | middle | head |", "|---|---|---|---|---|---|"]
-    for start, v in r["validity"].items():
-        tail, middle, head = v["points"]
-        lines.append(f"| {start} | {v['all']:.2e} | {v['settled']:.2e} | {tail:.2e} | {middle:.2e} | {head:.2e} |")
+    lines += ["", f"## Validity map (n = {r['n_map']}): max error over all t", "",
+              "| start (offset, angle) | " + " | ".join(r["validity"]) + " | ratio | best: tail / middle / head |",
+              "|---|---|---|---|---|"]
+    paper, best = (r["validity"][k] for k in (PAPER, BEST))
+    for start in paper:
+        ratio = (f"{paper[start]['all'] / best[start]['all']:.0f}x" if "failed" not in paper[start]
+                 and "failed" not in best[start] else "")
+        points = " / ".join(f"{v:.1e}" for v in best[start].get("points", []))
+        lines.append(f"| {start} | {_cell(paper[start])} | {_cell(best[start])} | {ratio} | {points} |")
     f = r["frequencies"]
     lines += ["", "## free-free bending frequencies of the mesh", "",
               f"| mode | analytic | {r['n_elements']} elements | {2 * r['n_elements']} elements |", "|---|---|---|---|"]
@@ -276,12 +346,51 @@ def markdown(r: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def figure(r: dict):
+    """Error vs n (log axes) for each variant and start, and error vs start offset for the paper's and the best.
+
+    Parameters
+    ----------
+    r : dict
+        From :func:`compute`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(13.0, 4.2), layout="constrained")
+    axes = fig.subplots(1, 3)
+    for ax, (start, rows) in zip(axes[:2], r["table"].items()):
+        for label, row in rows.items():
+            ok = [n for n in r["ns"] if "failed" not in row[n]]
+            ax.loglog(ok, [row[n]["all"] for n in ok], "o-" if "exact" in label else "s--", label=label, ms=4)
+        ax.axhline(r["accuracy"][start]["mesh"]["all"], color="0.5", lw=0.8, ls=":", label="mesh's own accuracy")
+        ax.set_xlabel("n (free-free modes per field)")
+        ax.set_ylabel(r"max position error [$\ell$]")
+        ax.set_title(f"start {start} (offset, angle)", fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=7)
+    offsets = [s[0] for s in r["validity"][PAPER]]
+    for label in (PAPER, BEST):
+        values = [v.get("all", np.nan) for v in r["validity"][label].values()]
+        axes[2].loglog(offsets, values, "o-", label=label)
+    axes[2].set_xlabel(r"start offset [$\ell$] (angle 1.5x it, rad)")
+    axes[2].set_ylabel(r"max position error [$\ell$]")
+    axes[2].set_title(f"validity map, n = {r['n_map']}", fontsize=10)
+    axes[2].legend(fontsize=7)
+    axes[2].grid(alpha=0.3, which="both")
+    return fig
+
+
 def main(argv=None) -> None:
     p = parser(__doc__)
     p.add_argument("--n-elements", type=int, default=64)
     p.add_argument("--fast", action="store_true")
     p.add_argument("--accuracy", action="store_true", help="only the reference's mesh/step refinement")
     p.add_argument("--diagnose", action="store_true", help="only the perturbed-start diagnosis")
+    p.add_argument("--jobs", type=int, default=2, help="worker processes for the reduced runs")
     args = p.parse_args(argv)
     folder = out_dir(args)
     if args.diagnose:
@@ -290,7 +399,10 @@ def main(argv=None) -> None:
         tables = {"reference_accuracy.md": accuracy_markdown(reference_accuracy(fast=args.fast,
                                                                                 n_elements=args.n_elements))}
     else:
-        tables = {"fine_beam_comparison.md": markdown(compute(fast=args.fast, n_elements=args.n_elements))}
+        result = compute(fast=args.fast, n_elements=args.n_elements, jobs=args.jobs)
+        tables = {"fine_beam_comparison.md": markdown(result)}
+        from exu_floatbeam.sweeps import save_figure
+        print(f"wrote {save_figure(figure(result), folder / 'fine_beam_comparison.png')}")
     report(tables, folder)
 
 

@@ -23,9 +23,27 @@ rotation and the FFRF mass matrix becomes ill-conditioned (condition 3e7
 instead of 45 in a trial). Then every field is orthonormalized against the
 modal fields of its kind and the fields before it (Gram-Schmidt, twice).
 
-Layout: ``n`` free-free modes per field plus one axial and two transverse
-fields per load point, so ``(n_u, n_w, n_psi) = (n + p, n + 2p, n + 2p)`` for
-``p`` load points.
+Two enrichments close most of what remains against a geometrically exact mesh
+(docs/validation.md):
+
+* **Krylov fields** (``order`` > 1, load-dependent Ritz vectors): the static
+  response to the inertia load of the previous field, ``K phi_{k+1} = M phi_k``
+  with inertia relief (``q = w_k``, ``m = alpha2 psi_k``, ``p = u_k``). A step in a
+  point load excites the whole spectrum; these fields follow its dynamic
+  response far better than more modes do. Only at the ends (X_a = 0 or 1), where
+  the fields are single polynomials.
+* **Free-end axial fields**: every axial mode and the head's axial attachment
+  have ``u' = 0`` at the free tail, but a bent free end needs ``u' = -w'^2 / 2``
+  there (it foreshortens without stretching); with the exact strains the basis
+  otherwise stretches the tail spuriously, an error quadratic in the deformation
+  that grows in time. The axial attachment of a free end (an end that is not a
+  load point) has that end slope.
+
+Fields that the earlier ones already span (their new part below ``1e-10`` of
+their size) are dropped, so the basis stays well posed as n grows; the
+layout is then what :attr:`AttachmentBasis.layout` says. The axial field gets
+``axial_modes x n`` free-free modes (axial modes are cheap and a step in the
+head's axial force is a wave that needs them).
 """
 
 from __future__ import annotations
@@ -116,6 +134,31 @@ def point_load_fields(beam: "BeamParameters", point: float):
     return axial, transverse
 
 
+_ZERO = np.polynomial.Polynomial([0.0])
+
+
+def _point_sequence(beam, point: float, order: int):
+    """The axial fields and the (w_left, w_jump, psi_left, psi_jump, cut) tuples of a load point, Krylov depth ``order``."""
+    axial, transverse = point_load_fields(beam, point)
+    u_fields = [_PiecewiseField(axial[0], axial[1], point, np.zeros(0))]
+    pairs = [(wl, wj, pl, pj, point) for wl, wj, pl, pj in transverse]
+    last_u, last = axial[0], [(wl, pl) for wl, _, pl, _ in transverse]
+    for _ in range(order - 1):           # at the ends the fields are single polynomials (no jump)
+        last_u = distributed_load_response(beam, _ZERO, _ZERO, last_u)[0]
+        u_fields.append(_PiecewiseField(last_u, _ZERO, point, np.zeros(0)))
+        last = [distributed_load_response(beam, w, beam.alpha2 * p, _ZERO)[1:] for w, p in last]
+        pairs += [(w, _ZERO, p, _ZERO, point) for w, p in last]
+    return u_fields, pairs
+
+
+def _less_mean(u: _PiecewiseField, x, wq, n_axial: int) -> _PiecewiseField:
+    """An axial field less its mean (a constant u is the rigid translation along e1)."""
+    def no_modal(x_, d):
+        return np.zeros((len(x_), n_axial))
+    f = _PiecewiseField(u.left, u.jump, u.cut, np.zeros(n_axial))
+    return f.shifted(np.polynomial.Polynomial([-(wq @ f(x, 0, no_modal))]))
+
+
 def _rigid_free(beam, w: _PiecewiseField, psi: _PiecewiseField, x, wq, no_modal):
     """The pair (w, psi) less its mass-weighted projection on the rigid translation and rotation."""
     a2 = beam.alpha2
@@ -126,23 +169,53 @@ def _rigid_free(beam, w: _PiecewiseField, psi: _PiecewiseField, x, wq, no_modal)
     return (w.shifted(-c[0] - c[1] * (_X - 1.0)), psi.shifted(np.polynomial.Polynomial([-c[1]])))
 
 
+_DEFLATION = 1e-10    # a field whose part outside the span so far is below this fraction of its size is dropped
+
+
 def _orthonormal(fields, modal, weight: float, x, wq, previous=()):
-    """Gram-Schmidt (twice) of ``fields`` against the modal fields and ``previous`` in ``weight int f g``."""
+    """Gram-Schmidt (twice) of ``fields`` against the modal fields and ``previous`` in ``weight int f g``.
+
+    Fields already spanned (see :data:`_DEFLATION`) are dropped.
+    """
     sqrt_w = np.sqrt(wq)
     g = sqrt_w[:, None] * modal(x, 0)
     out = list(previous)
     for f in fields:
+        size = np.sqrt(weight * (wq @ f(x, 0, modal) ** 2))
         for _ in range(2):
             fit = np.linalg.lstsq(g, sqrt_w * f(x, 0, modal), rcond=None)[0]
             f = _PiecewiseField(f.left, f.jump, f.cut, f.coefficients + fit)
             for e in out:
                 f = f.combine(weight * (wq @ (f(x, 0, modal) * e(x, 0, modal))), e)
         norm = np.sqrt(weight * (wq @ f(x, 0, modal) ** 2))
-        if not norm > 1e-10:
-            raise ParameterError("the attachment fields repeat the modal fields or each other (two load points "
-                                 "too close together?)")
-        out.append(f.scaled(1.0 / norm))
+        if norm > _DEFLATION * size:
+            out.append(f.scaled(1.0 / norm))
     return out[len(previous):]
+
+
+def distributed_load_response(beam: "BeamParameters", q, m, p):
+    """The inertia-relieved static response of the free-free beam to polynomial distributed loads.
+
+    Parameters
+    ----------
+    beam : BeamParameters
+    q, m, p : numpy Polynomial
+        Transverse load, distributed moment and axial load per unit length on [0, 1].
+
+    Returns
+    -------
+    u, w, psi : numpy Polynomial
+        The fields (up to rigid motions).
+    """
+    a1, a2 = beam.alpha1, beam.alpha2
+    a = q.integ(lbnd=0.0)(1.0)
+    alpha = ((q * (_X - 0.5)).integ(lbnd=0.0)(1.0) + m.integ(lbnd=0.0)(1.0)) / (1.0 / 12.0 + a2)
+    shear = -(q - a - alpha * (_X - 0.5)).integ(lbnd=0.0)                        # V' = -q, relieved
+    bending = -(shear + m - a2 * alpha).integ(lbnd=0.0)                           # M' = -V - m
+    psi = (bending / (a1 * a2)).integ(lbnd=0.0)
+    w = (shear + psi).integ(lbnd=0.0)
+    normal = -(p - p.integ(lbnd=0.0)(1.0)).integ(lbnd=0.0)                         # N' = -p, relieved
+    return (normal / a1).integ(lbnd=0.0), w, psi
 
 
 class AttachmentBasis(Basis):
@@ -155,41 +228,52 @@ class AttachmentBasis(Basis):
         Free-free modes per field (>= 1).
     points : sequence of float
         Load points X_a in [0, 1] (default the head, 1.0).
+    order : int
+        Krylov depth of each point load's fields at an end (1: the static attachments only).
+    axial_modes : int
+        Free-free axial modes per bending mode: ``axial_modes * n_modes`` of them.
+    free_end_axial : bool
+        Add the axial attachment of each free end that is not a load point (its end slope).
     """
 
-    def __init__(self, beam: "BeamParameters", n_modes: int, points=(1.0,)):
+    def __init__(self, beam: "BeamParameters", n_modes: int, points=(1.0,), order: int = 1, axial_modes: int = 1,
+                 free_end_axial: bool = False):
         from .modes import modal_basis
         self.n_modes = integer("n_modes", n_modes, 1)
         self.points = _check_points(points)
+        self.order = integer("order", order, 1, 6)
         self.alpha1, self.alpha2 = beam.alpha1, beam.alpha2
         self.modes = modal_basis(beam, self.n_modes)
-        p = len(self.points)
-        self.layout = FieldLayout(self.n_modes + p, self.n_modes + 2 * p, self.n_modes + 2 * p)
-        self._u, self._w, self._psi = [], [], []
-        zero = np.zeros(self.n_modes)
-
-        def no_modal(x, d):
-            return np.zeros((len(x), self.n_modes))
-
+        self.axial = modal_basis(beam, self.n_modes * integer("axial_modes", axial_modes, 1, 8))
         x, wq = _quadrature(self.points)
+        axial, pairs = [], []
         for c in self.points:
-            axial, transverse = point_load_fields(beam, c)
-            u = _PiecewiseField(axial[0], axial[1], c, zero)
-            u = u.shifted(np.polynomial.Polynomial([-(wq @ u(x, 0, no_modal))]))      # less its mean (rigid)
-            self._u += _orthonormal([u], self.modes.u, 1.0, x, wq, self._u)
-            pairs = [_rigid_free(beam, _PiecewiseField(wl, wj, c, zero), _PiecewiseField(pl, pj, c, zero), x, wq,
-                                 no_modal) for wl, wj, pl, pj in transverse]
-            self._w += _orthonormal([w for w, _ in pairs], self.modes.w, 1.0, x, wq, self._w)
-            self._psi += _orthonormal([s for _, s in pairs], self.modes.psi, beam.alpha2, x, wq, self._psi)
+            u_fields, transverse = _point_sequence(beam, c, self.order if c in (0.0, 1.0) else 1)
+            axial += u_fields
+            pairs += transverse
+        if free_end_axial:
+            axial += [_PiecewiseField(point_load_fields(beam, end)[0][0], _ZERO, 1.0, np.zeros(0))
+                      for end in (0.0, 1.0) if end not in self.points]
+        self._u = _orthonormal([_less_mean(u, x, wq, self.axial.n) for u in axial], self.axial.u, 1.0, x, wq)
+        zero = np.zeros(self.n_modes)
+        pairs = [_rigid_free(beam, _PiecewiseField(wl, wj, c, zero), _PiecewiseField(pl, pj, c, zero), x, wq,
+                             self._no_modal) for wl, wj, pl, pj, c in pairs]
+        self._w = _orthonormal([w for w, _ in pairs], self.modes.w, 1.0, x, wq)
+        self._psi = _orthonormal([s for _, s in pairs], self.modes.psi, beam.alpha2, x, wq)
+        self.layout = FieldLayout(self.axial.n + len(self._u), self.n_modes + len(self._w),
+                                  self.n_modes + len(self._psi))
+
+    def _no_modal(self, x, d):
+        return np.zeros((len(x), self.n_modes))
 
     def default_station_count(self) -> int:
-        """``10 + 6 (n_modes + 2)``: the polynomials need a few stations more than the modes alone.
+        """``10 + 6 (n_modes + 2 order)``: the polynomials need more stations than the modes alone.
 
         Returns
         -------
         int
         """
-        return 10 + 6 * (self.n_modes + 2)
+        return 10 + 6 * (self.n_modes + 2 + 2 * (self.order - 1))
 
     def _fields(self, modal, extra, x, derivative):
         x = check_stations(x)
@@ -198,7 +282,7 @@ class AttachmentBasis(Basis):
 
     def u(self, x, derivative: int = 0) -> np.ndarray:
         """See :meth:`Basis.u`."""
-        return self._fields(self.modes.u, self._u, x, derivative)
+        return self._fields(self.axial.u, self._u, x, derivative)
 
     def w(self, x, derivative: int = 0) -> np.ndarray:
         """See :meth:`Basis.w`."""
@@ -231,13 +315,26 @@ class Attachment(BasisFamily):
     ----------
     points : tuple of float
         Load points X_a in [0, 1].
+    order : int
+        Krylov depth at the ends (1: the static attachment fields only).
+    axial_modes : int
+        Free-free axial modes per bending mode.
+    free_end_axial : bool
+        Add the axial attachment of each free end that is not a load point.
     """
 
     name = "attachment"
     points: tuple = (1.0,)
+    order: int = 1
+    axial_modes: int = 1
+    free_end_axial: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "points", _check_points(self.points))
+        integer("order", self.order, 1, 6)
+        integer("axial_modes", self.axial_modes, 1, 8)
+        if not isinstance(self.free_end_axial, bool):
+            raise ParameterError(f"free_end_axial must be True or False, got {self.free_end_axial!r}")
 
     def build(self, beam: "BeamParameters", n_modes: int) -> AttachmentBasis:
         """The attachment basis of ``beam``.
@@ -252,13 +349,41 @@ class Attachment(BasisFamily):
         -------
         AttachmentBasis
         """
-        return AttachmentBasis(beam, n_modes, self.points)
+        return AttachmentBasis(beam, n_modes, self.points, self.order, self.axial_modes, self.free_end_axial)
 
     def to_dict(self):
-        """The name for the head alone, else ``{"name": "attachment", "points": [...]}``.
+        """The name, with the parameters that differ from the family's defaults.
 
         Returns
         -------
         str or dict
         """
-        return self.name if self.points == (1.0,) else {"name": self.name, "points": list(self.points)}
+        defaults = type(self)()
+        changed = {k: (list(v) if isinstance(v, tuple) else v) for k, v in self._parameters().items()
+                   if v != getattr(defaults, k)}
+        return {"name": self.name, **changed} if changed else self.name
+
+
+@dataclass(frozen=True, eq=False)
+class Krylov(Attachment):
+    """``basis="krylov"``: the attachment basis enriched as the fine-beam comparison recommends.
+
+    The head's attachment fields with one more Krylov (load-dependent Ritz) field per load (``order=2``),
+    ``2 n`` axial modes and the free tail's axial end slope: against a 64-element geometrically exact mesh
+    about 40x more accurate than the paper's free-free basis at n = 4 (docs/validation.md). Deeper Krylov
+    sequences (``order=3``) were more accurate still on one start but make the FFRF mass matrix
+    ill-conditioned (condition 1e7 to 3e8) and the implicit integration fail.
+
+    Parameters
+    ----------
+    points : tuple of float
+    order : int
+    axial_modes : int
+    free_end_axial : bool
+        As for :class:`Attachment`, with the defaults above.
+    """
+
+    name = "krylov"
+    order: int = 2
+    axial_modes: int = 2
+    free_end_axial: bool = True
