@@ -92,3 +92,16 @@ def test_head_load_correction_fast(load_script):
     assert "| free-free + attachment | 4 | 14 |" in mod.markdown(r)
     package = rows[('basis="attachment" (its w and psi fields)', 4)]
     assert np.all(package < free / 10.0)   # the package's basis (its pairs made rigid-free) fixes it as well
+
+
+def test_validity_map_fast(load_script, tmp_path):
+    mod = load_script("validation", "validity_map")
+    r = mod.compute(fast=True, out=tmp_path / "map.csv", workers=1)
+    res = r["result"]
+    assert len(res) == 4 and res.counts()["ok"] == 4
+    offsets, ns, paper = mod._grid(res, "paper")
+    _, _, best = mod._grid(res, "best")
+    assert list(ns) == [2] and len(offsets) == 2
+    assert np.all((0.0 < best) & (best < paper) & (paper < 0.05))   # the enriched basis is the closer one
+    assert "| 2 |" in mod.markdown(r) and len(mod.figure(r).axes) >= 2
+    assert (tmp_path / "map.csv").exists()
