@@ -16,12 +16,17 @@ unit transverse force and a unit moment at X_a:
 * the fields are polynomials on [0, X_a] and [X_a, 1] (degree 2 for u, 5 for w,
   4 for psi), exact closed forms.
 
-Each transverse pair (w, psi) is made mass-orthogonal to the rigid translation
-(1, 0) and rotation (X1 - 1, 1) in ``int (w w~ + alpha2 psi psi~)``: split into
-separate w and psi amplitudes otherwise, the pair nearly spans the rigid
-rotation and the FFRF mass matrix becomes ill-conditioned (condition 3e7
-instead of 45 in a trial). Then every field is orthonormalized against the
-modal fields of its kind and the fields before it (Gram-Schmidt, twice).
+Every extra field is orthonormalized, in its own kind's inner product, jointly
+against the modal fields of its kind, the rigid motions and the extra fields
+before it (Gram-Schmidt, twice): w against {1, X1}, psi against {1}, u against
+{1}. Without that the extras nearly span the rigid rotation and the FFRF mass
+matrix becomes ill-conditioned (condition 1.6e6 for ``krylov`` at n = 8, 2.8e8
+at order 3); with it the condition stays below 61 for orders 1 to 3 and n up to
+12. Because the rotation's psi = 1 part is then missing from the span, a
+uniform psi field (orthogonalized against the modal psi fields) is added once:
+the span still contains the exact static response to a head moment. The
+layout is therefore ``n + 2 order`` w-, ``n + 2 order + 1`` psi- and
+``axial_modes n + order (+ 1)`` u-amplitudes.
 
 Two enrichments close most of what remains against a geometrically exact mesh
 (docs/validation.md):
@@ -172,19 +177,23 @@ def _rigid_free(beam, w: _PiecewiseField, psi: _PiecewiseField, x, wq, no_modal)
 _DEFLATION = 1e-10    # a field whose part outside the span so far is below this fraction of its size is dropped
 
 
-def _orthonormal(fields, modal, weight: float, x, wq, previous=()):
-    """Gram-Schmidt (twice) of ``fields`` against the modal fields and ``previous`` in ``weight int f g``.
+def _orthonormal(fields, modal, weight: float, x, wq, rigid=(), previous=()):
+    """Gram-Schmidt (twice) of ``fields`` against the modal fields, the ``rigid`` polynomials, ``previous`` and
+    each other.
 
-    Fields already spanned (see :data:`_DEFLATION`) are dropped.
+    The inner product is ``weight int f g``. Fields already spanned (see :data:`_DEFLATION`) are dropped.
     """
     sqrt_w = np.sqrt(wq)
-    g = sqrt_w[:, None] * modal(x, 0)
+    n_modal = modal(x[:1], 0).shape[1]
+    g = sqrt_w[:, None] * np.column_stack([modal(x, 0)] + [r(x) for r in rigid])
     out = list(previous)
     for f in fields:
         size = np.sqrt(weight * (wq @ f(x, 0, modal) ** 2))
         for _ in range(2):
             fit = np.linalg.lstsq(g, sqrt_w * f(x, 0, modal), rcond=None)[0]
-            f = _PiecewiseField(f.left, f.jump, f.cut, f.coefficients + fit)
+            f = _PiecewiseField(f.left, f.jump, f.cut, f.coefficients + fit[:n_modal])
+            for c, r in zip(fit[n_modal:], rigid):
+                f = f.shifted(-c * r)
             for e in out:
                 f = f.combine(weight * (wq @ (f(x, 0, modal) * e(x, 0, modal))), e)
         norm = np.sqrt(weight * (wq @ f(x, 0, modal) ** 2))
@@ -251,15 +260,21 @@ class AttachmentBasis(Basis):
             u_fields, transverse = _point_sequence(beam, c, self.order if c in (0.0, 1.0) else 1)
             axial += u_fields
             pairs += transverse
-        if free_end_axial:
-            axial += [_PiecewiseField(point_load_fields(beam, end)[0][0], _ZERO, 1.0, np.zeros(0))
-                      for end in (0.0, 1.0) if end not in self.points]
+        if free_end_axial:       # N = X1 - [X1 > end] on the whole beam: X1 at the tail's field, X1 - 1 ...
+            for end in (0.0, 1.0):
+                if end not in self.points:
+                    left, jump = point_load_fields(beam, end)[0]
+                    axial.append(_PiecewiseField(left + jump if end == 0.0 else left, _ZERO, 1.0, np.zeros(0)))
         self._u = _orthonormal([_less_mean(u, x, wq, self.axial.n) for u in axial], self.axial.u, 1.0, x, wq)
         zero = np.zeros(self.n_modes)
         pairs = [_rigid_free(beam, _PiecewiseField(wl, wj, c, zero), _PiecewiseField(pl, pj, c, zero), x, wq,
                              self._no_modal) for wl, wj, pl, pj, c in pairs]
-        self._w = _orthonormal([w for w, _ in pairs], self.modes.w, 1.0, x, wq)
-        self._psi = _orthonormal([s for _, s in pairs], self.modes.psi, beam.alpha2, x, wq)
+        one = np.polynomial.Polynomial([1.0])
+        self._w = _orthonormal([w for w, _ in pairs], self.modes.w, 1.0, x, wq, rigid=(one, _X))
+        self._psi = _orthonormal([s for _, s in pairs], self.modes.psi, beam.alpha2, x, wq, rigid=(one,))
+        if pairs:                # the uniform shear psi = 1 that the lines above took out, once
+            shear = _PiecewiseField(one, _ZERO, 1.0, np.zeros(self.n_modes))
+            self._psi += _orthonormal([shear], self.modes.psi, beam.alpha2, x, wq, previous=self._psi)
         self.layout = FieldLayout(self.axial.n + len(self._u), self.n_modes + len(self._w),
                                   self.n_modes + len(self._psi))
 
@@ -370,9 +385,9 @@ class Krylov(Attachment):
 
     The head's attachment fields with one more Krylov (load-dependent Ritz) field per load (``order=2``),
     ``2 n`` axial modes and the free tail's axial end slope: against a 64-element geometrically exact mesh
-    about 40x more accurate than the paper's free-free basis at n = 4 (docs/validation.md). Deeper Krylov
-    sequences (``order=3``) were more accurate still on one start but make the FFRF mass matrix
-    ill-conditioned (condition 1e7 to 3e8) and the implicit integration fail.
+    about 50x more accurate than the paper's free-free basis at n = 4 (docs/validation.md). A deeper
+    sequence (``order=3``) is well conditioned too (mass-matrix condition 48) but at n = 8 no more
+    accurate than ``order=2`` (6.0e-5 against 5.0e-5) for half again the coordinates.
 
     Parameters
     ----------

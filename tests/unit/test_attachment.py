@@ -43,7 +43,7 @@ def test_the_raw_fields_are_the_inertia_relieved_statics_of_a_unit_load(point):
 
 def test_layout_orthonormality_and_a_well_conditioned_body():
     basis = AttachmentBasis(BEAM, 3)
-    assert (basis.layout.n_u, basis.layout.n_w, basis.layout.n_psi) == (4, 5, 5)
+    assert (basis.layout.n_u, basis.layout.n_w, basis.layout.n_psi) == (4, 5, 6)   # + the uniform psi
     for field, weight in ((basis.u, 1.0), (basis.psi, BEAM.alpha2)):
         gram = weight * (field(X) * WQ[:, None]).T @ field(X)
         extra = gram[3:, 3:]
@@ -52,7 +52,7 @@ def test_layout_orthonormality_and_a_well_conditioned_body():
     body = make_body(BEAM, basis)
     assert np.linalg.cond(body.mass_matrix(0.4, np.zeros(body.n_elastic))) < 1e3
     two = make_body(BEAM, AttachmentBasis(BEAM, 2, points=(1.0, 0.5)))
-    assert two.layout == fb.FieldLayout(4, 6, 6)
+    assert two.layout == fb.FieldLayout(4, 6, 7)
 
 
 def test_the_basis_spans_the_exact_static_response_to_a_head_force():
@@ -106,3 +106,55 @@ def test_exact_strain_forces_are_the_gradient_of_their_energy_and_linearize_to_k
     ratio = np.abs(strains.nonlinear_part(0.01 * q)).max() / np.abs(strains.nonlinear_part(q)).max()
     assert 0.5e-4 < ratio < 2e-4
     assert strains.energy(q) == pytest.approx(0.5 * q @ body.stiffness @ q, rel=0.05)
+
+
+def test_krylov_family_defaults_layout_and_round_trip():
+    from exu_floatbeam.model.attachment import Krylov
+    family = Krylov()
+    assert (family.order, family.axial_modes, family.free_end_axial, family.points) == (2, 2, True, (1.0,))
+    basis = family.build(BEAM, 3)
+    # u: 2n axial modes + the head's two Krylov axial fields + the tail's end slope; w, psi: n + 2 x 2 (+ psi = 1)
+    assert basis.layout == fb.FieldLayout(6 + 3, 3 + 4, 3 + 4 + 1)
+    assert fb.Scenario(basis="krylov").basis == family
+    assert family.to_dict() == "krylov"
+    changed = Krylov(order=3)
+    assert changed.to_dict() == {"name": "krylov", "order": 3}
+    assert fb.Scenario(basis=changed.to_dict()).basis == changed
+    assert fb.Scenario(basis="krylov").to_dict()["basis"] == "krylov"
+
+
+def test_krylov_spans_the_second_krylov_field_and_the_tails_axial_end_slope():
+    from exu_floatbeam.model.attachment import Krylov, distributed_load_response
+    from exu_floatbeam.model.basis import FreeFree
+    basis = Krylov().build(BEAM, 2)
+    _, transverse = point_load_fields(BEAM, 1.0)
+    wl, _, pl, _ = transverse[0]
+    # the second field: the static response to the inertia load of the first (q = w1, m = alpha2 psi1)
+    _, w2, p2 = distributed_load_response(BEAM, wl, BEAM.alpha2 * pl, np.polynomial.Polynomial([0.0]))
+    rigid = [np.concatenate([np.ones_like(X), 0 * X]), np.concatenate([X - 1.0, np.ones_like(X)])]
+    columns = np.column_stack(rigid + [np.concatenate([c, 0 * X]) for c in basis.w(X).T]
+                              + [np.concatenate([0 * X, c]) for c in basis.psi(X).T])
+    target = np.concatenate([w2(X), p2(X)])
+    residual = target - columns @ np.linalg.lstsq(columns, target, rcond=None)[0]
+    assert np.linalg.norm(residual) < 1e-9 * np.linalg.norm(target)
+    # every free-free axial mode has u' = 0 at both ends; the enriched basis reaches a tail strain
+    assert np.abs(FreeFree().build(BEAM, 4).u(np.array([0.0]), 1)).max() < 1e-9
+    tail_slope = basis.u(np.array([0.0]), 1)[0]
+    assert np.abs(tail_slope).max() > 0.1
+    plain = Attachment().build(BEAM, 2).u(np.array([0.0]), 1)[0]
+    assert np.abs(plain).max() < 1e-9                       # the head's attachment alone has u'(0) = 0
+
+
+@pytest.mark.parametrize("order", [1, 2, 3])
+def test_deep_krylov_sequences_keep_the_mass_matrix_well_conditioned(order):
+    """The extras' w are orthogonal to 1 and X1, their psi to 1 (then psi = 1 once): they cannot nearly span the
+    rigid rotation (X1 - 1, 1) with separate amplitudes (condition 2.8e8 at order 3, n = 8 before)."""
+    for n in (2, 8):
+        basis = Attachment(order=order, axial_modes=2, free_end_axial=True).build(fb.paper_beam(), n)
+        body = make_body(fb.paper_beam(), basis)
+        assert np.linalg.cond(body.mass_matrix(0.3, np.zeros(body.n_elastic))) < 1e2
+        if n == 2:    # deeper fields, kept at 1e-10 of their size, carry round-off (up to 2e-4 at order 3, n = 8)
+            extra_w = basis.w(X)[:, n:]
+            np.testing.assert_allclose(WQ @ extra_w, 0.0, atol=1e-6)
+            np.testing.assert_allclose((WQ * X) @ extra_w, 0.0, atol=1e-6)
+            np.testing.assert_allclose(WQ @ basis.psi(X)[:, n:-1], 0.0, atol=1e-6)
