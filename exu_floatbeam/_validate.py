@@ -123,3 +123,22 @@ def array_budget(name: str, n_values: float, what: str) -> None:
     if n_values > MAX_ARRAY_VALUES:
         raise ParameterError(f"{name} asks for {what}: {n_values:.3g} values ({8 * n_values / 2**30:.1f} GiB), more "
                              f"than the {MAX_ARRAY_VALUES:.0e} values one run may hold; reduce {name}")
+
+
+def named_arrays(name: str, value: Any, n_rows: int) -> dict:
+    """``value`` as a dict of str names to float arrays of leading dimension ``n_rows``."""
+    if not isinstance(value, dict):
+        raise ParameterTypeError(f"{name} must be a dict of named arrays, got {type(value).__name__}")
+    checked = {}
+    for key, item in value.items():
+        if not isinstance(key, str) or not key:
+            raise ParameterTypeError(f"{name} must have non-empty str names, got {key!r}")
+        try:
+            arr = np.asarray(item, dtype=float)
+        except (TypeError, ValueError) as err:
+            raise ParameterTypeError(f"{name}[{key!r}] must be a real array, got {type(item).__name__}") from err
+        if arr.ndim < 1 or arr.shape[0] != n_rows:
+            raise ParameterError(f"{name}[{key!r}] must have shape ({n_rows}, ...) (one row per output time), "
+                                 f"got {arr.shape}")
+        checked[key] = arr
+    return checked

@@ -30,6 +30,7 @@ from scipy.integrate import solve_ivp
 from ._validate import instance, integer
 from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
 from .model.body import FloatingBody
+from .model.contact import contact_step_hint
 from .model.deformation import Dynamic, QuasiStatic
 from .model.system import discrete_model
 from .results import RunInfo, Solution, package_versions
@@ -140,7 +141,9 @@ class DynamicRows(DeformationRows):
         m, nc = self.model, self.model.n_coordinates
         zeta, zeta_dot = y[:nc], y[nc:]
         q = zeta[3:]
-        force = m.body.quadratic_velocity(zeta[2], q, zeta_dot[2], zeta_dot[3:]) + m.loads.loads(t, zeta, zeta_dot)
+        force = m.body.quadratic_velocity(zeta[2], q, zeta_dot[2], zeta_dot[3:])
+        if m.scenario.path_following:
+            force += m.loads.loads(t, zeta, zeta_dot)
         force[3:] += m.elastic.force(q)
         if m.model.loads:
             force += m.model.load_forces(t, zeta, zeta_dot)
@@ -381,8 +384,8 @@ class _Budget:
                 f"(Scenario(integrator='Radau') or 'BDF'), or smaller gains" if m.integrator in EXPLICIT else
                 "; the step size collapsed (tolerances too tight for the motion, or the motion diverges)")
         return (f"{m.integrator} took more than {self.limit} right-hand sides to advance by one output step "
-                f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}; "
-                f"the budget is GalerkinOptions.max_evaluations_per_interval")
+                f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}"
+                f"{contact_step_hint(m.scenario)}; the budget is GalerkinOptions.max_evaluations_per_interval")
 
 
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
@@ -409,7 +412,8 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     info = RunInfo(engine="galerkin", deformation=scenario.deformation.name, method=model.integrator,
                    rtol=scenario.rtol, atol=scenario.atol, wall_time=wall, versions=package_versions(),
                    details={"n_rhs": model.n_rhs})
-    return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info)
+    return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info,
+                                     outputs=model.model.load_outputs(zeta, zeta_dot))
 
 
 def solution_from_states(model: GalerkinModel, t_eval: np.ndarray, states: np.ndarray, wall_time: float) -> Solution:

@@ -19,12 +19,14 @@ from pathlib import Path
 import numpy as np
 
 from ._io import atomic_write_bytes
+from ._validate import named_arrays
 from .errors import FloatBeamDeprecationWarning, FloatBeamError, ParameterError, SolutionFileError
 from .model.control import tracking_errors
 from .scenario import Scenario
 
 FORMAT_VERSION = 2
 _ARRAYS = ("t", "s", "head", "theta", "tracking_error", "modal", "velocity", "head_section")
+_OUTPUT_PREFIX = "output__"
 
 
 def package_versions() -> dict:
@@ -157,6 +159,10 @@ class Solution:
     scenario : Scenario
     info : RunInfo
         Engine, integrator, tolerances, run time, versions.
+    outputs : dict of str to ndarray
+        Named arrays of shape (N, ...) that the run's loads report at the output times, e.g.
+        ``contact_normal_force`` (N, stations), ``contact_total_force`` (N, 2) (docs/contact.md); empty
+        for the paper's model.
     """
 
     t: np.ndarray
@@ -169,9 +175,14 @@ class Solution:
     head_section: np.ndarray
     scenario: Scenario
     info: RunInfo
+    outputs: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        object.__setattr__(self, "outputs", named_arrays("outputs", self.outputs, np.shape(self.t)[0]))
 
     @classmethod
-    def from_coordinates(cls, scenario: Scenario, t, zeta, zeta_dot, info: RunInfo) -> Solution:
+    def from_coordinates(cls, scenario: Scenario, t, zeta, zeta_dot, info: RunInfo,
+                         outputs: dict | None = None) -> Solution:
         """The solution of ``scenario`` from the body's coordinates at the output times (every engine's assembly).
 
         Parameters
@@ -182,6 +193,8 @@ class Solution:
         zeta, zeta_dot : array_like, shape (N, 3 + m)
             Generalized coordinates ``(d1, d2, theta, q)`` and their rates.
         info : RunInfo
+        outputs : dict of str to ndarray, optional
+            Named arrays of shape (N, ...) (see the class docstring).
 
         Returns
         -------
@@ -204,7 +217,7 @@ class Solution:
         solution = cls(t=t, s=s, head=zeta[:, :2].copy(), theta=zeta[:, 2].copy(),
                        tracking_error=tracking_errors(scenario.substrate, s, zeta[:, :2], zeta[:, 2]),
                        modal=q.copy(), velocity=zeta_dot.copy(), head_section=head_section, scenario=scenario,
-                       info=info)
+                       info=info, outputs=dict(outputs or {}))
         solution.__dict__["body"] = body      # the cached_property's slot
         return solution
 
@@ -307,8 +320,10 @@ class Solution:
         bytes
         """
         buf = io.BytesIO()
-        meta = {"format_version": FORMAT_VERSION, "scenario": self.scenario.to_dict(), "info": self.info.to_dict()}
-        np.savez_compressed(buf, meta=np.array(json.dumps(meta)), **{k: getattr(self, k) for k in _ARRAYS})
+        meta = {"format_version": FORMAT_VERSION, "scenario": self.scenario.to_dict(), "info": self.info.to_dict(),
+                "outputs": sorted(self.outputs)}
+        extra = {_OUTPUT_PREFIX + k: v for k, v in self.outputs.items()}
+        np.savez_compressed(buf, meta=np.array(json.dumps(meta)), **{k: getattr(self, k) for k in _ARRAYS}, **extra)
         return buf.getvalue()
 
     @classmethod
@@ -348,7 +363,11 @@ class Solution:
             raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: its metadata is incomplete or "
                                     f"wrong ({type(err).__name__}: {err})") from err
         _check_shapes(path, arrays)
-        return cls(scenario=scenario, info=info, **arrays)
+        outputs = arrays.pop("outputs")
+        try:
+            return cls(scenario=scenario, info=info, outputs=outputs, **arrays)
+        except ParameterError as err:
+            raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: {err}") from err
 
 
 def _read_npz(path: Path) -> tuple[dict, dict]:
@@ -363,6 +382,12 @@ def _read_npz(path: Path) -> tuple[dict, dict]:
                 raise SolutionFileError(f"{str(path)!r} is not a Solution file: it lacks {', '.join(missing)}")
             meta = json.loads(str(data["meta"]))
             arrays = {k: np.asarray(data[k], dtype=float) for k in _ARRAYS}
+            names = meta.get("outputs", []) if isinstance(meta, dict) else []
+            missing = [n for n in names if not isinstance(n, str) or _OUTPUT_PREFIX + n not in data.files]
+            if missing:
+                raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: its outputs "
+                                        f"{', '.join(map(str, missing))} are missing")
+            arrays["outputs"] = {n: np.asarray(data[_OUTPUT_PREFIX + n], dtype=float) for n in names}
     except SolutionFileError:
         raise
     except (OSError, zipfile.BadZipFile, EOFError, ValueError, KeyError, TypeError) as err:

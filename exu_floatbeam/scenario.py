@@ -22,6 +22,8 @@ from ._compat import deprecated_attribute, keyword_only_dataclass, renamed_keywo
 from ._validate import finite_float, integer, positive, vector2
 from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
 from .model.basis import Basis, BasisFamily, resolve_basis
+from .model.body_forces import PlaneFrictionLaw, gravity_vector
+from .model.contact import Contact
 from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
@@ -94,6 +96,22 @@ class Scenario:
         basis object built for ``beam`` (:class:`~exu_floatbeam.model.basis.Basis`).
     elastic : {"linear"} or ElasticLaw
         The elastic forces: the paper's ``-Kbar q``, or another law.
+    gravity : float
+        g of a uniform gravity field (per unit mass; 0: none, the paper's model).
+    gravity_direction : (float, float)
+        Its direction (normalized), default -y.
+    contact : Contact, dict or None
+        Unilateral contact with ``substrate`` and friction (:class:`~exu_floatbeam.model.contact.Contact`);
+        None (default): the body does not touch the substrate.
+    plane_friction : PlaneFrictionLaw, dict or None
+        Anisotropic friction on a horizontal plane, the body's plane of motion
+        (:class:`~exu_floatbeam.model.body_forces.PlaneFrictionLaw`); None: none.
+    modal_damping : float
+        Damping ratio of every elastic mode (0: undamped, the paper's model).
+    initial_velocity : (float, float)
+        Initial global velocity of the whole body (a rigid translation).
+    path_following : bool
+        False: no feedback loads (10a)-(10c) (a body left to gravity, contact and friction).
     """
 
     beam: BeamParameters = field(default_factory=paper_beam)
@@ -115,6 +133,13 @@ class Scenario:
     shape_feedback: Literal["modal", "nodal"] | ShapeFeedback = "modal"
     basis: Literal["free_free"] | BasisFamily | Basis = "free_free"
     elastic: Literal["linear"] | ElasticLaw = "linear"
+    gravity: float = 0.0
+    gravity_direction: tuple[float, float] = (0.0, -1.0)
+    contact: Contact | None = None
+    plane_friction: PlaneFrictionLaw | None = None
+    modal_damping: float = 0.0
+    initial_velocity: tuple[float, float] = (0.0, 0.0)
+    path_following: bool = True
 
     def __post_init__(self) -> None:
         _validate.instance("beam", self.beam, BeamParameters)
@@ -142,6 +167,38 @@ class Scenario:
         object.__setattr__(self, "initial_head_offset", vector2("initial_head_offset", self.initial_head_offset))
         object.__setattr__(self, "initial_angle_offset", finite_float("initial_angle_offset",
                                                                       self.initial_angle_offset))
+        self._check_environment()
+
+    def _check_environment(self) -> None:
+        """Gravity, contact, plane friction, modal damping, initial velocity, path following."""
+        gravity_vector(self.gravity, self.gravity_direction)
+        object.__setattr__(self, "gravity", float(self.gravity))
+        object.__setattr__(self, "gravity_direction", vector2("gravity_direction", self.gravity_direction))
+        for name, cls in (("contact", Contact), ("plane_friction", PlaneFrictionLaw)):
+            value = getattr(self, name)
+            if isinstance(value, dict):
+                object.__setattr__(self, name, cls.from_dict(value))
+            elif value is not None:
+                _validate.instance(name, value, cls, f"{cls.__name__}, a dict of its fields or None")
+        object.__setattr__(self, "modal_damping", _validate.nonnegative("modal_damping", self.modal_damping))
+        object.__setattr__(self, "initial_velocity", vector2("initial_velocity", self.initial_velocity))
+        if not isinstance(self.path_following, bool):
+            raise ParameterTypeError(f"path_following must be True or False, got {self.path_following!r}")
+        if (self.contact is not None or self.plane_friction is not None or self.gravity > 0.0
+                or self.modal_damping > 0.0) and not self.deformation.inertia:
+            raise ParameterError(f"gravity, contact, plane friction and modal damping need deformation='dynamic', "
+                                 f"got deformation={self.deformation.name!r}")
+
+    def environment_loads(self) -> tuple[str, ...]:
+        """Names of the loads beyond the feedback this scenario asks for (empty for the paper's model).
+
+        Returns
+        -------
+        tuple of str
+        """
+        names = [("gravity", self.gravity > 0.0), ("substrate contact", self.contact is not None),
+                 ("plane friction", self.plane_friction is not None), ("modal damping", self.modal_damping > 0.0)]
+        return tuple(n for n, on in names if on)
 
     n = deprecated_attribute("n", "Scenario.n_modes", lambda self: self.n_modes)
     mode = deprecated_attribute("mode", "Scenario.deformation", lambda self: self.deformation.name)
@@ -227,6 +284,11 @@ class Scenario:
             d[name] = d[name].to_dict()
         d["gap"] = list(self.gap)
         d["initial_head_offset"] = list(self.initial_head_offset)
+        for key in ("gravity_direction", "initial_velocity"):
+            d[key] = list(d[key])
+        for key in ("contact", "plane_friction"):
+            if d[key] is not None:
+                d[key] = d[key].to_dict()
         return d
 
     @classmethod
@@ -254,7 +316,7 @@ class Scenario:
             d["substrate"] = curve_from_dict(d["substrate"])
         if "gains" in d:
             d["gains"] = ControlGains.from_dict(d["gains"])
-        for key in ("gap", "initial_head_offset"):
+        for key in ("gap", "initial_head_offset", "gravity_direction", "initial_velocity"):
             if key in d and isinstance(d[key], list):
                 d[key] = tuple(d[key])
         return cls(**d)

@@ -26,10 +26,11 @@ import numpy as np
 import scipy.sparse as sp
 from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
 
-from .._validate import finite_float, instance, real_vector, vector2
+from .._validate import finite_float, instance, nonnegative, real_vector, vector2
 from ..errors import ParameterError
 from ..model.basis import Basis
 from ..model.body import FloatingBody, make_body
+from ..model.body_forces import modal_damping_matrix
 from ..model.elastic import ElasticForce, ElasticLaw
 from ..parameters import BeamParameters
 
@@ -227,7 +228,7 @@ def _sensor(mbs, node, variable):
 def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.0), angle: float = 0.0,
                    velocity=(0.0, 0.0), angular_velocity: float = 0.0, modal_coordinates=None,
                    modal_velocities=None, n_stations: int | None = None,
-                   elastic: ElasticLaw | str = "linear") -> FloatBeamItems:
+                   elastic: ElasticLaw | str = "linear", modal_damping: float = 0.0) -> FloatBeamItems:
     """Add a floating Timoshenko beam to the user's ``mbs``.
 
     Nothing else happens: no SystemContainer is created, nothing is assembled,
@@ -254,6 +255,9 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
     elastic : {"linear"} or ElasticLaw
         The elastic law; its linear part becomes the object's reduced stiffness, the rest a
         ``forceUserFunction`` contribution.
+    modal_damping : float
+        Damping ratio of every elastic mode (the object's ``dampingMatrixReduced``,
+        :func:`~exu_floatbeam.model.body_forces.modal_damping_matrix`); 0: undamped.
 
     Returns
     -------
@@ -269,6 +273,7 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
     theta0, omega0 = finite_float("angle", angle), finite_float("angular_velocity", angular_velocity)
     q0 = np.zeros(m) if modal_coordinates is None else real_vector("modal_coordinates", modal_coordinates, m)
     q0_t = np.zeros(m) if modal_velocities is None else real_vector("modal_velocities", modal_velocities, m)
+    damping = modal_damping_matrix(body, modal_damping) if nonnegative("modal_damping", modal_damping) else None
     elastic_force = law.bind(body)
     rigid, modal, obj = _add_object(mbs, body, elastic_force, vel, omega0)
     mbs.SetNodeParameter(rigid, "initialCoordinates", [pos[0], pos[1], 0.0, 0.0, 0.0, theta0])
@@ -291,6 +296,9 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
                                                                     weightingFactors=[1.0]))
                        for k in (n_st - 1, 2 * n_st - 1))
     forces = ForceComposer(mbs, obj, 6 + m)
+    if damping is not None:
+        forces.claim("modal damping")
+        mbs.SetObjectParameter(obj, "dampingMatrixReduced", damping)
     if not elastic_force.linear:
         _add_nonlinear_elasticity(forces, elastic_force)
     return FloatBeamItems(

@@ -14,8 +14,9 @@ from dataclasses import dataclass
 import exudyn as exu
 
 from .._validate import instance
-from ..errors import ParameterError
-from ..model.system import build_body, scenario_loads
+from ..errors import ParameterError, SolverError
+from ..model.contact import contact_step_hint
+from ..model.system import build_body, load_outputs, scenario_loads
 from ..results import RunInfo, Solution, package_versions
 from ..scenario import Scenario
 from .body import FloatBeamItems, add_float_beam
@@ -40,6 +41,9 @@ class ExudynSystem:
         None when built with ``path_following=False``.
     scenario : Scenario
     options : ExudynOptions
+    loads : tuple
+        What :func:`~exu_floatbeam.exudyn_model.add_body_load` returned for each of the scenario's loads
+        (gravity, contact, plane friction, modal damping).
     """
 
     container: object
@@ -48,6 +52,21 @@ class ExudynSystem:
     following: PathFollowingItems | None
     scenario: Scenario
     options: ExudynOptions
+    loads: tuple = ()
+
+    def load_outputs(self, zeta, zeta_dot) -> dict:
+        """The loads' outputs (contact forces on the facets Exudyn sees, friction) at output states.
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (T, 3 + m)
+
+        Returns
+        -------
+        dict of str to ndarray
+        """
+        reporters = [getattr(item, "law", None) or getattr(item, "load", None) for item in self.loads]
+        return load_outputs([r for r in reporters if r is not None], zeta, zeta_dot)
 
 
 def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, path_following: bool = True,
@@ -80,18 +99,17 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
     mbs = container.AddSystem()
     head, angle = scenario.initial_placement()
     items = add_float_beam(mbs, scenario.beam, body.basis, position=head, angle=angle, n_stations=scenario.n_stations,
-                           elastic=scenario.elastic)
+                           elastic=scenario.elastic, velocity=scenario.initial_velocity)
     following = None
-    if path_following:
+    if path_following and scenario.path_following:
         following = add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
                                        head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
                                        gap=scenario.gap, closest_points=options.closest_points,
                                        head_loads=options.head_loads)
-    for load in scenario_loads(scenario, items.body):
-        add_body_load(mbs, items, load)
+    added = tuple(add_body_load(mbs, items, load) for load in scenario_loads(scenario, items.body))
     mbs.Assemble()
     return ExudynSystem(container=container, mbs=mbs, items=items, following=following, scenario=scenario,
-                        options=options)
+                        options=options, loads=added)
 
 
 def _options(options: ExudynOptions | None, kwargs: dict) -> ExudynOptions:
@@ -134,12 +152,22 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     t_eval = scenario.output_times()
     tol = scenario.rtol if opts.tolerance is None else opts.tolerance
     start = time.perf_counter()
-    states = integrate(system.mbs, system.items, t_eval, tolerance=tol, max_step=opts.max_step, progress=progress,
-                       solver=opts.solver, max_steps_per_interval=opts.max_steps_per_interval)
+    try:
+        states = integrate(system.mbs, system.items, t_eval, tolerance=tol, max_step=opts.max_step,
+                           progress=progress, solver=opts.solver, max_steps_per_interval=opts.max_steps_per_interval)
+    except SolverError as err:
+        hint = contact_step_hint(scenario)
+        if not hint:
+            raise
+        raise SolverError(f"{err}{hint}") from err
     wall = time.perf_counter() - start
     nc = system.items.body.n_coordinates
+    following = system.following
     info = RunInfo(engine="exudyn", deformation=scenario.deformation.name, method=opts.solver, rtol=0.0, atol=tol,
                    wall_time=wall, versions=package_versions(),
-                   details={"max_step": opts.max_step, "head_loads": system.following.head_loads,
-                            "closest_points": system.following.closest_points})
-    return Solution.from_coordinates(scenario, t_eval, states[:, :nc], states[:, nc:], info)
+                   details={"max_step": opts.max_step,
+                            "head_loads": following.head_loads if following else None,
+                            "closest_points": following.closest_points if following else None})
+    zeta, zeta_dot = states[:, :nc], states[:, nc:]
+    return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info,
+                                     outputs=system.load_outputs(zeta, zeta_dot))

@@ -18,6 +18,8 @@ from .._validate import instance
 from ..errors import ParameterError
 from ..scenario import Scenario
 from .body import FloatingBody, make_body
+from .body_forces import Gravity, ModalDamping, PlaneFriction
+from .contact import SubstrateContact
 from .elastic import ElasticForce
 from .feedback import FeedbackLoads
 from .loads import BodyLoad
@@ -74,7 +76,42 @@ class DiscreteModel:
         head, angle = self.scenario.initial_placement()
         zeta = np.zeros(self.body.n_coordinates)
         zeta[:3] = head[0], head[1], angle
-        return zeta, np.zeros_like(zeta)
+        zeta_dot = np.zeros_like(zeta)
+        zeta_dot[:2] = self.scenario.initial_velocity
+        return zeta, zeta_dot
+
+    def load_outputs(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> dict:
+        """What the loads report at the output times (contact forces, friction), for the Solution's ``outputs``.
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (T, 3 + m)
+
+        Returns
+        -------
+        dict of str to ndarray
+            Arrays of leading dimension T (empty when no load reports anything).
+        """
+        return load_outputs(self.loads, zeta, zeta_dot)
+
+
+def load_outputs(loads, zeta: np.ndarray, zeta_dot: np.ndarray) -> dict:
+    """The ``outputs(zeta, zeta_dot)`` of every load that has them, merged.
+
+    Parameters
+    ----------
+    loads : iterable of BodyLoad
+    zeta, zeta_dot : ndarray, shape (T, 3 + m)
+
+    Returns
+    -------
+    dict of str to ndarray
+    """
+    out = {}
+    for load in loads:
+        if hasattr(load, "outputs"):
+            out.update(load.outputs(np.atleast_2d(zeta), np.atleast_2d(zeta_dot)))
+    return out
 
 
 def build_body(scenario: Scenario) -> FloatingBody:
@@ -104,8 +141,19 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
     Returns
     -------
     tuple of BodyLoad
+        Gravity, substrate contact (on ``scenario.contact.geometry``), plane friction and modal damping,
+        those the scenario asks for, in this order.
     """
-    return ()
+    loads: list[BodyLoad] = []
+    if scenario.gravity > 0.0:
+        loads.append(Gravity(body, scenario.gravity, scenario.gravity_direction))
+    if scenario.contact is not None:
+        loads.append(SubstrateContact(body, scenario.substrate, scenario.contact))
+    if scenario.plane_friction is not None:
+        loads.append(PlaneFriction(body, scenario.plane_friction))
+    if scenario.modal_damping > 0.0:
+        loads.append(ModalDamping(body, scenario.modal_damping))
+    return tuple(loads)
 
 
 def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
@@ -135,5 +183,15 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
     if all_loads and quasi is not None:
         raise ParameterError(f"deformation='quasi_static' carries the feedback only; the loads "
                              f"{', '.join(load.name for load in all_loads)} need deformation='dynamic'")
-    return DiscreteModel(scenario=scenario, body=body, elastic=elastic, feedback=feedback, quasi_static=quasi,
-                         loads=all_loads)
+    names = [load.name for load in all_loads]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ParameterError(f"the body has {', '.join(twice)} twice (a body takes one load of a name: the "
+                             f"scenario's and the extra loads would add up)")
+    model = DiscreteModel(scenario=scenario, body=body, elastic=elastic, feedback=feedback, quasi_static=quasi,
+                          loads=all_loads)
+    zeta0, _ = model.initial_coordinates()
+    for load in all_loads:
+        if hasattr(load, "check_start"):
+            load.check_start(zeta0)
+    return model

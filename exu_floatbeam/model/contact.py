@@ -1,0 +1,346 @@
+"""Unilateral contact with the substrate: penalty normal force and regularized Coulomb friction at the stations.
+
+One law for both engines, the one Exudyn's ``GeneralContact`` applies between a
+sphere on each station marker and the substrate's triangles (docs/contact.md).
+Station j (axis point chi_j, velocity v_j, quadrature weight w_j = its mass) has
+a contact sphere of radius R. With the closest substrate point f_j, the unit
+normal n_j = (chi_j - f_j) / |chi_j - f_j| toward the body and the gap
+g_j = (chi_j - f_j) . n_side - R (n_side the normal of the body's ``side``), the
+station is in contact while 0 < g_j + R and g_j < 0, and then
+
+    p_j   = -(k w_j g_j + c w_j g_j_dot),     g_j_dot = n_j . v_j,     c = 2 zeta sqrt(k)
+    F_j   = p_j n_j - mu p_j v_t / max(|v_t|, v_reg),   v_t = v_j - (n_j . v_j) n_j
+
+(k: stiffness per unit length, a Winkler foundation; zeta: the damping ratio
+of a station's mass w_j on its spring k w_j; mu: friction coefficient; v_reg:
+the regularization velocity below which friction grows linearly). As in
+Exudyn, p_j is not clipped at zero while the spheres overlap (a fast release
+pulls), and friction acts at the axis point: the moment R F_t about it is left out.
+
+The substrate's geometry is the exact curve (closest point, the standalone
+solver's default) or its facets (:class:`Facets`, a polyline with vertices on
+the curve, the triangles of the Exudyn engine). On a convex substrate a
+facet of length ds lies at most its sagitta ds^2 / (8 rho) inside the curve.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validate import choice, instance, nonnegative, positive
+from ..errors import ParameterError
+from ..substrate import Curve
+from .body import FloatingBody
+from .facets import Facets, exact_projection
+from .loads import BodyLoad
+from .stations import station_generalized_force, station_motion
+
+SIDES = ("left", "right")
+GEOMETRIES = ("exact", "facets")
+START_INSIDE_FRACTION = 0.5   # a start with a station deeper than this fraction of R is refused
+
+
+@dataclass(frozen=True, kw_only=True)
+class Contact:
+    """Contact of the body with its substrate (a Scenario's ``contact``; module docstring for the law).
+
+    Parameters
+    ----------
+    stiffness : float
+        k, normal force per unit length per unit penetration (nondimensional, a
+        Winkler modulus); the static penetration under the weight is g / k.
+    damping_ratio : float
+        zeta of each station's normal vibration (0: elastic contact, restitution 1).
+    friction : float
+        Coulomb coefficient mu (>= 0).
+    regularization_velocity : float
+        v_reg: below this sliding speed friction grows linearly (sticking bodies creep at about
+        v_reg tan(a) / mu on an incline a).
+    radius : float or None
+        R, the contact radius around the axis; default the half-thickness of a rectangular section,
+        sqrt(3 alpha2).
+    side : {"left", "right"}
+        The side of the substrate (seen along increasing s) the body is on; left is above a curve
+        run in +x.
+    segment_length : float or None
+        Facet length of the Exudyn engine's substrate (and of ``geometry="facets"``); default the length
+        whose sagitta on the most curved part is 1e-5 (straight parts: one facet per unit length).
+    geometry : {"exact", "facets"}
+        The standalone solver's substrate: the exact curve (default) or the facets.
+    """
+
+    stiffness: float = 1e4
+    damping_ratio: float = 0.5
+    friction: float = 0.0
+    regularization_velocity: float = 1e-3
+    radius: float | None = None
+    side: str = "left"
+    segment_length: float | None = None
+    geometry: str = "exact"
+
+    def __post_init__(self):
+        object.__setattr__(self, "stiffness", positive("stiffness", self.stiffness))
+        object.__setattr__(self, "damping_ratio", nonnegative("damping_ratio", self.damping_ratio))
+        object.__setattr__(self, "friction", nonnegative("friction", self.friction))
+        object.__setattr__(self, "regularization_velocity",
+                           positive("regularization_velocity", self.regularization_velocity))
+        if self.radius is not None:
+            object.__setattr__(self, "radius", positive("radius", self.radius))
+        if self.segment_length is not None:
+            object.__setattr__(self, "segment_length", positive("segment_length", self.segment_length))
+        choice("side", self.side, SIDES)
+        choice("geometry", self.geometry, GEOMETRIES)
+
+    def contact_radius(self, body: FloatingBody) -> float:
+        """R for ``body`` (the given radius, or the half-thickness sqrt(3 alpha2)).
+
+        Parameters
+        ----------
+        body : FloatingBody
+
+        Returns
+        -------
+        float
+        """
+        return self.radius if self.radius is not None else math.sqrt(3.0 * body.beam.alpha2)
+
+    def damping_per_length(self) -> float:
+        """c = 2 zeta sqrt(k): damping per unit length (unit mass per length).
+
+        Returns
+        -------
+        float
+        """
+        return 2.0 * self.damping_ratio * math.sqrt(self.stiffness)
+
+    def stable_step(self, gravity: float = 1.0) -> float:
+        """The largest step an explicit Runge-Kutta method (stability radius ~2.8) takes stably in contact.
+
+        The normal vibration of a station has omega = sqrt(k) and the damping 2 zeta sqrt(k); the sticking
+        friction is a damper mu g / v_reg per unit mass.
+
+        Parameters
+        ----------
+        gravity : float
+            The load pressing the body on (per unit mass), for the friction bound.
+
+        Returns
+        -------
+        float
+        """
+        omega = math.sqrt(self.stiffness)
+        normal = 2.8 / (omega * (self.damping_ratio + math.sqrt(1.0 + self.damping_ratio ** 2)))
+        rate = self.friction * max(gravity, 0.0) / self.regularization_velocity
+        return min(normal, 2.8 / rate) if rate > 0.0 else normal
+
+    def to_dict(self) -> dict:
+        """JSON-serializable dict; inverse :meth:`from_dict`.
+
+        Returns
+        -------
+        dict
+        """
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Contact:
+        """Inverse of :meth:`to_dict`.
+
+        Parameters
+        ----------
+        data : dict
+
+        Returns
+        -------
+        Contact
+        """
+        from ..parameters import known_fields
+        return cls(**known_fields(cls, data, "Contact"))
+
+
+@dataclass(frozen=True)
+class ContactState:
+    """The contact law at one state, per station (:meth:`SubstrateContact.state`).
+
+    Attributes
+    ----------
+    gap : ndarray, shape (N,)
+        g_j: distance to the substrate minus R (negative: penetration).
+    active : ndarray of bool, shape (N,)
+    normal : ndarray, shape (N, 2)
+        n_j, toward the body.
+    normal_force : ndarray, shape (N,)
+        p_j (zero where not in contact).
+    friction_force : ndarray, shape (N, 2)
+    force : ndarray, shape (N, 2)
+        p_j n_j + friction, global.
+    energy : float
+        Stored in the contact springs, sum 1/2 k w_j g_j^2.
+    dissipation : float
+        Power lost to contact damping and friction (>= 0 while p_j >= 0).
+    """
+
+    gap: np.ndarray
+    active: np.ndarray
+    normal: np.ndarray
+    normal_force: np.ndarray
+    friction_force: np.ndarray
+    force: np.ndarray
+    energy: float
+    dissipation: float
+
+    @property
+    def total_force(self) -> np.ndarray:
+        """Sum of the station forces, shape (2,)."""
+        return self.force.sum(axis=0)
+
+
+class SubstrateContact(BodyLoad):
+    """The contact law (module docstring) as a body load.
+
+    Parameters
+    ----------
+    body : FloatingBody
+    substrate : Curve
+    contact : Contact
+    geometry : {"exact", "facets"}, optional
+        Overrides ``contact.geometry``.
+    """
+
+    name = "substrate contact"
+
+    def __init__(self, body: FloatingBody, substrate: Curve, contact: Contact, geometry: str | None = None):
+        self.body = instance("body", body, FloatingBody)
+        self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
+        self.contact = instance("contact", contact, Contact)
+        self.geometry = choice("geometry", geometry or contact.geometry, GEOMETRIES)
+        self.radius = contact.contact_radius(body)
+        self.side_sign = 1.0 if contact.side == "left" else -1.0
+        self.stiffness = contact.stiffness * body.weights          # k w_j
+        self.damping = contact.damping_per_length() * body.weights  # c w_j
+        self.facets = Facets.from_curve(substrate, contact.segment_length) if self.geometry == "facets" else None
+
+    def _project(self, points):
+        if self.facets is not None:
+            return self.facets.project(points, self.side_sign)
+        return exact_projection(self.substrate, points, self.side_sign)
+
+    def state(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> ContactState:
+        """The law at a state, per station.
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (3 + m,)
+
+        Returns
+        -------
+        ContactState
+        """
+        return self._evaluate(zeta, zeta_dot)[0]
+
+    def _evaluate(self, zeta, zeta_dot):
+        points, velocities, local = station_motion(self.body, zeta, zeta_dot)
+        signed, normal = self._project(points)
+        gap = signed - self.radius
+        active = (signed > 0.0) & (gap < 0.0)
+        vn = np.sum(normal * velocities, axis=1)
+        p = np.where(active, -(self.stiffness * gap + self.damping * vn), 0.0)
+        tangential = velocities - vn[:, None] * normal
+        speed = np.linalg.norm(tangential, axis=1)
+        mu = self.contact.friction
+        friction = (-mu * p / np.maximum(speed, self.contact.regularization_velocity))[:, None] * tangential
+        force = p[:, None] * normal + friction
+        energy = 0.5 * float(np.sum(np.where(active, self.stiffness * gap * gap, 0.0)))
+        loss = float(np.sum(np.where(active, self.damping * vn * vn, 0.0)) - np.sum(friction * tangential))
+        state = ContactState(gap=gap, active=active, normal=normal, normal_force=p, friction_force=friction,
+                             force=force, energy=energy, dissipation=loss)
+        return state, local
+
+    def generalized_force(self, t, zeta, zeta_dot):
+        """See :meth:`BodyLoad.generalized_force`."""
+        state, local = self._evaluate(zeta, zeta_dot)
+        if not state.active.any():
+            return np.zeros(self.body.n_coordinates)
+        return station_generalized_force(self.body, zeta[2], local, state.force)
+
+    def check_start(self, zeta: np.ndarray) -> None:
+        """Refuse a start with a station inside the substrate (beyond half the contact radius, or through it).
+
+        Parameters
+        ----------
+        zeta : ndarray, shape (3 + m,)
+        """
+        points, _, _ = station_motion(self.body, zeta, np.zeros_like(zeta))
+        signed, _ = self._project(points)
+        depth = self.radius - signed
+        j = int(np.argmax(depth))
+        if depth[j] > START_INSIDE_FRACTION * self.radius:
+            where = "behind the substrate" if signed[j] <= 0.0 else f"{depth[j]:.3g} deep"
+            raise ParameterError(
+                f"the body starts inside the substrate: station {j} (X1 = {self.body.stations[j]:.4g}) at "
+                f"({points[j, 0]:.6g}, {points[j, 1]:.6g}) is {where} (contact radius R = {self.radius:.4g}, "
+                f"side={self.contact.side!r}); start it at a distance near R on the {self.contact.side} side")
+
+    def outputs(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> dict:
+        """The Solution's contact outputs at the output times.
+
+        Parameters
+        ----------
+        zeta, zeta_dot : ndarray, shape (T, 3 + m)
+
+        Returns
+        -------
+        dict
+            ``contact_normal_force`` (T, N), ``contact_force`` (T, N, 2), ``contact_total_force`` (T, 2),
+            ``contact_gap`` (T, N), ``contact_energy`` (T,), ``contact_dissipation`` (T,).
+        """
+        states = [self.state(z, zd) for z, zd in zip(zeta, np.nan_to_num(zeta_dot))]
+        return {"contact_normal_force": np.array([s.normal_force for s in states]),
+                "contact_force": np.array([s.force for s in states]),
+                "contact_total_force": np.array([s.total_force for s in states]),
+                "contact_gap": np.array([s.gap for s in states]),
+                "contact_energy": np.array([s.energy for s in states]),
+                "contact_dissipation": np.array([s.dissipation for s in states])}
+
+
+def stiff_step(scenario) -> float | None:
+    """The largest stable explicit step of a scenario's contact and plane friction, or None without them.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    float or None
+    """
+    steps = []
+    if scenario.contact is not None:
+        steps.append(scenario.contact.stable_step(scenario.gravity))
+    if scenario.plane_friction is not None:
+        steps.append(scenario.plane_friction.stable_step())
+    return min(steps) if steps else None
+
+
+def contact_step_hint(scenario) -> str:
+    """The clause an integrator failure of a contact scenario adds: the step size an explicit solver needs.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    str
+        Empty without contact and plane friction.
+    """
+    step = stiff_step(scenario)
+    if step is None:
+        return ""
+    return (f"; contact makes the motion stiff: an explicit solver needs steps below h = {step:.3g} (contact "
+            f"stiffness sqrt(k) and friction mu g / v_reg, docs/contact.md); lower the stiffness, raise "
+            f"regularization_velocity, or allow more steps")
