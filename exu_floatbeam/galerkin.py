@@ -30,7 +30,7 @@ from scipy.integrate import solve_ivp
 from ._validate import instance, integer
 from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
 from .model.body import FloatingBody
-from .model.contact import contact_step_hint
+from .model.contact import contact_step_hint, stiff_step
 from .model.deformation import Dynamic, QuasiStatic
 from .model.system import discrete_model
 from .results import RunInfo, Solution, package_versions
@@ -213,6 +213,8 @@ class GalerkinModel:
         self.quasi_static = self.model.quasi_static
         self.n_coordinates = self.body.n_coordinates
         self.integrator = resolve_integrator(scenario)
+        # contact: steps that resolve a station's contact vibration (or a step from free flight tunnels the layer)
+        self.max_step = stiff_step(scenario) or np.inf
         self.rows = adapter(self)
         self.n_rhs = 0
         self._progress: Callable[[float], None] | None = None
@@ -335,7 +337,7 @@ class GalerkinModel:
                 if seg_t.size == 0 or seg_t[-1] < hi:
                     seg_t = np.append(seg_t, hi)  # the next segment restarts from the exact end state
                 sol = solve_ivp(self.rhs, (lo, hi), y, method=self.integrator, t_eval=seg_t,
-                                rtol=sc.rtol, atol=sc.atol)
+                                rtol=sc.rtol, atol=sc.atol, max_step=self.max_step)
                 if sol.status != 0:
                     reached = sol.t[-1] if sol.t.size else lo
                     raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
