@@ -77,3 +77,26 @@ def test_readme_python_snippet_runs(monkeypatch):
     assert sorted(p.name for p in root.iterdir()) == before          # nothing written
     assert namespace["axis"].shape == (101, 2) and namespace["sol"].t[-1] == 20.0   # the spline run
     assert namespace["curve"].s_end > 10.0
+
+
+def test_hilly_substrate_example(tmp_path, monkeypatch, load_script, temp_folder_untouched):
+    """The robot rests on the hills: every output after the start has stations in contact, none deeper than R."""
+    monkeypatch.chdir(tmp_path)
+    mod = load_script("examples", "hilly_substrate")
+    t, axes, forces = mod.main(["--t-end", "2"])
+    assert list(tmp_path.iterdir()) == []
+    assert t[-1] == 2.0 and np.all(np.isfinite(forces))
+    assert np.all(forces[1:].max(axis=1) > 0.1)            # in contact, carrying its weight (1 per length)
+    mod.main(["--t-end", "0.5", "--out", str(tmp_path / "out")])
+    assert (tmp_path / "out" / "hilly_substrate.png").stat().st_size > 1000
+
+
+def test_slithering_snake_moves_forward(tmp_path, monkeypatch, load_script, temp_folder_untouched):
+    monkeypatch.chdir(tmp_path)
+    mod = load_script("examples", "slithering_snake")
+    t, centre = mod.main(["--t-end", "15"])
+    assert list(tmp_path.iterdir()) == []
+    travel = centre[-1] - centre[0]
+    assert travel[0] > 0.1 and abs(travel[1]) < 0.5 * travel[0]      # forward (+x, the head's way), not sideways
+    mod.main(["--t-end", "1", "--out", str(tmp_path / "out")])
+    assert (tmp_path / "out" / "slithering_snake.png").stat().st_size > 1000

@@ -157,3 +157,33 @@ def test_exact_strains_are_the_gradient_of_their_energy_and_linearize_to_kbar(lo
     # the correction to Kbar q is of second order: a hundredth of q, a ten-thousandth of the correction
     ratio = np.abs(strains.nonlinear_part(0.01 * q)).max() / np.abs(strains.nonlinear_part(q)).max()
     assert 0.5e-4 < ratio < 2e-4
+
+
+def test_contact_rigid_fast(load_script):
+    mod = load_script("validation", "contact_rigid")
+    r = mod.compute(fast=True)
+    for engine in mod.ENGINES:
+        assert r["rest"][engine]["reaction"] < 1e-9 and r["rest"][engine]["penetration"] < 1e-9
+        assert r["rest"][engine]["modal"] < 1e-12
+    assert all(row[e] < 1e-6 for row in r["incline"] for e in mod.ENGINES)
+    assert all(row[e]["deceleration"] < 1e-6 and row[e]["distance"] < 1e-6
+               for row in r["sliding"] + r["anisotropic"] for e in mod.ENGINES)
+    for row in r["drop"]["rows"]:
+        assert abs(row["galerkin"] - row["one_dof"]) < 1e-3 and abs(row["exudyn"] - row["one_dof"]) < 1e-3
+    assert "Energy balance" in mod.markdown(r)
+
+
+def test_contact_winkler_fast(load_script):
+    mod = load_script("validation", "contact_winkler")
+    r = mod.compute(fast=True)
+    errors = [row["timoshenko"] for row in r["rows"]]
+    assert errors[-1] < errors[0] and r["tim_centre"] > r["eb_centre"] > 0.0
+    assert "Hetenyi" in mod.markdown(r)
+
+
+def test_contact_curved_fast(load_script):
+    mod = load_script("validation", "contact_curved")
+    r = mod.compute(fast=True)
+    assert r["same_facets"] < 1e-8 and r["exact_vs_facets"] <= r["sagitta"]
+    assert r["rows"][0]["error"] < 0.05
+    assert "sagitta" in mod.markdown(r)

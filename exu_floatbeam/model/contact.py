@@ -35,7 +35,7 @@ from .._validate import choice, instance, nonnegative, positive
 from ..errors import ParameterError
 from ..substrate import Curve
 from .body import FloatingBody
-from .facets import Facets, exact_projection
+from .facets import Facets, exact_projection, facet_contacts
 from .loads import BodyLoad
 from .stations import station_generalized_force, station_motion
 
@@ -169,7 +169,7 @@ class ContactState:
     Attributes
     ----------
     gap : ndarray, shape (N,)
-        g_j: distance to the substrate minus R (negative: penetration).
+        g_j: distance to the substrate minus R where in contact (negative: penetration), +inf elsewhere.
     active : ndarray of bool, shape (N,)
     normal : ndarray, shape (N, 2)
         n_j, toward the body.
@@ -242,22 +242,42 @@ class SubstrateContact(BodyLoad):
         """
         return self._evaluate(zeta, zeta_dot)[0]
 
+    def _contacts(self, points):
+        """(station, distance, normal, factor) of every contact (one per station at most on the exact curve)."""
+        if self.facets is not None:
+            return facet_contacts(self.facets, points, self.side_sign, self.radius)
+        signed, normal = exact_projection(self.substrate, points, self.side_sign)
+        rows = np.flatnonzero((signed > 0.0) & (signed < self.radius))
+        return rows, signed[rows], normal[rows], np.ones(len(rows))
+
     def _evaluate(self, zeta, zeta_dot):
         points, velocities, local = station_motion(self.body, zeta, zeta_dot)
-        signed, normal = self._project(points)
-        gap = signed - self.radius
-        active = (signed > 0.0) & (gap < 0.0)
-        vn = np.sum(normal * velocities, axis=1)
-        p = np.where(active, -(self.stiffness * gap + self.damping * vn), 0.0)
-        tangential = velocities - vn[:, None] * normal
+        n = len(points)
+        rows, distance, normal, factor = self._contacts(points)
+        gap_c = distance - self.radius
+        v = velocities[rows]
+        vn = np.sum(normal * v, axis=1)
+        p = -factor * (self.stiffness[rows] * gap_c + self.damping[rows] * vn)
+        tangential = v - vn[:, None] * normal
         speed = np.linalg.norm(tangential, axis=1)
-        mu = self.contact.friction
-        friction = (-mu * p / np.maximum(speed, self.contact.regularization_velocity))[:, None] * tangential
-        force = p[:, None] * normal + friction
-        energy = 0.5 * float(np.sum(np.where(active, self.stiffness * gap * gap, 0.0)))
-        loss = float(np.sum(np.where(active, self.damping * vn * vn, 0.0)) - np.sum(friction * tangential))
-        state = ContactState(gap=gap, active=active, normal=normal, normal_force=p, friction_force=friction,
-                             force=force, energy=energy, dissipation=loss)
+        friction_c = (-self.contact.friction * p / np.maximum(speed, self.contact.regularization_velocity))[:, None] \
+            * tangential
+        normal_force = np.bincount(rows, p, minlength=n)
+        normal_part = np.zeros((n, 2))
+        friction = np.zeros((n, 2))
+        np.add.at(normal_part, rows, p[:, None] * normal)
+        np.add.at(friction, rows, friction_c)
+        gap = np.full(n, np.inf)
+        np.minimum.at(gap, rows, gap_c)
+        direction = np.zeros((n, 2))
+        lengths = np.linalg.norm(normal_part, axis=1)
+        hit = lengths > 0.0
+        direction[hit] = normal_part[hit] / lengths[hit, None]
+        energy = 0.5 * float(np.sum(factor * self.stiffness[rows] * gap_c ** 2))
+        loss = float(np.sum(factor * self.damping[rows] * vn ** 2) - np.sum(friction_c * tangential))
+        state = ContactState(gap=gap, active=np.bincount(rows, minlength=n) > 0, normal=direction,
+                             normal_force=normal_force, friction_force=friction, force=normal_part + friction,
+                             energy=energy, dissipation=loss)
         return state, local
 
     def generalized_force(self, t, zeta, zeta_dot):

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .._validate import instance, positive
 from ..errors import ParameterError
@@ -136,3 +137,74 @@ def exact_projection(curve: Curve, points: np.ndarray, side_sign: float):
     side = side_sign * np.column_stack([-tangent[:, 1], tangent[:, 0]])
     signed = np.sum((points - foot) * side, axis=1)
     return signed, side
+
+
+def facet_contacts(facets: Facets, points: np.ndarray, side_sign: float, radius: float):
+    """The contacts of spheres (radius R) on ``points`` with the facets, by GeneralContact's rules.
+
+    Exudyn 1.13.6 (``GeneralContact``, sphere-triangle) takes every facet whose foot of the
+    perpendicular lies inside it, within R and on its side, as a full contact; a facet whose closest
+    point is one of its end vertices counts half (the vertex is shared by two facets), unless a facet
+    adjacent to that vertex is a full contact (the vertex lies in its plane). So a sphere over a convex
+    corner gets one contact through the vertex, and a sphere in the wedge above a concave corner (the
+    feet on both facets inside them) two.
+
+    Parameters
+    ----------
+    facets : Facets
+    points : ndarray, shape (N, 2)
+    side_sign : float
+        +1 for the left side, -1 for the right one.
+    radius : float
+        R.
+
+    Returns
+    -------
+    station : ndarray of int, shape (M,)
+        The point of each contact.
+    distance : ndarray, shape (M,)
+        Distance of the point to the contact's closest point (< R).
+    normal : ndarray, shape (M, 2)
+        Unit vector from the closest point to the point.
+    factor : ndarray, shape (M,)
+        1 (inside a facet) or 0.5 (at a vertex).
+    """
+    a, b = facets.vertices[:-1], facets.vertices[1:]
+    n_facets = len(a)
+    reach = int(math.ceil(radius / facets.segment_length)) + 2   # the nearest midpoint's facet +- R
+    _, nearest = _nearest(facets, points)
+    width = min(2 * reach + 1, n_facets)
+    first = np.clip(nearest - reach, 0, n_facets - width)
+    window = first[:, None] + np.arange(width)[None, :]                 # (N, W): consecutive facets
+    a_w, b_w = a[window], b[window]
+    edge = b_w - a_w
+    length2 = np.sum(edge * edge, axis=2)
+    rel = points[:, None, :] - a_w
+    t_raw = np.sum(rel * edge, axis=2) / length2
+    t = np.clip(t_raw, 0.0, 1.0)
+    diff = rel - t[:, :, None] * edge
+    dist = np.sqrt(np.sum(diff * diff, axis=2))
+    side = side_sign * np.stack([-edge[:, :, 1], edge[:, :, 0]], axis=2) / np.sqrt(length2)[:, :, None]
+    near = (dist < radius) & (np.sum(diff * side, axis=2) > 0.0)
+    inside = near & (t_raw > 0.0) & (t_raw < 1.0)
+    # a facet ending at a vertex is excluded when the neighbour sharing that vertex is a full contact
+    inside_before = np.zeros_like(inside)
+    inside_before[:, 1:] = inside[:, :-1]
+    inside_after = np.zeros_like(inside)
+    inside_after[:, :-1] = inside[:, 1:]
+    vertex = near & ~inside & ~((t_raw <= 0.0) & inside_before) & ~((t_raw >= 1.0) & inside_after)
+    keep = inside | vertex
+    rows, cols = np.nonzero(keep)
+    d = dist[rows, cols]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        normal = np.where(d[:, None] > 0.0, diff[rows, cols] / d[:, None], side[rows, cols])
+    return rows, d, normal, np.where(inside[rows, cols], 1.0, 0.5)
+
+
+def _nearest(facets: Facets, points: np.ndarray):
+    """Distance to and index of the facet whose midpoint is nearest to every point (k-d tree, built once)."""
+    tree = facets.__dict__.get("_tree")
+    if tree is None:
+        tree = cKDTree(0.5 * (facets.vertices[:-1] + facets.vertices[1:]))
+        facets.__dict__["_tree"] = tree
+    return tree.query(points)

@@ -1,0 +1,79 @@
+"""Exudyn vs the standalone solver with gravity, contact, friction and modal damping.
+
+On the same facets the two engines solve the same discrete model and law (GeneralContact's rules, model/facets.py)
+and must agree to the integrators' tolerance: with the standalone solver at rtol 1e-9 / atol 1e-11 and Exudyn's
+DOPRI5 at absolute 1e-11, over these short runs 1e-8 in positions. Against the exact curve the facets move each
+station by at most their sagitta ds^2 / (8 rho) (docs/contact.md), the bound of the third test.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import exu_floatbeam as fb
+from exu_floatbeam.model.body_forces import PlaneFrictionLaw
+from exu_floatbeam.model.contact import Contact
+
+pytest.importorskip("exudyn")
+
+R = 0.05
+EXUDYN = {"tolerance": 1e-11, "max_step": 0.01}
+SAME_MODEL = 1e-8
+
+
+def _both(sc):
+    return fb.simulate(sc), fb.simulate(sc, "exudyn", **EXUDYN)
+
+
+def _close(a, b, bound=SAME_MODEL):
+    diff = max(np.abs(a.head - b.head).max(), np.abs(a.theta - b.theta).max(), np.abs(a.modal - b.modal).max())
+    assert diff < bound, diff
+    return diff
+
+
+def test_sliding_down_an_incline_with_friction_and_modal_damping():
+    a = 0.3
+    line = fb.StraightLine(start=(0.0, 0.0), end=(10 * math.cos(a), -10 * math.sin(a)))
+    sc = fb.Scenario(deformation="dynamic", n_modes=2, substrate=line, path_following=False, gravity=1.0,
+                     contact=Contact(stiffness=1e4, radius=R, friction=0.2, damping_ratio=0.3), modal_damping=0.05,
+                     initial_head_offset=(0.0, R - math.cos(a) / 1e4), initial_velocity=(0.1, 0.0), t_end=1.0,
+                     output_step=0.25, rtol=1e-9, atol=1e-11)
+    galerkin, exudyn = _both(sc)
+    _close(galerkin, exudyn)
+    np.testing.assert_allclose(galerkin.outputs["contact_total_force"], exudyn.outputs["contact_total_force"],
+                               atol=1e-6)
+
+
+def test_anisotropic_plane_friction_under_a_wave_of_loads():
+    law = PlaneFrictionLaw(forward=0.1, backward=0.3, lateral=0.6, gravity=0.5)
+    sc = fb.Scenario(deformation="dynamic", n_modes=2, path_following=False, plane_friction=law,
+                     initial_velocity=(0.2, 0.1), t_end=1.0, output_step=0.25, rtol=1e-9, atol=1e-11)
+    galerkin, exudyn = _both(sc)
+    _close(galerkin, exudyn)
+    np.testing.assert_allclose(galerkin.outputs["friction_total_force"], exudyn.outputs["friction_total_force"],
+                               atol=1e-6)
+
+
+def test_curved_valley_engines_agree_on_facets_and_the_exact_curve_within_the_sagitta(load_script):
+    mod = load_script("validation", "contact_curved")
+    ds = 0.05
+    same = fb.simulate(mod.scenario(1, 0.3, ds, "facets"))
+    exact = fb.simulate(mod.scenario(1, 0.3, ds))
+    exudyn = fb.simulate(mod.scenario(1, 0.3, ds), "exudyn", **EXUDYN)
+    _close(same, exudyn)
+    sagitta = ds ** 2 / (8 * mod.RHO)
+    difference = np.abs(mod.probes(exact) - mod.probes(exudyn)).max()
+    assert 0.0 < difference <= sagitta + SAME_MODEL, (difference, sagitta)
+
+
+def test_path_following_over_a_curved_substrate_under_gravity_with_contact():
+    path = fb.PaperPath()
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=1.0, output_step=0.25, gravity=1.0,
+                           gains=fb.ControlGains(shape_gain=0.0), gap=(0.0, -R),
+                           contact=Contact(stiffness=1e3, radius=R, friction=0.2, segment_length=0.05,
+                                           geometry="facets"),
+                           initial_head_offset=(0.0, R), rtol=1e-9, atol=1e-11)
+    assert path.s_end == 15.0
+    galerkin, exudyn = _both(sc)
+    _close(galerkin, exudyn)
+    assert np.abs(galerkin.outputs["contact_normal_force"]).max() > 0.0
