@@ -14,6 +14,7 @@ DESCRIPTION = """Floating Timoshenko beam (slender snake robot) for the Exudyn m
   exu-floatbeam paper [--deformation quasi_static|dynamic] [--n-modes N]
                       [--engine galerkin|exudyn|both] [--out DIR]
   exu-floatbeam sweep SPEC.toml [--executor local|dask|mpi] [--workers N] [--resume]
+  exu-floatbeam run SCENARIO.json [--engine galerkin|exudyn] --out RUN.npz
 """
 
 
@@ -84,6 +85,11 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--out", default="results/paper", help="output folder (default results/paper)")
     from .sweeps.cli import add_parser  # the sweep subcommand
     add_parser(sub)
+    run = sub.add_parser("run", help="run a Scenario from a JSON file (Scenario.to_dict(), e.g. with gravity, "
+                                     "contact, plane_friction) and save its Solution")
+    run.add_argument("scenario", help="JSON file of Scenario fields (missing fields take their defaults)")
+    run.add_argument("--engine", choices=("galerkin", "exudyn"), default="galerkin")
+    run.add_argument("--out", required=True, help="the Solution file to write (.npz)")
     return parser
 
 
@@ -104,6 +110,15 @@ def main(argv=None) -> int:
     if args.command == "sweep":
         from .sweeps.cli import run as run_sweep
         return run_sweep(args)
+    if args.command == "run":
+        try:
+            return _run(args)
+        except KeyboardInterrupt:
+            print("exu-floatbeam: interrupted", file=sys.stderr)
+            return 130
+        except (FloatBeamError, OSError) as err:
+            print(f"exu-floatbeam: error: {err}", file=sys.stderr)
+            return 2
     import matplotlib
     matplotlib.use("Agg")   # the command line draws into files only
     current: dict = {}    # the running job's ProgressPrinter, for the interrupt message
@@ -145,6 +160,32 @@ def _paper(args, current: dict) -> int:
     if len(runs) == 2:
         print(cross_check_text(runs[0].solution, runs[1].solution))
     print("wrote " + ", ".join(str(p) for p in paths))
+    return 0
+
+
+def _run(args) -> int:
+    """``exu-floatbeam run``: a Scenario from JSON, simulated and saved."""
+    import json
+    from pathlib import Path
+
+    from .scenario import Scenario
+    from .simulation import simulate
+
+    out = Path(args.out)
+    if out.suffix != ".npz":
+        raise ParameterError(f"--out must end in .npz, got {args.out!r}")
+    try:
+        data = json.loads(Path(args.scenario).read_text())
+    except json.JSONDecodeError as err:
+        raise ParameterError(f"{args.scenario!r} is not a JSON file of Scenario fields: {err}") from err
+    scenario = Scenario.from_dict(data)
+    progress = ProgressPrinter(scenario.t_end)
+    solution = simulate(scenario, args.engine, progress=progress)
+    solution.save(out)
+    line = f"{args.engine}: t = {solution.t[-1]:g}, head {solution.head[-1].round(6).tolist()}"
+    if "contact_total_force" in solution.outputs:
+        line += f", contact force {solution.outputs['contact_total_force'][-1].round(6).tolist()}"
+    print(f"{line}; wrote {out}")
     return 0
 
 

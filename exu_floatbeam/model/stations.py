@@ -104,11 +104,20 @@ def section_angles(body: FloatingBody, theta: float, q: np.ndarray) -> np.ndarra
     -------
     ndarray, shape (N,)
     """
-    return theta + _station_psi(body) @ q
+    return theta + station_psi(body) @ q
 
 
-def _station_psi(body: FloatingBody) -> np.ndarray:
-    """``psi(x_j)`` as rows on q, shape (N, m) (cached on the body's dict)."""
+def station_psi(body: FloatingBody) -> np.ndarray:
+    """``psi(x_j)`` of the stations as rows on q (cached on the body).
+
+    Parameters
+    ----------
+    body : FloatingBody
+
+    Returns
+    -------
+    ndarray, shape (N, m)
+    """
     cached = body.__dict__.get("_station_psi")
     if cached is None:
         cached = np.zeros((len(body.stations), body.n_elastic))

@@ -195,3 +195,32 @@ def test_the_step_hint_names_the_stable_step():
     step = min(2.8 / (1e3 * (0.5 + math.sqrt(1.25))), 2.8 / (0.5 / 1e-4))
     assert f"steps below h = {step:.3g}" in contact_step_hint(sc)
     assert contact_step_hint(fb.paper_scenario()) == ""
+
+
+def test_the_command_line_runs_a_contact_scenario_from_json(tmp_path, capsys):
+    import json
+
+    from exu_floatbeam.cli import main
+    sc = fb.Scenario(deformation="dynamic", n_modes=1, substrate=fb.StraightLine(start=(0.0, 0.0), end=(5.0, 0.0)),
+                     path_following=False, gravity=1.0, contact=Contact(stiffness=K, radius=R),
+                     initial_head_offset=(0.0, R - 1e-4), t_end=0.5, output_step=0.25)
+    spec = tmp_path / "scenario.json"
+    spec.write_text(json.dumps(sc.to_dict()))
+    assert main(["run", str(spec), "--out", str(tmp_path / "run.npz")]) == 0
+    sol = fb.Solution.load(tmp_path / "run.npz")
+    assert sol.scenario == sc
+    np.testing.assert_allclose(sol.outputs["contact_total_force"][-1], [0.0, 1.0], atol=1e-6)
+    assert "contact force" in capsys.readouterr().out
+    spec.write_text("{not json")
+    assert main(["run", str(spec), "--out", str(tmp_path / "run2.npz")]) == 2
+    assert "is not a JSON file of Scenario fields" in capsys.readouterr().err
+
+
+def test_the_compiled_plane_friction_is_the_numpy_law(body):
+    load = PlaneFriction(body, PlaneFrictionLaw(forward=0.1, backward=0.3, lateral=0.6, gravity=0.7,
+                                                regularization_velocity=1e-2))
+    for seed in range(4):
+        zeta, zeta_dot = _state(body, seed)
+        zeta_dot *= 10.0 ** (seed - 3)                      # through the regularized zone too
+        np.testing.assert_allclose(load.generalized_force(0.0, zeta, zeta_dot),
+                                   load.generalized_force_numpy(0.0, zeta, zeta_dot), rtol=1e-12, atol=1e-15)

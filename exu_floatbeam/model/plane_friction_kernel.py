@@ -1,0 +1,66 @@
+"""The anisotropic plane friction's generalized force as one compiled loop (numba): the law of
+:mod:`exu_floatbeam.model.body_forces` and the station kinematics of :mod:`exu_floatbeam.model.stations`,
+fused, so that the law is not the run's cost in either engine (about 8 us per call against 190 us for the
+numpy form with 34 stations, docs/contact.md). Compiled at the first call (about 1 s), never
+cached to disk.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=False, fastmath=False)
+def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral,
+                         gravity, v_reg):  # pragma: no cover (compiled)
+    """Generalized force of the plane friction (``PlaneFriction.generalized_force``), compiled.
+
+    Parameters
+    ----------
+    zeta, zeta_dot : ndarray, shape (3 + m,)
+    stations : ndarray, shape (N,)
+    axis_shapes : ndarray, shape (N, 2, m)
+    psi_rows : ndarray, shape (N, m)
+        ``psi(x_j)`` as rows on q.
+    weights : ndarray, shape (N,)
+    forward, backward, lateral, gravity, v_reg : float
+        The law's coefficients, g and the regularization velocity.
+
+    Returns
+    -------
+    ndarray, shape (3 + m,)
+    """
+    m = zeta.shape[0] - 3
+    out = np.zeros(zeta.shape[0])
+    c, s = math.cos(zeta[2]), math.sin(zeta[2])
+    omega = zeta_dot[2]
+    for j in range(stations.shape[0]):
+        ux, uy, rx, ry, psi = stations[j] - 1.0, 0.0, 0.0, 0.0, 0.0
+        for k in range(m):
+            ux += axis_shapes[j, 0, k] * zeta[3 + k]
+            uy += axis_shapes[j, 1, k] * zeta[3 + k]
+            rx += axis_shapes[j, 0, k] * zeta_dot[3 + k]
+            ry += axis_shapes[j, 1, k] * zeta_dot[3 + k]
+            psi += psi_rows[j, k] * zeta[3 + k]
+        rx -= omega * uy
+        ry += omega * ux
+        vx = zeta_dot[0] + c * rx - s * ry
+        vy = zeta_dot[1] + s * rx + c * ry
+        phi = zeta[2] + psi
+        ex, ey = math.cos(phi), math.sin(phi)
+        vt = vx * ex + vy * ey
+        vn = vy * ex - vx * ey
+        scale = gravity * weights[j] / max(math.hypot(vt, vn), v_reg)
+        ft = -(forward if vt > 0.0 else backward) * vt * scale
+        fn = -lateral * vn * scale
+        fx, fy = ft * ex - fn * ey, ft * ey + fn * ex
+        bx, by = c * fx + s * fy, -s * fx + c * fy                      # A^T F
+        out[0] += fx
+        out[1] += fy
+        out[2] += ux * by - uy * bx
+        for k in range(m):
+            out[3 + k] += axis_shapes[j, 0, k] * bx + axis_shapes[j, 1, k] * by
+    return out
