@@ -100,3 +100,14 @@ def test_slithering_snake_moves_forward(tmp_path, monkeypatch, load_script, temp
     assert travel[0] > 0.1 and abs(travel[1]) < 0.5 * travel[0]      # forward (+x, the head's way), not sideways
     mod.main(["--t-end", "1", "--out", str(tmp_path / "out")])
     assert (tmp_path / "out" / "slithering_snake.png").stat().st_size > 1000
+
+
+def test_readme_contact_snippet_runs(tmp_path, monkeypatch):
+    """The README's contact code as printed: the body comes to rest and carries its weight."""
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    code = readme.split("## Contact with the substrate")[1].split("```python")[1].split("```")[0]
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    assert list(tmp_path.iterdir()) == []
+    np.testing.assert_allclose(namespace["contact"].state(namespace["mbs"]).total_force, [0.0, 1.0], atol=1e-3)
