@@ -2,8 +2,8 @@
 
 The substrate is a circular valley of radius rho = 2 (centre (0, 2)); the body starts level and straight,
 its ends at the contact distance, its middle 0.06 above, and falls into the valley, bends to it and
-settles (contact damping ratio 0.5; no friction, symmetric, so it stays centred). Compared at t_end
-(settled) are the axis points at X1 = 0, 1/4, 1/2, 3/4, 1.
+settles (contact damping ratio 0.5; no friction, symmetric, so it stays centred). Compared at t_end = 2
+are the axis points at X1 = 0, 1/4, 1/2, 3/4, 1.
 
 1. Engines, same facets (the standalone solver with ``geometry="facets"``): agreement to the integrators'
    tolerance.
@@ -12,7 +12,7 @@ settles (contact damping ratio 0.5; no friction, symmetric, so it stays centred)
    |difference| <= s (the contact layer is stiff against the body's bending: the load ripple k s per
    length moves the axis by at most s), plus the tolerance.
 3. The reduced body (Exudyn, n modes) vs a fine ``ObjectBeamGeometricallyExact2D`` mesh (64 quadratic
-   elements) with the same law in GeneralContact on the same facets: spheres on its nodes with the node's
+   elements, explicit: GeneralContact's triangles work with explicit solvers; about 2 minutes per time unit) with the same law in GeneralContact on the same facets: spheres on its nodes with the node's
    length share (Simpson's weights: the consistent load of the quadratic elements), gravity as those
    shares, the same explicit solver.
 
@@ -69,7 +69,7 @@ def probes(sol: fb.Solution) -> np.ndarray:
     return sol.centerline(sol.t[-1], PROBES)
 
 
-def mesh_run(sc: fb.Scenario, n_elements: int, facets: Facets, tolerance: float = 1e-10):
+def mesh_run(sc: fb.Scenario, n_elements: int, facets: Facets, tolerance: float = 1e-8):
     """The fine mesh on the same facets in GeneralContact; returns its axis at PROBES at t_end and the wall time."""
     mbs_container = exu.SystemContainer()
     mbs = mbs_container.AddSystem()
@@ -119,7 +119,7 @@ def mesh_run(sc: fb.Scenario, n_elements: int, facets: Facets, tolerance: float 
 def compute(fast: bool = False) -> dict:
     """The three comparisons (fast: t_end = 0.3, n = 1, 16 elements)."""
     start = time.perf_counter()
-    t_end = 0.3 if fast else 4.0
+    t_end = 0.3 if fast else 2.0
     ds = 0.05
     exudyn = {"tolerance": 1e-11, "max_step": 0.01}
     out = {"t_end": t_end}
@@ -135,8 +135,8 @@ def compute(fast: bool = False) -> dict:
     n_elements = 16 if fast else 64
     facets = Facets.from_curve(valley(), ds)
     mesh, mesh_wall = mesh_run(scenario(1, t_end, ds), n_elements, facets)
-    mesh_fine, _ = mesh_run(scenario(1, t_end, ds), 2 * n_elements, facets) if not fast else (mesh, 0.0)
-    out["mesh_accuracy"] = float(np.max(np.linalg.norm(mesh - mesh_fine, axis=1)))
+    coarse, _ = mesh_run(scenario(1, t_end, ds), n_elements // 2, facets) if not fast else (mesh, 0.0)
+    out["mesh_accuracy"] = float(np.max(np.linalg.norm(mesh - coarse, axis=1)))
     out["n_elements"], out["mesh_wall"] = n_elements, mesh_wall
     rows = []
     for n in ((1,) if fast else (1, 2, 3, 4, 6, 8)):
@@ -160,8 +160,8 @@ def markdown(r: dict) -> str:
              f"| standalone on the exact curve vs Exudyn on facets ds = {r['ds']:g} | {r['exact_vs_facets']:.2e} | "
              f"sagitta ds^2 / (8 rho) = {r['sagitta']:.2e} |", "",
              f"Reduced FFRF body (Exudyn) vs {r['n_elements']} quadratic ObjectBeamGeometricallyExact2D elements "
-             f"with the same contact law on the same facets ({r['mesh_wall']:.0f} s); the mesh against "
-             f"{2 * r['n_elements']} elements: {r['mesh_accuracy']:.1e}. Sag = height of the ends above the "
+             f"with the same contact law on the same facets (DOPRI5 at absolute tolerance 1e-8, {r['mesh_wall']:.0f} s); "
+             f"{r['n_elements'] // 2} elements differ from it by {r['mesh_accuracy']:.1e}. Sag = height of the ends above the "
              f"middle (mesh: {r['mesh_sag']:.6f}; the valley's own over x = +-0.5: "
              f"{RHO - math.sqrt(RHO ** 2 - 0.25):.6f}).", "",
              "| n | max position difference vs the mesh | sag | run time (s) |", "|---|---|---|---|"]

@@ -192,6 +192,30 @@ def energy_balance(sol: fb.Solution) -> dict:
     return {"lost": lost, "work": loss[-1], "residual": abs(lost - loss[-1]) / lost}
 
 
+def integrated_balance(zeta: float, friction: float, horizontal: float) -> dict:
+    """The standalone solver with the dissipated work as one more state (integrated by the same adaptive steps)."""
+    from exu_floatbeam.galerkin import GalerkinModel
+    sol, _ = drop(zeta, "galerkin", horizontal=horizontal, friction=friction)
+    model = GalerkinModel(sol.scenario)
+    contact = next(load for load in model.model.loads if hasattr(load, "check_start"))
+    gravity = next(load for load in model.model.loads if isinstance(load, Gravity))
+    nc = model.n_coordinates
+
+    def rhs(t, y):
+        state = contact.state(y[:nc], y[nc:2 * nc])
+        return np.append(model.rhs(t, y[:-1]), state.dissipation)
+
+    def energy(y):
+        z, zd = y[:nc], y[nc:2 * nc]
+        return (model.body.kinetic_energy(z, zd) + model.elastic.energy(z[3:]) + gravity.potential(z)
+                + contact.state(z, zd).energy)
+    y0 = np.append(model.initial_state(), 0.0)
+    out = solve_ivp(rhs, (0.0, sol.scenario.t_end), y0, method="DOP853", rtol=1e-12, atol=1e-14,
+                    max_step=model.max_step)
+    lost = energy(y0) - energy(out.y[:, -1])
+    return {"lost": lost, "work": out.y[-1, -1], "residual": abs(lost - out.y[-1, -1]) / lost}
+
+
 def drop_rows(fast: bool) -> dict:
     zetas = (0.0, 0.3) if fast else (0.0, 0.05, 0.1, 0.3, 0.6)
     rows = []
@@ -204,7 +228,8 @@ def drop_rows(fast: bool) -> dict:
     step = 2e-3 if fast else 2e-4
     balance = {(zeta, engine): energy_balance(drop(zeta, engine, horizontal=0.5, friction=0.3, output_step=step)[0])
                for zeta in (0.0, 0.3) for engine in ENGINES}
-    return {"rows": rows, "balance": balance, "step": step}
+    exact = {zeta: integrated_balance(zeta, 0.3, 0.5) for zeta in (0.0, 0.3)}
+    return {"rows": rows, "balance": balance, "step": step, "exact": exact}
 
 
 def compute(fast: bool = False) -> dict:
@@ -247,11 +272,14 @@ def markdown(r: dict) -> str:
                          f"{v['rotation']:.1e} | {v['modal']:.1e} |")
     d = r["drop"]
     lines += ["", "## Drop from 0.5 above contact: restitution", "",
-              "| zeta | exp(-zeta pi / sqrt(1 - zeta^2)) | 1-DOF with gravity | galerkin | exudyn |",
-              "|---|---|---|---|---|"]
+              "| zeta | exp(-zeta pi / sqrt(1 - zeta^2)) | 1-DOF with gravity | galerkin | exudyn | "
+              "max difference to the 1-DOF |", "|---|---|---|---|---|---|"]
     for row in d["rows"]:
-        lines.append(f"| {row['zeta']:g} | {row['closed_form']:.6f} | {row['one_dof']:.6f} | {row['galerkin']:.6f} | "
-                     f"{row['exudyn']:.6f} |")
+        worst = max(abs(row["galerkin"] - row["one_dof"]), abs(row["exudyn"] - row["one_dof"]))
+        lines.append(f"| {row['zeta']:g} | {row['closed_form']:.8f} | {row['one_dof']:.8f} | {row['galerkin']:.8f} | "
+                     f"{row['exudyn']:.8f} | {worst:.1e} |")
+    lines += ["", "Gravity acts during the contact too, so the restitution is the 1-DOF's with gravity, below the "
+              "closed form (which it approaches as g / (v_in sqrt(k)) -> 0); undamped it is 1."]
     lines += ["", f"Energy balance of a drop with horizontal speed 0.5 and mu = 0.3: the energy lost (kinetic, strain, "
               f"gravity, contact springs) against the work of contact damping and friction, the dissipation output "
               f"integrated with the trapezoidal rule on the output grid (step {d['step']:g}). The damping force "
@@ -261,6 +289,9 @@ def markdown(r: dict) -> str:
               "|---|---|---|---|---|"]
     for (zeta, engine), v in d["balance"].items():
         lines.append(f"| {zeta:g} | {engine} | {v['lost']:.6f} | {v['work']:.6f} | {v['residual']:.1e} |")
+    for zeta, v in d["exact"].items():
+        lines.append(f"| {zeta:g} | galerkin, the work integrated as a state | {v['lost']:.9f} | {v['work']:.9f} | "
+                     f"{v['residual']:.1e} |")
     return "\n".join(lines) + "\n"
 
 

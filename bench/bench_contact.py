@@ -1,0 +1,60 @@
+"""Cost of contact and friction: the laws per evaluation, and whole runs with and without contact.
+
+Per call (34 stations, n = 4): the contact law on the exact curve and on facets (the standalone solver's
+right-hand side), the plane friction compiled (numba) and in numpy. Whole runs: the paper's path, dynamic,
+n = 2, t in [0, 20], the head PD only, without and with gravity and contact (k = 1e3, mu = 0.2, facets 0.05),
+in both engines.
+
+    .venv/bin/python bench/bench_contact.py
+"""
+
+from __future__ import annotations
+
+import os
+import time
+import timeit
+
+import numpy as np
+
+import exu_floatbeam as fb
+from exu_floatbeam.model.body import make_body
+from exu_floatbeam.model.body_forces import PlaneFriction, PlaneFrictionLaw
+from exu_floatbeam.model.contact import Contact, SubstrateContact
+
+R = 0.05
+
+
+def per_call_us(function, number=500) -> float:
+    function()
+    return min(timeit.repeat(function, number=number, repeat=5)) / number * 1e6
+
+
+def main() -> None:
+    print(f"machine load (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    beam = fb.paper_beam()
+    body = make_body(beam, fb.modal_basis(beam, 4))
+    zeta = np.zeros(body.n_coordinates)
+    zeta[:3] = 5.0, 0.2, 0.0
+    zeta_dot = np.random.default_rng(1).normal(size=body.n_coordinates)
+    for geometry in ("exact", "facets"):
+        load = SubstrateContact(body, fb.PaperPath(), Contact(stiffness=1e3, radius=R, friction=0.2, geometry=geometry,
+                                                              segment_length=0.05))
+        print(f"contact law, {geometry:6s}: {per_call_us(lambda: load.generalized_force(0.0, zeta, zeta_dot)):7.1f} us")
+    friction = PlaneFriction(body, PlaneFrictionLaw(forward=0.1, backward=0.2, lateral=0.6))
+    print(f"plane friction, numba : {per_call_us(lambda: friction.generalized_force(0.0, zeta, zeta_dot)):7.1f} us")
+    print(f"plane friction, numpy : "
+          f"{per_call_us(lambda: friction.generalized_force_numpy(0.0, zeta, zeta_dot)):7.1f} us")
+    base = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=20.0, gains=fb.ControlGains(shape_gain=0.0),
+                             gap=(0.0, -R), initial_head_offset=(0.0, R))
+    runs = {"no contact": base,
+            "gravity + contact": base.replace(gravity=1.0, contact=Contact(stiffness=1e3, radius=R, friction=0.2,
+                                                                          segment_length=0.05))}
+    for name, sc in runs.items():
+        for engine in ("galerkin", "exudyn"):
+            start = time.perf_counter()
+            fb.simulate(sc, engine)
+            print(f"{name:18s} {engine:8s}: {time.perf_counter() - start:6.2f} s for t in [0, 20]")
+
+
+if __name__ == "__main__":
+    main()
