@@ -169,7 +169,8 @@ def test_contact_rigid_fast(load_script):
     assert all(row[e]["deceleration"] < 1e-6 and row[e]["distance"] < 1e-6
                for row in r["sliding"] + r["anisotropic"] for e in mod.ENGINES)
     for row in r["drop"]["rows"]:
-        assert abs(row["galerkin"] - row["one_dof"]) < 1e-3 and abs(row["exudyn"] - row["one_dof"]) < 1e-3
+        assert abs(row["galerkin"] - row["one_dof"]) < 1e-6 and abs(row["exudyn"] - row["one_dof"]) < 1e-6
+    assert all(v["residual"] < 1e-7 for v in r["drop"]["exact"].values())     # work of damping + friction = loss
     assert "Energy balance" in mod.markdown(r)
 
 

@@ -216,6 +216,35 @@ def integrated_balance(zeta: float, friction: float, horizontal: float) -> dict:
     return {"lost": lost, "work": out.y[-1, -1], "residual": abs(lost - out.y[-1, -1]) / lost}
 
 
+def exudyn_integrated_balance(zeta: float, friction: float, horizontal: float) -> dict:
+    """Exudyn with the dissipated work as an ODE1 coordinate (``ObjectGenericODE1``, its rate the dissipation)."""
+    import exudyn as exu
+    import exudyn.itemInterface as eii
+
+    from exu_floatbeam.exudyn_model import build_system, integrate
+    sol, _ = drop(zeta, "galerkin", horizontal=horizontal, friction=friction)
+    system = build_system(sol.scenario)
+    mbs, robot = system.mbs, system.items
+    law = next(item.law for item in system.loads if hasattr(item, "law"))
+    node = mbs.AddNode(eii.NodeGenericODE1(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                           numberOfODE1Coordinates=1))
+    mbs.AddObject(eii.ObjectGenericODE1(nodeNumbers=[node], rhsUserFunction=lambda mbs_, t, i, q: [
+        law.state(*robot.coordinates(mbs_)).dissipation]))
+    mbs.Assemble()
+    states = integrate(mbs, robot, np.array([0.0, sol.scenario.t_end]), **EXUDYN)
+    model = discrete_model(sol.scenario)
+    gravity = next(load for load in model.loads if isinstance(load, Gravity))
+    nc = model.body.n_coordinates
+
+    def energy(y):
+        z, zd = y[:nc], y[nc:]
+        return model.body.kinetic_energy(z, zd) + model.elastic.energy(z[3:]) + gravity.potential(z) + \
+            law.state(z, zd).energy
+    lost = energy(states[0]) - energy(states[-1])
+    work = float(np.ravel(mbs.GetNodeOutput(node, exu.OutputVariableType.Coordinates))[0])
+    return {"lost": lost, "work": work, "residual": abs(lost - work) / lost}
+
+
 def drop_rows(fast: bool) -> dict:
     zetas = (0.0, 0.3) if fast else (0.0, 0.05, 0.1, 0.3, 0.6)
     rows = []
@@ -228,7 +257,8 @@ def drop_rows(fast: bool) -> dict:
     step = 2e-3 if fast else 2e-4
     balance = {(zeta, engine): energy_balance(drop(zeta, engine, horizontal=0.5, friction=0.3, output_step=step)[0])
                for zeta in (0.0, 0.3) for engine in ENGINES}
-    exact = {zeta: integrated_balance(zeta, 0.3, 0.5) for zeta in (0.0, 0.3)}
+    exact = {(zeta, engine): (integrated_balance if engine == "galerkin" else exudyn_integrated_balance)(zeta, 0.3, 0.5)
+             for zeta in (0.0, 0.3) for engine in ENGINES}
     return {"rows": rows, "balance": balance, "step": step, "exact": exact}
 
 
@@ -289,9 +319,12 @@ def markdown(r: dict) -> str:
               "|---|---|---|---|---|"]
     for (zeta, engine), v in d["balance"].items():
         lines.append(f"| {zeta:g} | {engine} | {v['lost']:.6f} | {v['work']:.6f} | {v['residual']:.1e} |")
-    for zeta, v in d["exact"].items():
-        lines.append(f"| {zeta:g} | galerkin, the work integrated as a state | {v['lost']:.9f} | {v['work']:.9f} | "
-                     f"{v['residual']:.1e} |")
+    lines += ["", "With the work integrated along the run (the standalone solver: one more state; Exudyn: an "
+              "ObjectGenericODE1 coordinate whose rate is the dissipation), the adaptive steps resolve the jumps:", "",
+              "| zeta | engine | energy lost | work of damping and friction | relative difference |",
+              "|---|---|---|---|---|"]
+    for (zeta, engine), v in d["exact"].items():
+        lines.append(f"| {zeta:g} | {engine} | {v['lost']:.9f} | {v['work']:.9f} | {v['residual']:.1e} |")
     return "\n".join(lines) + "\n"
 
 
