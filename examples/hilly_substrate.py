@@ -6,7 +6,7 @@ contact makes the body conform), gravity (``add_gravity``) and unilateral contac
 The head's target runs along the hills at the contact distance R above them (the gap g = (0, -R)).
 The figure shows the body at several times over the hills and the normal force per unit length along it.
 
-    python examples/hilly_substrate.py [--t-end 40] [--out DIR]
+    python examples/hilly_substrate.py [--t-end 30] [--out DIR]   # about 2 minutes
 
 Without ``--out`` nothing is written (the figure is only built).
 """
@@ -38,10 +38,10 @@ SPEED = 0.1
 
 def hills() -> fb.SplineCurve:
     x = np.linspace(0.0, 6.0, 25)
-    return fb.SplineCurve(points=np.column_stack([x, 0.25 * np.sin(1.2 * x) ** 2]))
+    return fb.SplineCurve(points=np.column_stack([x, 0.15 * np.sin(0.9 * x) ** 2]))
 
 
-def build_and_run(t_end: float = 40.0, n_outputs: int = 9):
+def build_and_run(t_end: float = 30.0, n_outputs: int = 7):
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     beam = fb.paper_beam()
@@ -67,7 +67,7 @@ def build_and_run(t_end: float = 40.0, n_outputs: int = 9):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--t-end", type=float, default=40.0)
+    p.add_argument("--t-end", type=float, default=30.0)
     p.add_argument("--out", type=Path, default=None, help="folder for hilly_substrate.png (default: write nothing)")
     args = p.parse_args(argv)
     t, axes, forces, stations, path = build_and_run(args.t_end)
@@ -75,6 +75,9 @@ def main(argv=None):
     s = np.linspace(path.s_start, path.s_end, 400)
     curve = path.position(s)
     top.plot(curve[:, 0], curve[:, 1], color="0.4", lw=2, label="substrate")
+    tangent = path.tangent(s)
+    rest = curve + R * np.column_stack([-tangent[:, 1], tangent[:, 0]])
+    top.plot(rest[:, 0], rest[:, 1], color="0.6", lw=1, ls="--", label="contact distance R (axis at rest)")
     colours = plt.cm.viridis(np.linspace(0.0, 1.0, len(t)))
     for k in range(len(t)):
         label = f"t = {t[k]:g}" if k % 2 == 0 else None

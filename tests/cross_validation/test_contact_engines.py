@@ -62,7 +62,7 @@ def test_curved_valley_engines_agree_on_facets_and_the_exact_curve_within_the_sa
     exudyn = fb.simulate(mod.scenario(1, 0.3, ds), "exudyn", **EXUDYN)
     _close(same, exudyn)
     sagitta = ds ** 2 / (8 * mod.RHO)
-    difference = np.abs(mod.probes(exact) - mod.probes(exudyn)).max()
+    difference = np.abs(mod.radial(mod.probes(exact)) - mod.radial(mod.probes(exudyn))).max()   # the rest height
     assert 0.0 < difference <= sagitta + SAME_MODEL, (difference, sagitta)
 
 
