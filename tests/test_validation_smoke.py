@@ -185,6 +185,6 @@ def test_contact_winkler_fast(load_script):
 def test_contact_curved_fast(load_script):
     mod = load_script("validation", "contact_curved")
     r = mod.compute(fast=True)
-    assert r["same_facets"]["all"] < 1e-8 and r["exact_vs_facets"]["radial"] <= r["sagitta"]
+    assert r["same_facets"]["all"] < 1e-8 and r["exact_vs_facets"]["radial"] <= r["bound"]
     assert r["rows"][0]["error"]["all"] < 0.05
     assert "sagitta" in mod.markdown(r)

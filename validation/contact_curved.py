@@ -11,8 +11,8 @@ are the axis points at X1 = 0, 1/4, 1/2, 3/4, 1.
 2. Standalone on the exact curve vs Exudyn on facets of length ds: a facet lies inside the valley by up to
    its sagitta s = ds^2 / (8 rho), so each station rests between 0 and s higher: the bound is
    |difference| <= s (the contact layer is stiff against the body's bending: the load ripple k s per
-   length moves the axis by at most s), plus the tolerance. It holds for the resting body and over the
-   fall; a body left to slide would drift apart in phase.
+   length moves the axis by at most s); in a valley the concave corners add g / (2k) (two contacts in the
+   wedge above a corner halve the penetration), plus the tolerance.
 3. The reduced body (Exudyn, n modes) vs a fine ``ObjectBeamGeometricallyExact2D`` mesh (64 quadratic
    elements, explicit: GeneralContact's triangles work with explicit solvers; about 2 minutes per time unit) with the same law in GeneralContact on the same facets: spheres on its nodes with the node's
    length share (Simpson's weights: the consistent load of the quadratic elements), gravity as those
@@ -23,6 +23,7 @@ are the axis points at X1 = 0, 1/4, 1/2, 3/4, 1.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -141,6 +142,7 @@ def compute(fast: bool = False) -> dict:
     exact = fb.simulate(scenario(n_cross, t_end, ds))
     out["same_facets"] = differences(probes(same), probes(exu_facets))
     out["exact_vs_facets"] = differences(probes(exact), probes(exu_facets))
+    out["bound"] = ds ** 2 / (8.0 * RHO) + G / (2.0 * K)
     out["sagitta"] = ds ** 2 / (8.0 * RHO)
     out["n_cross"], out["ds"] = n_cross, ds
     out["settled"] = float(np.abs(exu_facets.velocity[-1]).max())
@@ -172,8 +174,12 @@ def markdown(r: dict) -> str:
              "rtol 1e-9, atol 1e-11; Exudyn 1e-11) |",
              f"| standalone on the exact curve vs Exudyn on facets ds = {r['ds']:g} | "
              f"{r['exact_vs_facets']['all']:.2e} | {r['exact_vs_facets']['radial']:.2e} | radial: sagitta "
-             f"ds^2 / (8 rho) = {r['sagitta']:.2e} |", "",
-             "The sagitta bounds the rest height (the radial part). Along the valley the facets act otherwise: "
+             f"ds^2 / (8 rho) + g / (2k) = {r['bound']:.2e} |", "",
+             "The bound on the rest height (the radial part): in a valley a facet lies above the curve by up to its "
+             f"sagitta ds^2 / (8 rho) = {r['sagitta']:.2e}, and above a concave corner, in the wedge where the "
+             "feet on both facets lie inside them, GeneralContact counts both (docs/contact.md), which halves the "
+             "penetration g / k there: a station rests up to g / (2k) higher. On a convex part the sagitta alone "
+             "bounds it. Along the valley the facets act otherwise: "
              f"their normals tilt from the curve's by up to ds / (2 rho) = {r['ds'] / (2 * RHO):.3g}, so while the "
              "body slides during its fall the tangential loads differ by that fraction of the normal ones, and "
              "with friction it sticks a little elsewhere.", "",

@@ -3,7 +3,8 @@
 On the same facets the two engines solve the same discrete model and law (GeneralContact's rules, model/facets.py)
 and must agree to the integrators' tolerance: with the standalone solver at rtol 1e-9 / atol 1e-11 and Exudyn's
 DOPRI5 at absolute 1e-11, over these short runs 1e-8 in positions. Against the exact curve the facets move each
-station by at most their sagitta ds^2 / (8 rho) (docs/contact.md), the bound of the third test.
+station's rest height by at most their sagitta ds^2 / (8 rho), plus g / (2k) on concave parts, where GeneralContact
+counts both facets in the wedge above a corner (docs/contact.md): the bound of the third test.
 """
 import math
 
@@ -61,9 +62,10 @@ def test_curved_valley_engines_agree_on_facets_and_the_exact_curve_within_the_sa
     exact = fb.simulate(mod.scenario(1, 0.3, ds))
     exudyn = fb.simulate(mod.scenario(1, 0.3, ds), "exudyn", **EXUDYN)
     _close(same, exudyn)
-    sagitta = ds ** 2 / (8 * mod.RHO)
-    difference = np.abs(mod.radial(mod.probes(exact)) - mod.radial(mod.probes(exudyn))).max()   # the rest height
-    assert 0.0 < difference <= sagitta + SAME_MODEL, (difference, sagitta)
+    # the rest height: the facets' sagitta, plus g / (2k) where the wedge above a concave corner counts twice
+    bound = ds ** 2 / (8 * mod.RHO) + mod.G / (2 * mod.K)
+    difference = np.abs(mod.radial(mod.probes(exact)) - mod.radial(mod.probes(exudyn))).max()
+    assert 0.0 < difference <= bound + SAME_MODEL, (difference, bound)
 
 
 def test_path_following_over_a_curved_substrate_under_gravity_with_contact():
