@@ -101,10 +101,10 @@ def incline_rows(fast: bool) -> list:
     return rows
 
 
-def sliding_rows() -> list:
+def sliding_rows(fast: bool) -> list:
     rows = []
     v0 = 1.0
-    for mu in (0.5, 0.25):
+    for mu in ((0.5,) if fast else (0.5, 0.25)):
         t_end = v0 / (mu * G) + 0.5
         row = {"mu": mu}
         for engine in ENGINES:
@@ -256,16 +256,16 @@ def drop_rows(fast: bool) -> dict:
         rows.append(row)
     step = 2e-3 if fast else 2e-4
     balance = {(zeta, engine): energy_balance(drop(zeta, engine, horizontal=0.5, friction=0.3, output_step=step)[0])
-               for zeta in (0.0, 0.3) for engine in ENGINES}
+               for zeta in ((0.3,) if fast else (0.0, 0.3)) for engine in ENGINES}
     exact = {(zeta, engine): (integrated_balance if engine == "galerkin" else exudyn_integrated_balance)(zeta, 0.3, 0.5)
-             for zeta in (0.0, 0.3) for engine in ENGINES}
+             for zeta in ((0.3,) if fast else (0.0, 0.3)) for engine in ENGINES}
     return {"rows": rows, "balance": balance, "step": step, "exact": exact}
 
 
 def compute(fast: bool = False) -> dict:
     """All tables (fast: fewer cases, a coarser output grid for the energy balance)."""
     start = time.perf_counter()
-    out = {"rest": flat_rest(), "incline": incline_rows(fast), "sliding": sliding_rows(),
+    out = {"rest": flat_rest(), "incline": incline_rows(fast), "sliding": sliding_rows(fast),
            "anisotropic": anisotropic_rows(), "drop": drop_rows(fast)}
     out["wall"] = time.perf_counter() - start
     return out

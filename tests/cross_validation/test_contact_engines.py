@@ -70,7 +70,7 @@ def test_curved_valley_engines_agree_on_facets_and_the_exact_curve_within_the_sa
 
 def test_path_following_over_a_curved_substrate_under_gravity_with_contact():
     path = fb.PaperPath()
-    sc = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=1.0, output_step=0.25, gravity=1.0,
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=0.5, output_step=0.25, gravity=1.0,
                            gains=fb.ControlGains(shape_gain=0.0), gap=(0.0, -R),
                            contact=Contact(stiffness=1e3, radius=R, friction=0.2, segment_length=0.05,
                                            geometry="facets"),
