@@ -1,7 +1,8 @@
 """exu_floatbeam: a slender floating Timoshenko beam (snake robot) for Exudyn.
 
 Public API: parameters (:class:`BeamParameters`, :class:`ControlGains`,
-:class:`Scenario`, :func:`paper_scenario`), the modal basis
+:class:`Scenario`, :func:`paper_scenario`; contact and friction: :class:`Contact`,
+:class:`PlaneFrictionLaw`), the modal basis
 (:func:`modal_basis`, :func:`bending_frequencies`, :func:`axial_frequencies`,
 the FE checks :func:`fe_bending_frequencies`, :func:`fe_axial_frequencies`),
 substrate curves (:mod:`exu_floatbeam.substrate`), :func:`simulate`,
@@ -22,6 +23,8 @@ from .errors import (
                      SolverError,
 )
 from .model.basis import Basis, FieldLayout
+from .model.body_forces import PlaneFrictionLaw
+from .model.contact import Contact
 from .model.fe import fe_axial_frequencies, fe_bending_frequencies
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
 from .parameters import BeamParameters, ControlGains, paper_beam
@@ -38,5 +41,5 @@ __all__ = [
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
-    "OutputError", "sweep", "grid", "latin_hypercube", "SweepResult",
+    "OutputError", "sweep", "grid", "latin_hypercube", "SweepResult", "Contact", "PlaneFrictionLaw",
 ]
