@@ -39,7 +39,8 @@ def main() -> None:
     for geometry in ("exact", "facets"):
         load = SubstrateContact(body, fb.PaperPath(), Contact(stiffness=1e3, radius=R, friction=0.2, geometry=geometry,
                                                               segment_length=0.05))
-        print(f"contact law, {geometry:6s}: {per_call_us(lambda: load.generalized_force(0.0, zeta, zeta_dot)):7.1f} us")
+        cost = per_call_us(lambda load=load: load.generalized_force(0.0, zeta, zeta_dot))
+        print(f"contact law, {geometry:6s}: {cost:7.1f} us")
     friction = PlaneFriction(body, PlaneFrictionLaw(forward=0.1, backward=0.2, lateral=0.6))
     print(f"plane friction, numba : {per_call_us(lambda: friction.generalized_force(0.0, zeta, zeta_dot)):7.1f} us")
     print(f"plane friction, numpy : "

@@ -83,7 +83,8 @@ def main(argv=None):
         label = f"t = {t[k]:g}" if k % 2 == 0 else None
         top.plot(axes[k][:, 0], axes[k][:, 1], color=colours[k], lw=1.5, label=label)
         bottom.plot(stations, forces[k], color=colours[k], marker=".")
-    top.set(xlabel="x (body lengths)", ylabel="y (body lengths)", title="Robot body over time on the hills (y exaggerated)")
+    top.set(xlabel="x (body lengths)", ylabel="y (body lengths)",
+            title="Robot body over time on the hills (y exaggerated)")
     top.legend(fontsize=7, ncol=3)
     bottom.set(xlabel="material coordinate X1 (tail 0, head 1)", ylabel="normal force per length (weight = 1)",
                title="Contact normal force along the body")

@@ -14,7 +14,8 @@ are the axis points at X1 = 0, 1/4, 1/2, 3/4, 1.
    length moves the axis by at most s); in a valley the concave corners add g / (2k) (two contacts in the
    wedge above a corner halve the penetration), plus the tolerance.
 3. The reduced body (Exudyn, n modes) vs a fine ``ObjectBeamGeometricallyExact2D`` mesh (64 quadratic
-   elements, explicit: GeneralContact's triangles work with explicit solvers; about 2 minutes per time unit) with the same law in GeneralContact on the same facets: spheres on its nodes with the node's
+   elements, explicit: GeneralContact's triangles work with explicit solvers; about 2 minutes per time
+   unit) with the same law in GeneralContact on the same facets: spheres on its nodes with the node's
    length share (Simpson's weights: the consistent load of the quadratic elements), gravity as those
    shares, the same explicit solver.
 
@@ -23,7 +24,6 @@ are the axis points at X1 = 0, 1/4, 1/2, 3/4, 1.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 

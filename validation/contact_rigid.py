@@ -294,7 +294,8 @@ def markdown(r: dict) -> str:
             lines.append(f"| {row['mu']:g} | {engine} | {v['deceleration']:.1e} | {v['distance']:.1e} | "
                          f"{v['coulomb']:.1e} |")
     lines += ["", "## Anisotropic plane friction from v0 = 0.5 (forward 0.1, backward 0.3, lateral 0.5)", "",
-              "| direction | engine | deceleration | distance | max rotation | max modal |", "|---|---|---|---|---|---|"]
+              "| direction | engine | deceleration | distance | max rotation | max modal |",
+              "|---|---|---|---|---|---|"]
     for row in r["anisotropic"]:
         for engine in ENGINES:
             v = row[engine]

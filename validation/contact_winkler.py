@@ -6,7 +6,8 @@ touches, so the deflection under P is the response of a beam on an elastic found
 
 * Euler-Bernoulli (Hetenyi, Beams on Elastic Foundation, 1946, finite free-free beam): EI w'''' + k w = P
   delta(x - 1/2); on each half the closed form e^{bx}(A cos bx + B sin bx) + e^{-bx}(C cos bx + D sin bx),
-  b = (k / (4 EI))^(1/4), with the four constants from symmetry (w' = 0, EI w''' = P/2 just beside the load, w down positive) and the
+  b = (k / (4 EI))^(1/4), with the four constants from symmetry (w' = 0, EI w''' = P/2 just beside the load,
+  w down positive) and the
   free end (w'' = w''' = 0);
 * Timoshenko: M' = -V, V' = k w, w' = psi + V / kGA, psi' = M / EI (kGA = 1, EI = alpha1 alpha2 in these
   units), solved on the half by the matrix exponential with psi = 0, V = -P/2 at the load and M = V = 0 at
@@ -23,7 +24,6 @@ Nondimensional: k = 100 (b = 9.9, a long beam: b L ~ 10), P = 0.1, g = 1.
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np

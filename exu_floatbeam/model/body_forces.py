@@ -267,12 +267,13 @@ class PlaneFriction(BodyLoad):
                                      velocities)
 
     def generalized_force(self, t, zeta, zeta_dot):
-        """See :meth:`BodyLoad.generalized_force` (the compiled loop of :mod:`~exu_floatbeam.model.plane_friction_kernel`)."""
+        """See :meth:`BodyLoad.generalized_force` (compiled: :mod:`~exu_floatbeam.model.plane_friction_kernel`)."""
         from .plane_friction_kernel import plane_friction_force
         b, law = self.body, self.law
-        return plane_friction_force(np.ascontiguousarray(zeta, dtype=float), np.ascontiguousarray(zeta_dot, dtype=float),
-                                    b.stations, b.axis_shapes, station_psi(b), b.weights, law.forward, law.backward,
-                                    law.lateral, law.gravity, law.regularization_velocity)
+        return plane_friction_force(np.ascontiguousarray(zeta, dtype=float),
+                                    np.ascontiguousarray(zeta_dot, dtype=float), b.stations, b.axis_shapes,
+                                    station_psi(b), b.weights, law.forward, law.backward, law.lateral, law.gravity,
+                                    law.regularization_velocity)
 
     def generalized_force_numpy(self, t, zeta, zeta_dot):
         """The same as :meth:`generalized_force` with numpy (the reference of the compiled loop).

@@ -35,7 +35,8 @@ def test_station_forces_map_like_the_point_jacobian(body):
     expected = sum(forces[j] @ body.point_jacobian(zeta, np.array([x - 1.0, 0.0]), body.axis_shapes[j])
                    for j, x in enumerate(body.stations))
     np.testing.assert_allclose(station_generalized_force(body, zeta[2], local, forces), expected, atol=1e-12)
-    jac = [body.point_jacobian(zeta, np.array([x - 1.0, 0.0]), body.axis_shapes[j]) for j, x in enumerate(body.stations)]
+    jac = [body.point_jacobian(zeta, np.array([x - 1.0, 0.0]), body.axis_shapes[j])
+           for j, x in enumerate(body.stations)]
     np.testing.assert_allclose(velocities, np.array([j @ zeta_dot for j in jac]), atol=1e-12)
 
 
