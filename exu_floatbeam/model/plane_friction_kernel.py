@@ -1,7 +1,7 @@
 """The anisotropic plane friction's generalized force as one compiled loop (numba): the law of
 :mod:`exu_floatbeam.model.body_forces` and the station kinematics of :mod:`exu_floatbeam.model.stations`,
-fused, so that the law is not the run's cost in either engine (about 8 us per call against 190 us for the
-numpy form with 34 stations, docs/contact.md). Compiled at the first call (about 1 s), never
+fused, so that the law is not the run's cost in either engine (about 4 us per call against 59 us for the
+numpy form with 34 stations, bench/bench_contact.py). Compiled at the first call (about 1 s), never
 cached to disk.
 """
 
