@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
+from .model.contact import contact_step_hint
 
 EXPLICIT = ("DOP853", "RK45")
 
@@ -88,8 +89,8 @@ class Budget:
                 f"(Scenario(integrator='Radau') or 'BDF'), or smaller gains" if m.integrator in EXPLICIT else
                 "; the step size collapsed (tolerances too tight for the motion, or the motion diverges)")
         return (f"{m.integrator} took more than {self.limit} right-hand sides to advance by one output step "
-                f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}; "
-                f"the budget is GalerkinOptions.max_evaluations_per_interval")
+                f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}"
+                f"{contact_step_hint(m.scenario)}; the budget is GalerkinOptions.max_evaluations_per_interval")
 
 
 def solution_from_states(model, t_eval, states, wall_time: float):

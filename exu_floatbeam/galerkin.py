@@ -33,6 +33,7 @@ from ._validate import choice, instance, integer
 from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
 from .galerkin_rows import DeformationRows, DynamicRows, QuasiStaticRows  # noqa: F401 (the adapters)
 from .model.body import FloatingBody
+from .model.contact import stiff_step
 from .model.deformation import Dynamic, QuasiStatic
 from .model.system import discrete_model
 from .results import RunInfo, Solution, package_versions
@@ -127,6 +128,8 @@ class GalerkinModel:
         self.body, self.loads, self.elastic = self.model.body, self.model.feedback, self.model.elastic
         self.quasi_static = self.model.quasi_static
         self.n_coordinates = self.body.n_coordinates
+        # contact: steps that resolve a station's contact vibration (or a step from free flight tunnels the layer)
+        self.max_step = stiff_step(scenario) or np.inf
         self.rows = adapter(self)
         self.compiled = compiled_for_backend(self.options.backend, self.model)
         self.backend = "numpy" if self.compiled is None else "compiled"
@@ -278,7 +281,7 @@ class GalerkinModel:
                 if seg_t.size == 0 or seg_t[-1] < hi:
                     seg_t = np.append(seg_t, hi)  # the next segment restarts from the exact end state
                 sol = solve_ivp(self.rhs, (lo, hi), y, method=self.integrator, t_eval=seg_t,
-                                rtol=sc.rtol, atol=sc.atol, **jac)
+                                rtol=sc.rtol, atol=sc.atol, max_step=self.max_step, **jac)
                 if sol.status != 0:
                     reached = sol.t[-1] if len(sol.t) else lo     # solve_ivp's t is a list when it fails
                     raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
@@ -342,7 +345,8 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     info = RunInfo(engine="galerkin", deformation=scenario.deformation.name, method=model.integrator,
                    rtol=scenario.rtol, atol=scenario.atol, wall_time=wall, versions=package_versions(),
                    details={"n_rhs": model.n_rhs, "backend": model.backend, **model.counts})
-    return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info)
+    return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info,
+                                     outputs=model.model.load_outputs(zeta, zeta_dot))
 
 
 def __getattr__(name: str):

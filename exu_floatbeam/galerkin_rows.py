@@ -78,7 +78,9 @@ class DynamicRows(DeformationRows):
         m, nc = self.model, self.model.n_coordinates
         zeta, zeta_dot = y[:nc], y[nc:]
         q = zeta[3:]
-        force = m.body.quadratic_velocity(zeta[2], q, zeta_dot[2], zeta_dot[3:]) + m.loads.loads(t, zeta, zeta_dot)
+        force = m.body.quadratic_velocity(zeta[2], q, zeta_dot[2], zeta_dot[3:])
+        if m.scenario.path_following:
+            force += m.loads.loads(t, zeta, zeta_dot)
         force[3:] += m.elastic.force(q)
         if m.model.loads:
             force += m.model.load_forces(t, zeta, zeta_dot)

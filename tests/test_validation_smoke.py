@@ -105,3 +105,34 @@ def test_validity_map_fast(load_script, tmp_path):
     assert np.all((0.0 < best) & (best < paper) & (paper < 0.05))   # the enriched basis is the closer one
     assert "| 2 |" in mod.markdown(r) and len(mod.figure(r).axes) >= 2
     assert (tmp_path / "map.csv").exists()
+
+
+def test_contact_rigid_fast(load_script):
+    mod = load_script("validation", "contact_rigid")
+    r = mod.compute(fast=True)
+    for engine in mod.ENGINES:
+        assert r["rest"][engine]["reaction"] < 1e-9 and r["rest"][engine]["penetration"] < 1e-9
+        assert r["rest"][engine]["modal"] < 1e-12
+    assert all(row[e] < 1e-6 for row in r["incline"] for e in mod.ENGINES)
+    assert all(row[e]["deceleration"] < 1e-6 and row[e]["distance"] < 1e-6
+               for row in r["sliding"] + r["anisotropic"] for e in mod.ENGINES)
+    for row in r["drop"]["rows"]:
+        assert abs(row["galerkin"] - row["one_dof"]) < 1e-6 and abs(row["exudyn"] - row["one_dof"]) < 1e-6
+    assert all(v["residual"] < 1e-7 for v in r["drop"]["exact"].values())     # work of damping + friction = loss
+    assert "Energy balance" in mod.markdown(r)
+
+
+def test_contact_winkler_fast(load_script):
+    mod = load_script("validation", "contact_winkler")
+    r = mod.compute(fast=True)
+    errors = [row["timoshenko"] for row in r["rows"]]
+    assert errors[-1] < errors[0] and r["tim_centre"] > r["eb_centre"] > 0.0
+    assert "Hetenyi" in mod.markdown(r)
+
+
+def test_contact_curved_fast(load_script):
+    mod = load_script("validation", "contact_curved")
+    r = mod.compute(fast=True)
+    assert r["same_facets"]["all"] < 1e-8 and r["exact_vs_facets"]["radial"] <= r["bound"]
+    assert r["rows"][0]["error"]["all"] < 0.05
+    assert "sagitta" in mod.markdown(r)

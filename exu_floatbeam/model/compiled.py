@@ -40,6 +40,8 @@ def unsupported(model: DiscreteModel) -> str | None:
         A phrase naming the part, e.g. ``"the substrate SplineCurve"``.
     """
     fb = model.feedback
+    if not model.scenario.path_following:
+        return "a scenario without path following (path_following=False)"
     if model.loads:
         return f"the extra body loads {', '.join(load.name for load in model.loads)}"
     if type(model.elastic) not in (LinearElasticForce, ExactStrainForce):
