@@ -1,0 +1,287 @@
+"""Local expansions of the shape feedback (10c) about a state, for engines that refresh them per time window.
+
+An engine that cannot evaluate the closest substrate points at every solver
+stage (the Exudyn plug-in keeps the feedback on the C++ side between
+refreshes) needs the feedback near a state in a form it can evaluate cheaply:
+
+* :class:`ModalRestExpansion`: the modal feedback's rest force
+  ``Q(pose) = kb W^T diag(l) (gap(pose) - g2)`` (:meth:`ModalShapeLoad.rest`,
+  the force on the w-amplitudes at ``b = 0``) with its gradient in the frame
+  pose ``(d1, d2, theta)`` and its second derivative along a pose velocity.
+  With the pose moving as ``pose0 + pose_rate tau``,
+  ``Q = Q0 + G (pose - pose0) + (1/2) Q'' tau^2 + O(tau^3)``.
+* :class:`OsculatingCircles`: the circle of curvature of the substrate at the
+  closest point of each station's axis point; the nodal spring toward that
+  circle, ``kb l_i (R_i - |x - c_i|) (x - c_i) / |x - c_i|``, equals the nodal
+  spring toward the substrate to ``O(kappa' ds^2 (ds + |gap|))`` for a point
+  that has moved ``ds`` along the curve, at a distance ``gap`` from it.
+
+Closest points (E9): for a point p with foot ``eta(s)``, ``r = eta(s) - p``
+and the closest-point condition ``r . eta'(s) = 0``,
+
+    ds/dtau = (p_dot . eta') / D,      D = |eta'|^2 + r . eta''                          (X1)
+    D d2s/dtau2 = p_ddot . eta' - ds^2 eta'' . eta' - 2 ds r_dot . eta'' - ds^2 r . eta'''   (X2)
+    r_dot = eta' ds - p_dot,   r_ddot = eta'' ds^2 + eta' d2s - p_ddot                 (X3)
+
+The ``r . eta'''`` term of (X2) is left out: it vanishes on lines, circular
+arcs (``eta'''`` is parallel to ``eta'``, ``r`` normal to it) and the paper's
+parabola (``eta''' = 0``); on splines it is of the order of the gap times the
+curve's third derivative.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .._validate import instance, positive
+from ..errors import ParameterError
+from .kinematics import J, rotation
+from .shape import ModalShapeLoad
+
+if TYPE_CHECKING:
+    from ..substrate import Curve
+    from .body import FloatingBody
+
+
+def axis_velocities(body: FloatingBody, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
+    """Global velocities of the stations' axis points (X2 = 0), eq. (5).
+
+    Parameters
+    ----------
+    body : FloatingBody
+    zeta, zeta_dot : ndarray, shape (3+m,)
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+    """
+    ubar = np.column_stack([body.stations - 1.0, np.zeros(len(body.stations))]) + body.axis_shapes @ zeta[3:]
+    local = zeta_dot[2] * ubar @ J.T + body.axis_shapes @ zeta_dot[3:]
+    return zeta_dot[:2] + local @ rotation(zeta[2]).T
+
+
+@dataclass(frozen=True)
+class RestExpansion:
+    """The modal rest force near one frame pose (see :class:`ModalRestExpansion`).
+
+    Attributes
+    ----------
+    force : ndarray, shape (n_w,)
+        ``Q(pose0)``.
+    gradient : ndarray, shape (n_w, 3)
+        ``dQ / d(d1, d2, theta)`` at ``pose0``.
+    second : ndarray, shape (n_w,)
+        ``d^2 Q / dtau^2`` for the pose moving linearly with the pose rate.
+    s : ndarray, shape (N,)
+        Closest-point parameters of the undeformed axis points.
+    s_rate : ndarray, shape (N,)
+        Their rates ``ds/dtau`` (X1).
+    """
+
+    force: np.ndarray
+    gradient: np.ndarray
+    second: np.ndarray
+    s: np.ndarray
+    s_rate: np.ndarray
+
+    def predict(self, pose0, pose, tau: float) -> np.ndarray:
+        """``Q0 + G (pose - pose0) + (1/2) Q'' tau^2``: the rest force this expansion predicts.
+
+        Parameters
+        ----------
+        pose0 : array_like, shape (3,)
+            The pose the expansion was made at.
+        pose : array_like, shape (3,)
+            The current pose.
+        tau : float
+            Time since the expansion.
+
+        Returns
+        -------
+        ndarray, shape (n_w,)
+        """
+        return self.force + self.gradient @ (np.asarray(pose) - np.asarray(pose0)) + 0.5 * self.second * tau * tau
+
+
+class ModalRestExpansion:
+    """The modal feedback's rest force, its pose gradient and second derivative, from exact closest points.
+
+    The undeformed axis points are ``p_i = d + xi_i e1`` (``xi_i = X_i - 1``),
+    ``e1 = (cos theta, sin theta)``, ``e2 = (-sin theta, cos theta)``; the gap
+    is ``gap_i = r_i . e2``. With (X1)-(X3) and ``p_dot = d_dot + xi theta_dot e2``,
+    ``p_ddot = -xi theta_dot^2 e1`` (the pose moving linearly in time),
+
+        d gap / d d     = (eta' . e2) eta' / D - e2
+        d gap / d theta = xi (eta' . e2)^2 / D - xi - r . e1
+        d2 gap / dtau2  = r_ddot . e2 - 2 theta_dot r_dot . e1 - theta_dot^2 r . e2
+
+    Parameters
+    ----------
+    load : ModalShapeLoad
+        The modal feedback bound to the body.
+    substrate : Curve
+    """
+
+    def __init__(self, load: ModalShapeLoad, substrate: Curve):
+        if not isinstance(load, ModalShapeLoad):
+            raise ParameterError(f"ModalRestExpansion needs the modal shape feedback, got {type(load).__name__}")
+        from ..substrate import Curve
+        self.load = load
+        self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
+        self.xi = load.p_local
+        self.weighted = load.gains.shape_gain * load.w_weighted        # kb diag(l) W, (N, n_w)
+
+    def force(self, pose) -> np.ndarray:
+        """The exact rest force at ``pose`` (no derivatives).
+
+        Parameters
+        ----------
+        pose : array_like, shape (3,)
+            ``(d1, d2, theta)``.
+
+        Returns
+        -------
+        ndarray, shape (n_w,)
+        """
+        pose = np.asarray(pose, dtype=float)
+        e2 = np.array([-math.sin(pose[2]), math.cos(pose[2])])
+        points = self.load.points(pose)
+        _, feet = self.substrate.project(points)
+        return self.load.rest((feet - points) @ e2)
+
+    def at(self, pose, pose_rate) -> RestExpansion:
+        """The expansion at ``pose`` for the pose moving with ``pose_rate``.
+
+        Parameters
+        ----------
+        pose, pose_rate : array_like, shape (3,)
+            ``(d1, d2, theta)`` and ``(d1_dot, d2_dot, theta_dot)``.
+
+        Returns
+        -------
+        RestExpansion
+        """
+        pose, rate = np.asarray(pose, dtype=float), np.asarray(pose_rate, dtype=float)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        e1, e2 = np.array([c, s]), np.array([-s, c])
+        xi, w = self.xi, rate[2]
+        p = pose[:2] + xi[:, None] * e1
+        s_bar, feet = self.substrate.project(p)
+        curve = self.substrate.evaluate(s_bar)
+        d1, d2 = curve.derivative, curve.second_derivative
+        r = feet - p
+        big_d = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", r, d2)            # D of (X1)
+        t2 = d1 @ e2
+        grad = np.empty((len(xi), 3))
+        grad[:, :2] = (t2 / big_d)[:, None] * d1 - e2
+        grad[:, 2] = xi * (t2 * t2 / big_d - 1.0) - r @ e1
+        p_dot = rate[:2] + (xi * w)[:, None] * e2
+        p_ddot = -(xi * w * w)[:, None] * e1
+        s_dot = np.einsum("ij,ij->i", p_dot, d1) / big_d                                  # (X1)
+        r_dot = d1 * s_dot[:, None] - p_dot                                               # (X3)
+        s_ddot = (np.einsum("ij,ij->i", p_ddot, d1) - s_dot * s_dot * np.einsum("ij,ij->i", d2, d1)
+                  - 2.0 * s_dot * np.einsum("ij,ij->i", r_dot, d2)) / big_d               # (X2)
+        r_ddot = d2 * (s_dot * s_dot)[:, None] + d1 * s_ddot[:, None] - p_ddot            # (X3)
+        gap_ddot = r_ddot @ e2 - 2.0 * w * (r_dot @ e1) - w * w * (r @ e2)
+        weighted = self.weighted.T
+        return RestExpansion(force=self.load.rest(r @ e2), gradient=weighted @ grad, second=weighted @ gap_ddot,
+                             s=s_bar, s_rate=s_dot)
+
+
+@dataclass(frozen=True)
+class CircleFit:
+    """Circles of curvature at the closest substrate points of some points (see :class:`OsculatingCircles`).
+
+    Attributes
+    ----------
+    centers : ndarray, shape (N, 2)
+        Global centers (on the concave side; at ``radius_max`` along the left normal where the curve is straight).
+    radii : ndarray, shape (N,)
+        ``min(1 / |kappa|, radius_max)``.
+    feet : ndarray, shape (N, 2)
+        The closest points ``eta(s)``.
+    s : ndarray, shape (N,)
+        Their parameters.
+    s_rate : ndarray, shape (N,)
+        Their rates (X1) for the given point velocities.
+    """
+
+    centers: np.ndarray
+    radii: np.ndarray
+    feet: np.ndarray
+    s: np.ndarray
+    s_rate: np.ndarray
+
+
+class OsculatingCircles:
+    """Circles of curvature of the substrate at the closest points of a set of points.
+
+    The foot of a point x on the circle (center c, radius R) is
+    ``c + R (x - c) / |x - c|``: the nodal spring toward it is a linear spring of
+    rest length R anchored at c. Where the curve is straight (``|kappa| <
+    1 / radius_max``) the circle has radius ``radius_max``: it deviates from the
+    line by ``ds^2 / (2 radius_max)`` after a move ``ds`` along it.
+
+    Parameters
+    ----------
+    substrate : Curve
+    radius_max : float
+        Largest radius (straight parts).
+    """
+
+    def __init__(self, substrate: Curve, radius_max: float = 1e5):
+        from ..substrate import Curve
+        self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
+        self.radius_max = positive("radius_max", radius_max)
+
+    def at(self, points, velocities) -> CircleFit:
+        """The circles at the closest points of ``points``.
+
+        Parameters
+        ----------
+        points, velocities : ndarray, shape (N, 2)
+            Global points and their velocities.
+
+        Returns
+        -------
+        CircleFit
+        """
+        points, velocities = np.asarray(points, dtype=float), np.asarray(velocities, dtype=float)
+        s_bar, feet = self.substrate.project(points)
+        curve = self.substrate.evaluate(s_bar)
+        d1, d2 = curve.derivative, curve.second_derivative
+        speed2 = np.einsum("ij,ij->i", d1, d1)
+        speed = np.sqrt(speed2)
+        kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / (speed2 * speed)               # signed curvature
+        curved = np.abs(kappa) * self.radius_max > 1.0
+        radii = np.where(curved, 1.0 / np.where(curved, np.abs(kappa), 1.0), self.radius_max)
+        side = np.where(kappa < 0.0, -1.0, 1.0) * radii / speed
+        centers = feet + side[:, None] * np.column_stack([-d1[:, 1], d1[:, 0]])
+        big_d = speed2 + np.einsum("ij,ij->i", feet - points, d2)
+        return CircleFit(centers=centers, radii=radii, feet=feet, s=s_bar,
+                         s_rate=np.einsum("ij,ij->i", velocities, d1) / big_d)
+
+    @staticmethod
+    def spring_forces(stiffness, centers, radii, points) -> np.ndarray:
+        """Forces of springs ``stiffness_i`` of rest length ``radii`` from ``centers`` on ``points``.
+
+        Parameters
+        ----------
+        stiffness : ndarray, shape (N,)
+            ``kb l_i``.
+        centers : ndarray, shape (N, 2)
+        radii : ndarray, shape (N,)
+        points : ndarray, shape (N, 2)
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            Global forces on the points (toward the circles).
+        """
+        y = np.asarray(points) - np.asarray(centers)
+        length = np.sqrt(np.einsum("ij,ij->i", y, y))
+        return ((np.asarray(stiffness) * (np.asarray(radii) - length) / length))[:, None] * y
