@@ -135,8 +135,10 @@ def _paper(args, current: dict) -> int:
     runs = []
     for engine in engines:
         print(f"running the paper scenario with engine {engine} ...", file=sys.stderr, flush=True)
-        # the cross-check compares the same model: exact closest points at every stage on the Exudyn side
-        options = {"closest_points": "stage"} if args.engine == "both" and engine == "exudyn" else {}
+        # the cross-check compares the same model: exact closest points at every stage on the Exudyn side, and
+        # the same tight tolerance (the Exudyn engine's default does not follow the scenario's)
+        options = {"closest_points": "stage", "tolerance": scenario.rtol} \
+            if args.engine == "both" and engine == "exudyn" else {}
         current["progress"] = ProgressPrinter(scenario.t_end)
         runs.append(run_paper(scenario, engine=engine, progress=current["progress"], **options))
     paths = write_paper_outputs(runs[0], args.out, cross_check=runs[1] if len(runs) == 2 else None)

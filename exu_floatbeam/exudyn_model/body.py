@@ -2,7 +2,7 @@
 
 The body: Gauss-Lobatto stations along X1, two mesh nodes per station at
 X2 = -r and +r (``r = sqrt(alpha2)``, the radius of gyration) with half the
-station mass each, the basis' fields as mode vectors with separate u, w, psi
+station mass each (and a massless one on the axis, where the station markers sit), the basis' fields as mode vectors with separate u, w, psi
 amplitudes (the same :class:`~exu_floatbeam.model.body.FloatingBody` as the
 standalone solver), reduced stiffness overwritten with the elastic law's
 linear part (the paper's Kbar), a ``RotationRxyz`` rigid node whose z, rotX and
@@ -259,9 +259,9 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
         for i in (2, 3, 4))
     n_st = len(body.stations)
 
-    def _axis_marker(j):  # the two nodes of station j; their mean is the axis point (X2 = 0)
-        return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[j, n_st + j],
-                                                            weightingFactors=[0.5, 0.5]))
+    def _axis_marker(j):  # the massless mesh node of station j on the axis (X2 = 0)
+        return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[2 * n_st + j],
+                                                            weightingFactors=[1.0]))
 
     stations = tuple(_axis_marker(j) for j in range(n_st))
     head_nodes = tuple(mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[k],
@@ -281,15 +281,23 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
 
 
 def _add_object(mbs, body: FloatingBody, elastic: ElasticForce, velocity, angular_velocity):
-    """The FEM interface of the point cloud and the ObjectFFRFreducedOrder built from it."""
-    n_points, m = len(body.point_mass), body.n_elastic
+    """The FEM interface of the point cloud and the ObjectFFRFreducedOrder built from it.
+
+    Mesh nodes: the point cloud (row X2 = -r, then +r), then one massless node per station on the axis: the
+    markers of the axis points read one node (cheaper for the solver than the mean of two, same point).
+    """
+    n_st, m = len(body.stations), body.n_elastic
+    axis = np.column_stack([body.stations - 1.0, np.zeros(n_st)])
+    positions = np.vstack([body.local_positions, axis])
+    n_points = len(positions)
     fem = FEMinterface()
-    fem.nodes = {"Position": np.column_stack([body.local_positions, np.zeros(n_points)])}
-    fem.massMatrix = sp.csr_matrix(sp.diags(np.repeat(body.point_mass, 3)))
+    fem.nodes = {"Position": np.column_stack([positions, np.zeros(n_points)])}
+    fem.massMatrix = sp.csr_matrix(sp.diags(np.repeat(np.concatenate([body.point_mass, np.zeros(n_st)]), 3)))
     fem.stiffnessMatrix = sp.csr_matrix((3 * n_points, 3 * n_points))  # unused: the reduced one is set below
+    shapes = np.concatenate([body.shapes, body.axis_shapes])
     modes = np.zeros((3 * n_points, m))
-    modes[0::3] = body.shapes[:, 0, :]
-    modes[1::3] = body.shapes[:, 1, :]
+    modes[0::3] = shapes[:, 0, :]
+    modes[1::3] = shapes[:, 1, :]
     fem.modeBasis = {"matrix": modes, "type": "NormalModes"}
     cms = ObjectFFRFreducedOrderInterface(fem, rigidBodyNodeType=exu.NodeType.RotationRxyz)
     cms.stiffnessMatrixReduced = elastic.stiffness

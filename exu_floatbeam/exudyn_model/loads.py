@@ -3,8 +3,12 @@
 The laws are those of :class:`~exu_floatbeam.model.feedback.FeedbackLoads`
 (one implementation for both engines); this module only wires them into
 Exudyn. Each head-feedback variant has an adapter (:data:`HEAD_ADAPTERS`) that
-adds its loads; each shape-feedback variant has a force contribution
-(:data:`SHAPE_ADAPTERS`) registered on the body's
+adds its loads (symbolic C++ items where they apply,
+:mod:`~exu_floatbeam.exudyn_model.symbolic`); each shape-feedback variant has
+a C++-side hold refreshed per time window
+(:mod:`~exu_floatbeam.exudyn_model.hold`, ``closest_points="hold"``, the
+default) and an exact Python force contribution (:data:`SHAPE_ADAPTERS`,
+``"stage"`` and ``"step"``) registered on the body's
 :class:`~exu_floatbeam.exudyn_model.body.ForceComposer`.
 """
 
@@ -17,22 +21,21 @@ import numpy as np
 
 from .._compat import deprecated_attribute
 from .._validate import choice, instance, positive, vector2
-from ..errors import ParameterError, SolverError
+from ..errors import ParameterError
 from ..model.body import rotation
 from ..model.feedback import FeedbackLoads
 from ..model.head import FrameHead, HeadFeedback, SectionHead
-from ..model.shape import FrozenModalFeedback, ModalShape, NodalShape, ShapeFeedback, TangentLineProjector
+from ..model.shape import ShapeFeedback
 from ..parameters import ControlGains
 from ..substrate import Curve
 from .body import OVT, PLANE, FloatBeamItems, check_mbs
-from .solver import chain_pre_step
+from .hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
+from .solver import HOLD_TOLERANCE
+from .shape_force import SHAPE_ADAPTERS, STALE_EVALUATIONS, ModalShapeFeedbackForce, ShapeFeedbackForce  # noqa: F401
 from .symbolic import add_symbolic_head, has_closed_form
 
 HEAD_LOADS = ("auto", "python", "symbolic")
-CLOSEST_POINTS = ("auto", "stage", "step")
-# closest_points="step": more force evaluations than this without a pre-step refresh mean it was unhooked
-# (an explicit step takes at most 13 stages, an implicit one a few Newton iterations with a Jacobian)
-STALE_EVALUATIONS = 20_000
+CLOSEST_POINTS = ("auto", "hold", "stage", "step")
 
 
 class StateCache:
@@ -116,8 +119,8 @@ class FrameHeadAdapter:
     def __init__(self, mbs, items: FloatBeamItems, feedback: FeedbackLoads, law: HeadLaw, symbolic: bool):
         self.loads, self.connectors, self.functions = (), (), ()
         if symbolic:
-            self.connectors, self.functions = add_symbolic_head(mbs, items, feedback.substrate, feedback.gains,
-                                                                feedback.speed)
+            self.connectors, self.functions, self.loads = add_symbolic_head(
+                mbs, items, feedback.substrate, feedback.gains, feedback.speed)
             return
         force = _force_vector_load(mbs, items.rigid_marker, lambda mbs_, t, v: [*law(t)[0], 0.0])
         torque = mbs.AddLoad(eii.LoadTorqueVector(markerNumber=items.rigid_marker, loadVector=[0.0, 0.0, 0.0],
@@ -126,17 +129,23 @@ class FrameHeadAdapter:
 
 
 class SectionHeadAdapter:
-    """The section head feedback: the force on the head axis point, the torque as a couple on the head nodes.
+    """The section head feedback: the force on the head axis point, the torque on the section angle.
 
-    The torque tau on the section angle theta + psi(1) is the couple +-f e1 on
-    the nodes at X2 = -r, +r: its virtual work is 2 r f (d theta + psibar(1) . dc),
-    so f = tau / (2 r).
+    Symbolic: a Cartesian connector on the head axis point and the torque's
+    linear part as a GenericODE2 (:func:`add_symbolic_head` with ``section=True``).
+    Python: a ``LoadForceVector`` on the head axis point and the torque tau as
+    the couple +-f e1 on the nodes at X2 = -r, +r: its virtual work is
+    2 r f (d theta + psibar(1) . dc), so f = tau / (2 r).
     """
 
-    symbolic_capable = False
+    symbolic_capable = True
 
     def __init__(self, mbs, items: FloatBeamItems, feedback: FeedbackLoads, law: HeadLaw, symbolic: bool):
         self.connectors, self.functions = (), ()
+        if symbolic:
+            self.connectors, self.functions, self.loads = add_symbolic_head(
+                mbs, items, feedback.substrate, feedback.gains, feedback.speed, section=True)
+            return
         arm = 2.0 * items.body.radius
 
         def _couple(sign):
@@ -154,112 +163,6 @@ class SectionHeadAdapter:
 HEAD_ADAPTERS = {FrameHead: FrameHeadAdapter, SectionHead: SectionHeadAdapter}
 
 
-class ShapeFeedbackForce:
-    """The shape feedback as a contribution to the body's forceUserFunction.
-
-    ``closest_points="stage"``: the feedback's generalized forces with exact
-    closest points at every solver stage. ``"step"``: the closest points are
-    refreshed once per time step in a pre-step user function, and projected on
-    the substrate's tangent lines there during the step's stages.
-    """
-
-    default_closest_points = "stage"
-
-    def __init__(self, mbs, items: FloatBeamItems, feedback: FeedbackLoads, closest_points: str):
-        self.items, self.feedback, self.closest_points = items, feedback, closest_points
-        self.unrefreshed = 0
-        if closest_points == "step":
-            self.projector = TangentLineProjector(feedback.substrate)
-            feedback.projector = self.projector
-            chain_pre_step(mbs, self.refresh)
-
-    def refresh(self, mbs, t) -> bool:
-        """Pre-step: exact closest points at the state at the start of the step.
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-        t : float
-
-        Returns
-        -------
-        bool
-            True (the solver goes on).
-        """
-        self.unrefreshed = 0
-        zeta, _ = self.items.coordinates(mbs)
-        self.projector.refresh(self.feedback.shape_points(zeta))
-        return True
-
-    def check_refreshed(self, t: float) -> None:
-        """Stop the run if the per-step refresh no longer happens (its pre-step function was replaced).
-
-        Parameters
-        ----------
-        t : float
-        """
-        self.unrefreshed += 1
-        if self.unrefreshed > STALE_EVALUATIONS:
-            raise SolverError(
-                f"closest_points='step': the closest substrate points were not refreshed for {STALE_EVALUATIONS} "
-                f"force evaluations (t = {t:.6g}). Either the pre-step user function that add_path_following "
-                f"chained was replaced (set your own before add_path_following, it is chained, or use "
-                f"closest_points='stage'), or the solver keeps rejecting its step")
-
-    def __call__(self, t, q, q_t, out) -> None:
-        if self.closest_points == "step":
-            self.check_refreshed(t)
-        qa = np.asarray(q)
-        gen = self.feedback.shape_loads(np.concatenate([qa[list(PLANE)], qa[6:]]))
-        out[0] += gen[0]
-        out[1] += gen[1]
-        out[5] += gen[2]
-        out[6:] += gen[3:]
-
-
-class ModalShapeFeedbackForce(ShapeFeedbackForce):
-    """The modal shape feedback; with ``"step"`` the closed form of :class:`FrozenModalFeedback` per stage.
-
-    For the modal feedback "step" is the default: at the default tolerance it is
-    as accurate as "stage" against a tight reference and about 4x faster
-    (``bench/bench_exudyn.py``).
-    """
-
-    default_closest_points = "step"
-
-    def __init__(self, mbs, items, feedback, closest_points):
-        super().__init__(mbs, items, feedback, closest_points)
-        self.frozen = FrozenModalFeedback(feedback.shape_load, self.projector) if closest_points == "step" else None
-        self.rows = slice(6 + items.body.layout.w.start, 6 + items.body.layout.w.stop)
-
-    def refresh(self, mbs, t) -> bool:
-        """Pre-step: the frozen closed form at the frame pose at the start of the step (all it needs).
-
-        Parameters
-        ----------
-        mbs : exudyn.MainSystem
-        t : float
-
-        Returns
-        -------
-        bool
-        """
-        self.unrefreshed = 0
-        self.frozen.refresh(mbs.GetNodeOutput(self.items.rigid_node, OVT.Coordinates)[list(PLANE)])
-        return True
-
-    def __call__(self, t, q, q_t, out) -> None:
-        if self.frozen is None:
-            return super().__call__(t, q, q_t, out)
-        self.check_refreshed(t)
-        if self.frozen.coefficients is None:      # called before the first step (initial accelerations)
-            self.frozen.refresh([q[0], q[1], q[5]])
-        out[self.rows] += self.frozen.generalized_force(q[0], q[1], q[5], q[self.rows])
-
-
-SHAPE_ADAPTERS = {ModalShape: ModalShapeFeedbackForce, NodalShape: ShapeFeedbackForce}
-
-
 @dataclass(frozen=True)
 class PathFollowingItems:
     """What :func:`add_path_following` added.
@@ -270,17 +173,20 @@ class PathFollowingItems:
         The shared feedback implementation (measurement, force and torque laws).
     head_loads : {"python", "symbolic"}
         How the head force and torque were added.
-    closest_points : {"stage", "step"}
+    closest_points : {"hold", "stage", "step"}
         How the shape feedback finds its closest substrate points.
     loads : tuple of int
-        The head's ``LoadForceVector``/``LoadTorqueVector`` items ("python").
+        "python": the head's ``LoadForceVector``/``LoadTorqueVector`` items; "symbolic" at the head section: the
+        ``LoadCoordinate`` items of the torque's target part.
     head_connectors : tuple of int
-        "symbolic": the ``ObjectConnectorCartesianSpringDamper`` (head force) and
-        ``ObjectConnectorCoordinateSpringDamper`` (torque on theta).
+        "symbolic": the ``ObjectConnectorCartesianSpringDamper`` (head force), then the
+        ``ObjectConnectorCoordinateSpringDamper`` on theta (frame) or the ``ObjectGenericODE2`` of the torque's
+        linear part (section).
     symbolic_functions : tuple
         The symbolic user functions; they must live as long as ``mbs`` (this object keeps them).
-    shape_force : ShapeFeedbackForce or None
-        The shape feedback's forceUserFunction contribution (None for ``shape_gain = 0``).
+    shape_force : ShapeFeedbackForce, ShapeHold or None
+        The shape feedback: its forceUserFunction contribution ("stage", "step"), its C++-side hold ("hold"), or
+        None for ``shape_gain = 0``.
     """
 
     feedback: FeedbackLoads
@@ -289,16 +195,24 @@ class PathFollowingItems:
     loads: tuple = ()
     head_connectors: tuple = ()
     symbolic_functions: tuple = ()
-    shape_force: ShapeFeedbackForce | None = None
+    shape_force: ShapeFeedbackForce | ShapeHold | None = None
 
-    head_force_load = deprecated_attribute("head_force_load", "PathFollowingItems.loads",
-                                           lambda self: self.loads[0] if self.loads else None)
+    head_force_load = deprecated_attribute(
+        "head_force_load", "PathFollowingItems.loads",
+        lambda self: self.loads[0] if self.loads and self.head_loads == "python" else None)
     head_torque_load = deprecated_attribute(
         "head_torque_load", "PathFollowingItems.loads",
-        lambda self: self.loads[1] if self.loads and self.feedback.head == "frame" else None)
+        lambda self: self.loads[1] if self.loads and self.feedback.head == "frame" and self.head_loads == "python"
+        else None)
     head_couple_loads = deprecated_attribute(
         "head_couple_loads", "PathFollowingItems.loads",
-        lambda self: tuple(self.loads[1:]) if self.feedback.head == "section" else ())
+        lambda self: tuple(self.loads[1:]) if self.feedback.head == "section" and self.head_loads == "python"
+        else ())
+
+    @property
+    def hold(self) -> ShapeHold | None:
+        """The C++-side shape feedback (``closest_points="hold"``), else None."""
+        return self.shape_force if isinstance(self.shape_force, ShapeHold) else None
 
 
 def _resolve_head_loads(head_loads: str, feedback: FeedbackLoads, adapter) -> str:
@@ -317,15 +231,24 @@ def _resolve_head_loads(head_loads: str, feedback: FeedbackLoads, adapter) -> st
     if reason is None:
         return "symbolic"
     if head_loads == "symbolic":
-        raise ParameterError(f"head_loads='symbolic' needs head_feedback='frame', a zero gap and a substrate in "
-                             f"closed form (PaperPath, StraightLine, CircularArc); got {reason}")
+        raise ParameterError(f"head_loads='symbolic' needs a zero gap and a substrate in closed form (PaperPath, "
+                             f"StraightLine, CircularArc); got {reason}")
     return "python"
+
+
+def _add_shape_feedback(mbs, items: FloatBeamItems, feedback: FeedbackLoads, closest: str, hold_tolerance: float):
+    """The shape feedback's Exudyn side: a C++-side hold or a forceUserFunction contribution."""
+    if closest == "hold":
+        return HOLD_ADAPTERS[type(feedback.shape)](mbs, items, feedback, hold_schedule(feedback, hold_tolerance))
+    adapter = SHAPE_ADAPTERS[type(feedback.shape)](mbs, items, feedback, closest)
+    items.forces.add("shape feedback", adapter)
+    return adapter
 
 
 def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: ControlGains, speed: float, *,
                        head_feedback="frame", shape_feedback="modal", gap=(0.0, 0.0), closest_points: str = "auto",
-                       head_loads: str = "auto") -> PathFollowingItems:
-    """Add the paper's feedback (10a)-(10c) as Exudyn user-function loads.
+                       head_loads: str = "auto", hold_tolerance: float = HOLD_TOLERANCE) -> PathFollowingItems:
+    """Add the paper's feedback (10a)-(10c) as Exudyn loads.
 
     Every argument is checked before anything is added; a body takes path following once.
 
@@ -339,38 +262,38 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     speed : float
         Forward speed ``s_dot`` of the target point (``s = speed * t``).
     head_feedback : {"frame", "section"} or HeadFeedback
-        "frame" (paper): force and torque on the frame's ``MarkerNodeRigid``,
-        measured at p(1) and theta. "section": a ``LoadForceVector`` on the
-        head axis point and the torque as a force couple on the two head
-        nodes, measured at the head cross-section.
+        "frame" (paper): force and torque on the frame, measured at p(1) and
+        theta. "section": the force on the head axis point and the torque on
+        the section angle theta + psi(1), measured at the head cross-section.
     shape_feedback : {"modal", "nodal"} or ShapeFeedback
-        (10c) in the object's ``forceUserFunction`` (one vectorized call for all
-        stations): a generalized force on the w-amplitudes ("modal", paper) or
+        (10c) as a generalized force on the w-amplitudes ("modal", paper) or as
         springs at the stations' axis points pulling toward the substrate ("nodal").
     gap : (float, float)
         The gap vector g in body-frame components.
-    closest_points : {"auto", "stage", "step"}
-        "stage": exact closest substrate points at every solver stage.
-        "step": exact once per time step (in a pre-step user function, chained
-        to any the user set before; set yours before this call), projected onto
-        the tangent lines there during the step's stages: cheaper, with an
-        error O(curvature * (speed * step)^2) in the gaps
-        (``bench/bench_exudyn.py`` measures both); for "modal" the stages then
-        evaluate the closed form of
-        :class:`~exu_floatbeam.model.shape.FrozenModalFeedback`. If the
+    closest_points : {"auto", "hold", "stage", "step"}
+        "hold" (the default for "auto"): the shape feedback as Exudyn items
+        evaluated in C++, refreshed from exact closest points in a post-step
+        user function (chained to any the user set before; set yours before
+        this call) once per time window, within ``hold_tolerance``
+        (:mod:`~exu_floatbeam.exudyn_model.hold`; no Python at the solver's
+        stages; if the refreshes stop, the loads turn NaN and the run fails).
+        "stage": exact closest substrate points at every solver stage, in the
+        object's ``forceUserFunction`` (the cross-checks' setting). "step":
+        exact once per time step in a pre-step user function, projected onto
+        the tangent lines during the step's stages (for "modal" the closed form
+        of :class:`~exu_floatbeam.model.shape.FrozenModalFeedback`); if the
         pre-step function is replaced later, the run stops with a SolverError
-        after 20 000 force evaluations without a refresh. "auto" (default):
-        "step" for the modal feedback (as accurate at the default tolerance,
-        about 4x faster), "stage" for the nodal one (whose gaps the tangent
-        lines move by 1.5e-5 of the modal peaks).
+        after 20 000 force evaluations without a refresh.
     head_loads : {"auto", "python", "symbolic"}
         "python": Python load user functions. "symbolic": the same laws (10a),
-        (10b) as symbolic user functions evaluated in C++, on an
-        ``ObjectConnectorCartesianSpringDamper`` (ground origin to the frame
-        origin) and an ``ObjectConnectorCoordinateSpringDamper`` (on theta),
-        with the target in closed form; it needs head_feedback="frame", a zero
-        gap and a PaperPath, StraightLine or CircularArc. "auto" (default):
-        "symbolic" where it applies.
+        (10b) as Exudyn items with symbolic laws evaluated in C++
+        (:mod:`~exu_floatbeam.exudyn_model.symbolic`), with the target in
+        closed form; it needs a zero gap and a PaperPath, StraightLine or
+        CircularArc. "auto" (default): "symbolic" where it applies.
+    hold_tolerance : float
+        ``closest_points="hold"``: the largest difference, at the end of a
+        window, between the window's expansion and the exact feedback
+        (generalized forces, nondimensional); it sets the windows.
 
     Returns
     -------
@@ -390,7 +313,13 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         raise ParameterError(f"the Exudyn engine has no adapter for head_feedback={head!r} or "
                              f"shape_feedback={shape!r}")
     choice("closest_points", closest_points, CLOSEST_POINTS)
-    closest = shape_adapter.default_closest_points if closest_points == "auto" else closest_points
+    closest = "hold" if closest_points == "auto" else closest_points
+    if closest == "hold" and type(shape) not in HOLD_ADAPTERS:
+        if closest_points == "hold":
+            raise ParameterError(f"closest_points='hold' has no C++-side form for shape_feedback={shape.name!r}; "
+                                 f"use 'stage' or 'step'")
+        closest = shape_adapter.default_closest_points
+    hold_tolerance = positive("hold_tolerance", hold_tolerance)
     feedback = FeedbackLoads(items.body, substrate, gains, positive("speed", speed), head_feedback=head,
                              shape_feedback=shape, gap=vector2("gap", gap))
     how = _resolve_head_loads(head_loads, feedback, head_adapter)
@@ -399,9 +328,7 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     head_items = head_adapter(mbs, items, feedback, HeadLaw(feedback, state), how == "symbolic")
     shape_force = None
     if gains.shape_gain != 0.0:
-        shape_force = shape_adapter(mbs, items, feedback, closest)
-        items.forces.add("shape feedback", shape_force)
+        shape_force = _add_shape_feedback(mbs, items, feedback, closest, hold_tolerance)
     return PathFollowingItems(feedback=feedback, head_loads=how, closest_points=closest, loads=head_items.loads,
                               head_connectors=head_items.connectors, symbolic_functions=head_items.functions,
                               shape_force=shape_force)
-

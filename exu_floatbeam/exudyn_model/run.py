@@ -21,7 +21,7 @@ from ..scenario import Scenario
 from .body import FloatBeamItems, add_float_beam
 from .body_loads import add_body_load
 from .loads import PathFollowingItems, add_path_following
-from .solver import ExudynOptions, integrate
+from .solver import IMPLICIT_SOLVERS, ExudynOptions, integrate
 
 _SUPPORTED_DEFORMATIONS = ("dynamic",)
 
@@ -86,7 +86,7 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
         following = add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
                                        head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
                                        gap=scenario.gap, closest_points=options.closest_points,
-                                       head_loads=options.head_loads)
+                                       head_loads=options.head_loads, hold_tolerance=options.hold_tolerance)
     for load in scenario_loads(scenario, items.body):
         add_body_load(mbs, items, load)
     mbs.Assemble()
@@ -111,8 +111,11 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
              options: ExudynOptions | None = None, **kwargs) -> Solution:
     """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
 
-    An adaptive explicit solver integrates each output interval, so the
-    outputs sit exactly on the scenario's time grid.
+    Each output interval is integrated up to its end (and split at the times the
+    target passes a curvature jump, ``Scenario.breakpoint_times``), so the
+    outputs sit exactly on the scenario's time grid. The solver: adaptive
+    explicit DOPRI5, or the implicit generalized-alpha for a stiff head
+    feedback (``ExudynOptions.solver="auto"``).
 
     Parameters
     ----------
@@ -123,23 +126,32 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     options : ExudynOptions, optional
     **kwargs
         Fields of :class:`ExudynOptions` (``tolerance``, ``max_step``, ``closest_points``, ``head_loads``,
-        ``solver``, ``max_steps_per_interval``) instead of ``options``.
+        ``solver``, ``implicit_step``, ``hold_tolerance``, ``max_steps_per_interval``) instead of ``options``.
 
     Returns
     -------
     Solution
     """
     system = build_system(scenario, options, **kwargs)
-    opts = system.options
+    opts, following = system.options, system.following
+    method = opts.solver_for(scenario.head_feedback)
     t_eval = scenario.output_times()
-    tol = scenario.rtol if opts.tolerance is None else opts.tolerance
+    hold = following.hold if following is not None else None
     start = time.perf_counter()
-    states = integrate(system.mbs, system.items, t_eval, tolerance=tol, max_step=opts.max_step, progress=progress,
-                       solver=opts.solver, max_steps_per_interval=opts.max_steps_per_interval)
+    states = integrate(system.mbs, system.items, t_eval, tolerance=opts.tolerance, max_step=opts.max_step,
+                       progress=progress, solver=method, max_steps_per_interval=opts.max_steps_per_interval,
+                       breakpoints=scenario.breakpoint_times(), implicit_step=opts.implicit_step,
+                       watch=() if hold is None else (hold,))
     wall = time.perf_counter() - start
     nc = system.items.body.n_coordinates
-    info = RunInfo(engine="exudyn", deformation=scenario.deformation.name, method=opts.solver, rtol=0.0, atol=tol,
-                   wall_time=wall, versions=package_versions(),
-                   details={"max_step": opts.max_step, "head_loads": system.following.head_loads,
-                            "closest_points": system.following.closest_points})
+    details = {"max_step": opts.max_step, "head_loads": following.head_loads if following else None,
+               "closest_points": following.closest_points if following else None}
+    if method in IMPLICIT_SOLVERS:
+        details["implicit_step"] = opts.implicit_step
+    if hold is not None:
+        details.update(hold_tolerance=opts.hold_tolerance, hold_refreshes=hold.refreshes,
+                       hold_max_error=hold.max_error)
+    info = RunInfo(engine="exudyn", deformation=scenario.deformation.name, method=method, rtol=0.0,
+                   atol=0.0 if method in IMPLICIT_SOLVERS else opts.tolerance, wall_time=wall,
+                   versions=package_versions(), details=details)
     return Solution.from_coordinates(scenario, t_eval, states[:, :nc], states[:, nc:], info)

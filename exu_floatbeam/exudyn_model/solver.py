@@ -1,4 +1,4 @@
-"""Driving Exudyn's explicit solvers for the floating beam: settings, integration, step budget.
+"""Driving Exudyn's solvers for the floating beam: settings, options, integration, step budget.
 
 Exudyn 1.13.6's adaptive explicit solvers scale each coordinate's error by
 ``atol + rtol * max(y_new, y_old)`` with the *signed* values
@@ -22,12 +22,20 @@ from ..errors import FloatBeamError, ParameterError, SolverError
 from .body import FloatBeamItems, check_mbs
 
 ADAPTIVE_SOLVERS = ("DOPRI5", "ODE23")
+IMPLICIT_SOLVERS = ("GeneralizedAlpha",)
 FIXED_STEP_SOLVERS = ("RK67",)
+SOLVERS = ("auto",) + ADAPTIVE_SOLVERS + IMPLICIT_SOLVERS
+# The engine's defaults, chosen by the accuracy they deliver against a tight standalone reference
+# (bench/bench_exudyn.py prints both): DOPRI5's absolute tolerance, the implicit solver's fixed step,
+# and the C++-side shape feedback's window tolerance (exudyn_model.hold)
+DEFAULT_TOLERANCE = 1e-10
+DEFAULT_IMPLICIT_STEP = 0.01
+HOLD_TOLERANCE = 1e-7
 
 
 def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: float = 0.05,
                         solver: str = "DOPRI5"):
-    """Exudyn settings that write nothing to disk; an adaptive (DOPRI5, ODE23) or fixed-step (RK67) explicit solver.
+    """Exudyn settings that write nothing to disk, for an explicit or the implicit solver.
 
     Parameters
     ----------
@@ -35,28 +43,39 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     tolerance : float
         Absolute tolerance of the step-size control (DOPRI5, ODE23); the relative one is 0 (module docstring).
     max_step : float
-        Largest step; for "RK67" the fixed step.
-    solver : {"DOPRI5", "ODE23", "RK67"}
+        Largest step; for "RK67" and "GeneralizedAlpha" the (fixed) step.
+    solver : {"DOPRI5", "ODE23", "RK67", "GeneralizedAlpha"}
+        "GeneralizedAlpha": spectral radius 0.9, modified Newton to a relative tolerance of 1e-6 (absolute 1e-8;
+        tighter ones change the solution by less than the method's own error at the default step, and cost 20%
+        more iterations), the loads' Jacobian by numerical differentiation (positions and velocities), the step
+        halved where Newton fails, down to a thousandth of it.
 
     Returns
     -------
     exudyn.SimulationSettings
     """
-    choice("solver", solver, ADAPTIVE_SOLVERS + FIXED_STEP_SOLVERS)
+    choice("solver", solver, ADAPTIVE_SOLVERS + FIXED_STEP_SOLVERS + IMPLICIT_SOLVERS)
     end_time, max_step = positive("end_time", end_time), positive("max_step", max_step)
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.solution.sensors.writePeriod = max_step
-    s.timeIntegration.verboseMode = 0
-    s.timeIntegration.verboseModeFile = 0
-    s.timeIntegration.endTime = end_time
-    s.timeIntegration.numberOfSteps = max(1, int(np.ceil(end_time / max_step - 1e-9)))
-    s.timeIntegration.solverType = getattr(exu.DynamicSolverType, solver)
-    s.timeIntegration.automaticStepSize = solver in ADAPTIVE_SOLVERS
+    ti = s.timeIntegration
+    ti.verboseMode = 0
+    ti.verboseModeFile = 0
+    ti.endTime = end_time
+    ti.numberOfSteps = max(1, int(np.ceil(end_time / max_step - 1e-9)))
+    ti.solverType = getattr(exu.DynamicSolverType, solver)
+    ti.automaticStepSize = solver in ADAPTIVE_SOLVERS
     if solver in ADAPTIVE_SOLVERS:
-        s.timeIntegration.absoluteTolerance = positive("tolerance", tolerance)
-        s.timeIntegration.relativeTolerance = 0.0
-        s.timeIntegration.minimumStepSize = 1e-12  # stiff variants (section feedback) need steps ~1e-4 and below
+        ti.absoluteTolerance = positive("tolerance", tolerance)
+        ti.relativeTolerance = 0.0
+        ti.minimumStepSize = 1e-12  # stiff variants (section feedback) need steps ~1e-4 and below
+    if solver in IMPLICIT_SOLVERS:
+        ti.generalizedAlpha.spectralRadius = 0.9
+        ti.adaptiveStep = True
+        ti.minimumStepSize = 1e-3 * max_step
+        ti.computeLoadsJacobian = 2         # Python loads that read the state: their Jacobian, numerically
+        ti.newton.relativeTolerance, ti.newton.absoluteTolerance = 1e-6, 1e-8
     return s
 
 
@@ -64,38 +83,65 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
 class ExudynOptions:
     """Settings of the Exudyn engine beyond the scenario (``simulate(..., engine="exudyn", **options)``).
 
+    The defaults do not follow the scenario's ``rtol``/``atol`` (those are the
+    standalone solver's); they were chosen by the accuracy they deliver against
+    a tight standalone reference (``bench/bench_exudyn.py``, README).
+
     Parameters
     ----------
     tolerance : float or None
-        Absolute tolerance of the solver's step-size control (default the scenario's ``rtol``).
+        Absolute tolerance of the explicit solvers' step-size control (None: the default, 1e-10).
     max_step : float
-        Largest step.
-    closest_points : {"auto", "stage", "step"}
+        Largest step of the explicit solvers.
+    closest_points : {"auto", "hold", "stage", "step"}
         See :func:`~exu_floatbeam.exudyn_model.add_path_following` (the same default).
     head_loads : {"auto", "python", "symbolic"}
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
-    solver : {"DOPRI5", "ODE23"}
-        See :func:`integrate`.
+    solver : {"auto", "DOPRI5", "ODE23", "GeneralizedAlpha"}
+        See :func:`integrate`. "auto": "GeneralizedAlpha" for a stiff head feedback
+        (``HeadFeedback.stiff``, the section PD with its pole near -1e4), "DOPRI5" otherwise.
+    implicit_step : float
+        The implicit solver's step (it is second order: its error falls as the step squared).
+    hold_tolerance : float
+        See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
     max_steps_per_interval : int
         See :func:`integrate`.
     """
 
-    tolerance: float | None = None
+    tolerance: float | None = DEFAULT_TOLERANCE
     max_step: float = 0.05
     closest_points: str = "auto"
     head_loads: str = "auto"
-    solver: str = "DOPRI5"
+    solver: str = "auto"
+    implicit_step: float = DEFAULT_IMPLICIT_STEP
+    hold_tolerance: float = HOLD_TOLERANCE
     max_steps_per_interval: int = 20_000
 
     def __post_init__(self):
         from .loads import CLOSEST_POINTS, HEAD_LOADS
-        if self.tolerance is not None:
-            object.__setattr__(self, "tolerance", positive("tolerance", self.tolerance))
-        object.__setattr__(self, "max_step", positive("max_step", self.max_step))
+        tolerance = DEFAULT_TOLERANCE if self.tolerance is None else self.tolerance
+        object.__setattr__(self, "tolerance", positive("tolerance", tolerance))
+        for name in ("max_step", "implicit_step", "hold_tolerance"):
+            object.__setattr__(self, name, positive(name, getattr(self, name)))
         choice("closest_points", self.closest_points, CLOSEST_POINTS)
         choice("head_loads", self.head_loads, HEAD_LOADS)
-        choice("solver", self.solver, ADAPTIVE_SOLVERS)
+        choice("solver", self.solver, SOLVERS)
         integer("max_steps_per_interval", self.max_steps_per_interval, 1)
+
+    def solver_for(self, head_feedback) -> str:
+        """The solver to use for ``head_feedback`` ("auto" resolved).
+
+        Parameters
+        ----------
+        head_feedback : HeadFeedback
+
+        Returns
+        -------
+        str
+        """
+        if self.solver != "auto":
+            return self.solver
+        return IMPLICIT_SOLVERS[0] if head_feedback.stiff else "DOPRI5"
 
 
 def chain_pre_step(mbs, first: Callable) -> Callable | None:
@@ -124,13 +170,41 @@ def chain_pre_step(mbs, first: Callable) -> Callable | None:
     return previous
 
 
+def chain_post_step(mbs, first: Callable) -> Callable | None:
+    """Set a post-step user function that runs ``first(mbs, t)`` and then the one set before (if ``first`` goes on).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    first : callable
+        ``first(mbs, t) -> bool``; False stops the solver.
+
+    Returns
+    -------
+    callable or None
+        The previous function (None when there was none).
+    """
+    previous = mbs.GetPostStepUserFunction(asDict=True)  # 0 when none is set
+    previous = previous.get("function") if isinstance(previous, dict) else None
+    if not callable(previous):
+        mbs.SetPostStepUserFunction(first)
+        return None
+
+    def _post_step(mbs_, t):
+        return previous(mbs_, t) if first(mbs_, t) else False
+
+    mbs.SetPostStepUserFunction(_post_step)
+    return previous
+
+
 class StepBudget:
     """A pre-step user function that stops a solver whose step size has collapsed; chains the one already set.
 
     It counts the steps of an output interval and raises a SolverError (which
     ends ``SolveSteps``) after ``budget`` steps, or at once when the step size
-    reached the solver's minimum (Exudyn would warn and go on, beyond its
-    tolerance). Raising, not returning False: a solver stuck rejecting its step
+    reached the solver's minimum (Exudyn's explicit solvers would warn and go
+    on, beyond their tolerance; the implicit one halves its step where Newton
+    fails). Raising, not returning False: a solver stuck rejecting its step
     calls the pre-step function at every attempt but ignores a False.
 
     Parameters
@@ -138,7 +212,7 @@ class StepBudget:
     mbs : exudyn.MainSystem
     budget : int
         Steps allowed per output interval.
-    solver : exudyn.MainSolverExplicit
+    solver : exudyn.MainSolverExplicit or exudyn.MainSolverImplicitSecondOrder
     method : str
         Its name, for messages.
     t_end : float
@@ -147,21 +221,27 @@ class StepBudget:
     def __init__(self, mbs, budget: int, solver, method: str, t_end: float):
         self.mbs, self.budget, self.solver, self.method, self.t_end = mbs, budget, solver, method, t_end
         self.steps, self.interval_end, self.message = 0, t_end, None
+        self.step_size = None        # the last step not shortened to end an interval
+        self.implicit = method in IMPLICIT_SOLVERS
         self.previous = chain_pre_step(mbs, self._count)
 
     def _count(self, mbs, t) -> bool:
         self.steps += 1
         it = self.solver.it
+        if it.currentTime < it.endTime - 1e-12 * (1.0 + it.endTime):
+            self.step_size = it.currentStepSize
         if self.steps > self.budget:
             self.message = (f"Exudyn {self.method} took more than {self.budget} steps in the output interval ending "
                             f"at t = {self.interval_end:.6g} and was stopped at t = {it.currentTime:.6g} (of "
                             f"{self.t_end:.6g}): the step size collapsed to {it.currentStepSize:.3g} (the motion is "
                             f"stiff for an explicit solver, or the tolerance too tight)")
             raise SolverError(self.message)
-        if it.automaticStepSize and it.currentStepIndex > 0 and it.currentStepSize <= it.minStepSize * (1 + 1e-9):
+        adaptive = it.automaticStepSize or (self.implicit and it.adaptiveStep)
+        if adaptive and it.currentStepIndex > 0 and it.currentStepSize <= it.minStepSize * (1 + 1e-9):
+            why = ("Newton did not converge at larger steps" if self.implicit else
+                   "the motion is too stiff for an explicit solver at this tolerance")
             self.message = (f"Exudyn {self.method} reached its minimum step size {it.minStepSize:.3g} at t = "
-                            f"{it.currentTime:.6g} (of {self.t_end:.6g}) and was stopped: the motion is too stiff "
-                            f"for an explicit solver at this tolerance")
+                            f"{it.currentTime:.6g} (of {self.t_end:.6g}) and was stopped: {why}")
             raise SolverError(self.message)
         return True
 
@@ -170,13 +250,24 @@ class StepBudget:
         self.mbs.SetPreStepUserFunction(self.previous if callable(self.previous) else 0)
 
 
-def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, max_step: float = 0.05,
-              progress: Callable[[float], None] | None = None, solver: str = "DOPRI5",
-              max_steps_per_interval: int = 20_000) -> np.ndarray:
-    """Integrate an assembled ``mbs`` with an adaptive explicit Exudyn solver and sample the body on ``t_eval``.
+def _stop_times(t_eval: np.ndarray, breakpoints) -> np.ndarray:
+    """The output times with the breakpoints inside (0, t_end) added (where the integration is split)."""
+    inside = [float(b) for b in breakpoints if t_eval[0] < b < t_eval[-1]]
+    stops = np.union1d(t_eval[1:], inside)
+    keep = np.concatenate([[True], np.diff(stops) > 1e-12 * (1.0 + stops[1:])])
+    return stops[keep]
 
-    Each output interval is integrated by one ``MainSolverExplicit.SolveSteps``
-    call (adaptive steps inside), so the samples sit exactly on ``t_eval``.
+
+def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_TOLERANCE, max_step: float = 0.05,
+              progress: Callable[[float], None] | None = None, solver: str = "DOPRI5",
+              max_steps_per_interval: int = 20_000, breakpoints=(), implicit_step: float = DEFAULT_IMPLICIT_STEP,
+              watch=()) -> np.ndarray:
+    """Integrate an assembled ``mbs`` with an Exudyn solver and sample the body on ``t_eval``.
+
+    Each output interval is integrated by ``SolveSteps`` calls that end at its
+    end, and at the ``breakpoints`` inside it (where the loads are not smooth,
+    e.g. the target passing a curvature jump of the substrate: the adaptive
+    solver then does not step across them), so the samples sit exactly on ``t_eval``.
 
     Parameters
     ----------
@@ -186,20 +277,28 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
     t_eval : array_like, shape (N,)
         Increasing output times starting at 0.
     tolerance : float
-        Absolute tolerance of the step-size control (:func:`simulation_settings`).
+        Absolute tolerance of the explicit solvers' step-size control (:func:`simulation_settings`).
     max_step : float
-        Largest step.
+        Largest step of the explicit solvers.
     progress : callable, optional
         ``progress(t)`` at every output time.
-    solver : {"DOPRI5", "ODE23"}
-        DOPRI5 (default) or Bogacki-Shampine ODE23. With the feedback, steps
-        at loose tolerances are bounded by stability (the closed-loop pole near
-        -56), where ODE23 takes about half the evaluations; its accuracy is
-        lower, by how much depends on the run (``bench/bench_exudyn.py``).
+    solver : {"DOPRI5", "ODE23", "GeneralizedAlpha"}
+        DOPRI5 (default) or Bogacki-Shampine ODE23: adaptive explicit; with the
+        feedback their steps at loose tolerances are bounded by stability (the
+        closed-loop pole near -56), where ODE23 takes about half the
+        evaluations at a lower accuracy. "GeneralizedAlpha": implicit, second
+        order, at the fixed ``implicit_step`` (for the stiff section head
+        feedback, whose pole near -1e4 bounds explicit steps to ~3e-4).
     max_steps_per_interval : int
         Steps allowed per output interval; more, or a step at the solver's
         minimum step size, stop the run with a SolverError that names the time
         (:class:`StepBudget`).
+    breakpoints : array_like
+        Times inside (0, t_end) where a ``SolveSteps`` call ends.
+    implicit_step : float
+        The step of "GeneralizedAlpha".
+    watch : iterable
+        Objects with ``check(t)`` (e.g. a ``ShapeHold``), called after each interval; they raise on failure.
 
     Returns
     -------
@@ -211,36 +310,48 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = 1e-10, m
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size < 2 or t_eval[0] != 0.0 or np.any(np.diff(t_eval) <= 0.0):
         raise ParameterError("t_eval must be an increasing 1-D array of at least two times starting at 0")
-    method = choice("solver", solver, ADAPTIVE_SOLVERS)
+    method = choice("solver", solver, ADAPTIVE_SOLVERS + IMPLICIT_SOLVERS)
     budget = integer("max_steps_per_interval", max_steps_per_interval, 1)
-    settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=max_step, solver=method)
+    implicit = method in IMPLICIT_SOLVERS
+    step = positive("implicit_step", implicit_step) if implicit else positive("max_step", max_step)
+    settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=step, solver=method)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
-    explicit = exu.MainSolverExplicit()
-    guard = StepBudget(mbs, budget, explicit, method, float(t_eval[-1]))
+    engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
+    guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]))
+    outputs = {float(t): k for k, t in enumerate(t_eval)}
     try:
-        explicit.InitializeSolver(mbs, settings)
+        engine.InitializeSolver(mbs, settings)
         states[0] = np.concatenate(items.coordinates(mbs))
-        for k, t_next in enumerate(t_eval[1:], start=1):
-            _solve_interval(mbs, explicit, settings, guard, float(t_next))
+        guard.steps = 0
+        for t_next in _stop_times(t_eval, breakpoints):
+            t_next = float(t_next)
+            _solve_interval(mbs, engine, settings, guard, t_next)
+            for watcher in watch:
+                watcher.check(t_next)
+            if t_next not in outputs:
+                continue
+            k, guard.steps = outputs[t_next], 0
             states[k] = np.concatenate(items.coordinates(mbs))
             if not np.all(np.isfinite(states[k])):
                 raise SolverError(f"Exudyn {method}: the state became non-finite by t = {t_next:.6g} "
                                   f"(of {t_eval[-1]:.6g}); the motion diverged")
             if progress is not None:
-                progress(float(t_next))
+                progress(t_next)
     finally:
-        explicit.FinalizeSolver(mbs, settings)
+        engine.FinalizeSolver(mbs, settings)
         guard.remove()
     return states
 
 
-def _solve_interval(mbs, explicit, settings, guard: StepBudget, t_next: float) -> None:
+def _solve_interval(mbs, engine, settings, guard: StepBudget, t_next: float) -> None:
     """One ``SolveSteps`` call up to ``t_next``; every failure as a SolverError naming the time."""
     settings.timeIntegration.endTime = t_next
-    explicit.it.endTime = t_next  # the explicit solver keeps its own copy from InitializeSolver
-    guard.steps, guard.interval_end = 0, t_next
+    engine.it.endTime = t_next  # the solver keeps its own copy from InitializeSolver
+    guard.interval_end = max(guard.interval_end, t_next) if guard.steps else t_next
+    if engine.it.automaticStepSize and guard.step_size is not None:
+        engine.it.initialStepSize = guard.step_size     # go on at the last step size (Exudyn restarts at max_step)
     try:
-        ok = explicit.SolveSteps(mbs, settings)
+        ok = engine.SolveSteps(mbs, settings)
     except KeyboardInterrupt:
         raise
     except (RuntimeError, ValueError, FloatBeamError) as err:
@@ -252,5 +363,4 @@ def _solve_interval(mbs, explicit, settings, guard: StepBudget, t_next: float) -
                           f"(of {guard.t_end:.6g}): {err}") from err
     if not ok or mbs.systemData.GetTime() < t_next - 1e-9 * (1 + t_next):
         raise SolverError(f"Exudyn {guard.method} failed at t = {mbs.systemData.GetTime():.6g} (of "
-                          f"{guard.t_end:.6g}): {explicit.GetErrorString() or 'non-finite state or stopped'}")
-
+                          f"{guard.t_end:.6g}): {engine.GetErrorString() or 'non-finite state or stopped'}")

@@ -1,17 +1,28 @@
-"""The frame head feedback (10a), (10b) as Exudyn symbolic user functions (evaluated in C++).
+"""The head feedback (10a), (10b) as Exudyn items with symbolic user functions (evaluated in C++).
 
-The Cartesian connector from a ground point at the origin to the frame origin
-d measures ``displacement = d`` and ``velocity = d_dot`` and applies minus its
-force to d; the coordinate connector does the same on theta. Both laws are
-(10a), (10b) with the target in closed form in t
-(:meth:`~exu_floatbeam.substrate.Curve.frame_expressions`). They apply for the
-frame head feedback, a zero gap and a substrate in closed form.
+The Cartesian connector from a ground point at the origin to the measured
+point (the frame origin d for ``head_feedback="frame"``, the head axis point
+``x_h`` for ``"section"``) measures ``displacement`` and ``velocity`` of that
+point and applies minus its force there; the law is (10a) with the target in
+closed form in t (:meth:`~exu_floatbeam.substrate.Curve.frame_expressions`).
+The torque (10b): at the frame, a coordinate connector on theta. At the head
+section it acts on the section angle ``theta + psi(1)``, ``psi(1) = rho . q``
+(``rho`` = ``FloatingBody.head_rotation``), with the generalized force
+``v tau``, ``v = e_theta + rho``; it is linear in the state,
+
+    v tau = -kt v v^T zeta - kbt v v^T zeta_dot + v (kt theta_eta(t) + kbt speed dtheta_eta/ds),
+
+so an ``ObjectGenericODE2`` on the rigid and modal nodes carries the stiffness
+``kt v v^T`` and damping ``kbt v v^T`` (constant, exact Jacobian for implicit
+solvers) and one symbolic ``LoadCoordinate`` per nonzero entry of ``v`` the
+moving target's part. They apply for a zero gap and a substrate in closed form.
 """
 
 from __future__ import annotations
 
 import exudyn as exu
 import exudyn.itemInterface as eii
+import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from ..parameters import ControlGains
@@ -59,11 +70,20 @@ def has_closed_form(substrate: Curve) -> bool:
     return substrate.frame_expressions(0.0, ScalarOps) is not None
 
 
-def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: ControlGains, speed: float):
-    """(10a), (10b) at the frame (zero gap) as spring-dampers to ground with symbolic force laws.
+def _symbolic(mbs, function, name: str, item_type: str):
+    """``function`` recorded as a symbolic user function, with recording on for the call (and restored after):
+    functions recorded with it off would silently apply nothing."""
+    recording = _esym.GetRecording()
+    _esym.SetRecording(True)
+    try:
+        return CreateSymbolicUserFunction(mbs, function, name, itemTypeName=item_type)
+    finally:
+        _esym.SetRecording(recording)
 
-    Recording is switched on for the call (and restored after): functions recorded with it off would
-    silently apply nothing.
+
+def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: ControlGains, speed: float,
+                      section: bool = False):
+    """(10a), (10b) (zero gap) as Exudyn items with symbolic laws, at the frame or at the head section.
 
     Parameters
     ----------
@@ -73,13 +93,18 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
         With a closed form (:func:`has_closed_form`).
     gains : ControlGains
     speed : float
+    section : bool
+        False: measured and applied at the frame (d, theta); True: at the head section (module docstring).
 
     Returns
     -------
     connectors : tuple of int
-        The Cartesian (force) and coordinate (torque) connectors.
+        The Cartesian connector (force), then the coordinate connector on theta (frame) or the
+        ``ObjectGenericODE2`` of the torque's linear part (section).
     functions : tuple
         The symbolic user functions; they must live as long as ``mbs``.
+    loads : tuple of int
+        Section: the ``LoadCoordinate`` items of the torque's target part; frame: ``()``.
     """
     kd, kbd = gains.position_gain, gains.velocity_gain
     kt, kbt = gains.angle_gain, gains.angular_velocity_gain
@@ -93,27 +118,53 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
         return [kd * (displacement[0] - x) + kbd * (velocity[0] - vx),
                 kd * (displacement[1] - y) + kbd * (velocity[1] - vy), 0.0]
 
+    force_fn = _symbolic(mbs, _head_force, "springForceUserFunction", "ObjectConnectorCartesianSpringDamper")
+    ground = mbs.AddObject(eii.ObjectGround())
+    origin = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+    measured = items.head_marker if section else mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=items.rigid_node))
+    force = mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
+        markerNumbers=[origin, measured], stiffness=[0.0] * 3, damping=[0.0] * 3, springForceUserFunction=force_fn))
+    if section:
+        return _section_torque(mbs, items, _target, kt, kbt, force, force_fn)
+
     def _head_torque(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
         _, _, _, _, angle, angular_velocity = _target(t)
         return kt * (displacement - angle) + kbt * (velocity - angular_velocity)
 
-    recording = _esym.GetRecording()
-    _esym.SetRecording(True)
-    try:
-        force_fn = CreateSymbolicUserFunction(mbs, _head_force, "springForceUserFunction",
-                                              itemTypeName="ObjectConnectorCartesianSpringDamper")
-        torque_fn = CreateSymbolicUserFunction(mbs, _head_torque, "springForceUserFunction",
-                                               itemTypeName="ObjectConnectorCoordinateSpringDamper")
-    finally:
-        _esym.SetRecording(recording)
-    ground = mbs.AddObject(eii.ObjectGround())
-    origin = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
-    frame_origin = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=items.rigid_node))
-    force = mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
-        markerNumbers=[origin, frame_origin], stiffness=[0.0] * 3, damping=[0.0] * 3,
-        springForceUserFunction=force_fn))
+    torque_fn = _symbolic(mbs, _head_torque, "springForceUserFunction", "ObjectConnectorCoordinateSpringDamper")
     ground_coordinate = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=items.ground_node, coordinate=0))
     theta = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=items.rigid_node, coordinate=PLANE[2]))
     torque = mbs.AddObject(eii.ObjectConnectorCoordinateSpringDamper(
         markerNumbers=[ground_coordinate, theta], stiffness=0.0, damping=0.0, springForceUserFunction=torque_fn))
-    return (force, torque), (force_fn, torque_fn)
+    return (force, torque), (force_fn, torque_fn), ()
+
+
+def _target_torque(target, weight: float, kt: float, kbt: float):
+    """``weight (kt theta_eta(t) + kbt theta_eta_dot(t))`` as a LoadCoordinate user function."""
+    def _torque(mbs, t, load):
+        _, _, _, _, angle, angular_velocity = target(t)
+        return weight * (kt * angle + kbt * angular_velocity)
+    return _torque
+
+
+def _section_torque(mbs, items: FloatBeamItems, target, kt: float, kbt: float, force: int, force_fn):
+    """The torque on the section angle theta + psi(1): its linear part as a GenericODE2, its target part as loads."""
+    rho = items.body.head_rotation
+    size = 6 + len(rho)
+    v = np.zeros(size)
+    v[PLANE[2]], v[6:] = 1.0, rho
+    vv = np.outer(v, v)
+    generic = mbs.AddObject(eii.ObjectGenericODE2(
+        nodeNumbers=[items.rigid_node, items.modal_node], massMatrix=exu.MatrixContainer(),
+        stiffnessMatrix=exu.MatrixContainer(kt * vv), dampingMatrix=exu.MatrixContainer(kbt * vv),
+        forceVector=[0.0] * size))
+    functions, loads = [force_fn], []
+    for index in np.flatnonzero(v):
+        node, coordinate = (items.rigid_node, int(index)) if index < 6 else (items.modal_node, int(index) - 6)
+
+        symbolic = _symbolic(mbs, _target_torque(target, float(v[index]), kt, kbt), "loadUserFunction",
+                             "LoadCoordinate")
+        marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+        loads.append(mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=0.0, loadUserFunction=symbolic)))
+        functions.append(symbolic)
+    return (force, generic), tuple(functions), tuple(loads)

@@ -21,8 +21,10 @@ TIGHT = dict(rtol=1e-11, atol=1e-12)
 
 
 def both(scenario, tolerance=1e-11):
-    # exact closest points at every stage: the standalone solver's model, not the engine's per-step default
-    return fb.simulate(scenario, "galerkin"), exudyn_simulate(scenario, tolerance=tolerance, closest_points="stage")
+    # exact closest points at every stage (the standalone solver's model, not the engine's C++-side default) and
+    # the explicit DOPRI5 at a tight tolerance (not the second-order implicit default of the stiff section variant)
+    return fb.simulate(scenario, "galerkin"), exudyn_simulate(scenario, tolerance=tolerance, closest_points="stage",
+                                                              solver="DOPRI5")
 
 
 @pytest.mark.parametrize("kwargs", [
@@ -87,23 +89,23 @@ def test_closest_points_once_per_step_is_a_small_approximation():
     assert agree.modal_absolute > 0.0  # it is an approximation, not the same computation
 
 
-def test_engine_default_freezes_the_modal_closest_points_per_step():
-    """closest_points="auto": the closed form of FrozenModalFeedback for "modal", exact per stage for "nodal"."""
+@pytest.mark.parametrize("shape", ["modal", "nodal"])
+def test_engine_default_keeps_the_shape_feedback_on_the_cxx_side(shape):
+    """closest_points="auto": the C++-side hold for both shape feedbacks, as accurate as the exact Python path."""
     sc = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=15.0, initial_head_offset=(0.0, 0.2),
-                           initial_angle_offset=0.3)
+                           initial_angle_offset=0.3, shape_feedback=shape)
     default = exudyn_simulate(sc, tolerance=1e-10)
     exact = exudyn_simulate(sc, tolerance=1e-10, closest_points="stage")
-    assert default.info.details["closest_points"] == "step" and exact.info.details["closest_points"] == "stage"
+    assert default.info.details["closest_points"] == "hold" and exact.info.details["closest_points"] == "stage"
+    assert default.info.details["hold_refreshes"] > 10
     agree = agreement(exact, default)
-    # O(curvature (speed h)^2) in the gaps: far inside the cross-check bounds on head and angle, inside the one on the modal
-    # coordinates relative to their largest peak; the axial amplitudes (peaks ~1e-6) see it most, relatively
+    # the hold's windows keep its expansion within hold_tolerance = 1e-7 of the exact forces: measured head 5e-13
+    # (modal) and 1e-9 (nodal), modal coordinates 1.4e-6 (peak 7e-4) and 1.5e-7 (peak 1e-2) of their largest peak
     largest_peak = np.abs(exact.modal).max()
-    assert agree.head < 1e-10 and agree.theta < 1e-10, agree
-    assert 0.0 < agree.modal_absolute < 1e-5 * largest_peak, (agree, largest_peak)   # measured 6.5e-6
-    nodal = dataclasses.replace(sc, shape_feedback="nodal", t_end=0.5)
-    assert exudyn_simulate(nodal, tolerance=1e-8).info.details["closest_points"] == "stage"
-    with pytest.raises(fb.ParameterError, match="closest_points must be one of 'auto', 'stage', 'step', got 'x'"):
-        exudyn_simulate(nodal, closest_points="x")
+    assert agree.head < 1e-8 and agree.theta < 1e-8, agree
+    assert 0.0 < agree.modal_absolute < 1e-5 * largest_peak, (agree, largest_peak)
+    with pytest.raises(fb.ParameterError, match="closest_points must be one of 'auto', 'hold', 'stage', 'step', got 'x'"):
+        exudyn_simulate(sc.replace(t_end=0.5), closest_points="x")
 
 
 @pytest.mark.parametrize("substrate, t_end", [

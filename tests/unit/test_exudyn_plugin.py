@@ -65,7 +65,7 @@ def test_bad_input():
         fb.simulate(fb.paper_scenario(), "exudyn")
     with pytest.raises(fb.ParameterError, match="engine must be one of"):
         fb.simulate(fb.paper_scenario(), "ansys")
-    with pytest.raises(fb.ParameterError, match="solver must be one of 'DOPRI5', 'ODE23', got 'RK4'"):
+    with pytest.raises(fb.ParameterError, match="solver must be one of 'auto', 'DOPRI5', 'ODE23', 'GeneralizedAlpha', got 'RK4'"):
         exudyn_simulate(fb.paper_scenario(deformation="dynamic", t_end=1.0), solver="RK4")
 
 
@@ -107,15 +107,13 @@ def test_symbolic_head_loads_where_they_do_not_apply(tmp_path):
     gains, path = fb.ControlGains(), fb.PaperPath()
     with pytest.raises(fb.ParameterError, match="head_loads must be one of"):
         add_path_following(mbs, items, path, gains, 0.03, head_loads="fortran")
-    with pytest.raises(fb.ParameterError, match="head_feedback='section'"):
-        add_path_following(mbs, items, path, gains, 0.03, head_feedback="section", head_loads="symbolic")
     with pytest.raises(fb.ParameterError, match=r"gap=\(0.0, 0.1\)"):
         add_path_following(mbs, items, path, gains, 0.03, gap=(0.0, 0.1), head_loads="symbolic")
     csv = tmp_path / "points.csv"
     csv.write_text("x,y\n0,0\n1,0.3\n2,0.1\n3,0.5\n")
     with pytest.raises(fb.ParameterError, match="SplineCurve has no closed form"):
         add_path_following(mbs, items, fb.SplineCurve.from_csv(csv), gains, 0.03, head_loads="symbolic")
-    auto = add_path_following(mbs, items, path, gains, 0.03, head_feedback="section")
+    auto = add_path_following(mbs, items, path, gains, 0.03, head_feedback="section", gap=(0.0, 0.1))
     assert auto.head_loads == "python" and auto.loads and auto.head_connectors == ()
 
 

@@ -1,0 +1,124 @@
+"""The Exudyn engine's solvers and its C++-side feedback as a user's script sees them: the implicit solver for the
+stiff variant, a collapsed implicit step stopping at once, the integration split at breakpoints, the hold's
+post-step refresh chained to the user's and failing loudly when unhooked, the section head in C++."""
+import exudyn as exu
+import numpy as np
+import pytest
+
+import exu_floatbeam as fb
+from exu_floatbeam.analysis import agreement
+from exu_floatbeam.exudyn_model import ExudynOptions, add_float_beam, add_path_following, integrate
+from exu_floatbeam.exudyn_model import simulate as exudyn_simulate
+from exu_floatbeam.exudyn_model.hold import HoldSchedule
+from exu_floatbeam.exudyn_model.solver import _stop_times
+from exu_floatbeam.model.head import FrameHead, SectionHead
+
+OFFSET = dict(initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
+
+
+def test_the_solver_follows_the_head_feedback_unless_chosen():
+    options = ExudynOptions()
+    assert options.solver_for(SectionHead()) == "GeneralizedAlpha" and options.solver_for(FrameHead()) == "DOPRI5"
+    assert ExudynOptions(solver="DOPRI5").solver_for(SectionHead()) == "DOPRI5"
+    assert ExudynOptions(tolerance=None).tolerance == ExudynOptions().tolerance == 1e-10
+    sc = fb.paper_scenario(deformation="dynamic", t_end=1.0, head_feedback="section", **OFFSET)
+    sol = exudyn_simulate(sc)
+    assert sol.info.method == "GeneralizedAlpha" and sol.info.details["implicit_step"] == 0.01
+    assert np.all(np.isfinite(sol.modal)) and sol.t[-1] == 1.0
+    for kwargs, match in [(dict(implicit_step=0.0), "implicit_step must be finite and > 0, got 0.0"),
+                          (dict(hold_tolerance=-1.0), "hold_tolerance must be finite and > 0, got -1.0"),
+                          (dict(solver="Radau"), "solver must be one of 'auto', 'DOPRI5', 'ODE23', "
+                                                 "'GeneralizedAlpha', got 'Radau'")]:
+        with pytest.raises(fb.ParameterError, match=match):
+            ExudynOptions(**kwargs)
+
+
+def test_a_collapsed_implicit_step_stops_at_once_with_the_time():
+    """Where Newton cannot converge (a discontinuous restoring force) the step halves down to its minimum: stop."""
+    beam = fb.paper_beam()
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1))
+
+    def chatter(t, q, q_t, out):
+        out[6] -= 1e6 * np.sign(q[6] - 1e-4)
+
+    items.forces.add("chatter", chatter)
+    mbs.Assemble()
+    with pytest.raises(fb.SolverError, match=r"GeneralizedAlpha reached its minimum step size 1e-05 at t = "
+                                             r"[0-9.e-]+ \(of 1\) and was stopped: Newton did not converge"):
+        integrate(mbs, items, np.linspace(0.0, 1.0, 3), solver="GeneralizedAlpha", implicit_step=0.01)
+
+
+def test_the_integration_is_split_at_breakpoints_and_sampled_on_the_grid():
+    np.testing.assert_array_equal(_stop_times(np.array([0.0, 0.5, 1.0]), (0.25, 1.0, 2.0, -1.0, 0.5)),
+                                  [0.25, 0.5, 1.0])
+    # a target crossing the kink inside an output interval: split there, outputs still on the grid
+    path = fb.PaperPath(s_end=3.0, kink=0.3, coefficient=0.4)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=12.0, output_step=1.5, substrate=path,
+                           speed=0.04)
+    assert sc.breakpoint_times() == pytest.approx((7.5,))
+    split = exudyn_simulate(sc, closest_points="stage", tolerance=1e-11)
+    np.testing.assert_allclose(split.t, sc.output_times())
+    reference = fb.simulate(sc.replace(rtol=1e-11, atol=1e-12), "galerkin")
+    assert agreement(reference, split).within(head=1e-8, theta=1e-8, modal=1e-5)
+
+
+def test_the_hold_refresh_is_chained_and_an_unhooked_one_fails_loudly():
+    beam = fb.paper_beam()
+    calls = []
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    mbs.SetPostStepUserFunction(lambda mbs_, t: calls.append(t) or True)
+    items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=(0.0, 0.0), angle=0.0)
+    following = add_path_following(mbs, items, fb.StraightLine((0.0, 0.0), (50.0, 0.0)), fb.ControlGains(), 0.05,
+                                   shape_feedback="nodal")
+    assert following.closest_points == "hold" and following.hold is following.shape_force
+    mbs.Assemble()
+    integrate(mbs, items, np.linspace(0.0, 2.0, 5), watch=(following.hold,))
+    assert len(calls) > 20 and following.hold.refreshes > 2          # the user's post-step ran, and ours
+    def unhooked(shape):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=(0.0, 0.0), angle=0.0)
+        following = add_path_following(mbs, items, fb.StraightLine((0.0, 0.0), (50.0, 0.0)), fb.ControlGains(),
+                                       0.05, shape_feedback=shape)
+        mbs.SetPostStepUserFunction(lambda mbs_, t: True)               # replaces the refresh
+        mbs.Assemble()
+        return SC, mbs, items, following
+
+    for shape in ("modal", "nodal"):
+        SC, mbs, items, following = unhooked(shape)
+        with pytest.raises(fb.SolverError, match="last refreshed at t = 0.0 and the run reached t = 20; its "
+                                                 "post-step function was replaced"):
+            integrate(mbs, items, np.linspace(0.0, 20.0, 3), watch=(following.hold,))
+        SC, mbs, items, following = unhooked(shape)
+        with pytest.raises(fb.SolverError, match="non-finite|failed"):   # unwatched: the stale loads turn NaN
+            integrate(mbs, items, np.linspace(0.0, 40.0, 3))
+
+
+def test_hold_schedule_windows():
+    schedule = HoldSchedule(1e-7, 0.01, 1.0, s_breaks=(10.0,), t_breaks=(5.0,), speed=0.03)
+    s, rate = np.array([2.0, 3.0]), np.array([0.03, 0.03])
+    assert schedule.window(0.0, None, 0.0, s, rate) == 0.01                       # the first window
+    assert schedule.window(1.0, 0.1, 1e-7, s, rate) == pytest.approx(0.09)       # at the tolerance: 0.9 tau
+    assert schedule.window(1.0, 0.1, 1e-12, s, rate) == pytest.approx(0.2)       # grows at most 2x
+    assert schedule.window(4.9, 0.8, 1e-12, s, rate) == pytest.approx(0.1)       # ends at the target's breakpoint
+    near = np.array([9.99, 3.0])                                                  # 0.01 before the jump: just after
+    assert schedule.window(6.0, 0.8, 1e-12, near, rate) == pytest.approx(0.01 / 0.03 * 1.001)
+    with pytest.raises(fb.ParameterError, match="max_window must be >= min_window=0.1, got 0.01"):
+        HoldSchedule(1e-7, 0.1, 0.01)
+
+
+def test_section_head_in_cxx_equals_the_python_loads():
+    """The symbolic section head (force on the head axis point; the torque's linear part as a GenericODE2 and its
+    target part as loads) and the Python one (a force and a couple on the head nodes) apply the same law."""
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=0.2, output_step=0.05, head_feedback="section",
+                           **OFFSET)
+    common = dict(solver="DOPRI5", tolerance=1e-10, closest_points="stage")
+    symbolic = exudyn_simulate(sc, head_loads="symbolic", **common)
+    python = exudyn_simulate(sc, head_loads="python", **common)
+    assert (symbolic.info.details["head_loads"], python.info.details["head_loads"]) == ("symbolic", "python")
+    agree = agreement(python, symbolic)
+    assert agree.head < 1e-9 and agree.theta < 1e-9 and agree.modal_absolute < 1e-9, agree
+    assert np.abs(python.modal).max() > 1e-4        # the section PD did deform the head
