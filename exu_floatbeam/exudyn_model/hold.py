@@ -47,7 +47,7 @@ from .solver import chain_post_step
 
 _esym = exu.symbolic
 _NAN = float("nan")
-MIN_WINDOW, MAX_WINDOW = 0.01, 1.0     # bounds of a window between two refreshes (nondimensional time)
+MIN_WINDOW, MAX_WINDOW = 0.01, 1.5     # bounds of a window between two refreshes (nondimensional time)
 
 
 class HoldSchedule:
@@ -81,6 +81,7 @@ class HoldSchedule:
         self.s_breaks = np.asarray(s_breaks, dtype=float)
         self.t_breaks = np.sort(np.asarray(t_breaks, dtype=float))
         self.speed, self.rate_floor = float(speed), float(rate_floor)
+        self._controlled = self.min_window          # the last window the error control proposed
 
     def window(self, t: float, elapsed: float | None, error: float, s, s_rate) -> float:
         """The length of the next window.
@@ -102,9 +103,10 @@ class HoldSchedule:
         """
         if elapsed is None or elapsed <= 0.0:
             window = self.min_window
-        else:
+        else:   # at most twice the last error-controlled window (not the last window, which may have been cut)
             grow = 0.9 * elapsed * (self.tolerance / max(error, 1e-300)) ** (1.0 / 3.0)
-            window = min(self.max_window, 2.0 * elapsed, max(self.min_window, grow))
+            window = min(self.max_window, 2.0 * self._controlled, max(self.min_window, grow))
+        self._controlled = window
         if self.s_breaks.size:
             window = min(window, max(self._crossing(np.asarray(s), np.asarray(s_rate)), self.min_window))
         ahead = self.t_breaks[self.t_breaks > t + 1e-12]
@@ -115,6 +117,9 @@ class HoldSchedule:
     def _crossing(self, s: np.ndarray, s_rate: np.ndarray) -> float:
         """When the first closest point reaches a curvature jump ahead of it (just after: the refresh follows it)."""
         floor = self.rate_floor * self.speed
+        apart = np.abs(s[:, None] - self.s_breaks[None, :])
+        if apart.min() > np.abs(s_rate).max() * self.max_window + floor * self.max_window:
+            return math.inf                      # no closest point can reach a jump within the longest window
         ahead = (self.s_breaks[None, :] - s[:, None]) * np.where(s_rate < 0.0, -1.0, 1.0)[:, None]
         slow = np.abs(s_rate) < floor            # no clear direction: the nearest jump either way
         ahead = np.where((ahead > 0.0) | slow[:, None], np.abs(ahead), np.inf).min(axis=1)
@@ -230,21 +235,30 @@ class ModalShapeHold(ShapeHold):
         if not isinstance(load, ModalShapeLoad):
             raise ParameterError(f"ModalShapeHold needs the modal shape feedback, got {type(load).__name__}")
         super().__init__(mbs, items, feedback, schedule)
-        self.expansion = ModalRestExpansion(load, feedback.substrate)
+        self.expansion = ModalRestExpansion(load, feedback.substrate, schedule.s_breaks)
         body, w = items.body, items.body.layout.w
         stiffness = np.array(items.elastic.stiffness, dtype=float)
         stiffness[w, w] += load.stiffness                                   # kb W^T diag(l) W: exact, constant
         mbs.SetObjectParameter(items.object, "stiffnessMatrixReduced", exu.MatrixContainer(stiffness))
         self.size = 6 + body.n_elastic
         self.rows = np.arange(6 + w.start, 6 + w.stop)
+        # the b-rows times the pose columns, as sparse triplets (row, column, value)
+        self._triplets = np.array([[r, c, 0.0] for r in self.rows for c in PLANE], dtype=float)
         self.generic = mbs.AddObject(eii.ObjectGenericODE2(
             nodeNumbers=[items.rigid_node, items.modal_node], massMatrix=exu.MatrixContainer(),
-            stiffnessMatrix=exu.MatrixContainer(np.zeros((self.size, self.size))), forceVector=[0.0] * self.size))
+            stiffnessMatrix=self._sparse(), forceVector=[0.0] * self.size))
+        self._force = np.zeros(self.size)
         n_w = len(self.rows)
-        self.coefficients = _esym.Matrix(f"modal_hold_{id(self)}", np.zeros((n_w, 1)).tolist())   # (1/2) Q''
+        self.coefficients = _named_matrix(f"modal_hold_{id(self)}", np.zeros((n_w, 1)).tolist())  # Q2 / 2
         self.loads = tuple(self._quadratic_load(mbs, k) for k in range(n_w))
         self.previous = None
         self.refresh(mbs, 0.0, initial=True)
+
+    def _sparse(self):
+        """The GenericODE2's stiffness: ``-G`` on the b-rows and pose columns, sparse."""
+        matrix = exu.MatrixContainer()
+        matrix.SetWithSparseMatrixCSR(self.size, self.size, self._triplets, useDenseMatrix=False)
+        return matrix
 
     def _quadratic_load(self, mbs, k: int) -> int:
         coefficients, guard = self.coefficients, self.guard
@@ -259,17 +273,17 @@ class ModalShapeHold(ShapeHold):
 
     def _update(self, mbs, t, elapsed, initial):
         pose, rate = self._pose(mbs, initial)
-        expansion = self.expansion.at(pose, rate)
+        guess = None if self.previous is None or elapsed is None else self.previous[1].guess(elapsed)
+        expansion = self.expansion.at(pose, rate, guess)
         error = 0.0
-        if self.previous is not None and elapsed is not None:
+        if guess is not None:
             pose0, previous = self.previous
             error = float(np.abs(previous.predict(pose0, pose, elapsed) - expansion.force).max())
         self.previous = (pose, expansion)
-        stiffness = np.zeros((self.size, self.size))
-        stiffness[np.ix_(self.rows, list(PLANE))] = -expansion.gradient
-        force = np.zeros(self.size)
+        force = self._force
+        self._triplets[:, 2] = -expansion.gradient.ravel()
         force[self.rows] = expansion.force - expansion.gradient @ pose
-        mbs.SetObjectParameter(self.generic, "stiffnessMatrix", exu.MatrixContainer(stiffness))
+        mbs.SetObjectParameter(self.generic, "stiffnessMatrix", self._sparse())
         mbs.SetObjectParameter(self.generic, "forceVector", force.tolist())
         self.coefficients.SetMatrix((0.5 * expansion.second)[:, None].tolist())
         return error, expansion.s, expansion.s_rate
@@ -292,7 +306,7 @@ class NodalShapeHold(ShapeHold):
     def __init__(self, mbs, items: FloatBeamItems, feedback: FeedbackLoads, schedule: HoldSchedule,
                  radius_max: float = 1e5):
         super().__init__(mbs, items, feedback, schedule)
-        self.circles = OsculatingCircles(feedback.substrate, radius_max)
+        self.circles = OsculatingCircles(feedback.substrate, radius_max, schedule.s_breaks)
         self.stiffness = feedback.gains.shape_gain * items.body.weights
         ground = mbs.AddObject(eii.ObjectGround())
         self.centers = tuple(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
@@ -324,9 +338,10 @@ class NodalShapeHold(ShapeHold):
         zeta, zeta_dot = self._state(mbs, initial)
         body = self.items.body
         points = body.axis_points(zeta)
-        fit = self.circles.at(points, axis_velocities(body, zeta, zeta_dot))
+        guess = None if self.previous is None or elapsed is None else self.previous.guess(elapsed)
+        fit = self.circles.at(points, axis_velocities(body, zeta, zeta_dot), guess)
         error = 0.0
-        if self.previous is not None and elapsed is not None:
+        if guess is not None:
             predicted = OsculatingCircles.spring_forces(self.stiffness, self.previous.centers, self.previous.radii,
                                                         points)
             error = float(np.abs(predicted - self.stiffness[:, None] * (fit.feet - points)).max())
@@ -360,4 +375,6 @@ def hold_schedule(feedback: FeedbackLoads, tolerance: float, min_window: float |
     sub = feedback.substrate
     s_breaks = tuple(sub.breakpoints) + tuple(v for v in (sub.s_start, sub.s_end) if math.isfinite(v))
     t_breaks = tuple(s / feedback.speed for s in s_breaks if s > 0.0)     # the target s = speed t from s = 0
-    return HoldSchedule(tolerance, min_window, max_window, s_breaks, t_breaks, feedback.speed)
+    # the nodal feedback's points are the deformed axis points: the body's vibration is in their rates
+    rate_floor = 1.0 if isinstance(feedback.shape, ModalShape) else 2.0
+    return HoldSchedule(tolerance, min_window, max_window, s_breaks, t_breaks, feedback.speed, rate_floor)

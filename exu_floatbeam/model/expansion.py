@@ -78,8 +78,8 @@ class RestExpansion:
         ``d^2 Q / dtau^2`` for the pose moving linearly with the pose rate.
     s : ndarray, shape (N,)
         Closest-point parameters of the undeformed axis points.
-    s_rate : ndarray, shape (N,)
-        Their rates ``ds/dtau`` (X1).
+    s_rate, s_accel : ndarray, shape (N,)
+        Their first and second derivatives in tau (X1), (X2).
     """
 
     force: np.ndarray
@@ -87,6 +87,7 @@ class RestExpansion:
     second: np.ndarray
     s: np.ndarray
     s_rate: np.ndarray
+    s_accel: np.ndarray
 
     def predict(self, pose0, pose, tau: float) -> np.ndarray:
         """``Q0 + G (pose - pose0) + (1/2) Q'' tau^2``: the rest force this expansion predicts.
@@ -106,6 +107,89 @@ class RestExpansion:
         """
         return self.force + self.gradient @ (np.asarray(pose) - np.asarray(pose0)) + 0.5 * self.second * tau * tau
 
+    def guess(self, tau: float) -> np.ndarray:
+        """The closest-point parameters ``tau`` later, to second order (a start for :class:`ClosestPoints`).
+
+        Parameters
+        ----------
+        tau : float
+
+        Returns
+        -------
+        ndarray, shape (N,)
+        """
+        return self.s + tau * (self.s_rate + 0.5 * tau * self.s_accel)
+
+
+class ClosestPoints:
+    """Closest substrate points of points that moved a little: one Newton step from a guess, else the global search.
+
+    From a guess ``s`` (e.g. :meth:`RestExpansion.guess`): one evaluation of the
+    curve and one Newton step ``delta = -f / f'`` on ``f(s) = (eta(s) - p) . eta'(s)``,
+    with ``eta``, ``eta'`` moved to ``s + delta`` by their Taylor series (exact
+    where ``eta''`` is constant, as on the paper's parabola, lines and rays; on
+    arcs and splines ``eta'`` errs by the third derivative times ``delta^2`` and
+    ``eta''`` by it times ``delta``, with ``delta ~ 1e-5``). The
+    global search (:meth:`Curve.project`) is used without a guess, every
+    ``check_every``-th call, when a Newton step exceeds ``max_step`` or when a
+    guess lies within ``margin`` of a curvature jump (``s_breaks``: a Taylor
+    step must not straddle one).
+
+    Parameters
+    ----------
+    substrate : Curve
+    s_breaks : array_like, shape (k,)
+        Curvature jumps (breakpoints and the ends of the domain).
+    check_every : int
+    max_step, margin : float
+        Curve-parameter bounds (nondimensional).
+    iterations : int
+        Newton steps allowed (each one evaluation of the curve) before the global search.
+    """
+
+    def __init__(self, substrate: Curve, s_breaks=(), check_every: int = 8, max_step: float = 1e-4,
+                 margin: float = 1e-3, iterations: int = 1):
+        self.substrate, self.s_breaks = substrate, np.asarray(s_breaks, dtype=float)
+        self.check_every, self.max_step, self.margin = int(check_every), float(max_step), float(margin)
+        self.iterations = int(iterations)
+        if self.max_step >= self.margin:
+            raise ParameterError(f"max_step must be < margin={margin!r}, got {max_step!r}")
+        self.calls, self.searches = 0, 0
+
+    def find(self, points: np.ndarray, guess=None):
+        """``(s, eta(s), eta'(s), eta''(s))`` of the closest points, the vectors as complex numbers.
+
+        Parameters
+        ----------
+        points : ndarray, shape (N,), complex
+            The points ``x + i y``.
+        guess : ndarray, shape (N,), optional
+            Their closest-point parameters, approximately.
+
+        Returns
+        -------
+        s : ndarray, shape (N,)
+        eta, eta1, eta2 : ndarray, shape (N,), complex
+        """
+        self.calls += 1
+        if guess is not None and self.calls % self.check_every:
+            for _ in range(self.iterations):
+                if not self._clear(guess):
+                    break
+                eta, d1, d2 = self.substrate.evaluate_complex(guess)
+                r = eta - points
+                delta = -_dot(r, d1) / ((d1 * d1.conjugate()).real + _dot(r, d2))
+                if np.abs(delta).max() <= self.max_step:      # < margin: s stays on the guess's side of every jump
+                    return guess + delta, eta + delta * (d1 + 0.5 * delta * d2), d1 + delta * d2, d2
+                guess = guess + delta
+        self.searches += 1
+        s, feet = self.substrate.project(np.column_stack([points.real, points.imag]))
+        _, d1, d2 = self.substrate.evaluate_complex(s)
+        return s, _complex(feet), d1, d2
+
+    def _clear(self, s: np.ndarray) -> bool:
+        return not self.s_breaks.size or np.abs(s[:, None] - self.s_breaks[None, :]).min() > self.margin
+
 
 class ModalRestExpansion:
     """The modal feedback's rest force, its pose gradient and second derivative, from exact closest points.
@@ -124,14 +208,17 @@ class ModalRestExpansion:
     load : ModalShapeLoad
         The modal feedback bound to the body.
     substrate : Curve
+    s_breaks : array_like, shape (k,)
+        Curvature jumps of the substrate, for :class:`ClosestPoints`.
     """
 
-    def __init__(self, load: ModalShapeLoad, substrate: Curve):
+    def __init__(self, load: ModalShapeLoad, substrate: Curve, s_breaks=()):
         if not isinstance(load, ModalShapeLoad):
             raise ParameterError(f"ModalRestExpansion needs the modal shape feedback, got {type(load).__name__}")
         from ..substrate import Curve
         self.load = load
         self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
+        self.closest = ClosestPoints(substrate, s_breaks)
         self.xi = load.p_local
         self.weighted = load.gains.shape_gain * load.w_weighted        # kb diag(l) W, (N, n_w)
 
@@ -153,43 +240,52 @@ class ModalRestExpansion:
         _, feet = self.substrate.project(points)
         return self.load.rest((feet - points) @ e2)
 
-    def at(self, pose, pose_rate) -> RestExpansion:
+    def at(self, pose, pose_rate, guess=None) -> RestExpansion:
         """The expansion at ``pose`` for the pose moving with ``pose_rate``.
 
         Parameters
         ----------
         pose, pose_rate : array_like, shape (3,)
             ``(d1, d2, theta)`` and ``(d1_dot, d2_dot, theta_dot)``.
+        guess : ndarray, shape (N,), optional
+            The closest-point parameters, approximately (:meth:`RestExpansion.guess` of the last expansion).
 
         Returns
         -------
         RestExpansion
         """
         pose, rate = np.asarray(pose, dtype=float), np.asarray(pose_rate, dtype=float)
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        e1, e2 = np.array([c, s]), np.array([-s, c])
-        xi, w = self.xi, rate[2]
-        p = pose[:2] + xi[:, None] * e1
-        s_bar, feet = self.substrate.project(p)
-        curve = self.substrate.evaluate(s_bar)
-        d1, d2 = curve.derivative, curve.second_derivative
+        xi, w = self.xi, float(rate[2])
+        e1 = complex(math.cos(pose[2]), math.sin(pose[2]))        # in complex numbers: e2 = i e1, a . b = Re(a b*)
+        e2 = 1j * e1
+        p = complex(pose[0], pose[1]) + xi * e1
+        s_bar, feet, d1, d2 = self.closest.find(p, guess)
         r = feet - p
-        big_d = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", r, d2)            # D of (X1)
-        t2 = d1 @ e2
-        grad = np.empty((len(xi), 3))
-        grad[:, :2] = (t2 / big_d)[:, None] * d1 - e2
-        grad[:, 2] = xi * (t2 * t2 / big_d - 1.0) - r @ e1
-        p_dot = rate[:2] + (xi * w)[:, None] * e2
-        p_ddot = -(xi * w * w)[:, None] * e1
-        s_dot = np.einsum("ij,ij->i", p_dot, d1) / big_d                                  # (X1)
-        r_dot = d1 * s_dot[:, None] - p_dot                                               # (X3)
-        s_ddot = (np.einsum("ij,ij->i", p_ddot, d1) - s_dot * s_dot * np.einsum("ij,ij->i", d2, d1)
-                  - 2.0 * s_dot * np.einsum("ij,ij->i", r_dot, d2)) / big_d               # (X2)
-        r_ddot = d2 * (s_dot * s_dot)[:, None] + d1 * s_ddot[:, None] - p_ddot            # (X3)
-        gap_ddot = r_ddot @ e2 - 2.0 * w * (r_dot @ e1) - w * w * (r @ e2)
+        big_d = (d1 * d1.conjugate()).real + _dot(r, d2)                                  # D of (X1)
+        t2 = _dot(d1, e2)
+        grad_d = (t2 / big_d) * d1 - e2                                                   # d gap / d (d1 + i d2)
+        grad = np.column_stack([grad_d.real, grad_d.imag, xi * (t2 * t2 / big_d - 1.0) - _dot(r, e1)])
+        p_dot = complex(rate[0], rate[1]) + (xi * w) * e2
+        p_ddot = -(xi * w * w) * e1
+        s_dot = _dot(p_dot, d1) / big_d                                                   # (X1)
+        r_dot = d1 * s_dot - p_dot                                                        # (X3)
+        s_ddot = (_dot(p_ddot, d1) - s_dot * s_dot * _dot(d2, d1) - 2.0 * s_dot * _dot(r_dot, d2)) / big_d  # (X2)
+        r_ddot = d2 * (s_dot * s_dot) + d1 * s_ddot - p_ddot                              # (X3)
+        gap = _dot(r, e2)
+        gap_ddot = _dot(r_ddot, e2) - 2.0 * w * _dot(r_dot, e1) - w * w * gap
         weighted = self.weighted.T
-        return RestExpansion(force=self.load.rest(r @ e2), gradient=weighted @ grad, second=weighted @ gap_ddot,
-                             s=s_bar, s_rate=s_dot)
+        return RestExpansion(force=self.load.rest(gap), gradient=weighted @ grad, second=weighted @ gap_ddot,
+                             s=s_bar, s_rate=s_dot, s_accel=s_ddot)
+
+
+def _complex(xy: np.ndarray) -> np.ndarray:
+    """Points (N, 2) as complex numbers (N,)."""
+    return np.ascontiguousarray(xy, dtype=float).view(np.complex128)[:, 0]
+
+
+def _dot(a, b):
+    """``a . b`` of planar vectors as complex numbers."""
+    return (a * np.conjugate(b)).real
 
 
 @dataclass(frozen=True)
@@ -216,6 +312,19 @@ class CircleFit:
     s: np.ndarray
     s_rate: np.ndarray
 
+    def guess(self, tau: float) -> np.ndarray:
+        """The closest-point parameters ``tau`` later, to first order.
+
+        Parameters
+        ----------
+        tau : float
+
+        Returns
+        -------
+        ndarray, shape (N,)
+        """
+        return self.s + tau * self.s_rate
+
 
 class OsculatingCircles:
     """Circles of curvature of the substrate at the closest points of a set of points.
@@ -231,39 +340,42 @@ class OsculatingCircles:
     substrate : Curve
     radius_max : float
         Largest radius (straight parts).
+    s_breaks : array_like, shape (k,)
+        Curvature jumps of the substrate, for :class:`ClosestPoints`.
     """
 
-    def __init__(self, substrate: Curve, radius_max: float = 1e5):
+    def __init__(self, substrate: Curve, radius_max: float = 1e5, s_breaks=()):
         from ..substrate import Curve
         self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
         self.radius_max = positive("radius_max", radius_max)
+        self.closest = ClosestPoints(substrate, s_breaks, iterations=2)   # the points vibrate: two Newton steps
 
-    def at(self, points, velocities) -> CircleFit:
+    def at(self, points, velocities, guess=None) -> CircleFit:
         """The circles at the closest points of ``points``.
 
         Parameters
         ----------
         points, velocities : ndarray, shape (N, 2)
             Global points and their velocities.
+        guess : ndarray, shape (N,), optional
+            Their closest-point parameters, approximately (:meth:`CircleFit.guess` of the last fit).
 
         Returns
         -------
         CircleFit
         """
-        points, velocities = np.asarray(points, dtype=float), np.asarray(velocities, dtype=float)
-        s_bar, feet = self.substrate.project(points)
-        curve = self.substrate.evaluate(s_bar)
-        d1, d2 = curve.derivative, curve.second_derivative
-        speed2 = np.einsum("ij,ij->i", d1, d1)
+        p = _complex(points)
+        s_bar, feet, d1, d2 = self.closest.find(p, guess)
+        speed2 = (d1 * d1.conjugate()).real
         speed = np.sqrt(speed2)
-        kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / (speed2 * speed)               # signed curvature
+        kappa = (d1.real * d2.imag - d1.imag * d2.real) / (speed2 * speed)                  # signed curvature
         curved = np.abs(kappa) * self.radius_max > 1.0
         radii = np.where(curved, 1.0 / np.where(curved, np.abs(kappa), 1.0), self.radius_max)
-        side = np.where(kappa < 0.0, -1.0, 1.0) * radii / speed
-        centers = feet + side[:, None] * np.column_stack([-d1[:, 1], d1[:, 0]])
-        big_d = speed2 + np.einsum("ij,ij->i", feet - points, d2)
-        return CircleFit(centers=centers, radii=radii, feet=feet, s=s_bar,
-                         s_rate=np.einsum("ij,ij->i", velocities, d1) / big_d)
+        centers = feet + (np.where(kappa < 0.0, -1.0, 1.0) * radii / speed) * (1j * d1)      # on the left normal
+        big_d = speed2 + _dot(feet - p, d2)
+        return CircleFit(centers=np.column_stack([centers.real, centers.imag]), radii=radii,
+                         feet=np.column_stack([feet.real, feet.imag]), s=s_bar,
+                         s_rate=_dot(_complex(velocities), d1) / big_d)
 
     @staticmethod
     def spring_forces(stiffness, centers, radii, points) -> np.ndarray:

@@ -148,6 +148,22 @@ class Curve(abc.ABC):
         flat, shape = _parameter(s)
         return CurvePoint(*(_vectors(v, shape) for v in self._eval_extended(flat)))
 
+    def evaluate_complex(self, s):
+        """Position and both derivatives as complex numbers ``x + i y`` (cheaper than :meth:`evaluate` for arrays).
+
+        Parameters
+        ----------
+        s : ndarray, shape (n,)
+            Curve parameters (the extensions beyond the ends included).
+
+        Returns
+        -------
+        eta, eta1, eta2 : ndarray, shape (n,), complex
+            ``eta(s)``, ``eta'(s)``, ``eta''(s)`` (zero on the extensions).
+        """
+        flat, _ = _parameter(s)
+        return self._eval_extended(flat)
+
     def position(self, s):
         """The position eta(s).
 

@@ -82,7 +82,7 @@ def test_closest_points_once_per_step_is_a_small_approximation():
     # the paper start at 1e-11) -- inside the head/angle cross-check bounds, at the modal one
     sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=15.0, shape_feedback="nodal",
                            initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
-    exact = exudyn_simulate(sc, tolerance=1e-10)
+    exact = exudyn_simulate(sc, tolerance=1e-10, closest_points="stage")
     cheap = exudyn_simulate(sc, tolerance=1e-10, closest_points="step")
     agree = agreement(exact, cheap)
     assert agree.within(head=1e-6, theta=1e-6, modal=3e-5), agree

@@ -101,3 +101,29 @@ def test_circle_rates_and_axis_velocities():
     np.testing.assert_allclose(circles.at(points, velocities).s_rate, s_fd, rtol=0.0, atol=1e-8)
     with pytest.raises(fb.ParameterError, match="radius_max must be finite and > 0, got 0.0"):
         OsculatingCircles(substrate, radius_max=0.0)
+
+
+@pytest.mark.parametrize("substrate", SUBSTRATES, ids=["paper", "arc", "line"])
+def test_closest_points_from_a_guess_are_the_global_ones(substrate):
+    """One Newton step from a second-order guess: the global search's closest points (the paper's parabola and
+    lines exactly, arcs to the third derivative times the step squared); near a curvature jump, the search."""
+    load, _ = _load(1, substrate)
+    breaks = np.array([*substrate.breakpoints, substrate.s_start, substrate.s_end])
+    expansion = ModalRestExpansion(load, substrate, breaks)
+    pose, rate = _pose(substrate), np.array([0.03, -0.05, 0.002])
+    before = expansion.at(pose, rate)
+    tau = 0.5
+    moved = pose + tau * rate + 0.5 * tau * tau * np.array([1e-4, -2e-4, 1e-5])
+    expansion.closest.calls, searches = 1, expansion.closest.searches     # not a periodic check
+    fast = expansion.at(moved, rate, before.guess(tau))
+    assert expansion.closest.searches == searches                        # the Newton step was taken
+    exact = ModalRestExpansion(load, substrate).at(moved, rate)
+    # one Newton step from a guess e0 off leaves ~e0^2 = 3e-11 in s (the gap is stationary in s: 1e-16); on the
+    # arc the curve's third derivative enters: 5e-12 in the gradient, 4e-6 (relative) in the second derivative
+    for name, tol in (("force", 1e-10), ("gradient", 1e-10), ("second", 1e-5), ("s", 1e-9)):
+        np.testing.assert_allclose(getattr(fast, name), getattr(exact, name), rtol=0.0,
+                                   atol=tol * max(np.abs(getattr(exact, name)).max(), 1.0), err_msg=name)
+    near = expansion.closest
+    assert not near._clear(np.array([breaks[0] + 0.5 * near.margin]))    # a guess this close: the global search
+    with pytest.raises(fb.ParameterError, match="max_step must be < margin=0.001, got 0.01"):
+        type(near)(substrate, breaks, max_step=0.01)

@@ -101,9 +101,12 @@ def test_hold_schedule_windows():
     schedule = HoldSchedule(1e-7, 0.01, 1.0, s_breaks=(10.0,), t_breaks=(5.0,), speed=0.03)
     s, rate = np.array([2.0, 3.0]), np.array([0.03, 0.03])
     assert schedule.window(0.0, None, 0.0, s, rate) == 0.01                       # the first window
-    assert schedule.window(1.0, 0.1, 1e-7, s, rate) == pytest.approx(0.09)       # at the tolerance: 0.9 tau
-    assert schedule.window(1.0, 0.1, 1e-12, s, rate) == pytest.approx(0.2)       # grows at most 2x
-    assert schedule.window(4.9, 0.8, 1e-12, s, rate) == pytest.approx(0.1)       # ends at the target's breakpoint
+    assert schedule.window(0.01, 0.01, 1e-12, s, rate) == pytest.approx(0.02)    # grows at most 2x
+    assert schedule.window(0.03, 0.02, 1e-7, s, rate) == pytest.approx(0.018)    # at the tolerance: 0.9 tau
+    for _ in range(8):
+        schedule.window(1.0, 0.1, 1e-12, s, rate)
+    assert schedule.window(4.9, 1.0, 1e-12, s, rate) == pytest.approx(0.1)       # ends at the target's breakpoint
+    assert schedule.window(5.0, 0.1, 1e-12, s, rate) == pytest.approx(1.0)       # and is back at once
     near = np.array([9.99, 3.0])                                                  # 0.01 before the jump: just after
     assert schedule.window(6.0, 0.8, 1e-12, near, rate) == pytest.approx(0.01 / 0.03 * 1.001)
     with pytest.raises(fb.ParameterError, match="max_window must be >= min_window=0.1, got 0.01"):
