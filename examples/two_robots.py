@@ -3,8 +3,8 @@
 An ordinary Exudyn script: one SystemContainer, two floating Timoshenko robots
 (``add_float_beam``), each with its own substrate and path-following feedback
 (``add_path_following``): one on the paper's arch, one on a circular arc. Both
-find their closest substrate points once per step (``closest_points="step"``);
-each robot chains its pre-step function to the one set before, so the two run
+keep their shape feedback on the C++ side (the default ``closest_points="hold"``);
+each robot chains its post-step refresh to the one set before, so the two run
 side by side. Exudyn's DOPRI5 integrates the system, matplotlib draws it.
 
     python examples/two_robots.py [--t-end 100] [--out DIR]
@@ -43,7 +43,7 @@ def build_and_run(t_end: float = 100.0):
     robots = {}
     for name, path in SUBSTRATES.items():
         items = add_float_beam(mbs, beam, basis, position=path.position(0.0), angle=float(path.angle(0.0)))
-        following = add_path_following(mbs, items, path, fb.ControlGains(), SPEED, closest_points="step")
+        following = add_path_following(mbs, items, path, fb.ControlGains(), SPEED)
         robots[name] = (path, items, following)
     mbs.Assemble()
 

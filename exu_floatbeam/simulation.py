@@ -55,7 +55,7 @@ def simulate(scenario: Scenario, engine: Literal["galerkin", "exudyn"] = "galerk
         Engine settings beyond the scenario: the fields of
         :class:`~exu_floatbeam.galerkin.GalerkinOptions` (``max_evaluations_per_interval``) or of
         :class:`~exu_floatbeam.exudyn_model.ExudynOptions` (``tolerance``, ``max_step``, ``closest_points``,
-        ``head_loads``, ``solver``, ``max_steps_per_interval``).
+        ``head_loads``, ``solver``, ``implicit_step``, ``hold_tolerance``, ``max_steps_per_interval``).
 
     Returns
     -------

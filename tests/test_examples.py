@@ -46,7 +46,7 @@ def test_readme_exudyn_snippet_runs(tmp_path, monkeypatch):
 
 def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch, load_script,
                                                           temp_folder_untouched):
-    """Two robots with closest points per step in one system: their pre-step refreshes chain, and each robot
+    """Two robots with the C++-side shape feedback in one system: their post-step refreshes chain, and each robot
     ends where the standalone solver puts it alone on its substrate."""
     import exu_floatbeam as fb
 

@@ -30,6 +30,7 @@ instead of going on with stale loads.
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import exudyn as exu
@@ -80,6 +81,7 @@ class HoldSchedule:
             raise ParameterError(f"max_window must be >= min_window={min_window!r}, got {max_window!r}")
         self.s_breaks = np.asarray(s_breaks, dtype=float)
         self.t_breaks = np.sort(np.asarray(t_breaks, dtype=float))
+        self._t_breaks = [float(v) for v in self.t_breaks]
         self.speed, self.rate_floor = float(speed), float(rate_floor)
         self._controlled = self.min_window          # the last window the error control proposed
 
@@ -109,9 +111,9 @@ class HoldSchedule:
         self._controlled = window
         if self.s_breaks.size:
             window = min(window, max(self._crossing(np.asarray(s), np.asarray(s_rate)), self.min_window))
-        ahead = self.t_breaks[self.t_breaks > t + 1e-12]
-        if ahead.size:
-            window = min(window, float(ahead[0]) - t)
+        k = bisect.bisect_right(self._t_breaks, t + 1e-12)
+        if k < len(self._t_breaks):
+            window = min(window, self._t_breaks[k] - t)
         return window
 
     def _crossing(self, s: np.ndarray, s_rate: np.ndarray) -> float:

@@ -45,9 +45,10 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     max_step : float
         Largest step; for "RK67" and "GeneralizedAlpha" the (fixed) step.
     solver : {"DOPRI5", "ODE23", "RK67", "GeneralizedAlpha"}
-        "GeneralizedAlpha": spectral radius 0.9, modified Newton to a relative tolerance of 1e-6 (absolute 1e-8;
-        tighter ones change the solution by less than the method's own error at the default step, and cost 20%
-        more iterations), the loads' Jacobian by numerical differentiation (positions and velocities), the step
+        "GeneralizedAlpha": spectral radius 0.9, modified Newton to a relative tolerance of 1e-5 (absolute 1e-7)
+        at the step 0.01, scaled with the step squared as the method's error is (tighter ones change the solution
+        by less than that error and cost more iterations: 1e-6 takes 20% longer for a 3% smaller difference to a
+        tight reference), the loads' Jacobian by numerical differentiation (positions and velocities), the step
         halved where Newton fails, down to a thousandth of it.
 
     Returns
@@ -75,7 +76,9 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
         ti.adaptiveStep = True
         ti.minimumStepSize = 1e-3 * max_step
         ti.computeLoadsJacobian = 2         # Python loads that read the state: their Jacobian, numerically
-        ti.newton.relativeTolerance, ti.newton.absoluteTolerance = 1e-6, 1e-8
+        scale = min(1.0, (max_step / DEFAULT_IMPLICIT_STEP) ** 2)
+        ti.newton.relativeTolerance = max(1e-5 * scale, 1e-10)
+        ti.newton.absoluteTolerance = max(1e-7 * scale, 1e-12)
     return s
 
 

@@ -147,7 +147,7 @@ class ClosestPoints:
         Newton steps allowed (each one evaluation of the curve) before the global search.
     """
 
-    def __init__(self, substrate: Curve, s_breaks=(), check_every: int = 8, max_step: float = 1e-4,
+    def __init__(self, substrate: Curve, s_breaks=(), check_every: int = 16, max_step: float = 1e-4,
                  margin: float = 1e-3, iterations: int = 1):
         self.substrate, self.s_breaks = substrate, np.asarray(s_breaks, dtype=float)
         self.check_every, self.max_step, self.margin = int(check_every), float(max_step), float(margin)
@@ -178,7 +178,8 @@ class ClosestPoints:
                     break
                 eta, d1, d2 = self.substrate.evaluate_complex(guess)
                 r = eta - points
-                delta = -_dot(r, d1) / ((d1 * d1.conjugate()).real + _dot(r, d2))
+                d1c = d1.conjugate()
+                delta = -(r * d1c).real / ((d1 * d1c).real + (r * d2.conjugate()).real)
                 if np.abs(delta).max() <= self.max_step:      # < margin: s stays on the guess's side of every jump
                     return guess + delta, eta + delta * (d1 + 0.5 * delta * d2), d1 + delta * d2, d2
                 guess = guess + delta
@@ -255,24 +256,30 @@ class ModalRestExpansion:
         RestExpansion
         """
         pose, rate = np.asarray(pose, dtype=float), np.asarray(pose_rate, dtype=float)
-        xi, w = self.xi, float(rate[2])
-        e1 = complex(math.cos(pose[2]), math.sin(pose[2]))        # in complex numbers: e2 = i e1, a . b = Re(a b*)
-        e2 = 1j * e1
-        p = complex(pose[0], pose[1]) + xi * e1
+        w = float(rate[2])
+        e1 = complex(math.cos(pose[2]), math.sin(pose[2]))   # complex numbers: e2 = i e1, a . b = Re(a conj(b))
+        e1c, e2 = e1.conjugate(), 1j * e1
+        xi_e1 = self.xi * e1
+        p = complex(pose[0], pose[1]) + xi_e1
         s_bar, feet, d1, d2 = self.closest.find(p, guess)
         r = feet - p
-        big_d = (d1 * d1.conjugate()).real + _dot(r, d2)                                  # D of (X1)
-        t2 = _dot(d1, e2)
-        grad_d = (t2 / big_d) * d1 - e2                                                   # d gap / d (d1 + i d2)
-        grad = np.column_stack([grad_d.real, grad_d.imag, xi * (t2 * t2 / big_d - 1.0) - _dot(r, e1)])
-        p_dot = complex(rate[0], rate[1]) + (xi * w) * e2
-        p_ddot = -(xi * w * w) * e1
-        s_dot = _dot(p_dot, d1) / big_d                                                   # (X1)
+        d1c, d2c = d1.conjugate(), d2.conjugate()
+        inv_d = 1.0 / ((d1 * d1c).real + (r * d2c).real)                                 # 1 / D of (X1)
+        r_body, d1_body = r * e1c, d1 * e1c          # body-frame components: .real along e1, .imag along e2
+        t2 = d1_body.imag
+        gt = t2 * inv_d
+        grad_d = gt * d1 - e2                                                             # d gap / d (d1 + i d2)
+        grad = np.empty((len(p), 3))
+        grad[:, 0], grad[:, 1] = grad_d.real, grad_d.imag
+        grad[:, 2] = self.xi * (t2 * gt - 1.0) - r_body.real
+        p_dot = complex(rate[0], rate[1]) + (1j * w) * xi_e1
+        p_ddot = (-w * w) * xi_e1
+        s_dot = (p_dot * d1c).real * inv_d                                                # (X1)
         r_dot = d1 * s_dot - p_dot                                                        # (X3)
-        s_ddot = (_dot(p_ddot, d1) - s_dot * s_dot * _dot(d2, d1) - 2.0 * s_dot * _dot(r_dot, d2)) / big_d  # (X2)
+        s_ddot = ((p_ddot * d1c).real - s_dot * (s_dot * (d2 * d1c).real + 2.0 * (r_dot * d2c).real)) * inv_d  # (X2)
         r_ddot = d2 * (s_dot * s_dot) + d1 * s_ddot - p_ddot                              # (X3)
-        gap = _dot(r, e2)
-        gap_ddot = _dot(r_ddot, e2) - 2.0 * w * _dot(r_dot, e1) - w * w * gap
+        gap = r_body.imag
+        gap_ddot = (r_ddot * e1c).imag - 2.0 * w * (r_dot * e1c).real - (w * w) * gap
         weighted = self.weighted.T
         return RestExpansion(force=self.load.rest(gap), gradient=weighted @ grad, second=weighted @ gap_ddot,
                              s=s_bar, s_rate=s_dot, s_accel=s_ddot)

@@ -154,15 +154,14 @@ class Curve(abc.ABC):
         Parameters
         ----------
         s : ndarray, shape (n,)
-            Curve parameters (the extensions beyond the ends included).
+            Finite curve parameters (the extensions beyond the ends included; not checked, unlike :meth:`evaluate`).
 
         Returns
         -------
         eta, eta1, eta2 : ndarray, shape (n,), complex
             ``eta(s)``, ``eta'(s)``, ``eta''(s)`` (zero on the extensions).
         """
-        flat, _ = _parameter(s)
-        return self._eval_extended(flat)
+        return self._eval_extended(np.asarray(s, dtype=float).reshape(-1))
 
     def position(self, s):
         """The position eta(s).
