@@ -1,18 +1,23 @@
-"""Cost of the feedback user functions in the Exudyn model (paper scenario, n = 1, t in [0, 500]).
+"""Speed and accuracy of the Exudyn engine (paper scenario, dynamic), in one run.
 
-In one run it measures:
-  1. the paper scenario with the Exudyn engine (tolerance = scenario rtol) for each combination of the
-     levers: head loads as Python or symbolic (C++) user functions, the closest substrate points exact at
-     every stage or once per step, and the DOPRI5 or ODE23 solver; each with its time and its difference
-     to a tight standalone reference (rtol 1e-10);
-  2. the same Exudyn model and solver settings without user-function loads (a fixed-step RK67 run of both,
-     so that both take the same steps), giving overhead_ratio = with loads / without;
-  3. the standalone solver on the same scenario (dynamic, default settings).
-It prints the times, differences and ratios, and last a line ``overhead_ratio=<x>`` (the engine's default
-configuration: symbolic head loads, the modal feedback's closest points once per step; the lines before it give
-the other configurations, and the head loads alone).
+It prints, with the machine's load (``os.getloadavg``) at the start and the end:
 
-    python bench/bench_exudyn.py [--n 1] [--step 0.02]
+  1. the paper scenario (n = 1, t in [0, 500]) in Exudyn for each configuration -- the engine's default
+     (symbolic head loads, the shape feedback on the C++ side, ``closest_points="hold"``, DOPRI5 at its default
+     tolerance), the default at two other tolerances, and the exact per-stage Python shape feedback
+     (``"stage"``, with symbolic and with Python head loads: today's implementation before the C++-side
+     feedback) -- each with its wall and CPU time and its difference to a tight standalone reference
+     (rtol 1e-10, atol 1e-12);
+  2. the overhead ratio: the same Exudyn model and solver with the feedback and without any user-function
+     loads, a fixed-step RK67 run of both (so both take the same steps), CPU time, the least of three runs:
+     for today's implementation (n = 1) and for the engine's default at n = 4 and, last, at n = 1;
+  3. the physical variant (section head feedback, nodal shape feedback) against frame/modal on the scenario of
+     the speed check: n = 1, head 0.2 off the path, 0.3 rad turned, t in [0, 100], with their differences to
+     standalone references (DOP853 and Radau, rtol 1e-10), and the n = 3 section/nodal run.
+
+The last line is ``overhead_ratio=<x>``: the engine default's, n = 1.
+
+    python bench/bench_exudyn.py [--step 0.02] [--repeat 3] [--quick]
 """
 
 from __future__ import annotations
@@ -22,66 +27,114 @@ import dataclasses
 import os
 import time
 
+import numpy as np
+
 import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
 from exu_floatbeam.exudyn_model import build_system, simulate, simulation_settings
 
-# (closest_points, head_loads, solver); DEFAULT is what exudyn_model.simulate does for the paper scenario
-DEFAULT = ("step", "auto", "DOPRI5")
-ENGINE_CONFIGS = (("stage", "python", "DOPRI5"), ("stage", "auto", "DOPRI5"), DEFAULT,
-                  ("stage", "auto", "ODE23"), ("step", "auto", "ODE23"))
-# (closest_points, head_loads, shape feedback on); the last is the engine default
-RATIO_CONFIGS = (("stage", "python", True), ("stage", "auto", True), ("stage", "auto", False), ("step", "auto", True))
+TODAY = dict(closest_points="stage", head_loads="python")     # before the C++-side shape feedback
+CONFIGS = (("engine default", {}), ("default, tolerance 1e-9", dict(tolerance=1e-9)),
+           ("default, tolerance 1e-11", dict(tolerance=1e-11)),
+           ("exact per-stage shape feedback (closest_points='stage')", dict(closest_points="stage")),
+           ("today: per-stage shape feedback, Python head loads", TODAY))
+OFFSET = dict(initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3, t_end=100.0)
 
 
-def fixed_step_run(scenario, step: float, loads: bool, closest_points: str = "stage", head_loads: str = "auto",
-                   shape: bool = True) -> float:
-    if not shape:
-        scenario = scenario.replace(gains=dataclasses.replace(scenario.gains, shape_gain=0.0))
-    system = build_system(scenario, path_following=loads, closest_points=closest_points, head_loads=head_loads)
-    settings = simulation_settings(scenario.t_end, max_step=step, solver="RK67")
-    start = time.perf_counter()
-    system.mbs.SolveDynamic(settings)
-    return time.perf_counter() - start
+def load_text() -> str:
+    one, five, _ = os.getloadavg()
+    return f"machine load {one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
+
+
+def timed(function):
+    """(result, wall seconds, CPU seconds) of ``function()``."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = function()
+    return result, time.perf_counter() - wall, time.process_time() - cpu
+
+
+def difference(reference, solution) -> str:
+    agree = agreement(reference, solution)
+    peak = float(np.abs(reference.modal).max())
+    return (f"head {agree.head:.1e}, theta {agree.theta:.1e}, modal {agree.modal_absolute:.1e} "
+            f"({agree.modal_absolute / peak:.1e} of the largest modal peak {peak:.1e})")
+
+
+def reference(scenario):
+    return fb.simulate(dataclasses.replace(scenario, rtol=1e-10, atol=1e-12), "galerkin")
+
+
+def fixed_step_cpu(scenario, step: float, repeat: int, loads: bool, **options) -> float:
+    """Least CPU time of ``repeat`` fixed-step RK67 runs (one Exudyn model, with or without its feedback)."""
+    times = []
+    for _ in range(repeat):
+        system = build_system(scenario, path_following=loads, **options)
+        settings = simulation_settings(scenario.t_end, max_step=step, solver="RK67")
+        start = time.process_time()
+        system.mbs.SolveDynamic(settings)
+        times.append(time.process_time() - start)
+    return min(times)
+
+
+def overhead(n: int, step: float, repeat: int, label: str, **options) -> float:
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=n)
+    without = fixed_step_cpu(sc, step, repeat, loads=False)
+    with_loads = fixed_step_cpu(sc, step, repeat, loads=True, **options)
+    ratio = with_loads / without
+    print(f"overhead, {label}, n = {n}: fixed-step RK67 h = {step:g}, t in [0, 500], CPU time with the feedback "
+          f"{with_loads:.2f} s, without {without:.2f} s: ratio {ratio:.2f}", flush=True)
+    return ratio
+
+
+def paper_configurations(quick: bool) -> None:
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1)
+    ref, wall, _ = timed(lambda: reference(sc))
+    print(f"standalone reference, paper scenario n = 1 (rtol 1e-10, atol 1e-12): {wall:.1f} s", flush=True)
+    for label, options in CONFIGS[:2] if quick else CONFIGS:
+        sol, wall, cpu = timed(lambda options=options: simulate(sc, **options))
+        d = sol.info.details
+        extra = f", {d['hold_refreshes']} refreshes" if "hold_refreshes" in d else ""
+        print(f"paper scenario n = 1 in Exudyn, {label} ({sol.info.method}, tolerance {sol.info.atol:g}, "
+              f"closest points {d['closest_points']}, {d['head_loads']} head loads{extra}): {wall:.2f} s "
+              f"(CPU {cpu:.2f} s); vs reference: {difference(ref, sol)}", flush=True)
+
+
+def physical_variant(quick: bool) -> None:
+    times = {}
+    for head, shape in (("frame", "modal"), ("section", "nodal")):
+        sc = fb.paper_scenario(deformation="dynamic", n_modes=1, head_feedback=head, shape_feedback=shape, **OFFSET)
+        ref = None if quick else reference(sc)
+        runs = [timed(lambda sc=sc: simulate(sc)) for _ in range(2)]
+        sol, wall, cpu = min(runs, key=lambda run: run[1])
+        times[head] = wall
+        vs = "" if ref is None else f"; vs reference: {difference(ref, sol)}"
+        print(f"check scenario (n = 1, head 0.2 off, 0.3 rad, t in [0, 100]) {head}/{shape}: {wall:.2f} s (CPU "
+              f"{cpu:.2f} s, {sol.info.method}){vs}", flush=True)
+    print(f"section/nodal vs frame/modal in Exudyn: {times['section'] / times['frame']:.1f}x (goal <= 5)",
+          flush=True)
+    sc3 = fb.paper_scenario(deformation="dynamic", n_modes=3, head_feedback="section", shape_feedback="nodal",
+                            rtol=1e-10, **OFFSET)
+    sol, wall, cpu = timed(lambda: simulate(sc3))
+    print(f"n = 3 section/nodal, t in [0, 100]: runs, {wall:.2f} s (CPU {cpu:.2f} s, {sol.info.method}, step "
+          f"{sol.info.details['implicit_step']:g})", flush=True)
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--n", type=int, default=1)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--step", type=float, default=0.02, help="fixed RK67 step of the overhead comparison")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per overhead timing (the least counts)")
+    parser.add_argument("--quick", action="store_true", help="skip the slow configurations and references")
     args = parser.parse_args(argv)
-    print(f"machine load (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores", flush=True)
-    sc = fb.paper_scenario(deformation="dynamic", n_modes=args.n)
+    print(load_text(), flush=True)
+    paper_configurations(args.quick)
+    physical_variant(args.quick)
+    if not args.quick:
+        overhead(1, args.step, 1, "today's implementation (per-stage shape feedback, Python head loads)", **TODAY)
+    overhead(4, args.step, args.repeat, "engine default")
+    ratio = overhead(1, args.step, args.repeat, "engine default")
+    print(load_text(), flush=True)
+    print(f"overhead_ratio={ratio:.2f}")
 
-    start = time.perf_counter()
-    fb.simulate(sc, "galerkin")
-    t_galerkin = time.perf_counter() - start
-    reference = fb.simulate(dataclasses.replace(sc, rtol=1e-10, atol=1e-12), "galerkin")
-    print(f"standalone solver, paper scenario n = {args.n}, default settings: {t_galerkin:.2f} s", flush=True)
-
-    for cp, hl, solver in ENGINE_CONFIGS:
-        start = time.perf_counter()
-        sol = simulate(sc, closest_points=cp, head_loads=hl, solver=solver)
-        took = time.perf_counter() - start
-        agree = agreement(reference, sol)
-        label = " (the engine's default)" if (cp, hl, solver) == DEFAULT else ""
-        print(f"Exudyn engine{label}, {solver} tol {sc.rtol:g}, {sol.info.details['head_loads']} head loads, closest points per "
-              f"{cp}: {took:.2f} s (goal < 5 s: {'met' if took < 5 else 'NOT met'}; {took / t_galerkin:.2f} x the "
-              f"standalone solver); vs reference: head {agree.head:.1e}, theta {agree.theta:.1e}, "
-              f"modal {agree.modal_absolute:.1e} absolute", flush=True)
-
-    without = fixed_step_run(sc, args.step, loads=False)
-    ratios = {}
-    for cp, hl, shape in RATIO_CONFIGS:
-        with_loads = fixed_step_run(sc, args.step, loads=True, closest_points=cp, head_loads=hl, shape=shape)
-        ratios[cp, hl, shape] = with_loads / without
-        what = f"closest points per {cp}" if shape else "head loads only (shape gain 0)"
-        print(f"fixed-step RK67 h = {args.step:g}, {hl} head loads, {what}: with feedback user "
-              f"functions {with_loads:.2f} s, without {without:.2f} s, ratio {ratios[cp, hl, shape]:.2f}", flush=True)
-    print(f"overhead_ratio_python_head_loads={ratios['stage', 'python', True]:.2f}")
-    print(f"overhead_ratio_closest_per_stage={ratios['stage', 'auto', True]:.2f}")
-    print(f"overhead_ratio_head_loads_only={ratios['stage', 'auto', False]:.2f}")
-    print(f"overhead_ratio={ratios['step', 'auto', True]:.2f}")
 
 if __name__ == "__main__":
     main()

@@ -48,6 +48,7 @@ from .solver import chain_post_step
 
 _esym = exu.symbolic
 _NAN = float("nan")
+_PLANE = np.array(PLANE)
 MIN_WINDOW, MAX_WINDOW = 0.01, 1.5     # bounds of a window between two refreshes (nondimensional time)
 
 
@@ -202,7 +203,7 @@ class ShapeHold:
             c_t = np.asarray(mbs.GetNodeParameter(node, "initialVelocities"), dtype=float)
         else:
             c, c_t = mbs.GetNodeOutput(node, OVT.Coordinates), mbs.GetNodeOutput(node, OVT.Coordinates_t)
-        return c[list(PLANE)], c_t[list(PLANE)]
+        return c[_PLANE], c_t[_PLANE]
 
     def _update(self, mbs, t, elapsed, initial):
         raise NotImplementedError

@@ -281,8 +281,8 @@ class ModalRestExpansion:
         gap = r_body.imag
         gap_ddot = (r_ddot * e1c).imag - 2.0 * w * (r_dot * e1c).real - (w * w) * gap
         weighted = self.weighted.T
-        return RestExpansion(force=self.load.rest(gap), gradient=weighted @ grad, second=weighted @ gap_ddot,
-                             s=s_bar, s_rate=s_dot, s_accel=s_ddot)
+        return RestExpansion(force=weighted @ (gap - self.load.gap[1]), gradient=weighted @ grad,
+                             second=weighted @ gap_ddot, s=s_bar, s_rate=s_dot, s_accel=s_ddot)
 
 
 def _complex(xy: np.ndarray) -> np.ndarray:
