@@ -125,3 +125,13 @@ def test_section_head_in_cxx_equals_the_python_loads():
     agree = agreement(python, symbolic)
     assert agree.head < 1e-9 and agree.theta < 1e-9 and agree.modal_absolute < 1e-9, agree
     assert np.abs(python.modal).max() > 1e-4        # the section PD did deform the head
+
+
+def test_the_stiff_variant_runs_where_the_explicit_solver_stopped():
+    """n = 3, section/nodal from the offset start: DOPRI5 reached its minimum step at t = 0 and failed at
+    t = 0.05 (issue 12); the default implicit path runs through."""
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=3, head_feedback="section", shape_feedback="nodal",
+                           t_end=1.0, rtol=1e-10, **OFFSET)
+    sol = exudyn_simulate(sc)
+    assert sol.info.method == "GeneralizedAlpha" and sol.t[-1] == 1.0
+    assert np.all(np.isfinite(sol.modal)) and np.abs(sol.modal).max() > 1e-4
