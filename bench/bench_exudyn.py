@@ -13,7 +13,8 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
      for today's implementation (n = 1) and for the engine's default at n = 4 and, last, at n = 1;
   3. the physical variant (section head feedback, nodal shape feedback) against frame/modal on the scenario of
      the speed check: n = 1, head 0.2 off the path, 0.3 rad turned, t in [0, 100], with their differences to
-     standalone references (DOP853 and Radau, rtol 1e-10), and the n = 3 section/nodal run.
+     standalone references (DOP853 and Radau, rtol 1e-10), interleaved runs, the least wall and CPU time of
+     each, and the n = 3 section/nodal run.
 
 The last line is ``overhead_ratio=<x>``: the engine default's, n = 1.
 
@@ -27,11 +28,15 @@ import dataclasses
 import os
 import time
 
-import numpy as np
+# single-threaded BLAS: idle OpenBLAS threads spin after the reference runs and would be counted as CPU time
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
-import exu_floatbeam as fb
-from exu_floatbeam.analysis import agreement
-from exu_floatbeam.exudyn_model import build_system, simulate, simulation_settings
+import numpy as np  # noqa: E402
+
+import exu_floatbeam as fb  # noqa: E402
+from exu_floatbeam.analysis import agreement  # noqa: E402
+from exu_floatbeam.exudyn_model import build_system, simulate, simulation_settings  # noqa: E402
 
 TODAY = dict(closest_points="stage", head_loads="python")     # before the C++-side shape feedback
 CONFIGS = (("engine default", {}), ("default, tolerance 1e-9", dict(tolerance=1e-9)),
@@ -99,19 +104,23 @@ def paper_configurations(quick: bool) -> None:
               f"(CPU {cpu:.2f} s); vs reference: {difference(ref, sol)}", flush=True)
 
 
-def physical_variant(quick: bool) -> None:
-    times = {}
-    for head, shape in (("frame", "modal"), ("section", "nodal")):
-        sc = fb.paper_scenario(deformation="dynamic", n_modes=1, head_feedback=head, shape_feedback=shape, **OFFSET)
-        ref = None if quick else reference(sc)
-        runs = [timed(lambda sc=sc: simulate(sc)) for _ in range(2)]
-        sol, wall, cpu = min(runs, key=lambda run: run[1])
-        times[head] = wall
-        vs = "" if ref is None else f"; vs reference: {difference(ref, sol)}"
-        print(f"check scenario (n = 1, head 0.2 off, 0.3 rad, t in [0, 100]) {head}/{shape}: {wall:.2f} s (CPU "
-              f"{cpu:.2f} s, {sol.info.method}){vs}", flush=True)
-    print(f"section/nodal vs frame/modal in Exudyn: {times['section'] / times['frame']:.1f}x (goal <= 5)",
-          flush=True)
+def physical_variant(quick: bool, repeat: int) -> None:
+    variants = (("frame", "modal"), ("section", "nodal"))
+    scenarios = {head: fb.paper_scenario(deformation="dynamic", n_modes=1, head_feedback=head, shape_feedback=shape,
+                                         **OFFSET) for head, shape in variants}
+    runs = {head: [] for head, _ in variants}
+    for _ in range(repeat):          # interleaved: both see the same machine load
+        for head, _ in variants:
+            runs[head].append(timed(lambda head=head: simulate(scenarios[head])))
+    walls, cpus = {}, {}
+    for head, shape in variants:
+        sol = runs[head][0][0]
+        walls[head], cpus[head] = min(r[1] for r in runs[head]), min(r[2] for r in runs[head])
+        vs = "" if quick else f"; vs reference: {difference(reference(scenarios[head]), sol)}"
+        print(f"check scenario (n = 1, head 0.2 off, 0.3 rad, t in [0, 100]) {head}/{shape}: {walls[head]:.2f} s "
+              f"(CPU {cpus[head]:.2f} s, least of {repeat}, {sol.info.method}){vs}", flush=True)
+    print(f"section/nodal vs frame/modal in Exudyn: {walls['section'] / walls['frame']:.1f}x wall, "
+          f"{cpus['section'] / cpus['frame']:.1f}x CPU (goal <= 5)", flush=True)
     sc3 = fb.paper_scenario(deformation="dynamic", n_modes=3, head_feedback="section", shape_feedback="nodal",
                             rtol=1e-10, **OFFSET)
     sol, wall, cpu = timed(lambda: simulate(sc3))
@@ -127,7 +136,7 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     print(load_text(), flush=True)
     paper_configurations(args.quick)
-    physical_variant(args.quick)
+    physical_variant(args.quick, args.repeat)
     if not args.quick:
         overhead(1, args.step, 1, "today's implementation (per-stage shape feedback, Python head loads)", **TODAY)
     overhead(4, args.step, args.repeat, "engine default")
