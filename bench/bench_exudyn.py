@@ -9,7 +9,8 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
      feedback) -- each with its wall and CPU time and its difference to a tight standalone reference
      (rtol 1e-10, atol 1e-12);
   2. the overhead ratio: the same Exudyn model and solver with the feedback and without any user-function
-     loads, a fixed-step RK67 run of both (so both take the same steps), CPU time, the least of three runs:
+     loads, a fixed-step RK67 run of both (so both take the same steps), CPU time, the least of five
+     interleaved runs each:
      for today's implementation (n = 1) and for the engine's default at n = 4 and, last, at n = 1;
   3. the physical variant (section head feedback, nodal shape feedback) against frame/modal on the scenario of
      the speed check: n = 1, head 0.2 off the path, 0.3 rad turned, t in [0, 100], with their differences to
@@ -18,7 +19,7 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
 
 The last line is ``overhead_ratio=<x>``: the engine default's, n = 1.
 
-    python bench/bench_exudyn.py [--step 0.02] [--repeat 3] [--quick]
+    python bench/bench_exudyn.py [--step 0.02] [--repeat 5] [--quick]
 """
 
 from __future__ import annotations
@@ -69,22 +70,21 @@ def reference(scenario):
     return fb.simulate(dataclasses.replace(scenario, rtol=1e-10, atol=1e-12), "galerkin")
 
 
-def fixed_step_cpu(scenario, step: float, repeat: int, loads: bool, **options) -> float:
-    """Least CPU time of ``repeat`` fixed-step RK67 runs (one Exudyn model, with or without its feedback)."""
-    times = []
-    for _ in range(repeat):
-        system = build_system(scenario, path_following=loads, **options)
-        settings = simulation_settings(scenario.t_end, max_step=step, solver="RK67")
-        start = time.process_time()
-        system.mbs.SolveDynamic(settings)
-        times.append(time.process_time() - start)
-    return min(times)
+def fixed_step_cpu(scenario, step: float, loads: bool, **options) -> float:
+    """CPU time of one fixed-step RK67 run of the Exudyn model, with or without its feedback."""
+    system = build_system(scenario, path_following=loads, **options)
+    settings = simulation_settings(scenario.t_end, max_step=step, solver="RK67")
+    start = time.process_time()
+    system.mbs.SolveDynamic(settings)
+    return time.process_time() - start
 
 
 def overhead(n: int, step: float, repeat: int, label: str, **options) -> float:
+    """With loads / without, the least of ``repeat`` interleaved runs each (both see the same machine load)."""
     sc = fb.paper_scenario(deformation="dynamic", n_modes=n)
-    without = fixed_step_cpu(sc, step, repeat, loads=False)
-    with_loads = fixed_step_cpu(sc, step, repeat, loads=True, **options)
+    runs = [(fixed_step_cpu(sc, step, loads=False), fixed_step_cpu(sc, step, loads=True, **options))
+            for _ in range(repeat)]
+    without, with_loads = min(r[0] for r in runs), min(r[1] for r in runs)
     ratio = with_loads / without
     print(f"overhead, {label}, n = {n}: fixed-step RK67 h = {step:g}, t in [0, 500], CPU time with the feedback "
           f"{with_loads:.2f} s, without {without:.2f} s: ratio {ratio:.2f}", flush=True)
@@ -131,7 +131,7 @@ def physical_variant(quick: bool, repeat: int) -> None:
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--step", type=float, default=0.02, help="fixed RK67 step of the overhead comparison")
-    parser.add_argument("--repeat", type=int, default=3, help="runs per overhead timing (the least counts)")
+    parser.add_argument("--repeat", type=int, default=5, help="interleaved runs per timing (the least counts)")
     parser.add_argument("--quick", action="store_true", help="skip the slow configurations and references")
     args = parser.parse_args(argv)
     print(load_text(), flush=True)
