@@ -109,6 +109,9 @@ class QuasiStaticRows(DeformationRows):
         head_force, head_torque = m.loads.head_force_torque(t, rigid, rigid_dot)
         force[:2] += head_force
         force[2] += head_torque
+        reaction = m.quasi_static.frame_reaction(rigid, q)
+        if reaction is not None:       # spring_reaction=True: the springs' line load on the frame rows
+            force += reaction
         return np.concatenate([rigid_dot, np.linalg.solve(mass, force)])
 
     def coordinates(self, states):

@@ -22,13 +22,15 @@ from ._compat import deprecated_attribute, keyword_only_dataclass, renamed_keywo
 from ._validate import finite_float, integer, positive, vector2
 from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
 from .model import attachment as _attachment  # noqa: F401 (registers basis="attachment" and "krylov")
+from .model import curvature as _curvature  # noqa: F401 (registers basis="curvature")
 from .model.basis import Basis, BasisFamily, resolve_basis
 from .model.body_forces import PlaneFrictionLaw, gravity_vector
 from .model.contact import Contact
 from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
-from .model.shape import ShapeFeedback
+from .model.shape import ModalShape, ShapeFeedback
+from .model.target import OrientationTarget
 from .parameters import BeamParameters, ControlGains, known_fields, paper_beam
 from .substrate import Curve, PaperPath, curve_from_dict
 
@@ -39,7 +41,7 @@ MIN_RTOL = 100 * float(np.finfo(float).eps)
 
 
 _VARIANT_FIELDS = {"deformation": Deformation, "head_feedback": HeadFeedback, "shape_feedback": ShapeFeedback,
-                   "elastic": ElasticLaw}
+                   "elastic": ElasticLaw, "orientation_target": OrientationTarget}
 
 
 @keyword_only_dataclass(aliases={"n": "n_modes", "mode": "deformation"})
@@ -101,9 +103,20 @@ class Scenario:
     shape_feedback : {"modal", "nodal"} or ShapeFeedback
         (10c) as a generalized force on the w-amplitudes (paper) or as physical
         springs at the stations pulling the axis toward the substrate.
-    basis : {"free_free"}, BasisFamily or Basis
-        The fields' basis: the paper's free-free modes, another family, or a
+    basis : {"free_free", "curvature", "attachment", "krylov"}, BasisFamily or Basis
+        The fields' basis: the paper's free-free modes, another family (``"curvature"``: the free-free
+        modes plus one constant-curvature field, :mod:`~exu_floatbeam.model.curvature`), or a
         basis object built for ``beam`` (:class:`~exu_floatbeam.model.basis.Basis`).
+    orientation_target : {"head_tangent", "mean_axis"} or OrientationTarget
+        The pose the head PD (10a), (10b) tracks: the target point and the substrate's tangent there (the
+        paper), or the pose of the least-squares chord of the substrate arc of length 1 behind the target
+        (:mod:`~exu_floatbeam.model.target`).
+    curvature_feedforward : float
+        Gain >= 0 of a preferred curvature, the substrate's at the closest points, as a bending moment on the
+        psi-amplitudes (:mod:`~exu_floatbeam.model.conform`); 0 (default): off. Needs ``shape_feedback="modal"``.
+    spring_reaction : bool
+        The modal spring line load (10c) also acts on the frame rows d, theta (default False, the paper's
+        (10c) loads the w-amplitudes only). Needs ``shape_feedback="modal"``.
     elastic : {"linear"} or ElasticLaw
         The elastic forces: the paper's ``-Kbar q``, or another law.
     gravity : float
@@ -143,6 +156,9 @@ class Scenario:
     shape_feedback: Literal["modal", "nodal"] | ShapeFeedback = "modal"
     basis: Literal["free_free"] | BasisFamily | Basis = "free_free"
     elastic: Literal["linear"] | ElasticLaw = "linear"
+    orientation_target: Literal["head_tangent", "mean_axis"] | OrientationTarget = "head_tangent"
+    curvature_feedforward: float = 0.0
+    spring_reaction: bool = False
     gravity: float = 0.0
     gravity_direction: tuple[float, float] = (0.0, -1.0)
     contact: Contact | None = None
@@ -160,6 +176,7 @@ class Scenario:
             object.__setattr__(self, name, family.resolve(name, getattr(self, name)))
         object.__setattr__(self, "basis", resolve_basis(self.basis))
         self.deformation.check(self.head_feedback, self.shape_feedback, self.elastic)
+        self._check_conforming()
         _validate.choice("integrator", self.integrator, INTEGRATORS)
         for name in ("speed", "t_end", "output_step", "rtol", "atol"):
             object.__setattr__(self, name, positive(name, getattr(self, name)))
@@ -178,6 +195,18 @@ class Scenario:
         object.__setattr__(self, "initial_angle_offset", finite_float("initial_angle_offset",
                                                                       self.initial_angle_offset))
         self._check_environment()
+
+    def _check_conforming(self) -> None:
+        """The orientation target on the substrate, the feedforward gain, the springs' reaction."""
+        object.__setattr__(self, "curvature_feedforward", _validate.nonnegative("curvature_feedforward",
+                                                                                self.curvature_feedforward))
+        if not isinstance(self.spring_reaction, bool):
+            raise ParameterTypeError(f"spring_reaction must be True or False, got {self.spring_reaction!r}")
+        if (self.curvature_feedforward > 0.0 or self.spring_reaction) and not isinstance(self.shape_feedback,
+                                                                                          ModalShape):
+            raise ParameterError(f"curvature_feedforward and spring_reaction extend the modal shape feedback, got "
+                                 f"shape_feedback={self.shape_feedback.name!r}; use shape_feedback='modal'")
+        self.orientation_target.check(self.substrate, self.speed)
 
     def _check_environment(self) -> None:
         """Gravity, contact, plane friction, modal damping, initial velocity, path following."""
@@ -335,7 +364,8 @@ class Scenario:
 # The paper's Sec. 5 choices (and those the paper left open, docs/model.md); Scenario's defaults are the
 # package's recommended ones, which may move away from these where the evidence says so.
 PAPER_CHOICES = dict(n_modes=1, deformation="quasi_static", speed=0.03, t_end=500.0, head_feedback="frame",
-                     shape_feedback="modal", basis="free_free", elastic="linear", gap=(0.0, 0.0))
+                     shape_feedback="modal", basis="free_free", elastic="linear", gap=(0.0, 0.0),
+                     orientation_target="head_tangent", curvature_feedforward=0.0, spring_reaction=False)
 
 
 @renamed_keywords(n="n_modes", mode="deformation")

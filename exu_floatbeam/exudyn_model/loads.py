@@ -223,6 +223,9 @@ def _resolve_head_loads(head_loads: str, feedback: FeedbackLoads, adapter) -> st
     reason = None
     if not adapter.symbolic_capable:
         reason = f"head_feedback={feedback.head.name!r} (Python only)"
+    elif feedback.orientation != "head_tangent":
+        reason = (f"orientation_target={feedback.orientation.name!r} (the symbolic laws carry the target point "
+                  f"and its tangent in closed form: Python only)")
     elif np.any(feedback.gap != 0.0):
         gap = tuple(float(v) for v in feedback.gap)
         reason = f"gap={gap} (a nonzero gap makes the force depend on theta: Python only)"
@@ -231,9 +234,26 @@ def _resolve_head_loads(head_loads: str, feedback: FeedbackLoads, adapter) -> st
     if reason is None:
         return "symbolic"
     if head_loads == "symbolic":
-        raise ParameterError(f"head_loads='symbolic' needs a zero gap and a substrate in closed form (PaperPath, "
-                             f"StraightLine, CircularArc); got {reason}")
+        raise ParameterError(f"head_loads='symbolic' needs orientation_target='head_tangent', a zero gap and a "
+                             f"substrate in closed form (PaperPath, StraightLine, CircularArc); got {reason}")
     return "python"
+
+
+def _resolve_closest_points(closest_points: str, feedback: FeedbackLoads, shape_adapter) -> str:
+    """The closest-point implementation to use: "hold" where it applies for "auto", "stage" for the conforming terms."""
+    if feedback.conforming:
+        if closest_points in ("hold", "step"):
+            raise ParameterError(f"closest_points={closest_points!r} has no form of curvature_feedforward and "
+                                 f"spring_reaction (the C++-side hold and the per-step tangent lines carry the "
+                                 f"paper's (10c) only); use closest_points='stage' or 'auto'")
+        return "stage"
+    closest = "hold" if closest_points == "auto" else closest_points
+    if closest == "hold" and type(feedback.shape) not in HOLD_ADAPTERS:
+        if closest_points == "hold":
+            raise ParameterError(f"closest_points='hold' has no C++-side form for shape_feedback="
+                                 f"{feedback.shape.name!r}; use 'stage' or 'step'")
+        closest = shape_adapter.default_closest_points
+    return closest
 
 
 def _add_shape_feedback(mbs, items: FloatBeamItems, feedback: FeedbackLoads, closest: str, hold_tolerance: float):
@@ -247,7 +267,9 @@ def _add_shape_feedback(mbs, items: FloatBeamItems, feedback: FeedbackLoads, clo
 
 def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: ControlGains, speed: float, *,
                        head_feedback="frame", shape_feedback="modal", gap=(0.0, 0.0), closest_points: str = "auto",
-                       head_loads: str = "auto", hold_tolerance: float = HOLD_TOLERANCE) -> PathFollowingItems:
+                       head_loads: str = "auto", hold_tolerance: float = HOLD_TOLERANCE,
+                       orientation_target="head_tangent", curvature_feedforward: float = 0.0,
+                       spring_reaction: bool = False) -> PathFollowingItems:
     """Add the paper's feedback (10a)-(10c) as Exudyn loads.
 
     Every argument is checked before anything is added; a body takes path following once.
@@ -294,6 +316,11 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         ``closest_points="hold"``: the largest difference, at the end of a
         window, between the window's expansion and the exact feedback
         (generalized forces, nondimensional); it sets the windows.
+    orientation_target : {"head_tangent", "mean_axis"} or OrientationTarget
+        The pose (10a), (10b) track (:mod:`~exu_floatbeam.model.target`); "mean_axis": Python head loads.
+    curvature_feedforward, spring_reaction : float, bool
+        The conforming terms (:mod:`~exu_floatbeam.model.conform`); with either, the shape feedback is the
+        exact Python contribution (``closest_points="stage"``; "hold" and "step" are refused).
 
     Returns
     -------
@@ -313,21 +340,17 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         raise ParameterError(f"the Exudyn engine has no adapter for head_feedback={head!r} or "
                              f"shape_feedback={shape!r}")
     choice("closest_points", closest_points, CLOSEST_POINTS)
-    closest = "hold" if closest_points == "auto" else closest_points
-    if closest == "hold" and type(shape) not in HOLD_ADAPTERS:
-        if closest_points == "hold":
-            raise ParameterError(f"closest_points='hold' has no C++-side form for shape_feedback={shape.name!r}; "
-                                 f"use 'stage' or 'step'")
-        closest = shape_adapter.default_closest_points
     hold_tolerance = positive("hold_tolerance", hold_tolerance)
     feedback = FeedbackLoads(items.body, substrate, gains, positive("speed", speed), head_feedback=head,
-                             shape_feedback=shape, gap=vector2("gap", gap))
+                             shape_feedback=shape, gap=vector2("gap", gap), orientation_target=orientation_target,
+                             curvature_feedforward=curvature_feedforward, spring_reaction=spring_reaction)
+    closest = _resolve_closest_points(closest_points, feedback, shape_adapter)
     how = _resolve_head_loads(head_loads, feedback, head_adapter)
     items.forces.claim("path following")
     state = StateCache(mbs, items)
     head_items = head_adapter(mbs, items, feedback, HeadLaw(feedback, state), how == "symbolic")
     shape_force = None
-    if gains.shape_gain != 0.0:
+    if feedback.has_shape_loads:
         shape_force = _add_shape_feedback(mbs, items, feedback, closest, hold_tolerance)
     return PathFollowingItems(feedback=feedback, head_loads=how, closest_points=closest, loads=head_items.loads,
                               head_connectors=head_items.connectors, symbolic_functions=head_items.functions,

@@ -105,7 +105,10 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
         following = add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
                                        head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
                                        gap=scenario.gap, closest_points=options.closest_points,
-                                       head_loads=options.head_loads, hold_tolerance=options.hold_tolerance)
+                                       head_loads=options.head_loads, hold_tolerance=options.hold_tolerance,
+                                       orientation_target=scenario.orientation_target,
+                                       curvature_feedforward=scenario.curvature_feedforward,
+                                       spring_reaction=scenario.spring_reaction)
     added = tuple(add_body_load(mbs, items, load) for load in scenario_loads(scenario, items.body))
     mbs.Assemble()
     return ExudynSystem(container=container, mbs=mbs, items=items, following=following, scenario=scenario,

@@ -48,6 +48,10 @@ def unsupported(model: DiscreteModel) -> str | None:
         return f"the elastic force {type(model.elastic).__name__}"
     if type(fb) is not FeedbackLoads:
         return f"the feedback {type(fb).__name__}"
+    if fb.orientation != "head_tangent":
+        return f"orientation_target={fb.orientation.name!r}"
+    if fb.conforming:
+        return "curvature_feedforward or spring_reaction"
     if type(fb.head) not in _HEADS:
         return f"the head feedback {type(fb.head).__name__}"
     if type(fb.shape_load) not in _SHAPES:

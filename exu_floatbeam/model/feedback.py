@@ -13,13 +13,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import instance, positive, vector2
+from .._validate import instance, nonnegative, positive, vector2
+from ..errors import ParameterError, ParameterTypeError
 from ..parameters import ControlGains
 from ..substrate import Curve
 from .body import FloatingBody, J, rotation
-from .control import Target, head_force, head_torque, target_state
+from .conform import ConformingModalLoad
+from .control import Target, head_force, head_torque
 from .head import HeadFeedback, HeadMeasurement
-from .shape import ShapeFeedback
+from .shape import ModalShape, ShapeFeedback
+from .target import OrientationTarget
 
 
 class FeedbackLoads:
@@ -36,11 +39,20 @@ class FeedbackLoads:
     shape_feedback : {"modal", "nodal"} or ShapeFeedback
     gap : (float, float)
         The gap vector g in body-frame components.
+    orientation_target : {"head_tangent", "mean_axis"} or OrientationTarget
+        The pose (10a), (10b) track (:mod:`~exu_floatbeam.model.target`): the paper's target point and tangent,
+        or the pose of the substrate arc's chord behind the target.
+    curvature_feedforward : float
+        Gain >= 0 of the preferred curvature on the psi-amplitudes (:mod:`~exu_floatbeam.model.conform`);
+        0 (default): off. Needs the modal shape feedback.
+    spring_reaction : bool
+        The modal spring line load acts on the frame rows too (:mod:`~exu_floatbeam.model.conform`).
 
     Attributes
     ----------
     head : HeadFeedback
     shape : ShapeFeedback
+    orientation : OrientationTarget
     shape_load : ShapeLoad
         The shape feedback bound to ``body``.
     projector : Curve or TangentLineProjector
@@ -48,7 +60,8 @@ class FeedbackLoads:
     """
 
     def __init__(self, body: FloatingBody, substrate: Curve, gains: ControlGains, speed: float, *,
-                 head_feedback="frame", shape_feedback="modal", gap=(0.0, 0.0)):
+                 head_feedback="frame", shape_feedback="modal", gap=(0.0, 0.0), orientation_target="head_tangent",
+                 curvature_feedforward=0.0, spring_reaction=False):
         self.body = instance("body", body, FloatingBody)
         self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
         self.gains = instance("gains", gains, ControlGains)
@@ -56,12 +69,38 @@ class FeedbackLoads:
         self.head = HeadFeedback.resolve("head_feedback", head_feedback)
         self.shape = ShapeFeedback.resolve("shape_feedback", shape_feedback)
         self.gap = np.array(vector2("gap", gap))
-        self.shape_load = self.shape.bind(body, gains, self.gap)
+        self.orientation = OrientationTarget.resolve("orientation_target", orientation_target)
+        self.curvature_feedforward = nonnegative("curvature_feedforward", curvature_feedforward)
+        if not isinstance(spring_reaction, bool):
+            raise ParameterTypeError(f"spring_reaction must be True or False, got {spring_reaction!r}")
+        self.spring_reaction = spring_reaction
+        if self.conforming:
+            if not isinstance(self.shape, ModalShape):
+                raise ParameterError(
+                    f"curvature_feedforward and spring_reaction extend the modal shape feedback, got "
+                    f"shape_feedback={self.shape.name!r} (its springs already load the frame); use "
+                    f"shape_feedback='modal'")
+            self.shape_load = ConformingModalLoad(body, gains, self.gap, substrate, self.curvature_feedforward,
+                                                  spring_reaction)
+        else:
+            self.shape_load = self.shape.bind(body, gains, self.gap)
         self.projector = substrate
+        self._commanded = self.orientation.bind(substrate, self.speed, body)
         self._target: tuple = (None, None)    # (t, Target): implicit solvers repeat t
 
+    @property
+    def conforming(self) -> bool:
+        """True when curvature feedforward or the springs' reaction is on (the shape load is conforming)."""
+        return self.curvature_feedforward > 0.0 or self.spring_reaction
+
+    @property
+    def has_shape_loads(self) -> bool:
+        """True when the shape feedback contributes anything (spring gain or feedforward nonzero)."""
+        return self.gains.shape_gain != 0.0 or self.curvature_feedforward > 0.0
+
     def target(self, t: float) -> Target:
-        """The moving target at ``t`` (:func:`~exu_floatbeam.model.control.target_state`), memoized for the last ``t``.
+        """The commanded pose at ``t`` (of :attr:`orientation`; for the paper's the moving target point
+        :func:`~exu_floatbeam.model.control.target_state`), memoized for the last ``t``.
 
         Parameters
         ----------
@@ -72,7 +111,7 @@ class FeedbackLoads:
         Target
         """
         if self._target[0] != t:
-            self._target = (t, target_state(self.substrate, self.speed, t))
+            self._target = (t, self._commanded(t))
         return self._target[1]
 
     def head_state(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> HeadMeasurement:
@@ -138,7 +177,7 @@ class FeedbackLoads:
         return self.shape_load.points(zeta)
 
     def shape_loads(self, zeta: np.ndarray) -> np.ndarray:
-        """Generalized forces of the shape feedback (zero for ``shape_gain = 0``).
+        """Generalized forces of the shape feedback (zero for ``shape_gain = 0`` without feedforward).
 
         Parameters
         ----------
@@ -148,7 +187,7 @@ class FeedbackLoads:
         -------
         ndarray, shape (3+m,)
         """
-        if self.gains.shape_gain == 0.0:
+        if not self.has_shape_loads:
             return np.zeros(self.body.n_coordinates)
         return self.shape_load.force(zeta, self.projector)
 

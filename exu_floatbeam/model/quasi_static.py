@@ -7,7 +7,10 @@ shape feedback (affine in q) that is the constant linear system
     (Kbar + kb W^T diag(l) W) q = W^T diag(l) kb (gap(rigid) - g2)     (on the w-rows),
 
 factored once; the gaps are those of the undeformed axis points at the rigid
-pose (:class:`~exu_floatbeam.model.shape.ModalShapeLoad`).
+pose (:class:`~exu_floatbeam.model.shape.ModalShapeLoad`). The curvature
+feedforward (:class:`~exu_floatbeam.model.conform.ConformingModalLoad`) adds
+its moment, a function of the rigid pose only, on the psi-rows; the springs'
+reaction on the frame rows is :meth:`QuasiStaticDeformation.frame_reaction`.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from scipy.linalg import lu_factor, lu_solve
 from ..errors import ParameterError
 from .control import substrate_gap
 from .elastic import ElasticForce
+from .conform import ConformingModalLoad
 from .feedback import FeedbackLoads
 from .shape import ModalShapeLoad
 
@@ -45,6 +49,9 @@ class QuasiStaticDeformation:
         self._factor = lu_factor(matrix)
         self._rows = rows
         self._size = feedback.body.n_elastic
+        load = feedback.shape_load
+        self._feedforward = isinstance(load, ConformingModalLoad) and load.curvature_feedforward > 0.0
+        self._reaction = isinstance(load, ConformingModalLoad) and load.spring_reaction
 
     def _embed(self, rest: np.ndarray) -> np.ndarray:
         """The right-hand sides (size, k) of the w-row loads ``rest`` (n_w, k)."""
@@ -70,8 +77,32 @@ class QuasiStaticDeformation:
         e2 = np.column_stack([-e1[:, 1], e1[:, 0]])
         points = rigid[:, None, :2] + load.p_local[None, :, None] * e1[:, None, :]          # (T, N, 2)
         normals = np.broadcast_to(e2[:, None, :], points.shape)
-        gap = substrate_gap(self.feedback.projector, points.reshape(-1, 2), normals.reshape(-1, 2))
-        return self._embed(load.rest(gap.reshape(points.shape[:2]).T)).T
+        if not self._feedforward:
+            gap = substrate_gap(self.feedback.projector, points.reshape(-1, 2), normals.reshape(-1, 2))
+            return self._embed(load.rest(gap.reshape(points.shape[:2]).T)).T
+        s_bar, feet = self.feedback.projector.project(points.reshape(-1, 2))
+        gap = np.sum((feet - points.reshape(-1, 2)) * normals.reshape(-1, 2), axis=-1)
+        rhs = self._embed(load.rest(gap.reshape(points.shape[:2]).T))
+        rhs[self.feedback.body.layout.psi] += load.feedforward(s_bar.reshape(points.shape[:2]).T)
+        return rhs.T
+
+    def frame_reaction(self, rigid: np.ndarray, q: np.ndarray) -> np.ndarray | None:
+        """The springs' reaction ``(Q_d1, Q_d2, Q_theta)`` at the static deformation q, or None when it is off.
+
+        Parameters
+        ----------
+        rigid : ndarray, shape (3,)
+        q : ndarray, shape (m,)
+
+        Returns
+        -------
+        ndarray, shape (3,) or None
+        """
+        if not self._reaction:
+            return None
+        load = self.feedback.shape_load
+        b2, _ = load.line_load(np.concatenate([rigid[:3], q]), self.feedback.projector)
+        return load.frame_reaction(rigid[2], b2)
 
     def deformation(self, rigid: np.ndarray) -> np.ndarray:
         """Static amplitudes q at the frame pose ``rigid = (d1, d2, theta)``.

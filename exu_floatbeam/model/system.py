@@ -177,7 +177,9 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
     elastic = scenario.elastic.bind(body)
     feedback = FeedbackLoads(body, scenario.substrate, scenario.gains, scenario.speed,
                              head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
-                             gap=scenario.gap)
+                             gap=scenario.gap, orientation_target=scenario.orientation_target,
+                             curvature_feedforward=scenario.curvature_feedforward,
+                             spring_reaction=scenario.spring_reaction)
     quasi = None if scenario.deformation.inertia else QuasiStaticDeformation(feedback, elastic)
     all_loads = scenario_loads(scenario, body) + tuple(instance("loads", load, BodyLoad) for load in loads)
     if all_loads and quasi is not None:
