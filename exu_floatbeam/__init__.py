@@ -29,13 +29,13 @@ from .model.fe import fe_axial_frequencies, fe_bending_frequencies
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
 from .parameters import BeamParameters, ControlGains, paper_beam
 from .results import RunInfo, Solution
-from .scenario import Scenario, paper_scenario
+from .scenario import Scenario, conforming_scenario, paper_scenario
 from .simulation import ENGINES, simulate
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
 from .sweeps import SweepResult, grid, latin_hypercube, sweep
 
 __all__ = [
-    "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario",
+    "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario", "conforming_scenario",
     "Basis", "FieldLayout", "ModalBasis", "modal_basis", "bending_frequencies", "axial_frequencies",
     "euler_bernoulli_roots", "fe_bending_frequencies", "fe_axial_frequencies",
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",

@@ -1,4 +1,4 @@
-"""Post-processing of a :class:`~exu_floatbeam.results.Solution`: tracking peaks, shape adaptation."""
+"""Post-processing of a :class:`~exu_floatbeam.results.Solution`: tracking peaks, shape adaptation, conformity."""
 
 from __future__ import annotations
 
@@ -76,6 +76,8 @@ class ShapeAdaptation:
     x1 : ndarray, shape (k,)
     gap_deformed, gap_undeformed : ndarray, shape (k,)
         Signed normal distances (along e2, substrate minus axis) per X1.
+    max_gap_deformed : float
+        Max over X1 of the distance of the deformed axis to the substrate.
     """
 
     t: float
@@ -86,6 +88,14 @@ class ShapeAdaptation:
     x1: np.ndarray
     gap_deformed: np.ndarray
     gap_undeformed: np.ndarray
+    max_gap_deformed: float = float("nan")
+
+    @property
+    def curvature_ratio(self) -> float:
+        """``axis_curvature / substrate_curvature`` (NaN on a straight stretch, where it has no meaning)."""
+        if abs(self.substrate_curvature) < 1e-12:
+            return float("nan")
+        return self.axis_curvature / self.substrate_curvature
 
 
 def shape_adaptation(solution: Solution, t: float, n_points: int = 201) -> ShapeAdaptation:
@@ -131,7 +141,8 @@ def shape_adaptation(solution: Solution, t: float, n_points: int = 201) -> Shape
                            substrate_curvature=float(np.mean(sub.curvature(s_bar))),
                            rms_gap_deformed=float(np.sqrt(np.mean(dist_def ** 2))),
                            rms_gap_undeformed=float(np.sqrt(np.mean(dist_und ** 2))),
-                           x1=x1, gap_deformed=gap_def, gap_undeformed=gap_und)
+                           x1=x1, gap_deformed=gap_def, gap_undeformed=gap_und,
+                           max_gap_deformed=float(np.max(dist_def)))
 
 
 @dataclass(frozen=True)
@@ -195,3 +206,153 @@ def agreement(a: Solution, b: Solution, modal_floor: float = 1e-12) -> Agreement
     return Agreement(head=float(np.linalg.norm(a.head - b.head, axis=1).max()),
                      theta=float(np.abs(a.theta - b.theta).max()),
                      modal=float(rel.max()), modal_absolute=float(dq.max()))
+
+
+def commanded_errors(solution: Solution) -> np.ndarray:
+    """The head PD's own errors against the pose it is commanded, at every output time.
+
+    The commanded pose is the scenario's ``orientation_target`` (the paper's target point and tangent, or the
+    mean-axis chord pose); the measured one is what the head feedback measures (the frame for the paper's).
+    For ``orientation_target="head_tangent"`` and a zero gap these are :attr:`Solution.tracking_error`.
+
+    Parameters
+    ----------
+    solution : Solution
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        ``((d* - p - g) . e1, (d* - p - g) . e2, theta* - theta_measured)``, e1, e2 the body axes.
+    """
+    sc, body = solution.scenario, solution.body
+    commanded = sc.orientation_target.bind(sc.substrate, sc.speed, body)
+    zeta = np.column_stack([solution.head, solution.theta, solution.modal])
+    zeta_dot = np.nan_to_num(solution.velocity)           # quasi-static runs: the measurement reads no rates
+    out = np.empty((len(solution.t), 3))
+    for k, t in enumerate(solution.t):
+        target = commanded(float(t))
+        m = sc.head_feedback.measure(body, zeta[k], zeta_dot[k])
+        c, s = np.cos(zeta[k, 2]), np.sin(zeta[k, 2])
+        gap = np.array([c * sc.gap[0] - s * sc.gap[1], s * sc.gap[0] + c * sc.gap[1]])
+        diff = target.position - m.position - gap
+        out[k] = diff @ np.array([c, s]), diff @ np.array([-s, c]), target.angle - m.angle
+    return out
+
+
+def head_point_errors(solution: Solution) -> np.ndarray:
+    """Position and tangent-angle errors of the material head point (X1 = 1 of the deformed axis) against the target.
+
+    Parameters
+    ----------
+    solution : Solution
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+        ``|eta(s) - x(1)|`` and ``theta_eta(s) - (theta + atan2(w'(1), 1 + u'(1)))`` [rad].
+    """
+    body, sub = solution.body, solution.scenario.substrate
+    lay, one = body.layout, np.array([1.0])
+    du, dw = body.basis.u(one, 1)[0], body.basis.w(one, 1)[0]
+    slope = np.arctan2(solution.modal[:, lay.w] @ dw, 1.0 + solution.modal[:, lay.u] @ du)
+    distance = np.linalg.norm(sub.position(solution.s) - solution.head_section, axis=1)
+    return np.column_stack([distance, sub.angle(solution.s) - (solution.theta + slope)])
+
+
+@dataclass(frozen=True)
+class Conformity:
+    """What a user of the conforming controller needs to know of one run (:func:`conformity`).
+
+    Attributes
+    ----------
+    t : float
+        The instant of the shape metrics.
+    rms_gap, max_gap : float
+        RMS and max over X1 of the deformed axis' distance to the substrate at ``t``.
+    curvature_ratio : float
+        Mean curvature of the deformed axis over the substrate's at the closest points, at ``t``.
+    commanded_error : ndarray, shape (3,)
+        The head PD's errors against its commanded pose at ``t`` (:func:`commanded_errors`).
+    commanded_peak : ndarray, shape (3,)
+        Their peaks ``max |.|`` over ``window``.
+    head_point_error : ndarray, shape (2,)
+        Material head point position and tangent-angle errors at ``t`` (:func:`head_point_errors`).
+    head_point_peak : ndarray, shape (2,)
+        Their peaks over ``window``.
+    window : (float, float)
+        The time window of the peaks.
+    """
+
+    t: float
+    rms_gap: float
+    max_gap: float
+    curvature_ratio: float
+    commanded_error: np.ndarray
+    commanded_peak: np.ndarray
+    head_point_error: np.ndarray
+    head_point_peak: np.ndarray
+    window: tuple
+
+    def to_dict(self) -> dict:
+        """JSON-serializable fields.
+
+        Returns
+        -------
+        dict
+        """
+        return {"t": self.t, "rms_gap": self.rms_gap, "max_gap": self.max_gap,
+                "curvature_ratio": self.curvature_ratio,
+                "commanded_error": dict(zip(("e1", "e2", "angle"), map(float, self.commanded_error))),
+                "commanded_peak": dict(zip(("e1", "e2", "angle"), map(float, self.commanded_peak))),
+                "head_point_error": dict(zip(("position", "angle"), map(float, self.head_point_error))),
+                "head_point_peak": dict(zip(("position", "angle"), map(float, self.head_point_peak))),
+                "window": list(self.window)}
+
+    def text(self) -> str:
+        """The metrics as printed lines.
+
+        Returns
+        -------
+        str
+        """
+        lo, hi = self.window
+        return "\n".join([
+            f"conformity at t = {self.t:g}: normal gap to the substrate RMS {self.rms_gap:.3e}, max "
+            f"{self.max_gap:.3e}; curvature ratio {self.curvature_ratio:.4f}",
+            f"  {'head PD vs its commanded pose':<32}" + "".join(f"{h:>12}" for h in ("e1", "e2", "angle")),
+            f"    {f'at t = {self.t:g}':<30}" + "".join(f"{abs(v):12.3e}" for v in self.commanded_error),
+            f"    {f'peak over [{lo:g}, {hi:g}]':<30}" + "".join(f"{v:12.3e}" for v in self.commanded_peak),
+            f"  material head point vs the target: at t = {self.t:g} {self.head_point_error[0]:.3e} off, tangent "
+            f"{abs(self.head_point_error[1]):.3e} rad; peak over [{lo:g}, {hi:g}] {self.head_point_peak[0]:.3e}, "
+            f"{self.head_point_peak[1]:.3e} rad"])
+
+
+def conformity(solution: Solution, t: float, window=(50.0, 330.0), n_points: int = 201) -> Conformity:
+    """Gap, curvature ratio, the PD's own errors and the material head point's errors (see :class:`Conformity`).
+
+    Parameters
+    ----------
+    solution : Solution
+    t : float
+        Within the solution's time range.
+    window : (float, float)
+        Time window of the peaks (clipped to the solution's times; the whole run if it misses them).
+    n_points : int
+        Equally spaced X1 values of the gap.
+
+    Returns
+    -------
+    Conformity
+    """
+    shape = shape_adaptation(solution, t, n_points)
+    lo, hi = float(window[0]), float(window[1])
+    inside = (solution.t >= lo) & (solution.t <= hi)
+    if not inside.any():
+        inside[:] = True
+        lo, hi = float(solution.t[0]), float(solution.t[-1])
+    commanded, head = commanded_errors(solution), head_point_errors(solution)
+    k = int(np.argmin(np.abs(solution.t - t)))
+    return Conformity(t=float(t), rms_gap=shape.rms_gap_deformed, max_gap=shape.max_gap_deformed,
+                      curvature_ratio=shape.curvature_ratio, commanded_error=commanded[k],
+                      commanded_peak=np.abs(commanded[inside]).max(axis=0), head_point_error=head[k],
+                      head_point_peak=np.abs(head[inside]).max(axis=0), window=(lo, min(hi, float(solution.t[-1]))))

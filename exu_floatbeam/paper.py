@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ._io import atomic_write_bytes, check_output_folder
-from .analysis import PeakErrors, ShapeAdaptation, agreement, peak_errors, shape_adaptation
+from .analysis import Conformity, PeakErrors, ShapeAdaptation, agreement, conformity, peak_errors, shape_adaptation
 from .results import Solution
 from .scenario import Scenario, paper_scenario
 from .simulation import simulate
@@ -26,6 +26,7 @@ class PaperRun:
     peaks: PeakErrors
     shape: ShapeAdaptation
     wall_time: float
+    conformity: Conformity | None = None
 
     def summary(self) -> dict:
         """JSON-serializable summary (errors, shape adaptation, run time).
@@ -48,6 +49,8 @@ class PaperRun:
             "shape_adaptation": {"t": s.t, "mean_curvature_axis": s.axis_curvature,
                                  "mean_curvature_substrate": s.substrate_curvature,
                                  "rms_gap_deformed": s.rms_gap_deformed, "rms_gap_undeformed": s.rms_gap_undeformed},
+            "controller": sc.controller_options(),
+            **({"conformity": self.conformity.to_dict()} if self.conformity is not None else {}),
             "wall_time_s": self.wall_time,
         }
 
@@ -71,6 +74,7 @@ class PaperRun:
             f"shape adaptation at t = {s.t:g}: mean curvature of the deformed axis {s.axis_curvature:.5f} "
             f"vs substrate {s.substrate_curvature:.5f}",
             f"  RMS gap to the substrate: deformed {s.rms_gap_deformed:.3e}, undeformed {s.rms_gap_undeformed:.3e}",
+            *([self.conformity.text()] if self.conformity is not None else []),
             f"run time {self.wall_time:.2f} s",
         ]
         return "\n".join(lines)
@@ -102,7 +106,9 @@ def run_paper(scenario: Scenario | None = None, *, engine: str = "galerkin",
     t_split = breaks[0] if breaks else 0.5 * sc.t_end
     zoom = min(ZOOM_TIME, sc.t_end)
     return PaperRun(solution=sol, peaks=peak_errors(sol, t_split, t_settle=min(50.0, 0.5 * t_split)),
-                    shape=shape_adaptation(sol, zoom), wall_time=wall)
+                    shape=shape_adaptation(sol, zoom), wall_time=wall,
+                    conformity=conformity(sol, zoom, window=(min(50.0, 0.5 * t_split), min(330.0, sc.t_end))))
+
 
 
 def cross_check_text(a: Solution, b: Solution) -> str:

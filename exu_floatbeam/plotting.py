@@ -274,3 +274,54 @@ def plot_cross_check(a: Solution, b: Solution, *, axes=None):
         fig.suptitle(f"{a.engine} vs {b.engine}", fontsize=10)
         fig.tight_layout()
     return fig
+
+
+def plot_conformity_comparison(solutions, labels, t: float = 310.0, *, axes=None):
+    """Controllers side by side at ``t``: deformation to scale, magnified, and the normal gap along X1.
+
+    Parameters
+    ----------
+    solutions : sequence of Solution
+        Runs of the same substrate (e.g. the paper's controller and the conforming one).
+    labels : sequence of str
+        One per solution (column titles).
+    t : float
+        The instant shown.
+    axes : array of matplotlib Axes, shape (3, len(solutions)), optional
+        Where to draw; a new figure if omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from .analysis import conformity
+
+    solutions, labels = list(solutions), list(labels)
+    if len(labels) != len(solutions) or not solutions:
+        raise ParameterError(f"labels must name each of the {len(solutions)} solutions, got {len(labels)}")
+    if axes is None:
+        fig, axes = plt.subplots(3, len(solutions), figsize=(6.0 * len(solutions), 11.0), squeeze=False)
+    else:
+        axes = np.asarray(axes, dtype=object).reshape(3, len(solutions))
+        fig = axes[0, 0].figure
+    for column, (sol, label) in enumerate(zip(solutions, labels)):
+        c = conformity(sol, t)
+        factor = _deformation_scale(sol, t)
+        _zoom_panel(axes[0, column], sol, t, 1.0, f"{label}:")
+        _zoom_panel(axes[1, column], sol, t, factor, f"{label}:")
+        shape = shape_adaptation(sol, t)
+        ax = axes[2, column]
+        ax.plot(shape.x1, shape.gap_undeformed, "k--", lw=1.0, label=f"undeformed, RMS {shape.rms_gap_undeformed:.2e}")
+        ax.plot(shape.x1, shape.gap_deformed, "C3-", lw=1.5, label=f"deformed, RMS {shape.rms_gap_deformed:.2e}")
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        ax.set_xlabel("$X_1$ (tail 0, head 1)")
+        ax.set_ylabel(r"gap $(\eta(\bar s) - x)\cdot e_2$ [$\ell$]")
+        ax.set_title(f"{label}: gap at t = {t:g}; curvature ratio {c.curvature_ratio:.3f},\nhead point "
+                     f"{c.head_point_error[0]:.1e} off, tangent {abs(c.head_point_error[1]):.1e} rad", fontsize=9)
+        ax.legend(fontsize=7.5)
+        ax.grid(alpha=0.3)
+    sc = solutions[0].scenario
+    fig.suptitle(f"Shape adaptation at t = {t:g} on {type(sc.substrate).__name__}: "
+                 f"{_DEFORMATION_NAMES.get(sc.deformation.name, sc.deformation.name)}", fontsize=10)
+    fig.tight_layout()
+    return fig

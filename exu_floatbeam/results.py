@@ -279,6 +279,24 @@ class Solution:
             raise ParameterError("X1 must be a 1-D array of values in [0, 1]")
         return self.body.axis_points(self.state_at(t), x1)
 
+    def summary(self, t: float | None = None) -> dict:
+        """The conformity metrics at ``t`` (default: the last output time) with the run's controller choices.
+
+        Parameters
+        ----------
+        t : float, optional
+
+        Returns
+        -------
+        dict
+            ``engine``, ``controller`` and :meth:`~exu_floatbeam.analysis.Conformity.to_dict` of
+            :func:`~exu_floatbeam.analysis.conformity` (peaks over t in [50, 330]).
+        """
+        from .analysis import conformity      # deferred: analysis builds on this module
+        t = float(self.t[-1]) if t is None else float(t)
+        return {"engine": self.engine, "controller": self.scenario.controller_options(), "n_modes": self.n,
+                "deformation": self.scenario.deformation.name, **conformity(self, t).to_dict()}
+
     def plot(self, ax=None):
         """Fig. 1 of this solution (:func:`exu_floatbeam.plotting.plot_tracking_errors`).
 

@@ -239,6 +239,19 @@ class Scenario:
                  ("plane friction", self.plane_friction is not None), ("modal damping", self.modal_damping > 0.0)]
         return tuple(n for n, on in names if on)
 
+    def controller_options(self) -> dict:
+        """The controller's choices (the paper's: head_tangent, no feedforward, no reaction, free_free, frame, modal).
+
+        Returns
+        -------
+        dict
+            JSON-serializable.
+        """
+        return {"orientation_target": self.orientation_target.to_dict(),
+                "curvature_feedforward": self.curvature_feedforward, "spring_reaction": self.spring_reaction,
+                "basis": self.basis.to_dict(), "head_feedback": self.head_feedback.to_dict(),
+                "shape_feedback": self.shape_feedback.to_dict()}
+
     n = deprecated_attribute("n", "Scenario.n_modes", lambda self: self.n_modes)
     mode = deprecated_attribute("mode", "Scenario.deformation", lambda self: self.deformation.name)
 
@@ -396,6 +409,29 @@ def paper_scenario(**overrides: Any) -> Scenario:
     return Scenario(**{"beam": paper_beam(), "substrate": PaperPath(), "gains": ControlGains(), **PAPER_CHOICES,
                        **overrides})
 
+
+# The conforming controller (issue 15; docs/model.md#the-conforming-controller): the best combination measured
+# by validation/shape_adaptation.py on the paper's substrate.
+CONFORMING_CHOICES = dict(orientation_target="mean_axis", curvature_feedforward=1.0, spring_reaction=True,
+                          basis="curvature", n_modes=2)
+
+
+def conforming_scenario(**overrides: Any) -> Scenario:
+    """The paper's scenario with the conforming controller (:data:`CONFORMING_CHOICES`), fields overridable.
+
+    The head PD tracks the mean-axis pose, the body is given the substrate's curvature (feedforward gain 1, on
+    the free-free modes plus the constant-curvature field, n = 2), and the springs' line load acts on the frame.
+
+    Parameters
+    ----------
+    **overrides
+        Scenario fields to change.
+
+    Returns
+    -------
+    Scenario
+    """
+    return paper_scenario(**{**CONFORMING_CHOICES, **overrides})
 
 
 def __getattr__(name: str):

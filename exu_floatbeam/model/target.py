@@ -122,7 +122,7 @@ class ArcLength:
         a, b = self.nodes[0], self.nodes[-1]
         s = np.where(length < 0.0, a + length / self.start_speed, s)
         s = np.where(length > self.cumulative[-1], b + (length - self.cumulative[-1]) / self.end_speed, s)
-        for _ in range(3):          # Newton on length(s) = length; the table start is within 1e-7 already
+        for _ in range(2):          # Newton on length(s) = length: the table's interpolation is within ~1e-6
             s = s - (self.length(s) - length) / self.speed(s)
         return s
 
