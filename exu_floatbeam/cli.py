@@ -12,7 +12,7 @@ from .errors import FloatBeamError, ParameterError
 DESCRIPTION = """Floating Timoshenko beam (slender snake robot) for the Exudyn multibody library.
 
   exu-floatbeam paper [--deformation quasi_static|dynamic] [--n-modes N]
-                      [--engine galerkin|exudyn|both] [--out DIR]
+                      [--engine galerkin|exudyn|both] [--controller paper|conforming] [--out DIR]
   exu-floatbeam sweep SPEC.toml [--executor local|dask|mpi] [--workers N] [--resume]
   exu-floatbeam run SCENARIO.json [--engine galerkin|exudyn] --out RUN.npz
 """
@@ -78,10 +78,14 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--deformation", "--mode", dest="deformation", choices=Deformation.names(),
                        default="quasi_static",
                        help="quasi_static (the paper's Sec. 5) or dynamic (full eq. (9)); --mode is the old name")
-    paper.add_argument("--n-modes", "--n", dest="n_modes", type=_positive_int, default=1,
-                       help="mode shapes per field (default 1); --n is the old name")
+    paper.add_argument("--n-modes", "--n", dest="n_modes", type=_positive_int, default=None,
+                       help="mode shapes per field (default 1, with --controller conforming 2); --n is the old name")
     paper.add_argument("--engine", choices=("galerkin", "exudyn", "both"), default="galerkin",
                        help="standalone solver, the Exudyn FFRF model (dynamic only), or both with a cross-check")
+    paper.add_argument("--controller", choices=("paper", "conforming"), default="paper",
+                       help="paper: the paper's laws; conforming: also the conforming controller (mean-axis target, "
+                            "curvature feedforward and field, springs on the frame; docs/model.md), its figures "
+                            "in OUT/conforming and both side by side in OUT/fig3_conforming.png")
     paper.add_argument("--out", default="results/paper", help="output folder (default results/paper)")
     from .sweeps.cli import add_parser  # the sweep subcommand
     add_parser(sub)
@@ -136,33 +140,52 @@ def main(argv=None) -> int:
 
 def _paper(args, current: dict) -> int:
     from ._io import check_output_folder
-    from .paper import cross_check_text, run_paper, write_paper_outputs
-    from .scenario import paper_scenario
+    from .scenario import conforming_scenario, paper_scenario
 
-    scenario = paper_scenario(deformation=args.deformation, n_modes=args.n_modes)
+    scenario = paper_scenario(deformation=args.deformation, n_modes=args.n_modes or 1)
     if args.engine in ("exudyn", "both") and not scenario.deformation.inertia:
         raise ParameterError(f"--engine {args.engine} needs --deformation dynamic (the Exudyn FFRF model "
                              f"integrates the full dynamics), got --deformation {args.deformation}")
-    check_output_folder(args.out)   # before the run, not after it
+    out = check_output_folder(args.out)   # before the run, not after it
+    runs = _paper_runs(args, scenario, "paper", out, current)
+    if args.controller == "conforming":
+        from ._io import atomic_write_bytes
+        from .plotting import figure_bytes, plot_conformity_comparison
+
+        conforming = conforming_scenario(deformation=args.deformation, n_modes=args.n_modes or 2)
+        other = _paper_runs(args, conforming, "conforming", check_output_folder(out / "conforming"), current)
+        t = min(310.0, conforming.t_end)
+        fig = plot_conformity_comparison([runs[0].solution, other[0].solution],
+                                         [f"paper's controller, n = {scenario.n_modes}",
+                                          f"conforming, n = {conforming.n_modes}+1"], t)
+        print(f"wrote {atomic_write_bytes(out / 'fig3_conforming.png', figure_bytes(fig))}")
+    return 0
+
+
+def _paper_runs(args, scenario, label: str, out, current: dict) -> list:
+    """Run ``scenario`` with the engine(s) of ``args``, write its outputs to ``out`` and print its summary."""
+    from .paper import cross_check_text, run_paper, write_paper_outputs
+
     engines = ("galerkin", "exudyn") if args.engine == "both" else (args.engine,)
     if args.engine == "both":  # a cross-check needs both sides well below its bounds
         scenario = scenario.replace(rtol=min(scenario.rtol, 1e-10), atol=min(scenario.atol, 1e-12))
     runs = []
     for engine in engines:
-        print(f"running the paper scenario with engine {engine} ...", file=sys.stderr, flush=True)
+        print(f"running the paper scenario ({label} controller) with engine {engine} ...", file=sys.stderr,
+              flush=True)
         # the cross-check compares the same model: exact closest points at every stage on the Exudyn side, and
         # the same tight tolerance (the Exudyn engine's default does not follow the scenario's)
         options = {"closest_points": "stage", "tolerance": scenario.rtol} \
             if args.engine == "both" and engine == "exudyn" else {}
         current["progress"] = ProgressPrinter(scenario.t_end)
         runs.append(run_paper(scenario, engine=engine, progress=current["progress"], **options))
-    paths = write_paper_outputs(runs[0], args.out, cross_check=runs[1] if len(runs) == 2 else None)
+    paths = write_paper_outputs(runs[0], out, cross_check=runs[1] if len(runs) == 2 else None)
     for run in runs:
         print(run.summary_text())
     if len(runs) == 2:
         print(cross_check_text(runs[0].solution, runs[1].solution))
     print("wrote " + ", ".join(str(p) for p in paths))
-    return 0
+    return runs
 
 
 def _run(args) -> int:

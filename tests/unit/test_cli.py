@@ -17,6 +17,24 @@ def test_paper_command_writes_outputs(tmp_path, capsys, monkeypatch):
     assert "peak |tracking error|" in out and "shape adaptation at t = 30" in out
 
 
+def test_paper_command_with_the_conforming_controller(tmp_path, capsys, monkeypatch):
+    from exu_floatbeam import scenario as scenario_module
+    real = scenario_module.paper_scenario
+    monkeypatch.setattr(scenario_module, "paper_scenario", lambda **kw: real(**{"t_end": 30.0, **kw}))
+    assert cli.main(["paper", "--controller", "conforming", "--out", str(tmp_path / "out")]) == 0
+    paper = ["fig1_tracking_errors.png", "fig2_snapshots.png", "solution.npz", "summary.json"]
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == sorted(paper + ["conforming",
+                                                                                  "fig3_conforming.png"])
+    assert sorted(p.name for p in (tmp_path / "out" / "conforming").iterdir()) == paper
+    import json
+    summary = json.loads((tmp_path / "out" / "conforming" / "summary.json").read_text())
+    assert summary["controller"]["orientation_target"] == "mean_axis" and summary["n_modes"] == 2
+    assert summary["conformity"]["rms_gap"] < 1e-4 < json.loads(
+        (tmp_path / "out" / "summary.json").read_text())["conformity"]["rms_gap"]
+    out = capsys.readouterr().out
+    assert out.count("conformity at t = 30: normal gap to the substrate RMS") == 2
+
+
 def test_failed_run_leaves_no_files(tmp_path, monkeypatch, capsys):
     from exu_floatbeam import paper as paper_module
 
