@@ -136,3 +136,21 @@ def test_contact_curved_fast(load_script):
     assert r["same_facets"]["all"] < 1e-8 and r["exact_vs_facets"]["radial"] <= r["bound"]
     assert r["rows"][0]["error"]["all"] < 0.05
     assert "sagitta" in mod.markdown(r)
+
+
+def test_shape_adaptation_fast(load_script, tmp_path):
+    mod = load_script("validation", "shape_adaptation")
+    r = mod.compute(fast=True)
+    rows = r["rows"]
+    assert {k[0] for k in rows} == set(mod.substrates())
+    paper, best = rows[("paper", mod.PAPER, 1)][20.0], rows[("paper", mod.BEST, 1)][20.0]
+    assert best.rms_gap < 0.1 * paper.rms_gap and best.curvature_ratio > paper.curvature_ratio
+    agree = r["dynamic"][mod.BEST]["agreement"]
+    assert agree.head < 1e-6 and agree.theta < 1e-6
+    text = mod.markdown(r)
+    assert "| mean_axis + feedforward + field + reaction | 1 | 20 |" in text and "**spline**" in text
+    assert len(mod.figure(r).axes) == 6
+    docs = tmp_path / "validation.md"
+    docs.write_text(f"before\n{mod.DOCS_BEGIN}\nold\n{mod.DOCS_END}\nafter\n")
+    mod.update_docs("new\n", docs)
+    assert docs.read_text() == f"before\n{mod.DOCS_BEGIN}\nnew\n{mod.DOCS_END}\nafter\n"
