@@ -323,6 +323,9 @@ class FrozenModalFeedback:
             load = load.shape_load
         if not isinstance(load, ModalShapeLoad):
             raise ParameterError(f"FrozenModalFeedback needs the modal shape feedback, got {type(load).__name__}")
+        if getattr(load, "curvature_feedforward", 0.0) > 0.0 or getattr(load, "spring_reaction", False):
+            raise ParameterError("FrozenModalFeedback is the paper's modal (10c) only; it has no form of "
+                                 "curvature_feedforward and spring_reaction")
         self.load, self.projector = load, projector
         n_w = load.stiffness.shape[0]
         self.constant = -load.rest(np.zeros(len(load.p_local)))          # kb g2 W^T l

@@ -228,3 +228,10 @@ def test_compiled_kernels_name_what_they_do_not_cover():
         "curvature_feedforward or spring_reaction"
     with pytest.raises(fb.ParameterError, match="no compiled form|compiled"):
         fb.simulate(fb.paper_scenario(spring_reaction=True, t_end=1.0), backend="compiled")
+
+
+def test_frozen_closed_form_refuses_the_conforming_terms():
+    from exu_floatbeam.model.shape import FrozenModalFeedback, TangentLineProjector
+    _, load = _conforming(fb.PaperPath())
+    with pytest.raises(fb.ParameterError, match="no form of curvature_feedforward"):
+        FrozenModalFeedback(load, TangentLineProjector(fb.PaperPath()))
