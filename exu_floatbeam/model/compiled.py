@@ -5,7 +5,8 @@
 nodal shape feedback projecting onto the substrate itself, a closed-form substrate
 (:func:`~exu_floatbeam.substrate._compiled.curve_spec`), the linear and the exact-strain elastic laws and no extra body loads.
 Any basis is covered (the body is arrays). Anything else is named by :func:`unsupported`, and the
-standalone solver keeps the numpy reference path for it.
+standalone solver keeps the numpy reference path for it: among them the conforming controller's
+``orientation_target="mean_axis"``, ``curvature_feedforward`` and ``spring_reaction``.
 """
 
 from __future__ import annotations
