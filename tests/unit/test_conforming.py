@@ -235,3 +235,23 @@ def test_frozen_closed_form_refuses_the_conforming_terms():
     _, load = _conforming(fb.PaperPath())
     with pytest.raises(fb.ParameterError, match="no form of curvature_feedforward"):
         FrozenModalFeedback(load, TangentLineProjector(fb.PaperPath()))
+
+
+# -------------------------------------------------------------------------------------------------------- metrics
+def test_metrics_of_a_short_run():
+    from exu_floatbeam.analysis import commanded_errors, conformity, head_point_errors
+    paper = fb.simulate(fb.paper_scenario(t_end=6.0, output_step=0.5))
+    # the paper's commanded pose is the target point and tangent: the PD's own errors are Fig. 1's
+    np.testing.assert_allclose(commanded_errors(paper), paper.tracking_error, rtol=0, atol=1e-15)
+    head = head_point_errors(paper)
+    np.testing.assert_allclose(head[:, 0], np.linalg.norm(paper.scenario.substrate.position(paper.s)
+                                                          - paper.head_section, axis=1))
+    conf = fb.simulate(fb.conforming_scenario(t_end=6.0, output_step=0.5))
+    c = conformity(conf, 6.0, window=(2.0, 6.0))
+    assert c.window == (2.0, 6.0) and c.rms_gap <= c.max_gap
+    np.testing.assert_allclose(c.commanded_peak, np.abs(commanded_errors(conf)[4:]).max(axis=0))
+    summary = conf.summary(6.0)
+    assert summary["controller"]["orientation_target"] == "mean_axis" and summary["n_modes"] == 2
+    # the default window [50, 330] misses a 6 s run: the peaks are over the whole run
+    assert summary["rms_gap"] == pytest.approx(c.rms_gap) and summary["window"] == [0.0, 6.0]
+    assert summary["rms_gap"] < 0.2 * conformity(paper, 6.0).rms_gap
