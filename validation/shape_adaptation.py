@@ -47,6 +47,9 @@ COMBINATIONS = {
 }
 PAPER, BEST = "paper (head_tangent)", "mean_axis + feedforward + field + reaction"
 WINDOW = (50.0, 330.0)
+# Exudyn's tolerance is absolute (docs/model.md): 1e-12 keeps the smallest modal peaks (~1e-7) within 1e-5 of
+# themselves; at 1e-10 their differences reach 1-2e-5 of the peak while head and angle agree to 1e-10
+EXUDYN_TOLERANCE = 1e-12
 DOCS_BEGIN, DOCS_END = "<!-- shape_adaptation: begin -->", "<!-- shape_adaptation: end -->"
 
 
@@ -117,7 +120,7 @@ def _dynamic(fast: bool) -> dict:
         runs = {}
         for label, scenario, engine, options in (("quasi_static", quasi, "galerkin", {}),
                                                  ("dynamic", sc, "galerkin", {}),
-                                                 ("exudyn", sc, "exudyn", dict(tolerance=1e-10,
+                                                 ("exudyn", sc, "exudyn", dict(tolerance=EXUDYN_TOLERANCE,
                                                                                closest_points="stage"))):
             start = time.perf_counter()
             runs[label] = (fb.simulate(scenario, engine, **options), time.perf_counter() - start)
@@ -199,8 +202,8 @@ def markdown(result: dict) -> str:
 
 
 def _dynamic_lines(dyn: dict) -> list:
-    lines = ["**Dynamic mode and the Exudyn engine** (paper substrate, n = 2, rtol 1e-10 / Exudyn tolerance 1e-10, "
-             "closest_points='stage'):", "",
+    lines = ["**Dynamic mode and the Exudyn engine** (paper substrate, n = 2, standalone rtol 1e-10, atol 1e-12; "
+             f"Exudyn absolute tolerance {EXUDYN_TOLERANCE:g}, closest_points='stage'):", "",
              "| controller | run | RMS gap at t_show | curvature ratio | PD e1 | PD e2 | PD angle | head point | "
              "RMS gap at t_end | wall [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
     for combo in dyn["combinations"]:
@@ -215,7 +218,8 @@ def _dynamic_lines(dyn: dict) -> list:
         a, d = dyn[combo]["agreement"], dyn[combo]
         lines.append(f"* {combo}: t_show = {d['t_show']:g}, t_end = {d['t_end']:g}; Exudyn vs standalone (dynamic) "
                      f"max |d head| {a.head:.2e}, max |d theta| {a.theta:.2e}, modal {a.modal:.2e} of the peak "
-                     f"(bounds 1e-6, 1e-6, 1e-5: {'within' if a.within() else 'NOT within'})")
+                     f"({a.modal_absolute:.2e} absolute; bounds 1e-6, 1e-6, 1e-5: "
+                     f"{'within' if a.within() else 'NOT within'})")
     return lines
 
 
@@ -241,7 +245,9 @@ def _goals(result: dict) -> list:
         (f"after the curvature change, RMS gap at t = 345 >= 20x below the paper's: {b['after']['t345']:.2e} vs "
          f"{paper1['after']['t345']:.2e} ({paper1['after']['t345'] / b['after']['t345']:.0f}x)",
          paper1["after"]["t345"] >= 20.0 * b["after"]["t345"]),
-        ("dynamic mode and Exudyn agree to the cross-check bounds (both controllers)",
+        ("dynamic mode and Exudyn agree to the cross-check bounds (both controllers): " + "; ".join(
+            f"modal {result['dynamic'][c]['agreement'].modal:.2e}, head {result['dynamic'][c]['agreement'].head:.2e}"
+            for c in result["dynamic"]["combinations"]),
          all(result["dynamic"][c]["agreement"].within() for c in result["dynamic"]["combinations"])),
     ]
     return ["**Goals of issue 15** (measured above):", ""] + [f"* {'met' if ok else 'NOT met'}: {text}"

@@ -255,3 +255,10 @@ def test_metrics_of_a_short_run():
     # the default window [50, 330] misses a 6 s run: the peaks are over the whole run
     assert summary["rms_gap"] == pytest.approx(c.rms_gap) and summary["window"] == [0.0, 6.0]
     assert summary["rms_gap"] < 0.2 * conformity(paper, 6.0).rms_gap
+
+
+def test_a_conforming_solution_file_round_trips(tmp_path):
+    sol = fb.simulate(fb.conforming_scenario(t_end=1.0, output_step=0.5))
+    back = fb.Solution.load(sol.save(tmp_path / "run.npz"))
+    assert back.scenario == sol.scenario and back.scenario.spring_reaction
+    np.testing.assert_array_equal(back.modal, sol.modal)
