@@ -10,8 +10,8 @@ the material head point's position and tangent errors against the target; on
 the paper's substrate also the RMS gap after the curvature change (t = 345 and
 the peak over t in [333, 500]). The paper's controller and the best combination
 then run dynamic in both engines (t in [0, 345]): their metrics and the engines'
-agreement. It writes ``shape_adaptation.md`` and ``shape_adaptation.png`` (the
-paper's controller and the best one side by side at t = 310) to
+agreement. It writes ``shape_adaptation.md`` and ``shape_adaptation/shape_adaptation.png``
+(the paper's controller and the best one side by side at t = 310) to
 ``results/validation`` (``--out DIR``), or with ``--publish`` to
 ``validation/out`` and the measured section of ``docs/validation.md``.
 ``--fast``: n = 1 and short runs only (a smoke test, seconds).
@@ -295,7 +295,8 @@ def main(argv=None) -> None:
     text = markdown(result)
     from exu_floatbeam.plotting import figure_bytes
     _common.report({"shape_adaptation.md": text}, folder)
-    paths = [atomic_write_bytes(folder / "shape_adaptation.png", figure_bytes(figure(result)))]
+    figures = _common.check_output_folder(folder / "shape_adaptation")     # (top-level png files are not tracked)
+    paths = [atomic_write_bytes(figures / "shape_adaptation.png", figure_bytes(figure(result)))]
     if args.publish and not args.fast:
         paths.append(update_docs(text))
     print("wrote " + ", ".join(map(str, paths)))
