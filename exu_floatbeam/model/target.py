@@ -215,14 +215,9 @@ class MeanAxis(OrientationTarget):
         if not isinstance(self.extend_start, bool):
             raise ParameterError(f"extend_start must be True or False, got {self.extend_start!r}")
 
-    def to_dict(self):
-        """The name, or ``{"name": "mean_axis", "extend_start": False}``.
-
-        Returns
-        -------
-        str or dict
-        """
-        return self.name if self.extend_start else {"name": self.name, "extend_start": False}
+    def _parameters(self) -> dict:
+        # the default is no parameter: MeanAxis() == "mean_axis", and to_dict() gives the name
+        return {} if self.extend_start else {"extend_start": False}
 
     def check(self, substrate, speed, t_start=0.0) -> None:
         """Refuse a start with less than the body's length of substrate behind the target (``extend_start=False``).

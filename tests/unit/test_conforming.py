@@ -35,6 +35,10 @@ def test_round_trip():
     back = fb.Scenario.from_dict(sc.to_dict())
     assert back == sc
     assert back.orientation_target == MeanAxis() and back.basis == "curvature"
+    assert MeanAxis() == "mean_axis" and MeanAxis(extend_start=False) != "mean_axis"
+    assert MeanAxis(extend_start=False).to_dict() == {"name": "mean_axis", "extend_start": False}
+    assert fb.Scenario.from_dict(fb.paper_scenario(orientation_target="mean_axis").to_dict()).orientation_target \
+        == "mean_axis"
 
 
 @pytest.mark.parametrize("changes, error, match", [
