@@ -175,7 +175,9 @@ def _paper_runs(args, scenario, label: str, out, current: dict) -> list:
               flush=True)
         # the cross-check compares the same model: exact closest points at every stage on the Exudyn side, and
         # the same tight tolerance (the Exudyn engine's default does not follow the scenario's)
-        options = {"closest_points": "stage", "tolerance": scenario.rtol} \
+        # (Exudyn's tolerance is absolute: the conforming run's smallest modal peaks, ~1e-7, need 1e-12)
+        tolerance = scenario.rtol if label == "paper" else min(scenario.rtol, 1e-12)
+        options = {"closest_points": "stage", "tolerance": tolerance} \
             if args.engine == "both" and engine == "exudyn" else {}
         current["progress"] = ProgressPrinter(scenario.t_end)
         runs.append(run_paper(scenario, engine=engine, progress=current["progress"], **options))
