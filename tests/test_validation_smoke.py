@@ -54,8 +54,11 @@ def test_fine_beam_comparison_fast(load_script):
     f = r["frequencies"]
     # the mesh converges toward the analytic frequencies (O(h^2)): finer mesh, smaller error
     assert np.all(np.abs(f["mesh_fine"] / f["analytic"] - 1) < np.abs(f["mesh"] / f["analytic"] - 1))
+    ex = r["exudyn"]
+    assert all(0.0 < v["all"] < 0.05 and v["cost"] > 0 for v in ex.values())
+    assert ex[mod.BEST, mod.EXUDYN_STEPS[-1]]["all"] < ex[mod.PAPER, mod.EXUDYN_STEPS[-1]]["all"]
     text = mod.markdown(r)
-    assert "Validity map" in text and "own accuracy" in text
+    assert "Validity map" in text and "own accuracy" in text and "Exudyn engine" in text
 
 
 def test_fine_beam_diagnosis_fast(load_script):

@@ -17,7 +17,7 @@ the head force).
 and the mesh's free-free bending frequencies against the analytic ones. Figures: error vs n (log axes) and
 error vs start offset.
 
-    .venv/bin/python -m validation.fine_beam_comparison [--publish] [--jobs 2]   # about 30 min on 2 cores
+    .venv/bin/python -m validation.fine_beam_comparison [--publish] [--jobs 2]   # about 15 min on 2 cores
     .venv/bin/python -m validation.fine_beam_comparison --accuracy   # only the refinement study
     .venv/bin/python -m validation.fine_beam_comparison --diagnose   # the free-free model's error, diagnosed
 """
@@ -89,6 +89,27 @@ def _reduced_run(task):
             "coordinates": sol.body.n_coordinates}
 
 
+def _warm_up() -> None:
+    """Load the compiled kernels of every variant once, so that no run's cost includes their compilation."""
+    for basis, elastic in set(VARIANTS.values()):
+        fb.simulate(scenario(0.0, 0.0, n_modes=1, t_end=0.5).replace(basis=basis, elastic=elastic))
+
+
+EXUDYN_STEPS = (0.01, 0.0025)   # the Exudyn engine's default implicit step and a quarter of it
+
+
+def _exudyn_run(task):
+    """One Exudyn run (the implicit engine at ``step``) against its reference: error and cost."""
+    label, n, start, t_end, step, ref = task
+    basis, elastic = VARIANTS[label]
+    sc = scenario(*start, n_modes=n, t_end=t_end).replace(basis=basis, elastic=elastic)
+    try:
+        sol = fb.simulate(sc, "exudyn", implicit_step=step)
+    except fb.SolverError as err:
+        return {"failed": str(err)}
+    return {"all": float(point_errors(sol, ref).max()), "cost": sol.wall_time / t_end}
+
+
 def compute(fast: bool = False, n_elements: int = 64, jobs: int = 1) -> dict:
     """Error tables (fast: t in [0, 3], n = 1, 2, two variants, two starts, 16 elements).
 
@@ -116,11 +137,16 @@ def compute(fast: bool = False, n_elements: int = 64, jobs: int = 1) -> dict:
     tasks += [(label, n_map, s, t_end, settled, refs[s]) for s in starts[2:] for label in (PAPER, BEST)]
     if jobs > 1:
         from concurrent.futures import ProcessPoolExecutor
-        with ProcessPoolExecutor(jobs) as pool:
+        with ProcessPoolExecutor(jobs, initializer=_warm_up) as pool:
             results = list(pool.map(_reduced_run, tasks))
     else:
+        _warm_up()
         results = [_reduced_run(t) for t in tasks]
     runs = {(label, n, s): r for (label, n, s, *_), r in zip(tasks, results)}
+    # the Exudyn engine's cost for the paper's and the best variant (0.02/0.03 start), one run at a time
+    n_exudyn = ns[-1] if fast else 4
+    exudyn = {(label, step): _exudyn_run((label, n_exudyn, starts[1], t_end, step, refs[starts[1]]))
+              for label in (PAPER, BEST) for step in EXUDYN_STEPS}
     table = {s: {label: {n: runs[label, n, s] for n in ns} for label in labels} for s in starts[:2]}
     validity = {label: {s: runs[label, n_map, s] for s in starts[1:]} for label in (PAPER, BEST)}
     beam = fb.paper_beam()
@@ -128,7 +154,7 @@ def compute(fast: bool = False, n_elements: int = 64, jobs: int = 1) -> dict:
              "mesh": reference_frequencies(beam, mesh), "mesh_fine": reference_frequencies(beam, 2 * mesh)}
     return {"t_end": t_end, "settled": settled, "n_elements": mesh, "ns": ns, "table": table,
             "accuracy": refinement(refs, starts[:2], t_end, mesh, settled), "validity": validity, "n_map": n_map,
-            "frequencies": freqs}
+            "frequencies": freqs, "exudyn": exudyn, "n_exudyn": n_exudyn, "exudyn_start": starts[1]}
 
 
 def refinement(refs: dict, starts, t_end: float, mesh: int, settled: float) -> dict:
@@ -338,6 +364,20 @@ def markdown(r: dict) -> str:
                  and "failed" not in best[start] else "")
         points = " / ".join(f"{v:.1e}" for v in best[start].get("points", []))
         lines.append(f"| {start} | {_cell(paper[start])} | {_cell(best[start])} | {ratio} | {points} |")
+    paper_start = r["table"][r["exudyn_start"]]
+    lines += ["", f"## Cost in the Exudyn engine (n = {r['n_exudyn']}, start {r['exudyn_start']})", "",
+              "Generalized-alpha (the engine's choice for the stiff section head) at its default step and at a "
+              "quarter of it, one run at a time; wall seconds per simulated unit and the max error against the "
+              "mesh, next to the standalone solver's (adaptive Radau, rtol 1e-9):", "",
+              "| variant | standalone | " + " | ".join(f"Exudyn, h = {h:g}" for h in EXUDYN_STEPS) + " |",
+              "|---|---|" + "---|" * len(EXUDYN_STEPS)]
+    for label in (PAPER, BEST):
+        run = paper_start[label][r["n_exudyn"]]
+        cells = [f"{_cell(run)} ({run.get('cost', float('nan')):.2f} s)"]
+        for h in EXUDYN_STEPS:
+            e = r["exudyn"][label, h]
+            cells.append("failed" if "failed" in e else f"{e['all']:.2e} ({e['cost']:.2f} s)")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
     f = r["frequencies"]
     lines += ["", "## free-free bending frequencies of the mesh", "",
               f"| mode | analytic | {r['n_elements']} elements | {2 * r['n_elements']} elements |", "|---|---|---|---|"]
