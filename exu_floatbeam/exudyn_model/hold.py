@@ -269,6 +269,18 @@ class ModalShapeHold(ShapeHold):
         coefficients, guard = self.coefficients, self.guard
 
         def quadratic(mbs, t, load):
+            """The symbolic load ``c_k (t - t0)^2``, NaN once the refreshes are overdue.
+
+            Parameters
+            ----------
+            mbs : exudyn.MainSystem
+            t : float
+            load : float
+
+            Returns
+            -------
+            symbolic Real
+            """
             tau = t - guard[0, 0]
             return _esym.IfThenElse(tau > guard[0, 1], _esym.Real(_NAN), coefficients[k, 0] * tau * tau)
 
@@ -323,6 +335,18 @@ class NodalShapeHold(ShapeHold):
         guard = self.guard
 
         def watchdog(mbs, t, load):
+            """A zero load that turns NaN once the refreshes are overdue (the springs have no symbolic data).
+
+            Parameters
+            ----------
+            mbs : exudyn.MainSystem
+            t : float
+            load : float
+
+            Returns
+            -------
+            symbolic Real
+            """
             return _esym.IfThenElse(t - guard[0, 0] > guard[0, 1], _esym.Real(_NAN), _esym.Real(0.0))
 
         self.watchdog, symbolic = _symbolic_load(mbs, items.modal_node, 0, watchdog)

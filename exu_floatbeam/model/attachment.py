@@ -85,15 +85,44 @@ class _PiecewiseField:
         return values - modal(x, derivative) @ self.coefficients
 
     def combine(self, scale: float, other: "_PiecewiseField") -> "_PiecewiseField":
-        """``self - scale * other`` (both with the same cut)."""
+        """``self - scale * other`` (both with the same cut).
+
+        Parameters
+        ----------
+        scale : float
+        other : _PiecewiseField
+
+        Returns
+        -------
+        _PiecewiseField
+        """
         return _PiecewiseField(self.left - scale * other.left, self.jump - scale * other.jump, self.cut,
                                self.coefficients - scale * other.coefficients)
 
     def scaled(self, factor: float) -> "_PiecewiseField":
+        """``factor * self``.
+
+        Parameters
+        ----------
+        factor : float
+
+        Returns
+        -------
+        _PiecewiseField
+        """
         return _PiecewiseField(self.left * factor, self.jump * factor, self.cut, self.coefficients * factor)
 
     def shifted(self, polynomial: np.polynomial.Polynomial) -> "_PiecewiseField":
-        """``self + polynomial`` on the whole beam."""
+        """``self + polynomial`` on the whole beam.
+
+        Parameters
+        ----------
+        polynomial : numpy.polynomial.Polynomial
+
+        Returns
+        -------
+        _PiecewiseField
+        """
         return _PiecewiseField(self.left + polynomial, self.jump, self.cut, self.coefficients)
 
 
@@ -158,10 +187,10 @@ def _point_sequence(beam, point: float, order: int):
 
 def _less_mean(u: _PiecewiseField, x, wq, n_axial: int) -> _PiecewiseField:
     """An axial field less its mean (a constant u is the rigid translation along e1)."""
-    def no_modal(x_, d):
+    def _no_modal(x_, d):
         return np.zeros((len(x_), n_axial))
     f = _PiecewiseField(u.left, u.jump, u.cut, np.zeros(n_axial))
-    return f.shifted(np.polynomial.Polynomial([-(wq @ f(x, 0, no_modal))]))
+    return f.shifted(np.polynomial.Polynomial([-(wq @ f(x, 0, _no_modal))]))
 
 
 def _rigid_free(beam, w: _PiecewiseField, psi: _PiecewiseField, x, wq, no_modal):
