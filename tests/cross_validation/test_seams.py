@@ -148,3 +148,21 @@ def test_a_users_load_runs_in_both_engines():
     np.testing.assert_allclose(integrate(mbs, items, t, tolerance=1e-12), reference, rtol=0.0, atol=1e-9)
     with pytest.raises(fb.ParameterError, match="the loads drag need deformation='dynamic'"):
         GalerkinModel(sc.replace(deformation="quasi_static"), loads=(drag,))
+
+
+class RigidRotationBasis(SubsetBasis):
+    """A basis whose last w and psi fields are the rigid rotation (w = X1 - 1, psi = 1): a singular FFRF mass."""
+
+    def w(self, x, derivative=0):
+        rot = np.ones_like(x) if derivative == 1 else (x - 1.0 if derivative == 0 else np.zeros_like(x))
+        return np.column_stack([self.modes.w(x, derivative)[:, :1], rot])
+
+    def psi(self, x, derivative=0):
+        rot = np.ones_like(x) if derivative == 0 else np.zeros_like(x)
+        return np.column_stack([self.modes.psi(x, derivative)[:, :2], rot])
+
+
+def test_a_basis_that_repeats_a_rigid_motion_is_refused():
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=1.0, basis=RigidRotationBasis(fb.paper_beam()))
+    with pytest.raises(fb.ParameterError, match="basis makes the FFRF mass matrix singular"):
+        fb.simulate(sc)
