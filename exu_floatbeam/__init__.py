@@ -22,6 +22,7 @@ from .errors import (
                      SolutionFileError,
                      SolverError,
 )
+from .model.attachment import Attachment, Krylov
 from .model.basis import Basis, FieldLayout
 from .model.body_forces import PlaneFrictionLaw
 from .model.contact import Contact
@@ -36,7 +37,7 @@ from .sweeps import SweepResult, grid, latin_hypercube, sweep
 
 __all__ = [
     "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario",
-    "Basis", "FieldLayout", "ModalBasis", "modal_basis", "bending_frequencies", "axial_frequencies",
+    "Basis", "FieldLayout", "Attachment", "Krylov", "ModalBasis", "modal_basis", "bending_frequencies", "axial_frequencies",
     "euler_bernoulli_roots", "fe_bending_frequencies", "fe_axial_frequencies",
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",

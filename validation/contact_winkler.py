@@ -13,9 +13,9 @@ touches, so the deflection under P is the response of a beam on an elastic found
   units), solved on the half by the matrix exponential with psi = 0, V = -P/2 at the load and M = V = 0 at
   the end;
 * the reduced body: its static equilibrium (a root of the generalized forces: elastic, gravity, contact on
-  the stations, P at X1 = 1/2) for n = 1 ... 16 free-free modes per field, and with the centre-load
-  attachment pair added (:class:`CentreAttachmentBasis`); the deflection under P is its axis minus the
-  gravity-only one.
+  the stations, P at X1 = 1/2) for n = 1 ... 16 free-free modes per field, and with the package's
+  attachment fields for a load at the middle added (``Attachment(points=(0.5,))``); the deflection under P is
+  its axis minus the gravity-only one.
 
 Nondimensional: k = 100 (b = 9.9, a long beam: b L ~ 10), P = 0.1, g = 1.
 
@@ -31,7 +31,7 @@ from scipy.linalg import expm
 from scipy.optimize import fsolve
 
 import exu_floatbeam as fb
-from exu_floatbeam.model.basis import Basis, FieldLayout
+from exu_floatbeam.model.attachment import Attachment
 from exu_floatbeam.model.contact import Contact
 from exu_floatbeam.model.kinematics import axis_shape_rows
 from exu_floatbeam.model.loads import BodyLoad
@@ -75,104 +75,6 @@ def timoshenko(beam: fb.BeamParameters, x: np.ndarray) -> np.ndarray:
     return np.array([(expm(abs(v - 0.5) * a) @ y0)[0] for v in x])
 
 
-class _Piecewise:
-    """A field made of two numpy Polynomials, on [0, 1/2) and [1/2, 1], minus modal fields: ``p(x) - G(x) c``."""
-
-    def __init__(self, left, right, modal=None, coefficients=None):
-        self.left, self.right, self.modal = left, right, modal
-        self.coefficients = None if coefficients is None else np.asarray(coefficients, dtype=float)
-
-    def __call__(self, x, derivative=0):
-        x = np.asarray(x, dtype=float)
-        left = self.left.deriv(derivative) if derivative else self.left
-        right = self.right.deriv(derivative) if derivative else self.right
-        out = np.where(x < 0.5, left(x), right(x))
-        if self.coefficients is not None:
-            out = out - self.modal(x, derivative) @ self.coefficients
-        return out
-
-    def shifted(self, constant, slope):
-        """Minus the rigid field ``constant + slope (x - 1)``."""
-        rigid = np.polynomial.Polynomial([constant - slope, slope])
-        return _Piecewise(self.left - rigid, self.right - rigid)
-
-
-def centre_attachment(beam: fb.BeamParameters):
-    """w and psi of the free-free beam under a unit point force at X1 = 1/2, inertia relieved (q = -1).
-
-    V = w' - psi, M = alpha1 alpha2 psi': V' = 1 (the relief), V jumps by -1 at 1/2, M' = -V, free ends.
-    """
-    x = np.polynomial.Polynomial([0.0, 1.0])
-    ei = beam.alpha1 * beam.alpha2
-    shear_l, shear_r = x, x - 1.0
-    moment_l, moment_r = -x ** 2 / 2, -x ** 2 / 2 + (x - 0.5)
-    psi_l = (moment_l / ei).integ()
-    psi_r = (moment_r / ei).integ(lbnd=0.5, k=psi_l(0.5))
-    w_l = (shear_l + psi_l).integ()
-    w_r = (shear_r + psi_r).integ(lbnd=0.5, k=w_l(0.5))
-    return _Piecewise(w_l, w_r), _Piecewise(psi_l, psi_r)
-
-
-_XH, _WH = np.polynomial.legendre.leggauss(200)
-_XQ = np.concatenate([0.25 * (_XH + 1.0), 0.5 + 0.25 * (_XH + 1.0)])   # Gauss-Legendre on each half
-_WQ = np.concatenate([0.25 * _WH, 0.25 * _WH])
-
-
-class CentreAttachmentBasis(Basis):
-    """Free-free modes (n per field) plus the centre-load attachment pair (separate w and psi amplitudes).
-
-    The pair is made mass-orthogonal to the rigid translation and rotation, then each field orthonormal to
-    the modal fields of its kind (as the head attachments of ``validation/head_load_correction.py``); u gets
-    the axial mode n + 1. ``n_modes = n + 1``. The stiffness is integrated on each half (the shear force
-    jumps at the load).
-    """
-
-    def __init__(self, beam: fb.BeamParameters, n: int):
-        self.alpha1, self.alpha2, self.n_modes = beam.alpha1, beam.alpha2, n + 1
-        self.layout = FieldLayout(n + 1, n + 1, n + 1)
-        self._modes, self._axial = fb.modal_basis(beam, n), fb.modal_basis(beam, n + 1)
-        w, psi = centre_attachment(beam)
-        rigid = np.stack([np.column_stack([np.ones_like(_XQ), 0 * _XQ]), np.column_stack([_XQ - 1.0, 1 + 0 * _XQ])])
-        weights = np.array([1.0, beam.alpha2])
-        gram = np.einsum("aqk,bqk,q,k->ab", rigid, rigid, _WQ, weights)
-        c = np.linalg.solve(gram, np.einsum("aqk,qk,q,k->a", rigid, np.column_stack([w(_XQ), psi(_XQ)]), _WQ,
-                                            weights))
-        w, psi = w.shifted(c[0], c[1]), psi.shifted(c[1], 0.0)
-        self._w = self._orthonormal(w, self._modes.w, 1.0)
-        self._psi = self._orthonormal(psi, self._modes.psi, beam.alpha2)
-
-    @staticmethod
-    def _orthonormal(field, modal, weight):
-        g = modal(_XQ, 0)
-        coefficients = np.linalg.solve((g * _WQ[:, None]).T @ g, (g * _WQ[:, None]).T @ field(_XQ))
-        out = _Piecewise(field.left, field.right, modal, coefficients)
-        norm = np.sqrt(weight * (_WQ @ out(_XQ) ** 2))
-        return _Piecewise(field.left * (1 / norm), field.right * (1 / norm), modal, coefficients / norm)
-
-    def u(self, x, derivative: int = 0) -> np.ndarray:
-        return self._axial.u(x, derivative)
-
-    def w(self, x, derivative: int = 0) -> np.ndarray:
-        return np.column_stack([self._modes.w(x, derivative), self._w(x, derivative)])
-
-    def psi(self, x, derivative: int = 0) -> np.ndarray:
-        return np.column_stack([self._modes.psi(x, derivative), self._psi(x, derivative)])
-
-    def reduced_stiffness(self, n_quadrature: int | None = None) -> np.ndarray:
-        a1, a2, lay, wq = self.alpha1, self.alpha2, self.layout, _WQ
-        du, dw, p, dp = self.u(_XQ, 1), self.w(_XQ, 1), self.psi(_XQ), self.psi(_XQ, 1)
-
-        def inner(f, g):
-            return (f * wq[:, None]).T @ g
-        k = np.zeros((lay.size, lay.size))
-        k[lay.u, lay.u] = a1 * inner(du, du)
-        k[lay.w, lay.w] = inner(dw, dw)
-        k[lay.w, lay.psi] = -inner(dw, p)
-        k[lay.psi, lay.w] = -inner(p, dw)
-        k[lay.psi, lay.psi] = a1 * a2 * inner(dp, dp) + inner(p, p)
-        return 0.5 * (k + k.T)
-
-
 class PointLoad(BodyLoad):
     """A constant global force on the axis point X1 = x0."""
 
@@ -189,8 +91,8 @@ class PointLoad(BodyLoad):
 
 def static_axis(n_modes: int, load: float, attachment: bool = False) -> np.ndarray:
     """The reduced body's static axis height at X_PROBE (head fixed at x = 0: no horizontal forces)."""
-    basis = CentreAttachmentBasis(fb.paper_beam(), n_modes) if attachment else "free_free"
-    sc = fb.Scenario(deformation="dynamic", n_modes=n_modes + attachment, basis=basis,
+    basis = Attachment(points=(0.5,)) if attachment else "free_free"
+    sc = fb.Scenario(deformation="dynamic", n_modes=n_modes, basis=basis,
                      substrate=fb.StraightLine(start=(0.0, 0.0), end=(5.0, 0.0)),
                      path_following=False, gravity=G, contact=Contact(stiffness=K, radius=R, damping_ratio=0.0),
                      initial_head_offset=(0.0, R - G / K))
@@ -208,6 +110,13 @@ def static_axis(n_modes: int, load: float, attachment: bool = False) -> np.ndarr
     return model.body.axis_points(zeta, X_PROBE)[:, 1]
 
 
+def coordinates(n_modes: int, attachment: bool) -> int:
+    """The reduced body's generalized coordinates (3 rigid + the basis' amplitudes)."""
+    basis = Attachment(points=(0.5,)).build(fb.paper_beam(), n_modes) if attachment else fb.modal_basis(
+        fb.paper_beam(), n_modes)
+    return 3 + basis.layout.size
+
+
 def compute(fast: bool = False) -> dict:
     """Deflections and errors (fast: n = 1, 2, 4)."""
     start = time.perf_counter()
@@ -217,7 +126,8 @@ def compute(fast: bool = False) -> dict:
     for attachment in (False, True):
         for n in ((1, 2, 4) if fast else (1, 2, 3, 4, 6, 8, 12, 16)):
             deflection = static_axis(n, 0.0, attachment) - static_axis(n, P, attachment)
-            rows.append({"n": n, "basis": "free-free + centre attachment" if attachment else "free-free",
+            rows.append({"n": n, "basis": 'Attachment(points=(0.5,))' if attachment else "free-free",
+                         "coordinates": coordinates(n, attachment),
                          "centre": deflection[20], "timoshenko": float(np.max(np.abs(deflection - tim))),
                          "hetenyi": float(np.max(np.abs(deflection - eb)))})
     return {"rows": rows, "eb_centre": eb[20], "tim_centre": tim[20],
@@ -234,17 +144,18 @@ def markdown(r: dict) -> str:
              f"{r['tim_centre']:.6e}; the two differ by up to {r['shear']:.3e} along the beam (shear "
              f"flexibility, b^2 EI / kGA = {r['beta'] ** 2 * 3.12 / 1200:.2f}). Errors are max over 41 points "
              "of the axis.", "",
-             "| basis | n (free-free modes per field) | deflection under the load | error vs Timoshenko BVP | "
-             "error vs Hetenyi (EB) |", "|---|---|---|---|---|"]
+             "| basis | n (free-free modes per field) | coordinates | deflection under the load | "
+             "error vs Timoshenko BVP | error vs Hetenyi (EB) |", "|---|---|---|---|---|---|"]
     for row in r["rows"]:
-        lines.append(f"| {row['basis']} | {row['n']} | {row['centre']:.6e} | {row['timoshenko']:.2e} | "
-                     f"{row['hetenyi']:.2e} |")
+        lines.append(f"| {row['basis']} | {row['n']} | {row['coordinates']} | {row['centre']:.6e} | "
+                     f"{row['timoshenko']:.2e} | {row['hetenyi']:.2e} |")
     lines += ["", "The reduced body converges to the Timoshenko solution (the model is a Timoshenko beam); its "
               "distance to Hetenyi's Euler-Bernoulli solution levels off at the shear-flexibility difference. "
               "The free-free modes are smooth, so the kink of the deflection under the point load converges "
-              "slowly; the centre-load attachment pair (the free-free beam's inertia-relieved static response to "
-              "the load, a trial basis of this script, not in the package) carries the kink. The remaining error "
-              "is the station quadrature of the foundation (Gauss-Lobatto, the kink at the middle station)."]
+              "slowly; the attachment fields of a load at the middle (the free-free beam's inertia-relieved static "
+              "responses to a unit force and moment there, `basis=Attachment(points=(0.5,))`) carry the kink. "
+              "The remaining error is the station quadrature of the foundation (Gauss-Lobatto, the kink at the "
+              "middle station)."]
     return "\n".join(lines) + "\n"
 
 

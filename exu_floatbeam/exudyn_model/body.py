@@ -2,7 +2,8 @@
 
 The body: Gauss-Lobatto stations along X1, two mesh nodes per station at
 X2 = -r and +r (``r = sqrt(alpha2)``, the radius of gyration) with half the
-station mass each (and a massless one on the axis, where the station markers sit), the basis' fields as mode vectors with separate u, w, psi
+station mass each (and a massless one on the axis, where the station markers sit),
+the basis' fields as mode vectors with separate u, w, psi
 amplitudes (the same :class:`~exu_floatbeam.model.body.FloatingBody` as the
 standalone solver), reduced stiffness overwritten with the elastic law's
 linear part (the paper's Kbar), a ``RotationRxyz`` rigid node whose z, rotX and

@@ -30,8 +30,8 @@ from ..parameters import ControlGains
 from ..substrate import Curve
 from .body import OVT, PLANE, FloatBeamItems, check_mbs
 from .hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
-from .solver import HOLD_TOLERANCE
 from .shape_force import SHAPE_ADAPTERS, STALE_EVALUATIONS, ModalShapeFeedbackForce, ShapeFeedbackForce  # noqa: F401
+from .solver import HOLD_TOLERANCE
 from .symbolic import add_symbolic_head, has_closed_form
 
 HEAD_LOADS = ("auto", "python", "symbolic")

@@ -6,8 +6,8 @@ The same equations as the numpy reference (:class:`~exu_floatbeam.model.body.Flo
 quasi-static solve of :mod:`~exu_floatbeam.model.quasi_static`), written as loops over the small arrays
 (no allocation of temporaries beyond a few vectors of length m). The entry points take the packed tuples
 below and unpack them once; the helpers they inline take single arrays (a tuple handed on to an inlined
-helper is copied, and numba then counts references to all of its arrays at every call). :mod:`exu_floatbeam.model.compiled`
-packs a model into the tuples these kernels take and says what it does not cover.
+helper is copied, and numba then counts references to all of its arrays at every call).
+:mod:`exu_floatbeam.model.compiled` packs a model into the tuples these kernels take and says what it does not cover.
 
 ``body`` tuple: ``(scalars = [mass, I0], I1 (2,), Sbar (2, m), M_ff (m, m), h0 (m,), g0 (m,), G (m, m),
 M_ff^-1 (m, m), M_ff^-1 Sbar^T (m, 2), (m I - Sbar M_ff^-1 Sbar^T)^-1 (2, 2), head shape (2, m),

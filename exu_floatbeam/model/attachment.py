@@ -84,7 +84,7 @@ class _PiecewiseField:
         values = left(x) + np.where(x > self.cut, jump(x - self.cut), 0.0)
         return values - modal(x, derivative) @ self.coefficients
 
-    def combine(self, scale: float, other: "_PiecewiseField") -> "_PiecewiseField":
+    def combine(self, scale: float, other: _PiecewiseField) -> _PiecewiseField:
         """``self - scale * other`` (both with the same cut).
 
         Parameters
@@ -99,7 +99,7 @@ class _PiecewiseField:
         return _PiecewiseField(self.left - scale * other.left, self.jump - scale * other.jump, self.cut,
                                self.coefficients - scale * other.coefficients)
 
-    def scaled(self, factor: float) -> "_PiecewiseField":
+    def scaled(self, factor: float) -> _PiecewiseField:
         """``factor * self``.
 
         Parameters
@@ -112,7 +112,7 @@ class _PiecewiseField:
         """
         return _PiecewiseField(self.left * factor, self.jump * factor, self.cut, self.coefficients * factor)
 
-    def shifted(self, polynomial: np.polynomial.Polynomial) -> "_PiecewiseField":
+    def shifted(self, polynomial: np.polynomial.Polynomial) -> _PiecewiseField:
         """``self + polynomial`` on the whole beam.
 
         Parameters
@@ -136,7 +136,7 @@ def _quadrature(cuts):
     return np.concatenate(xs), np.concatenate(ws)
 
 
-def point_load_fields(beam: "BeamParameters", point: float):
+def point_load_fields(beam: BeamParameters, point: float):
     """The inertia-relief static responses to unit loads at ``point`` (see the module docstring).
 
     Parameters
@@ -172,7 +172,10 @@ _ZERO = np.polynomial.Polynomial([0.0])
 
 
 def _point_sequence(beam, point: float, order: int):
-    """The axial fields and the (w_left, w_jump, psi_left, psi_jump, cut) tuples of a load point, Krylov depth ``order``."""
+    """The axial fields and the (w_left, w_jump, psi_left, psi_jump, cut) tuples of a load point.
+
+    ``order`` is the Krylov depth.
+    """
     axial, transverse = point_load_fields(beam, point)
     u_fields = [_PiecewiseField(axial[0], axial[1], point, np.zeros(0))]
     pairs = [(wl, wj, pl, pj, point) for wl, wj, pl, pj in transverse]
@@ -231,7 +234,7 @@ def _orthonormal(fields, modal, weight: float, x, wq, rigid=(), previous=()):
     return out[len(previous):]
 
 
-def distributed_load_response(beam: "BeamParameters", q, m, p):
+def distributed_load_response(beam: BeamParameters, q, m, p):
     """The inertia-relieved static response of the free-free beam to polynomial distributed loads.
 
     Parameters
@@ -274,7 +277,7 @@ class AttachmentBasis(Basis):
         Add the axial attachment of each free end that is not a load point (its end slope).
     """
 
-    def __init__(self, beam: "BeamParameters", n_modes: int, points=(1.0,), order: int = 1, axial_modes: int = 1,
+    def __init__(self, beam: BeamParameters, n_modes: int, points=(1.0,), order: int = 1, axial_modes: int = 1,
                  free_end_axial: bool = False):
         from .modes import modal_basis
         self.n_modes = integer("n_modes", n_modes, 1)
@@ -380,7 +383,7 @@ class Attachment(BasisFamily):
         if not isinstance(self.free_end_axial, bool):
             raise ParameterError(f"free_end_axial must be True or False, got {self.free_end_axial!r}")
 
-    def build(self, beam: "BeamParameters", n_modes: int) -> AttachmentBasis:
+    def build(self, beam: BeamParameters, n_modes: int) -> AttachmentBasis:
         """The attachment basis of ``beam``.
 
         Parameters

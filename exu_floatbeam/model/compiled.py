@@ -3,7 +3,8 @@
 :func:`compile_model` turns a :class:`~exu_floatbeam.model.system.DiscreteModel` into a
 :class:`CompiledModel` when every part of it has a kernel: the frame or section head feedback, the modal or
 nodal shape feedback projecting onto the substrate itself, a closed-form substrate
-(:func:`~exu_floatbeam.substrate._compiled.curve_spec`), the linear and the exact-strain elastic laws and no extra body loads.
+(:func:`~exu_floatbeam.substrate._compiled.curve_spec`), the linear and the exact-strain elastic laws and no
+extra body loads.
 Any basis is covered (the body is arrays). Anything else is named by :func:`unsupported`, and the
 standalone solver keeps the numpy reference path for it.
 """

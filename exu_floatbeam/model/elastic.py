@@ -194,7 +194,7 @@ class ExactStrainForce(ElasticForce):
         Gauss-Legendre points (default ``64 + 16 n_modes``).
     """
 
-    def __init__(self, body: "FloatingBody", n_quadrature: int | None = None):
+    def __init__(self, body: FloatingBody, n_quadrature: int | None = None):
         x, wq = np.polynomial.legendre.leggauss(n_quadrature or 64 + 16 * body.basis.n_modes)
         x, self.wq = 0.5 * (x + 1.0), 0.5 * wq
         b = body.basis
@@ -258,7 +258,7 @@ class ExactStrain(ElasticLaw):
 
     name = "exact_strain"
 
-    def bind(self, body: "FloatingBody") -> ElasticForce:
+    def bind(self, body: FloatingBody) -> ElasticForce:
         """:class:`ExactStrainForce` of ``body``.
 
         Parameters

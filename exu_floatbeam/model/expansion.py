@@ -403,4 +403,4 @@ class OsculatingCircles:
         """
         y = np.asarray(points) - np.asarray(centers)
         length = np.sqrt(np.einsum("ij,ij->i", y, y))
-        return ((np.asarray(stiffness) * (np.asarray(radii) - length) / length))[:, None] * y
+        return (np.asarray(stiffness) * (np.asarray(radii) - length) / length)[:, None] * y

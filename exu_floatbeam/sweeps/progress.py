@@ -36,10 +36,11 @@ class Progress:
         if mode in ("auto", "tqdm") and total:
             try:
                 from tqdm.auto import tqdm
-            except ImportError:
+            except ImportError as err:
                 tqdm = None
                 if mode == "tqdm":
-                    raise ParameterError("progress='tqdm' needs tqdm: pip install tqdm (or exu_floatbeam[progress])")
+                    raise ParameterError("progress='tqdm' needs tqdm: pip install tqdm (or "
+                                         "exu_floatbeam[progress])") from err
             isatty = getattr(self.stream, "isatty", lambda: False)()
             if tqdm is not None and (mode == "tqdm" or isatty):
                 self.bar = tqdm(total=total, unit="run", desc="sweep", file=self.stream, dynamic_ncols=True)

@@ -1,6 +1,7 @@
 """The reduced body on the contact layer (a Winkler foundation) under a point load converges to the Timoshenko
 boundary-value solution as n grows (validation/contact_winkler.py): slowly with the smooth free-free modes
-(the deflection has a kink under the load), faster with the centre-load attachment pair."""
+(the deflection has a kink under the load), faster with the attachment fields of a load at the middle
+(Attachment(points=(0.5,)))."""
 import numpy as np
 import pytest
 

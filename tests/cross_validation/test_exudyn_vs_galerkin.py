@@ -5,7 +5,6 @@ rtol 1e-11), so they must agree far below the issue's bounds (head and angle
 1e-6, modal coordinates 1e-5 of their peak); shortened runs here, the full
 t in [0, 500] runs are in validation/exudyn_crosscheck.py.
 """
-import dataclasses
 
 import exudyn as exu
 import numpy as np

@@ -7,8 +7,15 @@ import numpy as np
 import pytest
 
 import exu_floatbeam as fb
-from exu_floatbeam import CircularArc, ParameterError, ParameterTypeError, PaperPath, SolverError, SplineCurve, \
-    StraightLine
+from exu_floatbeam import (
+    CircularArc,
+    PaperPath,
+    ParameterError,
+    ParameterTypeError,
+    SolverError,
+    SplineCurve,
+    StraightLine,
+)
 from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
 from exu_floatbeam.model.compiled import compile_model, unsupported
 from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw

@@ -3,8 +3,16 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from exu_floatbeam import (BeamParameters, ControlGains, PaperPath, ParameterError, Scenario, SolverError, SplineCurve,
-                           paper_scenario)
+from exu_floatbeam import (
+    BeamParameters,
+    ControlGains,
+    PaperPath,
+    ParameterError,
+    Scenario,
+    SolverError,
+    SplineCurve,
+    paper_scenario,
+)
 from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions, simulate
 
 NO_LOADS = ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0)
