@@ -33,3 +33,13 @@ def blas_threads(task):
     import numpy  # noqa: F401  (loads OpenBLAS)
     from threadpoolctl import threadpool_info
     return max(info["num_threads"] for info in threadpool_info())
+
+
+def rest_reaction(solution):
+    """The substrate's total vertical reaction at the last output time over the body's weight (1 at rest)."""
+    return float(solution.outputs["contact_total_force"][-1, 1] / solution.scenario.gravity)
+
+
+def head_height(solution):
+    """The head's height at the last output time."""
+    return float(solution.head[-1, 1])

@@ -265,3 +265,23 @@ def test_spawned_workers_give_the_same_rows(tmp_path, base):
     spawned = fb.sweep(base, pts, METRICS, out=tmp_path / "s.csv", workers=2, progress=False, start_method="spawn")
     for column in forked.metric_columns:
         assert list(forked.column(column)) == list(spawned.column(column))
+
+
+def test_a_sweep_over_contact_and_gravity_fields(tmp_path):
+    """Dotted keys reach the contact law's fields; every run comes to rest on its weight."""
+    from exu_floatbeam.model.contact import Contact
+    radius = 0.05
+    base = fb.Scenario(deformation="dynamic", n_modes=1, substrate=fb.StraightLine(start=(0.0, 0.0), end=(5.0, 0.0)),
+                       path_following=False, gravity=1.0, contact=Contact(stiffness=1e4, radius=radius,
+                                                                          damping_ratio=0.7),
+                       initial_head_offset=(0.0, radius - 1e-4), t_end=1.0, output_step=0.5)
+    pts = fb.grid(**{"contact.stiffness": [1e4, 4e4], "gravity": [1.0, 2.0]})
+    result = fb.sweep(base, pts, [helpers.rest_reaction, helpers.head_height], out=tmp_path / "contact.csv",
+                      workers=1, progress=False)
+    table = rows(tmp_path / "contact.csv")
+    assert [r["status"] for r in table] == ["ok"] * 4
+    assert sorted({float(r["contact.stiffness"]) for r in table}) == [1e4, 4e4]
+    np.testing.assert_allclose(result.column("rest_reaction"), 1.0, atol=1e-6)
+    # the penetration is the weight over the layer's stiffness: each point's own stiffness and gravity were used
+    expected = radius - result.column("gravity") / result.column("contact.stiffness")
+    np.testing.assert_allclose(result.column("head_height"), expected, atol=1e-9)
