@@ -7,11 +7,14 @@ import pytest
 
 
 @pytest.fixture
-def temp_folder_untouched():
-    """Fails a test whose code leaves anything new in the system's temporary folder."""
-    before = set(Path(tempfile.gettempdir()).iterdir())
+def temp_folder_untouched(tmp_path_factory, monkeypatch):
+    """Fails a test whose code leaves anything in the temporary folder (a private one, so that other processes'
+    temporary files cannot make it fail)."""
+    private = tmp_path_factory.mktemp("private_tmp")
+    monkeypatch.setattr(tempfile, "tempdir", str(private))
+    monkeypatch.setenv("TMPDIR", str(private))
     yield
-    added = [p for p in set(Path(tempfile.gettempdir()).iterdir()) - before if "exu" in p.name or "floatbeam" in p.name]
+    added = list(private.iterdir())
     assert not added, f"left in the temp folder: {added}"
 
 
