@@ -37,7 +37,8 @@ from .sweeps import SweepResult, grid, latin_hypercube, sweep
 
 __all__ = [
     "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario",
-    "Basis", "FieldLayout", "Attachment", "Krylov", "ModalBasis", "modal_basis", "bending_frequencies", "axial_frequencies",
+    "Basis", "FieldLayout", "Attachment", "Krylov", "ModalBasis", "modal_basis", "bending_frequencies",
+    "axial_frequencies",
     "euler_bernoulli_roots", "fe_bending_frequencies", "fe_axial_frequencies",
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",

@@ -10,6 +10,7 @@ was received and what was expected. ``error`` lets the curves raise their own
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
@@ -142,3 +143,54 @@ def named_arrays(name: str, value: Any, n_rows: int) -> dict:
                                  f"got {arr.shape}")
         checked[key] = arr
     return checked
+
+
+def known_fields(cls, data, what: str) -> dict:
+    """``data`` if it is a dict whose keys are fields of the dataclass ``cls``, else a ParameterError.
+
+    Parameters
+    ----------
+    cls : type
+        A dataclass.
+    data : dict
+    what : str
+        Its name, for the message.
+
+    Returns
+    -------
+    dict
+    """
+    if not isinstance(data, dict):
+        raise ParameterTypeError(f"{what} data must be a dict, got {type(data).__name__}")
+    known = {f.name for f in dataclasses.fields(cls)}
+    unknown = set(data) - known
+    if unknown:
+        raise ParameterError(f"unknown {what} fields {sorted(unknown)}; expected a subset of {sorted(known)}")
+    return data
+
+
+class FieldsDict:
+    """``to_dict`` / ``from_dict`` of a flat dataclass of numbers (a mixin)."""
+
+    def to_dict(self) -> dict:
+        """JSON-serializable dict of the fields; inverse :meth:`from_dict`.
+
+        Returns
+        -------
+        dict
+        """
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict):
+        """Inverse of :meth:`to_dict`; unknown keys are a ParameterError.
+
+        Parameters
+        ----------
+        data : dict
+
+        Returns
+        -------
+        an instance of the class
+        """
+        return cls(**known_fields(cls, data, cls.__name__))

@@ -17,37 +17,13 @@ from dataclasses import dataclass
 
 from . import _validate
 from ._compat import keyword_only_dataclass
-from ._validate import finite_float, integer, nonnegative, positive, vector2
-from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
+from ._validate import FieldsDict, finite_float, integer, known_fields, nonnegative, positive, vector2
+from .errors import FloatBeamDeprecationWarning, ParameterError
 
 # Slenderness l/r below which a body is no beam (Timoshenko theory needs l/h >~ 1, l/r = sqrt(12) l/h for a
 # rectangle), and below which the rotary inertia's second spectrum reaches the lowest modes.
 MIN_SLENDERNESS = 3.0
 QUESTIONABLE_SLENDERNESS = 6.0
-
-
-def known_fields(cls, data, what: str) -> dict:
-    """``data`` if it is a dict whose keys are fields of the dataclass ``cls``, else a ParameterError.
-
-    Parameters
-    ----------
-    cls : type
-        A dataclass.
-    data : dict
-    what : str
-        Its name, for the message.
-
-    Returns
-    -------
-    dict
-    """
-    if not isinstance(data, dict):
-        raise ParameterTypeError(f"{what} data must be a dict, got {type(data).__name__}")
-    known = {f.name for f in dataclasses.fields(cls)}
-    unknown = set(data) - known
-    if unknown:
-        raise ParameterError(f"unknown {what} fields {sorted(unknown)}; expected a subset of {sorted(known)}")
-    return data
 
 
 def _check_slenderness(beam) -> None:
@@ -223,7 +199,7 @@ def paper_beam() -> BeamParameters:
 
 @keyword_only_dataclass
 @dataclass(frozen=True, kw_only=True)
-class ControlGains:
+class ControlGains(FieldsDict):
     """Gains of the feedback laws (10a)-(10c), nondimensional, all >= 0.
 
     Parameters
@@ -245,29 +221,6 @@ class ControlGains:
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             object.__setattr__(self, f.name, nonnegative(f.name, getattr(self, f.name)))
-
-    def to_dict(self) -> dict:
-        """Plain dict of the gains.
-
-        Returns
-        -------
-        dict
-        """
-        return dataclasses.asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict) -> ControlGains:
-        """Inverse of :meth:`to_dict`.
-
-        Parameters
-        ----------
-        data : dict
-
-        Returns
-        -------
-        ControlGains
-        """
-        return cls(**known_fields(cls, data, "ControlGains"))
 
 
 _DEPRECATED_CHECKS = {"check_finite": finite_float, "check_positive": positive, "check_nonnegative": nonnegative,

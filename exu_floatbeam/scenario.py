@@ -19,7 +19,7 @@ import numpy as np
 
 from . import _validate
 from ._compat import deprecated_attribute, keyword_only_dataclass, renamed_keywords
-from ._validate import finite_float, integer, positive, vector2
+from ._validate import finite_float, integer, known_fields, positive, vector2
 from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
 from .model import attachment as _attachment  # noqa: F401 (registers basis="attachment" and "krylov")
 from .model.basis import Basis, BasisFamily, resolve_basis
@@ -29,7 +29,7 @@ from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
 from .model.shape import ShapeFeedback
-from .parameters import BeamParameters, ControlGains, known_fields, paper_beam
+from .parameters import BeamParameters, ControlGains, paper_beam
 from .substrate import Curve, PaperPath, curve_from_dict
 
 INTEGRATORS = ("auto", "DOP853", "RK45", "Radau", "BDF", "LSODA")

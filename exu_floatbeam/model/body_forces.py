@@ -23,13 +23,12 @@ isotropic for equal coefficients, where it is the contact's regularized Coulomb 
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import instance, nonnegative, positive, vector2
+from .._validate import FieldsDict, instance, nonnegative, positive, vector2
 from ..errors import ParameterError
 from .body import FloatingBody, J, rotation
 from .loads import BodyLoad
@@ -149,7 +148,7 @@ class ModalDamping(BodyLoad):
 
 
 @dataclass(frozen=True, kw_only=True)
-class PlaneFrictionLaw:
+class PlaneFrictionLaw(FieldsDict):
     """Anisotropic friction on a horizontal plane (a Scenario's ``plane_friction``; module docstring).
 
     Parameters
@@ -184,30 +183,6 @@ class PlaneFrictionLaw:
         """
         rate = max(self.forward, self.backward, self.lateral) * self.gravity / self.regularization_velocity
         return 2.8 / rate if rate > 0.0 else math.inf
-
-    def to_dict(self) -> dict:
-        """JSON-serializable dict; inverse :meth:`from_dict`.
-
-        Returns
-        -------
-        dict
-        """
-        return dataclasses.asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict) -> PlaneFrictionLaw:
-        """Inverse of :meth:`to_dict`.
-
-        Parameters
-        ----------
-        data : dict
-
-        Returns
-        -------
-        PlaneFrictionLaw
-        """
-        from ..parameters import known_fields
-        return cls(**known_fields(cls, data, "PlaneFrictionLaw"))
 
 
 def plane_friction_forces(law: PlaneFrictionLaw, weights: np.ndarray, angles: np.ndarray,

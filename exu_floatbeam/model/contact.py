@@ -25,13 +25,12 @@ facet of length ds lies at most its sagitta ds^2 / (8 rho) inside the curve.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import choice, instance, nonnegative, positive
+from .._validate import FieldsDict, choice, instance, nonnegative, positive
 from ..errors import ParameterError
 from ..substrate import Curve
 from .body import FloatingBody
@@ -45,7 +44,7 @@ START_INSIDE_FRACTION = 0.5   # a start with a station deeper than this fraction
 
 
 @dataclass(frozen=True, kw_only=True)
-class Contact:
+class Contact(FieldsDict):
     """Contact of the body with its substrate (a Scenario's ``contact``; module docstring for the law).
 
     Parameters
@@ -136,30 +135,6 @@ class Contact:
         normal = 2.8 / (omega * (self.damping_ratio + math.sqrt(1.0 + self.damping_ratio ** 2)))
         rate = self.friction * max(gravity, 0.0) / self.regularization_velocity
         return min(normal, 2.8 / rate) if rate > 0.0 else normal
-
-    def to_dict(self) -> dict:
-        """JSON-serializable dict; inverse :meth:`from_dict`.
-
-        Returns
-        -------
-        dict
-        """
-        return dataclasses.asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict) -> Contact:
-        """Inverse of :meth:`to_dict`.
-
-        Parameters
-        ----------
-        data : dict
-
-        Returns
-        -------
-        Contact
-        """
-        from ..parameters import known_fields
-        return cls(**known_fields(cls, data, "Contact"))
 
 
 @dataclass(frozen=True)
