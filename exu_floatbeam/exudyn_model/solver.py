@@ -160,6 +160,20 @@ def check_finite_state(state, t: float) -> None:
                           f"too stiff for an explicit solver at this tolerance, or an unstable setting)")
 
 
+def _chain(mbs, first: Callable, stage: str) -> Callable | None:
+    """Set the ``stage`` ("Pre" or "Post") step user function to ``first`` then the one set before."""
+    previous = getattr(mbs, f"Get{stage}StepUserFunction")(asDict=True)  # 0 when none is set
+    previous = previous.get("function") if isinstance(previous, dict) else None
+
+    def chained(mbs_, t):
+        if not first(mbs_, t):
+            return False
+        return previous(mbs_, t) if callable(previous) else True
+
+    getattr(mbs, f"Set{stage}StepUserFunction")(recording_errors(chained))
+    return previous
+
+
 def chain_pre_step(mbs, first: Callable) -> Callable | None:
     """Set a pre-step user function that runs ``first(mbs, t)`` and then the one set before (if ``first`` goes on).
 
@@ -174,16 +188,7 @@ def chain_pre_step(mbs, first: Callable) -> Callable | None:
     callable or None
         The previous function (None when there was none).
     """
-    previous = mbs.GetPreStepUserFunction(asDict=True)  # 0 when none is set
-    previous = previous.get("function") if isinstance(previous, dict) else None
-
-    def _pre_step(mbs_, t):
-        if not first(mbs_, t):
-            return False
-        return previous(mbs_, t) if callable(previous) else True
-
-    mbs.SetPreStepUserFunction(recording_errors(_pre_step))
-    return previous
+    return _chain(mbs, first, "Pre")
 
 
 def chain_post_step(mbs, first: Callable) -> Callable | None:
@@ -200,17 +205,7 @@ def chain_post_step(mbs, first: Callable) -> Callable | None:
     callable or None
         The previous function (None when there was none).
     """
-    previous = mbs.GetPostStepUserFunction(asDict=True)  # 0 when none is set
-    previous = previous.get("function") if isinstance(previous, dict) else None
-    if not callable(previous):
-        mbs.SetPostStepUserFunction(first)
-        return None
-
-    def _post_step(mbs_, t):
-        return previous(mbs_, t) if first(mbs_, t) else False
-
-    mbs.SetPostStepUserFunction(_post_step)
-    return previous
+    return _chain(mbs, first, "Post")
 
 
 class StepBudget:
