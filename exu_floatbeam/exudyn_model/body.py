@@ -221,6 +221,21 @@ def check_mbs(mbs) -> None:
     instance("mbs", mbs, exu.MainSystem, "exudyn MainSystem (SystemContainer().AddSystem())")
 
 
+def check_items(mbs, items) -> None:
+    """Raise a ParameterError unless ``mbs`` is a MainSystem and ``items`` a body that add_float_beam added to it.
+
+    Parameters
+    ----------
+    mbs : object
+    items : object
+    """
+    check_mbs(mbs)
+    instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
+    if items.forces.mbs is not mbs:
+        raise ParameterError("items belong to another MainSystem than mbs: pass the mbs that add_float_beam "
+                             "added them to")
+
+
 def _sensor(mbs, node, variable):
     return mbs.AddSensor(eii.SensorNode(nodeNumber=node, outputVariableType=variable, storeInternal=True,
                                         writeToFile=False))

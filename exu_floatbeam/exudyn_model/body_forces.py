@@ -16,18 +16,13 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from .._validate import instance
-from ..errors import ParameterError
 from ..model.body_forces import PlaneFriction, PlaneFrictionLaw, gravity_vector, modal_damping_matrix
-from .body import FloatBeamItems, check_mbs
+from .body import FloatBeamItems, check_items
 from .body_loads import BodyLoadForce
 
 
 def _check(mbs, items) -> None:
-    check_mbs(mbs)
-    instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
-    if items.forces.mbs is not mbs:
-        raise ParameterError("items belong to another MainSystem than mbs: pass the mbs that add_float_beam "
-                             "added them to")
+    check_items(mbs, items)
 
 
 @dataclass(frozen=True)

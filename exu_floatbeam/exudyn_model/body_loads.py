@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .._validate import instance
-from ..errors import ParameterError
 from ..model.loads import BodyLoad
-from .body import PLANE, FloatBeamItems, check_mbs
+from .body import PLANE, FloatBeamItems, check_items
 
 
 class BodyLoadForce:
@@ -49,11 +48,8 @@ def add_body_load(mbs, items: FloatBeamItems, load: BodyLoad):
     object
         What the adapter returns (the :class:`BodyLoadForce` for the generic path).
     """
-    check_mbs(mbs)
-    instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
+    check_items(mbs, items)
     instance("load", load, BodyLoad)
-    if items.forces.mbs is not mbs:
-        raise ParameterError("items belong to another MainSystem than mbs")
     adapter = LOAD_ADAPTERS.get(type(load))
     if adapter is not None:
         return adapter(mbs, items, load)

@@ -30,10 +30,9 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from .._validate import instance
-from ..errors import ParameterError
 from ..model.contact import Contact, ContactState, SubstrateContact
 from ..substrate import Curve
-from .body import FloatBeamItems, check_mbs
+from .body import FloatBeamItems, check_items
 
 STRIP_HALF_WIDTH = 1.0        # z extent of the triangle strip, beyond any contact radius used
 TRIANGLE_STIFFNESS_FACTOR = 1e3
@@ -180,11 +179,7 @@ def add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) 
     -------
     ContactItems
     """
-    check_mbs(mbs)
-    instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
-    if items.forces.mbs is not mbs:
-        raise ParameterError("items belong to another MainSystem than mbs: pass the mbs that add_float_beam "
-                             "added them to")
+    check_items(mbs, items)
     instance("contact", contact, Contact)
     law = SubstrateContact(items.body, substrate, contact, geometry="facets")
     law.check_start(_initial_zeta(mbs, items))

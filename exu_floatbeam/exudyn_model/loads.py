@@ -28,7 +28,7 @@ from ..model.head import FrameHead, HeadFeedback, SectionHead
 from ..model.shape import ShapeFeedback
 from ..parameters import ControlGains
 from ..substrate import Curve
-from .body import OVT, PLANE, FloatBeamItems, check_mbs
+from .body import OVT, PLANE, FloatBeamItems, check_items
 from .hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
 from .shape_force import SHAPE_ADAPTERS, STALE_EVALUATIONS, ModalShapeFeedbackForce, ShapeFeedbackForce  # noqa: F401
 from .solver import HOLD_TOLERANCE
@@ -299,11 +299,7 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     -------
     PathFollowingItems
     """
-    check_mbs(mbs)
-    instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
-    if items.forces.mbs is not mbs:
-        raise ParameterError("items belong to another MainSystem than mbs: pass the mbs that add_float_beam "
-                             "added them to")
+    check_items(mbs, items)
     instance("substrate", substrate, Curve, "substrate Curve (e.g. exu_floatbeam.PaperPath())")
     instance("gains", gains, ControlGains)
     head = HeadFeedback.resolve("head_feedback", head_feedback)
