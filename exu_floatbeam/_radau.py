@@ -14,8 +14,11 @@ measured like the explicit loop's (``atol`` per component plus ``rtol`` times th
 The step size follows Gustafsson's predictive controller with the exponent 1/4 and the safety factor
 ``0.9 (2 k_max + 1) / (2 k_max + k)`` for ``k`` Newton iterations; the Jacobian is kept while the Newton
 iterations contract fast. The starting guess of the stages extrapolates the last step's collocation
-polynomial. As in :mod:`exu_floatbeam._integrator`, steps are shortened to land on the output times, and
-the loop returns a status (``OK``, ``BUDGET``, ``NON_FINITE``, ``STEP_TOO_SMALL``) instead of raising.
+polynomial, and the same polynomial gives the states at the output times inside a step (dense output,
+of the stage order 3 in the step; scipy's Radau does the same): unlike :mod:`exu_floatbeam._integrator`, the
+steps are not shortened to land on every output time (a slow quasi-static motion would otherwise take one or
+more steps per output interval), only on the last one of a call, where the integration restarts. The loop
+returns a status (``OK``, ``BUDGET``, ``NON_FINITE``, ``STEP_TOO_SMALL``) instead of raising.
 """
 
 from __future__ import annotations
@@ -189,6 +192,19 @@ def _guess(z, z_prev, ratio, c):
 
 
 @njit(cache=True, error_model="numpy")
+def _dense(y, z, c, x, out):
+    """``out = y + P(x)``: the step's collocation polynomial (nodes 0, c1, c2, 1; ``P(c_i) = z_i``) at ``x``."""
+    out[:] = y
+    for i in range(3):
+        basis = x / c[i]
+        for k in range(3):
+            if k != i:
+                basis *= (x - c[k]) / (c[i] - c[k])
+        for m in range(y.shape[0]):
+            out[m] += basis * z[i, m]
+
+
+@njit(cache=True, error_model="numpy")
 def _predicted(step, h_old, err, err_old):
     """Gustafsson's predictive step factor (before the safety factor)."""
     if err == 0.0:
@@ -262,63 +278,69 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     stats[0] += n + 1
     stats[3] += 1
     fresh, h_lu, h_prev, h_old, err_old = True, -1.0, -1.0, -1.0, -1.0
-    for m in range(t_out.shape[0]):
-        target, spent = t_out[m], 0
-        while t < target:
-            min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
-            h = max(h, min_step)
-            rejected = False
-            while True:
-                if h < min_step:
-                    return STEP_TOO_SMALL, t, h
-                step = h
-                shortened = t + step >= target
-                if shortened:
-                    step = target - t
-                h_lu = _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_c, stats)
-                converged, iterations, rate, bad = _newton(model, t, y, step, z, jac, lu_r, piv_r, lu_c, piv_c,
-                                                           rtol, atol, tableau, work, stats)
-                spent += 3 * iterations
-                if bad:
-                    return NON_FINITE, t, h
-                if spent > budget:
-                    return BUDGET, t, h
-                if not converged:
-                    if not fresh:        # first a Jacobian at this state, then a smaller step
-                        spent += _fresh_jacobian(model, t, y, f0, jac, stats)
-                        fresh, h_lu = True, -1.0
-                    else:
-                        h, h_lu, rejected = 0.5 * step, -1.0, True
-                        stats[2] += 1
-                    continue
-                norm = _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e,
-                                   work, stats)
-                safety = 0.9 * (2 * _NEWTON_MAX + 1) / (2 * _NEWTON_MAX + iterations)
-                if not math.isfinite(norm):
-                    return NON_FINITE, t, h
-                if norm > 1.0:
-                    h, rejected = step * max(0.2, safety * _predicted(step, h_old, norm, err_old)), True
+    n_out = t_out.shape[0]
+    target, m, spent = t_out[n_out - 1], 0, 0
+    while m < n_out:
+        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        h = max(h, min_step)
+        rejected = False
+        while True:
+            if h < min_step:
+                return STEP_TOO_SMALL, t, h
+            step = h
+            shortened = t + step >= target
+            if shortened:
+                step = target - t
+            h_lu = _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_c, stats)
+            converged, iterations, rate, bad = _newton(model, t, y, step, z, jac, lu_r, piv_r, lu_c, piv_c,
+                                                       rtol, atol, tableau, work, stats)
+            spent += 3 * iterations
+            if bad:
+                return NON_FINITE, t, h
+            if spent > budget:
+                return BUDGET, t, h
+            if not converged:
+                if not fresh:        # first a Jacobian at this state, then a smaller step
+                    spent += _fresh_jacobian(model, t, y, f0, jac, stats)
+                    fresh, h_lu = True, -1.0
+                else:
+                    h, h_lu, rejected = 0.5 * step, -1.0, True
                     stats[2] += 1
-                    continue
-                break
-            factor = min(10.0, safety * _predicted(step, h_old, norm, err_old))
-            refresh = iterations > 2 and rate > 1e-3
-            if not refresh and 1.0 <= factor < 1.2:
-                factor = 1.0                     # keep the factors
-            if not shortened or factor < 1.0:
-                h = step * factor
-            h_old, err_old, h_prev = step, norm, step
-            z_prev[:] = z
-            t = target if shortened else t + step
-            y[:] = y_new
-            rhs(model[0], t, y, model[1], model[2], model[3], f0, work)
-            stats[0] += 1
-            stats[1] += 1
-            spent += 1
-            if refresh:
-                _fresh_jacobian(model, t, y, f0, jac, stats)
-                fresh, h_lu = True, -1.0
+                continue
+            norm = _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e,
+                               work, stats)
+            safety = 0.9 * (2 * _NEWTON_MAX + 1) / (2 * _NEWTON_MAX + iterations)
+            if not math.isfinite(norm):
+                return NON_FINITE, t, h
+            if norm > 1.0:
+                h, rejected = step * max(0.2, safety * _predicted(step, h_old, norm, err_old)), True
+                stats[2] += 1
+                continue
+            break
+        factor = min(10.0, safety * _predicted(step, h_old, norm, err_old))
+        refresh = iterations > 2 and rate > 1e-3
+        if not refresh and 1.0 <= factor < 1.2:
+            factor = 1.0                     # keep the factors
+        if not shortened or factor < 1.0:
+            h = step * factor
+        h_old, err_old, h_prev = step, norm, step
+        z_prev[:] = z
+        t_new = target if shortened else t + step
+        while m < n_out and t_out[m] <= t_new:     # the output times this step passed
+            if t_out[m] == t_new:
+                out[m, :] = y_new
             else:
-                fresh = False
-        out[m, :] = y
+                _dense(y, z, c, (t_out[m] - t) / step, out[m])
+            m, spent = m + 1, 0
+        t = t_new
+        y[:] = y_new
+        rhs(model[0], t, y, model[1], model[2], model[3], f0, work)
+        stats[0] += 1
+        stats[1] += 1
+        spent += 1
+        if refresh:
+            _fresh_jacobian(model, t, y, f0, jac, stats)
+            fresh, h_lu = True, -1.0
+        else:
+            fresh = False
     return OK, t, h

@@ -61,6 +61,7 @@ import numpy as np
 from .._validate import finite_float, integer
 from ..errors import ParameterError
 from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
+from .quadrature import gauss_legendre
 
 if TYPE_CHECKING:
     from ..parameters import BeamParameters
@@ -128,11 +129,11 @@ class _PiecewiseField:
 
 def _quadrature(cuts):
     """Gauss-Legendre points and weights on [0, 1], split at the ``cuts`` (the fields' kinks)."""
-    x, w = np.polynomial.legendre.leggauss(_QUADRATURE_POINTS)
+    x, w = gauss_legendre(_QUADRATURE_POINTS)
     edges = sorted({0.0, 1.0, *cuts})
     pieces = list(zip(edges[:-1], edges[1:]))
-    xs = [0.5 * (b - a) * (x + 1.0) + a for a, b in pieces]
-    ws = [0.5 * (b - a) * w for a, b in pieces]
+    xs = [(b - a) * x + a for a, b in pieces]
+    ws = [(b - a) * w for a, b in pieces]
     return np.concatenate(xs), np.concatenate(ws)
 
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from .._validate import integer
 from ..errors import ParameterError
+from .quadrature import gauss_legendre
 from .variants import Variant
 
 if TYPE_CHECKING:
@@ -168,8 +169,7 @@ class Basis(abc.ABC):
         ndarray, shape (size, size)
         """
         nq = n_quadrature or 64 + 16 * self.n_modes
-        x, wq = np.polynomial.legendre.leggauss(nq)
-        x, wq = 0.5 * (x + 1.0), 0.5 * wq
+        x, wq = gauss_legendre(nq)
         a1, a2, lay = self.alpha1, self.alpha2, self.layout
         du, dw = self.u(x, 1), self.w(x, 1)
         p, dp = self.psi(x), self.psi(x, 1)

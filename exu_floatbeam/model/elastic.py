@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
+from .quadrature import gauss_legendre
 from .variants import Variant
 
 if TYPE_CHECKING:
@@ -195,8 +196,7 @@ class ExactStrainForce(ElasticForce):
     """
 
     def __init__(self, body: FloatingBody, n_quadrature: int | None = None):
-        x, wq = np.polynomial.legendre.leggauss(n_quadrature or 64 + 16 * body.basis.n_modes)
-        x, self.wq = 0.5 * (x + 1.0), 0.5 * wq
+        x, self.wq = gauss_legendre(n_quadrature or 64 + 16 * body.basis.n_modes)
         b = body.basis
         self.du, self.dw, self.p, self.dp = b.u(x, 1), b.w(x, 1), b.psi(x), b.psi(x, 1)
         self.layout, self.a1, self.a2 = body.layout, body.beam.alpha1, body.beam.alpha2

@@ -35,6 +35,7 @@ and ``int_0^1 u_i u_j dX1 = delta_ij``; sign: ``w(1) > 0``, ``u(1) > 0``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import brentq
@@ -43,6 +44,7 @@ from .._compat import renamed_keywords
 from .._validate import instance, integer
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout, check_derivative, check_stations
+from .quadrature import gauss_legendre
 
 # Euler-Bernoulli free-free roots solve cos(a) cosh(a) = 1.
 _EB_TOL = 1e-14
@@ -151,8 +153,9 @@ def _bracket_roots(func, omega_grid):
     return sorted(roots)
 
 
+@lru_cache(maxsize=64)
 def _bending_roots(alpha1: float, alpha2: float, n: int):
-    """First ``n`` elastic bending frequencies with their symmetry flags (True: symmetric)."""
+    """First ``n`` elastic bending frequencies with their symmetry flags (True: symmetric); computed once."""
     eb = euler_bernoulli_roots(n + 1) ** 2 * np.sqrt(alpha1 * alpha2)
     # Timoshenko frequencies lie below the Euler-Bernoulli ones; the lowest
     # elastic root is far above omega_lo, which stays clear of the rigid roots at 0.
@@ -168,7 +171,7 @@ def _bending_roots(alpha1: float, alpha2: float, n: int):
         anti = _bracket_roots(lambda w: _determinants(alpha1, alpha2, w)[1], grid)
         found = sorted([(w, True) for w in sym] + [(w, False) for w in anti])
         if len(found) >= n:
-            return found[:n]
+            return tuple(found[:n])
         omega_hi *= 1.5
 
 
@@ -368,8 +371,7 @@ def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
     modes = tuple(_bending_mode(a1, a2, w, sym) for w, sym in roots)
     # normalization by high-order Gauss-Legendre quadrature (modes are entire functions)
     n_q = 64 + 16 * n
-    xq, wq = np.polynomial.legendre.leggauss(n_q)
-    xq, wq = 0.5 * (xq + 1.0), 0.5 * wq
+    xq, wq = gauss_legendre(n_q)
     w_q, psi_q = _eval_bending(modes, xq, 0)
     norm = np.sqrt(wq @ (w_q ** 2 + a2 * psi_q ** 2))
     w_head, _ = _eval_bending(modes, np.array([1.0]), 0)

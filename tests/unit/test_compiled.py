@@ -226,6 +226,17 @@ def test_the_compiled_radau_loop_agrees_with_scipy_on_numpy(kw):
     np.testing.assert_allclose(fast.modal, ref.modal, rtol=0, atol=1e-8 * np.abs(ref.modal).max())
 
 
+def test_the_radau_loop_interpolates_the_output_times_inside_its_steps():
+    """Dense output: the slow quasi-static run takes steps longer than the output interval and agrees with the
+    run that lands on every output time (with a progress callback the loop stops at each)."""
+    sc = fb.paper_scenario(n_modes=2, t_end=60.0, output_step=0.5)
+    dense, landing = fb.simulate(sc), fb.simulate(sc, progress=lambda t: None)
+    assert dense.info.method == "Radau"
+    assert dense.info.details["n_rhs"] < 0.7 * landing.info.details["n_rhs"]
+    np.testing.assert_allclose(dense.tracking_error, landing.tracking_error, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(dense.modal, landing.modal, rtol=0, atol=1e-8 * np.abs(landing.modal).max())
+
+
 @pytest.mark.parametrize("integrator", ["DOP853", "Radau"])
 def test_tight_runs_cross_the_curvature_jump(integrator):
     # The rate at the segment start is taken past the breakpoint: a left-side rate made Radau's error estimate
