@@ -2,7 +2,8 @@
 
 The body: Gauss-Lobatto stations along X1, two mesh nodes per station at
 X2 = -r and +r (``r = sqrt(alpha2)``, the radius of gyration) with half the
-station mass each (and a massless one on the axis, where the station markers sit), the basis' fields as mode vectors with separate u, w, psi
+station mass each (and a massless one on the axis, where the station markers sit),
+the basis' fields as mode vectors with separate u, w, psi
 amplitudes (the same :class:`~exu_floatbeam.model.body.FloatingBody` as the
 standalone solver), reduced stiffness overwritten with the elastic law's
 linear part (the paper's Kbar), a ``RotationRxyz`` rigid node whose z, rotX and
@@ -218,6 +219,21 @@ def check_mbs(mbs) -> None:
     mbs : object
     """
     instance("mbs", mbs, exu.MainSystem, "exudyn MainSystem (SystemContainer().AddSystem())")
+
+
+def check_items(mbs, items) -> None:
+    """Raise a ParameterError unless ``mbs`` is a MainSystem and ``items`` a body that add_float_beam added to it.
+
+    Parameters
+    ----------
+    mbs : object
+    items : object
+    """
+    check_mbs(mbs)
+    instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
+    if items.forces.mbs is not mbs:
+        raise ParameterError("items belong to another MainSystem than mbs: pass the mbs that add_float_beam "
+                             "added them to")
 
 
 def _sensor(mbs, node, variable):

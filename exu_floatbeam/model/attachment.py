@@ -61,6 +61,7 @@ import numpy as np
 from .._validate import finite_float, integer
 from ..errors import ParameterError
 from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
+from .quadrature import gauss_legendre
 
 if TYPE_CHECKING:
     from ..parameters import BeamParameters
@@ -84,30 +85,59 @@ class _PiecewiseField:
         values = left(x) + np.where(x > self.cut, jump(x - self.cut), 0.0)
         return values - modal(x, derivative) @ self.coefficients
 
-    def combine(self, scale: float, other: "_PiecewiseField") -> "_PiecewiseField":
-        """``self - scale * other`` (both with the same cut)."""
+    def combine(self, scale: float, other: _PiecewiseField) -> _PiecewiseField:
+        """``self - scale * other`` (both with the same cut).
+
+        Parameters
+        ----------
+        scale : float
+        other : _PiecewiseField
+
+        Returns
+        -------
+        _PiecewiseField
+        """
         return _PiecewiseField(self.left - scale * other.left, self.jump - scale * other.jump, self.cut,
                                self.coefficients - scale * other.coefficients)
 
-    def scaled(self, factor: float) -> "_PiecewiseField":
+    def scaled(self, factor: float) -> _PiecewiseField:
+        """``factor * self``.
+
+        Parameters
+        ----------
+        factor : float
+
+        Returns
+        -------
+        _PiecewiseField
+        """
         return _PiecewiseField(self.left * factor, self.jump * factor, self.cut, self.coefficients * factor)
 
-    def shifted(self, polynomial: np.polynomial.Polynomial) -> "_PiecewiseField":
-        """``self + polynomial`` on the whole beam."""
+    def shifted(self, polynomial: np.polynomial.Polynomial) -> _PiecewiseField:
+        """``self + polynomial`` on the whole beam.
+
+        Parameters
+        ----------
+        polynomial : numpy.polynomial.Polynomial
+
+        Returns
+        -------
+        _PiecewiseField
+        """
         return _PiecewiseField(self.left + polynomial, self.jump, self.cut, self.coefficients)
 
 
 def _quadrature(cuts):
     """Gauss-Legendre points and weights on [0, 1], split at the ``cuts`` (the fields' kinks)."""
-    x, w = np.polynomial.legendre.leggauss(_QUADRATURE_POINTS)
+    x, w = gauss_legendre(_QUADRATURE_POINTS)
     edges = sorted({0.0, 1.0, *cuts})
     pieces = list(zip(edges[:-1], edges[1:]))
-    xs = [0.5 * (b - a) * (x + 1.0) + a for a, b in pieces]
-    ws = [0.5 * (b - a) * w for a, b in pieces]
+    xs = [(b - a) * x + a for a, b in pieces]
+    ws = [(b - a) * w for a, b in pieces]
     return np.concatenate(xs), np.concatenate(ws)
 
 
-def point_load_fields(beam: "BeamParameters", point: float):
+def point_load_fields(beam: BeamParameters, point: float):
     """The inertia-relief static responses to unit loads at ``point`` (see the module docstring).
 
     Parameters
@@ -143,7 +173,10 @@ _ZERO = np.polynomial.Polynomial([0.0])
 
 
 def _point_sequence(beam, point: float, order: int):
-    """The axial fields and the (w_left, w_jump, psi_left, psi_jump, cut) tuples of a load point, Krylov depth ``order``."""
+    """The axial fields and the (w_left, w_jump, psi_left, psi_jump, cut) tuples of a load point.
+
+    ``order`` is the Krylov depth.
+    """
     axial, transverse = point_load_fields(beam, point)
     u_fields = [_PiecewiseField(axial[0], axial[1], point, np.zeros(0))]
     pairs = [(wl, wj, pl, pj, point) for wl, wj, pl, pj in transverse]
@@ -158,10 +191,10 @@ def _point_sequence(beam, point: float, order: int):
 
 def _less_mean(u: _PiecewiseField, x, wq, n_axial: int) -> _PiecewiseField:
     """An axial field less its mean (a constant u is the rigid translation along e1)."""
-    def no_modal(x_, d):
+    def _no_modal(x_, d):
         return np.zeros((len(x_), n_axial))
     f = _PiecewiseField(u.left, u.jump, u.cut, np.zeros(n_axial))
-    return f.shifted(np.polynomial.Polynomial([-(wq @ f(x, 0, no_modal))]))
+    return f.shifted(np.polynomial.Polynomial([-(wq @ f(x, 0, _no_modal))]))
 
 
 def _rigid_free(beam, w: _PiecewiseField, psi: _PiecewiseField, x, wq, no_modal):
@@ -202,7 +235,7 @@ def _orthonormal(fields, modal, weight: float, x, wq, rigid=(), previous=()):
     return out[len(previous):]
 
 
-def distributed_load_response(beam: "BeamParameters", q, m, p):
+def distributed_load_response(beam: BeamParameters, q, m, p):
     """The inertia-relieved static response of the free-free beam to polynomial distributed loads.
 
     Parameters
@@ -245,7 +278,7 @@ class AttachmentBasis(Basis):
         Add the axial attachment of each free end that is not a load point (its end slope).
     """
 
-    def __init__(self, beam: "BeamParameters", n_modes: int, points=(1.0,), order: int = 1, axial_modes: int = 1,
+    def __init__(self, beam: BeamParameters, n_modes: int, points=(1.0,), order: int = 1, axial_modes: int = 1,
                  free_end_axial: bool = False):
         from .modes import modal_basis
         self.n_modes = integer("n_modes", n_modes, 1)
@@ -351,7 +384,7 @@ class Attachment(BasisFamily):
         if not isinstance(self.free_end_axial, bool):
             raise ParameterError(f"free_end_axial must be True or False, got {self.free_end_axial!r}")
 
-    def build(self, beam: "BeamParameters", n_modes: int) -> AttachmentBasis:
+    def build(self, beam: BeamParameters, n_modes: int) -> AttachmentBasis:
         """The attachment basis of ``beam``.
 
         Parameters
