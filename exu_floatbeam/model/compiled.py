@@ -6,7 +6,8 @@ nodal shape feedback projecting onto the substrate itself, a closed-form substra
 (:func:`~exu_floatbeam.substrate._compiled.curve_spec`), the linear and the exact-strain elastic laws and no
 extra body loads.
 Any basis is covered (the body is arrays). Anything else is named by :func:`unsupported`, and the
-standalone solver keeps the numpy reference path for it.
+standalone solver keeps the numpy reference path for it: among them the conforming controller's
+``orientation_target="mean_axis"``, ``curvature_feedforward`` and ``spring_reaction``.
 """
 
 from __future__ import annotations
@@ -49,6 +50,10 @@ def unsupported(model: DiscreteModel) -> str | None:
         return f"the elastic force {type(model.elastic).__name__}"
     if type(fb) is not FeedbackLoads:
         return f"the feedback {type(fb).__name__}"
+    if fb.orientation != "head_tangent":
+        return f"orientation_target={fb.orientation.name!r}"
+    if fb.conforming:
+        return "curvature_feedforward or spring_reaction"
     if type(fb.head) not in _HEADS:
         return f"the head feedback {type(fb.head).__name__}"
     if type(fb.shape_load) not in _SHAPES:
