@@ -292,7 +292,7 @@ class Solution:
             ``engine``, ``controller`` and :meth:`~exu_floatbeam.analysis.Conformity.to_dict` of
             :func:`~exu_floatbeam.analysis.conformity` (peaks over t in [50, 330]).
         """
-        from .analysis import conformity      # deferred: analysis builds on this module
+        from .analysis import conformity  # deferred: analysis builds on this module
         t = float(self.t[-1]) if t is None else float(t)
         return {"engine": self.engine, "controller": self.scenario.controller_options(), "n_modes": self.n,
                 "deformation": self.scenario.deformation.name, **conformity(self, t).to_dict()}

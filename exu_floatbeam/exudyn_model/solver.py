@@ -165,12 +165,12 @@ def _chain(mbs, first: Callable, stage: str) -> Callable | None:
     previous = getattr(mbs, f"Get{stage}StepUserFunction")(asDict=True)  # 0 when none is set
     previous = previous.get("function") if isinstance(previous, dict) else None
 
-    def chained(mbs_, t):
+    def _chained(mbs_, t):
         if not first(mbs_, t):
             return False
         return previous(mbs_, t) if callable(previous) else True
 
-    getattr(mbs, f"Set{stage}StepUserFunction")(recording_errors(chained))
+    getattr(mbs, f"Set{stage}StepUserFunction")(recording_errors(_chained))
     return previous
 
 

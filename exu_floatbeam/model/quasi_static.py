@@ -19,9 +19,9 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
 from ..errors import ParameterError
+from .conform import ConformingModalLoad
 from .control import substrate_gap
 from .elastic import ElasticForce
-from .conform import ConformingModalLoad
 from .feedback import FeedbackLoads
 from .shape import ModalShapeLoad
 
