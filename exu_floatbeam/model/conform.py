@@ -34,7 +34,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .control import shape_load
 from .shape import ModalShapeLoad
 
 if TYPE_CHECKING:
@@ -103,25 +102,6 @@ class ConformingModalLoad(ModalShapeLoad):
         slope = body.basis.psi(body.stations, 1) @ zeta[3:][self.psi_rows]
         kappa0 = self.curvature_feedforward * self.substrate.curvature(s_bar)
         return 0.5 * beam.alpha1 * beam.alpha2 * float(body.weights @ (slope - kappa0) ** 2)
-
-    def line_load(self, zeta: np.ndarray, projector):
-        """The spring line load ``b2`` at the stations and the closest-point parameters.
-
-        Parameters
-        ----------
-        zeta : ndarray, shape (3+m,)
-        projector : Curve or TangentLineProjector
-
-        Returns
-        -------
-        b2 : ndarray, shape (N,)
-        s_bar : ndarray, shape (N,)
-        """
-        e2 = np.array([-math.sin(zeta[2]), math.cos(zeta[2])])
-        points = self.points(zeta)
-        s_bar, feet = projector.project(points)
-        b = zeta[3:][self.rows]
-        return shape_load(self.gains, (feet - points) @ e2, self.w_stations @ b, self.gap[1]), s_bar
 
     def frame_reaction(self, theta: float, b2: np.ndarray) -> np.ndarray:
         """``(Q_d1, Q_d2, Q_theta)`` of the line load ``b2`` (module docstring).

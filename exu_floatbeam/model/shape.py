@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from ..errors import FloatBeamDeprecationWarning, ParameterError
-from .control import shape_load, spring_forces, substrate_gap
+from .control import shape_load, spring_forces
 from .variants import Variant
 
 if TYPE_CHECKING:
@@ -116,6 +116,27 @@ class ModalShapeLoad(ShapeLoad):
         """
         return self.w_weighted.T @ shape_load(self.gains, gap, 0.0, self.gap[1])
 
+    def line_load(self, zeta: np.ndarray, projector):
+        """The spring line load ``b2`` of (10c) at the stations and the closest-point parameters.
+
+        Parameters
+        ----------
+        zeta : ndarray, shape (3+m,)
+        projector : Curve or TangentLineProjector
+
+        Returns
+        -------
+        b2 : ndarray, shape (N,)
+            Per unit length along e2.
+        s_bar : ndarray, shape (N,)
+            Closest-point parameters of the undeformed axis points.
+        """
+        e2 = np.array([-math.sin(zeta[2]), math.cos(zeta[2])])
+        points = self.points(zeta)
+        s_bar, feet = projector.project(points)
+        b = zeta[3:][self.rows]
+        return shape_load(self.gains, (feet - points) @ e2, self.w_stations @ b, self.gap[1]), s_bar
+
     def force(self, zeta, projector):
         """``Q_b = rest(gap) - stiffness b`` on the w-rows, zero elsewhere.
 
@@ -128,11 +149,9 @@ class ModalShapeLoad(ShapeLoad):
         -------
         ndarray, shape (3+m,)
         """
-        e2 = np.array([-math.sin(zeta[2]), math.cos(zeta[2])])
-        gap = substrate_gap(projector, self.points(zeta), e2)
+        b2, _ = self.line_load(zeta, projector)
         out = np.zeros(self.body.n_coordinates)
-        b = zeta[3:][self.rows]
-        out[3:][self.rows] = self.w_weighted.T @ shape_load(self.gains, gap, self.w_stations @ b, self.gap[1])
+        out[3:][self.rows] = self.w_weighted.T @ b2
         return out
 
 
