@@ -406,7 +406,33 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
 
 
 def _assemble(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
-    """The point cloud, its shape rows and the inertia invariants (see the module docstring)."""
+    """:func:`point_cloud`, refused when its FFRF mass matrix is singular."""
+    body = point_cloud(beam, basis, n_st)
+    condition = np.linalg.cond(body.mass_matrix(0.0, np.zeros(body.layout.size)))
+    if not condition < _MAX_MASS_CONDITION:
+        raise ParameterError(f"the basis makes the FFRF mass matrix singular (condition number {condition:.3g} "
+                             f"with {n_st} stations): its fields repeat a rigid motion or each other, or the "
+                             f"stations are too few for its fields")
+    return body
+
+
+def point_cloud(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
+    """The point cloud, its shape rows and the inertia invariants (see the module docstring), unchecked.
+
+    :func:`make_body` refuses a basis whose fields repeat a rigid motion; this builds the body anyway (its
+    mass matrix is then singular), for work on the fields themselves, such as projecting them.
+
+    Parameters
+    ----------
+    beam : BeamParameters
+    basis : Basis
+    n_st : int
+        Gauss-Lobatto stations.
+
+    Returns
+    -------
+    FloatingBody
+    """
     lay = basis.layout
     x, wts = gauss_lobatto(n_st)
     r = np.sqrt(beam.alpha2)
@@ -434,9 +460,4 @@ def _assemble(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
         head_rotation=head_rotation, stiffness=basis.reduced_stiffness(),
         mass=float(pm.sum()), first_moment=pm @ u0, shape_sum=sbar, modal_mass=0.5 * (mff + mff.T),
         inertia0=float(pm @ np.sum(u0 * u0, axis=1)), h0=h0, g0=g0, gyro=0.5 * (gyro - gyro.T))
-    condition = np.linalg.cond(body.mass_matrix(0.0, np.zeros(lay.size)))
-    if not condition < _MAX_MASS_CONDITION:
-        raise ParameterError(f"the basis makes the FFRF mass matrix singular (condition number {condition:.3g} "
-                             f"with {n_st} stations): its fields repeat a rigid motion or each other, or the "
-                             f"stations are too few for its fields")
     return body
