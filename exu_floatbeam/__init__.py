@@ -28,6 +28,7 @@ from .model.body_forces import PlaneFrictionLaw
 from .model.contact import Contact
 from .model.fe import fe_axial_frequencies, fe_bending_frequencies
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
+from .model.target import MeanAxis
 from .parameters import BeamParameters, ControlGains, paper_beam
 from .results import RunInfo, Solution
 from .scenario import Scenario, conforming_scenario, paper_scenario
@@ -43,5 +44,5 @@ __all__ = [
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
-    "OutputError", "sweep", "grid", "latin_hypercube", "SweepResult", "Contact", "PlaneFrictionLaw",
+    "OutputError", "sweep", "grid", "latin_hypercube", "SweepResult", "Contact", "PlaneFrictionLaw", "MeanAxis",
 ]

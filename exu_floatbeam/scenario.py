@@ -30,7 +30,7 @@ from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
 from .model.shape import ModalShape, ShapeFeedback
-from .model.target import OrientationTarget
+from .model.target import MeanAxis, OrientationTarget
 from .parameters import BeamParameters, ControlGains, paper_beam
 from .substrate import Curve, PaperPath, curve_from_dict
 
@@ -110,7 +110,8 @@ class Scenario:
     orientation_target : {"head_tangent", "mean_axis"} or OrientationTarget
         The pose the head PD (10a), (10b) tracks: the target point and the substrate's tangent there (the
         paper), or the pose of the least-squares chord of the substrate arc of length 1 behind the target
-        (:mod:`~exu_floatbeam.model.target`).
+        (:mod:`~exu_floatbeam.model.target`); ``MeanAxis(acceleration_feedforward=k)`` adds k times the
+        commanded motion's rigid-body inverse dynamics to the head loads (0 by default: the PD laws alone).
     curvature_feedforward : float
         Gain >= 0 of a preferred curvature, the substrate's at the closest points, as a bending moment on the
         psi-amplitudes (:mod:`~exu_floatbeam.model.conform`); 0 (default): off. Needs ``shape_feedback="modal"``.
@@ -412,15 +413,16 @@ def paper_scenario(**overrides: Any) -> Scenario:
 
 # The conforming controller (issue 15; docs/model.md#the-conforming-controller): the best combination measured
 # by validation/shape_adaptation.py on the paper's substrate.
-CONFORMING_CHOICES = dict(orientation_target="mean_axis", curvature_feedforward=1.0, spring_reaction=True,
-                          basis="curvature", n_modes=2)
+CONFORMING_CHOICES = dict(orientation_target=MeanAxis(acceleration_feedforward=1.0), curvature_feedforward=1.0,
+                          spring_reaction=True, basis="curvature", n_modes=2)
 
 
 def conforming_scenario(**overrides: Any) -> Scenario:
     """The paper's scenario with the conforming controller (:data:`CONFORMING_CHOICES`), fields overridable.
 
-    The head PD tracks the mean-axis pose, the body is given the substrate's curvature (feedforward gain 1, on
-    the free-free modes plus the constant-curvature field, n = 2), and the springs' line load acts on the frame.
+    The head PD tracks the mean-axis pose with the commanded motion's rigid-body inverse dynamics fed forward
+    (``MeanAxis(acceleration_feedforward=1.0)``), the body is given the substrate's curvature (feedforward gain 1,
+    on the free-free modes plus the constant-curvature field, n = 2), and the springs' line load acts on the frame.
 
     Parameters
     ----------

@@ -47,6 +47,11 @@ class Target:
         Continuous tangent angle ``theta_eta(s)`` [rad].
     angular_velocity : float
         ``speed * dtheta_eta/ds``.
+    acceleration : ndarray, shape (2,), optional
+        The commanded position's acceleration, where the orientation target provides it (the mean-axis target:
+        ``d*_ddot``; None otherwise).
+    angular_acceleration : float, optional
+        The commanded angle's acceleration ``theta*_ddot``, with ``acceleration``.
     """
 
     s: float
@@ -54,6 +59,8 @@ class Target:
     velocity: np.ndarray
     angle: float
     angular_velocity: float
+    acceleration: np.ndarray | None = None
+    angular_acceleration: float | None = None
 
 
 def target_state(substrate: Curve, speed: float, t: float) -> Target:

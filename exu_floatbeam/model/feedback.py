@@ -41,7 +41,8 @@ class FeedbackLoads:
         The gap vector g in body-frame components.
     orientation_target : {"head_tangent", "mean_axis"} or OrientationTarget
         The pose (10a), (10b) track (:mod:`~exu_floatbeam.model.target`): the paper's target point and tangent,
-        or the pose of the substrate arc's chord behind the target.
+        or the pose of the substrate arc's chord behind the target; with ``acceleration_feedforward > 0`` (a
+        :class:`~exu_floatbeam.model.target.MeanAxis` parameter) the head loads add :meth:`feedforward`.
     curvature_feedforward : float
         Gain >= 0 of the preferred curvature on the psi-amplitudes (:mod:`~exu_floatbeam.model.conform`);
         0 (default): off. Needs the modal shape feedback.
@@ -86,6 +87,7 @@ class FeedbackLoads:
             self.shape_load = self.shape.bind(body, gains, self.gap)
         self.projector = substrate
         self._commanded = self.orientation.bind(substrate, self.speed, body)
+        self._rigid_q = np.zeros(body.n_elastic)     # the feedforward's undeformed body
         self._target: tuple = (None, None)    # (t, Target): implicit solvers repeat t
 
     @property
@@ -146,7 +148,38 @@ class FeedbackLoads:
         gap = rotation(zeta[2]) @ self.gap
         gap_rate = zeta_dot[2] * (J @ gap)
         force = head_force(self.gains, target, m.position, m.velocity, gap, gap_rate)
-        return force, head_torque(self.gains, target, m.angle, m.angular_velocity)
+        torque = head_torque(self.gains, target, m.angle, m.angular_velocity)
+        if self.orientation.acceleration_feedforward > 0.0:
+            ff = self.feedforward(target)
+            force, torque = force + ff[:2], torque + ff[2]
+        return force, torque
+
+    def feedforward(self, target: Target) -> np.ndarray:
+        """The acceleration feedforward of the head loads: the rigid body's inverse dynamics of the commanded motion.
+
+        With the commanded frame pose ``(d*, theta*)``, its rates and accelerations (the target provides them),
+        ``k (M_rr(theta*, 0) (d*_ddot, theta*_ddot) - Q_v,r(theta*, 0, theta*_dot))``, ``k`` the orientation
+        target's ``acceleration_feedforward``: the force (global, on the d-rows) and the torque (on the theta-row)
+        that move the undeformed body along the commanded motion. A function of t only; where it acts is the head
+        feedback's (the frame for the paper's).
+
+        Parameters
+        ----------
+        target : Target
+            With ``acceleration`` and ``angular_acceleration``.
+
+        Returns
+        -------
+        ndarray, shape (3,)
+            ``(F1, F2, tau)``.
+        """
+        if target.acceleration is None or target.angular_acceleration is None:
+            raise ParameterError(f"acceleration_feedforward={self.orientation.acceleration_feedforward:g} needs the "
+                                 f"commanded accelerations, which orientation_target={self.orientation.name!r} "
+                                 f"does not provide; use orientation_target=MeanAxis(acceleration_feedforward=...)")
+        mass, centrifugal = self.body.rigid_rows(target.angle, self._rigid_q, target.angular_velocity)
+        accel = np.array([target.acceleration[0], target.acceleration[1], target.angular_acceleration])
+        return self.orientation.acceleration_feedforward * (mass @ accel - centrifugal)
 
     def head_loads(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
         """Generalized forces of the head force and torque.

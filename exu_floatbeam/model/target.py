@@ -17,6 +17,21 @@
   differentiation: the arc lengths behind ``s`` are fixed, so
   ``dP_i/dt = speed |eta'(s)| eta'(s_i) / |eta'(s_i)|``.
 
+Acceleration feedforward (``MeanAxis(acceleration_feedforward=k)``, ``k >= 0``,
+default 0: the paper's PD laws): the commanded pose also carries its
+accelerations, with ``sigma`` the head target's arc length
+(``sigma_dot = speed |eta'(s)|``) and ``T_i``, ``N_i``, ``kappa_i`` the unit
+tangent, normal and curvature at ``P_i``,
+
+    P_i_ddot = sigma_ddot T_i + sigma_dot^2 kappa_i N_i,
+    theta*_ddot = (v x v_ddot) / |v|^2 - 2 (v . v_dot)(v x v_dot) / |v|^4,
+    d*_ddot = Pbar_ddot + (theta*_ddot e2* - theta*_dot^2 e1*) / 2,
+
+and the head loads add ``k`` times the rigid body's inverse dynamics of the
+commanded motion (:meth:`~exu_floatbeam.model.feedback.FeedbackLoads.feedforward`),
+so that the PD only corrects what the rigid inertia does not explain: its lag
+behind the accelerating commanded pose falls.
+
 Rule before the substrate's start: an arc point behind ``s_start`` lies on the
 start's tangent extension (the substrate's own extension for closest points).
 ``MeanAxis(extend_start=False)`` refuses a scenario that needs it (the body is
@@ -32,6 +47,7 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
+from .._validate import nonnegative
 from ..errors import ParameterError
 from .control import Target, target_state
 from .variants import Variant
@@ -144,9 +160,17 @@ class ChordPose:
 
 
 class OrientationTarget(Variant):
-    """An orientation-target variant (``Scenario(orientation_target=...)``)."""
+    """An orientation-target variant (``Scenario(orientation_target=...)``).
+
+    Attributes
+    ----------
+    acceleration_feedforward : float
+        Gain of the commanded pose's rigid-body inverse dynamics added to the head loads (0: the paper's PD laws;
+        a variant that sets it > 0 provides the accelerations in its :class:`~exu_floatbeam.model.control.Target`).
+    """
 
     _registry: ClassVar[dict] = {}
+    acceleration_feedforward = 0.0
 
     @abc.abstractmethod
     def bind(self, substrate: Curve, speed: float, body: FloatingBody):
@@ -206,18 +230,27 @@ class MeanAxis(OrientationTarget):
     extend_start : bool
         Arc points behind the substrate's start lie on its start tangent (default). False: a scenario whose
         first target point has less than the body's length of substrate behind it is refused.
+    acceleration_feedforward : float
+        Gain ``k >= 0`` of the commanded pose's rigid-body inverse dynamics in the head loads (module docstring);
+        0 (default): the paper's PD laws (10a), (10b) on the chord pose; 1: the full rigid inertia.
     """
 
     name = "mean_axis"
     extend_start: bool = True
+    acceleration_feedforward: float = 0.0
 
     def __post_init__(self):
         if not isinstance(self.extend_start, bool):
             raise ParameterError(f"extend_start must be True or False, got {self.extend_start!r}")
+        object.__setattr__(self, "acceleration_feedforward",
+                           nonnegative("acceleration_feedforward", self.acceleration_feedforward))
 
     def _parameters(self) -> dict:
-        # the default is no parameter: MeanAxis() == "mean_axis", and to_dict() gives the name
-        return {} if self.extend_start else {"extend_start": False}
+        # the defaults are no parameters: MeanAxis() == "mean_axis", and to_dict() gives the name
+        out = {} if self.extend_start else {"extend_start": False}
+        if self.acceleration_feedforward != 0.0:
+            out["acceleration_feedforward"] = self.acceleration_feedforward
+        return out
 
     def check(self, substrate, speed, t_start=0.0) -> None:
         """Refuse a start with less than the body's length of substrate behind the target (``extend_start=False``).
@@ -299,23 +332,36 @@ class MeanAxisTarget:
         s = self.speed * float(t)
         head_length = self.arc.length(s)[0]
         s_i = self.arc.parameter(head_length - (1.0 - self.stations))
-        z, dz, _ = self.substrate.evaluate_complex(s_i)
-        head_speed = self.arc.speed(np.array([s]))[0]
-        rate = self.speed * head_speed / np.abs(dz)                   # ds_i/dt (fixed arc lengths behind s)
+        z, dz, ddz = self.substrate.evaluate_complex(s_i)
+        _, dz_head, ddz_head = self.substrate.evaluate_complex(np.array([s]))
+        head_speed = abs(dz_head[0])
+        speed_i = np.abs(dz)
+        tangent = dz / speed_i                                         # T_i (complex)
+        arc_rate = self.speed * head_speed                             # sigma_dot (fixed arc lengths behind s)
+        arc_accel = self.speed ** 2 * (dz_head[0].conjugate() * ddz_head[0]).real / head_speed   # sigma_ddot
+        kappa = (dz.conjugate() * ddz).imag / speed_i ** 3             # zero on the extensions (ddz = 0)
+        p_ddot_c = (arc_accel + 1j * arc_rate ** 2 * kappa) * tangent  # sigma_ddot T_i + sigma_dot^2 kappa_i N_i
         p = np.column_stack([z.real, z.imag])
-        p_dot = np.column_stack([dz.real, dz.imag]) * rate[:, None]
-        mean, mean_dot = self.weights @ p, self.weights @ p_dot
+        p_dot = arc_rate * np.column_stack([tangent.real, tangent.imag])
+        p_ddot = np.column_stack([p_ddot_c.real, p_ddot_c.imag])
+        mean, mean_dot, mean_ddot = self.weights @ p, self.weights @ p_dot, self.weights @ p_ddot
         v = self.lever @ (p - mean)                                    # sum l_i (X_i - 1/2) (P_i - Pbar)
         v_dot = self.lever @ (p_dot - mean_dot)
+        v_ddot = self.lever @ (p_ddot - mean_ddot)
         norm2 = v @ v
         if not norm2 > 0.0:
             raise ParameterError(f"the substrate arc behind s = {s:g} has no chord direction (all points coincide)")
         e1 = v / math.sqrt(norm2)
-        angle_rate = (v[0] * v_dot[1] - v[1] * v_dot[0]) / norm2
+        e2 = np.array([-e1[1], e1[0]])
+        cross_dot = v[0] * v_dot[1] - v[1] * v_dot[0]
+        angle_rate = cross_dot / norm2
+        angle_accel = ((v[0] * v_ddot[1] - v[1] * v_ddot[0]) / norm2
+                       - 2.0 * float(v @ v_dot) * cross_dot / norm2 ** 2)
         angle = math.atan2(e1[1], e1[0])
         reference = float(self.substrate.angle(s))               # continuous like theta_eta: the nearest branch
         angle += 2.0 * math.pi * round((reference - angle) / (2.0 * math.pi))
-        e2 = np.array([-e1[1], e1[0]])
         target = Target(s=s, position=mean + 0.5 * e1, velocity=mean_dot + 0.5 * angle_rate * e2, angle=angle,
-                        angular_velocity=angle_rate)
+                        angular_velocity=angle_rate,
+                        acceleration=mean_ddot + 0.5 * (angle_accel * e2 - angle_rate ** 2 * e1),
+                        angular_acceleration=angle_accel)
         return ChordPose(target=target, points=p)

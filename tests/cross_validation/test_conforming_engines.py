@@ -21,6 +21,20 @@ def test_best_combination_agrees():
     assert np.abs(a.modal).max() > 1e-4
 
 
+def test_acceleration_feedforward_agrees():
+    """The feedforward goes through the same head-load objects in Exudyn (Python head loads)."""
+    sc = fb.conforming_scenario(deformation="dynamic", t_end=3.0, speed=0.3, initial_head_offset=(0.0, 0.05),
+                                **TIGHT)
+    assert sc.orientation_target.acceleration_feedforward == 1.0
+    a = fb.simulate(sc)
+    b = fb.simulate(sc, "exudyn", tolerance=1e-11)
+    assert b.info.details["head_loads"] == "python"
+    agree = fb.agreement(a, b)
+    assert agree.within(head=1e-6, theta=1e-6, modal=1e-5), agree
+    plain = fb.simulate(sc.replace(orientation_target="mean_axis"))
+    assert np.abs(plain.head - a.head).max() > 1e-6            # the feedforward changes the run
+
+
 def test_mean_axis_on_a_spline_agrees():
     curve = fb.SplineCurve([(0.0, 0.0), (1.5, 0.4), (3.0, 0.2), (4.5, 0.9), (6.0, 0.5)])
     sc = fb.paper_scenario(substrate=curve, deformation="dynamic", n_modes=1, t_end=2.0, speed=0.3,

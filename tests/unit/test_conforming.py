@@ -39,6 +39,10 @@ def test_round_trip():
     assert MeanAxis(extend_start=False).to_dict() == {"name": "mean_axis", "extend_start": False}
     assert fb.Scenario.from_dict(fb.paper_scenario(orientation_target="mean_axis").to_dict()).orientation_target \
         == "mean_axis"
+    fed = fb.conforming_scenario()
+    assert fed.orientation_target == fb.MeanAxis(acceleration_feedforward=1.0) != "mean_axis"
+    assert fb.Scenario.from_dict(fed.to_dict()) == fed
+    assert MeanAxis(acceleration_feedforward=0.0) == "mean_axis"
 
 
 @pytest.mark.parametrize("changes, error, match", [
@@ -51,6 +55,12 @@ def test_round_trip():
      "extend the modal shape feedback, got shape_feedback='nodal'"),
     (dict(orientation_target=MeanAxis(extend_start=False)), fb.ParameterError,
      r"needs substrate arc length >= 1 .* at t = 0 \(s = 0\) there is 0 behind"),
+    (dict(orientation_target={"name": "mean_axis", "acceleration_feedforward": -0.5}), fb.ParameterError,
+     r"acceleration_feedforward must be finite and >= 0, got -0.5"),
+    (dict(orientation_target={"name": "mean_axis", "acceleration_feedforward": float("inf")}), fb.ParameterError,
+     "acceleration_feedforward must be finite and >= 0, got inf"),
+    (dict(orientation_target={"name": "mean_axis", "acceleration_feedforward": "1"}), TypeError,
+     "acceleration_feedforward must be a real number, got '1'"),
 ])
 def test_bad_input(changes, error, match):
     with pytest.raises(error, match=match):
@@ -75,6 +85,66 @@ def test_arc_length_of_the_paper_path():
 
 
 # ----------------------------------------------------------------------------------------- mean-axis target
+def test_mean_axis_accelerations_are_the_time_derivatives():
+    body = _body()
+    arc = fb.CircularArc(center=(0.0, 3.0), radius=3.0, start_angle=-math.pi / 2.0, sweep=5.0)
+    for curve, speed, times in ((fb.PaperPath(), 0.03, (10.0, 150.0, 320.0, 360.0)), (arc, 0.2, (2.0, 7.0, 20.0))):
+        target = MeanAxisTarget(curve, speed, body.stations, body.weights)
+        for t in times:          # the arc at t = 2: part of the body on the start's extension
+            h = 1e-4
+            ahead, behind, now = target(t + h), target(t - h), target(t)
+            np.testing.assert_allclose(now.acceleration, (ahead.velocity - behind.velocity) / (2 * h), rtol=0,
+                                       atol=1e-9)
+            assert now.angular_acceleration == pytest.approx(
+                (ahead.angular_velocity - behind.angular_velocity) / (2 * h), abs=1e-9)
+
+
+def test_acceleration_feedforward_is_the_rigid_inverse_dynamics():
+    """The force moves the body's centre of mass, which the chord pose puts at Pbar: F = m Pbar_ddot; the torque
+    about the frame origin d is J_c theta_ddot + (c - d) x F, J_c = J_d - m/4 of the straight body."""
+    radius, speed = 1.3, 0.2
+    arc = fb.CircularArc(center=(0.5, -0.25), radius=radius, start_angle=-0.3, sweep=2.5)
+    body = _body()
+    sc = fb.paper_scenario(substrate=arc, speed=speed, n_modes=2, basis="curvature",
+                           orientation_target=MeanAxis(acceleration_feedforward=0.7))
+    loads = discrete_model(sc).feedback
+    target = loads.target(9.0)
+    e1 = np.array([math.cos(target.angle), math.sin(target.angle)])
+    mean = target.position - 0.5 * e1                          # the chord's mean point Pbar
+    # on a circle the chord turns uniformly: Pbar moves on a circle about the centre at the angular rate
+    omega = target.angular_velocity
+    assert target.angular_acceleration == pytest.approx(0.0, abs=1e-15)
+    mean_ddot = -omega ** 2 * (mean - np.asarray(arc.center))
+    ff = loads.feedforward(target)
+    np.testing.assert_allclose(ff[:2], 0.7 * body.mass * mean_ddot, rtol=1e-12, atol=1e-15)
+    lever = mean - target.position
+    torque = lever[0] * body.mass * mean_ddot[1] - lever[1] * body.mass * mean_ddot[0]
+    assert ff[2] == pytest.approx(0.7 * torque, rel=1e-12, abs=1e-16)
+    # the head loads are the PD's plus the feedforward, on the frame rows
+    zeta = np.zeros(body.n_coordinates)
+    zeta[:3] = [*target.position, target.angle]
+    plain = discrete_model(sc.replace(orientation_target="mean_axis")).feedback
+    np.testing.assert_allclose(loads.head_loads(9.0, zeta, zeta) - plain.head_loads(9.0, zeta, zeta),
+                               np.r_[ff, np.zeros(body.n_elastic)], rtol=0, atol=1e-15)
+    # on a straight substrate nothing accelerates: no feedforward
+    line = fb.StraightLine(start=(0.0, 0.0), end=(5.0, 1.0))
+    straight = discrete_model(sc.replace(substrate=line)).feedback
+    np.testing.assert_allclose(straight.feedforward(straight.target(4.0)), 0.0, atol=1e-15)
+
+
+def test_acceleration_feedforward_lowers_the_pd_lag():
+    """The PD's along-track lag behind the accelerating chord pose is inertial: fed forward, it falls 100x and more
+    (quasi-static, paper substrate; the full run: validation/shape_adaptation.py)."""
+    from exu_floatbeam.analysis import conformity
+    plain = fb.simulate(fb.conforming_scenario(orientation_target="mean_axis", t_end=60.0))
+    fed = fb.simulate(fb.conforming_scenario(t_end=60.0))
+    a, b = conformity(plain, 60.0, window=(40.0, 60.0)), conformity(fed, 60.0, window=(40.0, 60.0))
+    assert a.commanded_peak[0] > 1e-5
+    assert b.commanded_peak[0] < 1e-2 * a.commanded_peak[0]
+    assert np.all(b.commanded_peak < a.commanded_peak)
+    assert b.rms_gap < a.rms_gap
+
+
 def test_mean_axis_of_a_straight_substrate_is_the_line():
     angle = 0.4
     line = fb.StraightLine(start=(1.0, -2.0), end=(1.0 + 5.0 * math.cos(angle), -2.0 + 5.0 * math.sin(angle)))
@@ -255,7 +325,8 @@ def test_metrics_of_a_short_run():
     assert c.window == (2.0, 6.0) and c.rms_gap <= c.max_gap
     np.testing.assert_allclose(c.commanded_peak, np.abs(commanded_errors(conf)[4:]).max(axis=0))
     summary = conf.summary(6.0)
-    assert summary["controller"]["orientation_target"] == "mean_axis" and summary["n_modes"] == 2
+    assert summary["controller"]["orientation_target"] == {"name": "mean_axis", "acceleration_feedforward": 1.0}
+    assert summary["n_modes"] == 2
     # the default window [50, 330] misses a 6 s run: the peaks are over the whole run
     assert summary["rms_gap"] == pytest.approx(c.rms_gap) and summary["window"] == [0.0, 6.0]
     assert summary["rms_gap"] < 0.2 * conformity(paper, 6.0).rms_gap
