@@ -44,8 +44,12 @@ COMBINATIONS = {
                                             basis="curvature"),
     "mean_axis + feedforward + field + reaction": dict(orientation_target="mean_axis", curvature_feedforward=1.0,
                                                        basis="curvature", spring_reaction=True),
+    # the head PD with the commanded chord motion's rigid inverse dynamics fed forward (fb.conforming_scenario())
+    "mean_axis + feedforward + field + reaction + acceleration": dict(
+        orientation_target=fb.MeanAxis(acceleration_feedforward=1.0), curvature_feedforward=1.0, basis="curvature",
+        spring_reaction=True),
 }
-PAPER, BEST = "paper (head_tangent)", "mean_axis + feedforward + field + reaction"
+PAPER, BEST = "paper (head_tangent)", "mean_axis + feedforward + field + reaction + acceleration"
 WINDOW = (50.0, 330.0)
 # Exudyn's tolerance is absolute (docs/model.md): 1e-12 keeps the smallest modal peaks (~1e-7) within 1e-5 of
 # themselves; at 1e-10 their differences reach 1-2e-5 of the peak while head and angle agree to 1e-10
