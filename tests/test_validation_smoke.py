@@ -151,9 +151,21 @@ def test_shape_adaptation_fast(load_script, tmp_path):
     agree = r["dynamic"][mod.BEST]["agreement"]
     assert agree.head < 1e-6 and agree.theta < 1e-6
     text = mod.markdown(r)
-    assert "| mean_axis + feedforward + field + reaction | 1 | 20 |" in text and "**spline**" in text
+    assert f"| {mod.BEST} | 1 | 20 |" in text and "**spline**" in text
     assert len(mod.figure(r).axes) == 6
     docs = tmp_path / "validation.md"
     docs.write_text(f"before\n{mod.DOCS_BEGIN}\nold\n{mod.DOCS_END}\nafter\n")
     mod.update_docs("new\n", docs)
     assert docs.read_text() == f"before\n{mod.DOCS_BEGIN}\nnew\n{mod.DOCS_END}\nafter\n"
+
+
+def test_pd_lag_fast(load_script):
+    mod = load_script("validation", "pd_lag")
+    r = mod.compute(fast=True)
+    rows = r["rows"]
+    alone = rows["PD alone (mean_axis)"]["peaks"][0]
+    fed = rows["acceleration feedforward k = 1 (conforming_scenario)"]["peaks"][0]
+    assert fed[0] < 1e-2 * alone[0] and np.all(fed < alone)
+    foot = rows["d* = foot of eta(s) on the chord"]["peaks"][0]
+    assert foot[0] == pytest.approx(alone[0], rel=0.02)          # another chord point leaves the lag
+    assert "| centrifugal part only |" in mod.markdown(r)
