@@ -28,7 +28,8 @@ def test_paper_command_with_the_conforming_controller(tmp_path, capsys, monkeypa
     assert sorted(p.name for p in (tmp_path / "out" / "conforming").iterdir()) == paper
     import json
     summary = json.loads((tmp_path / "out" / "conforming" / "summary.json").read_text())
-    assert summary["controller"]["orientation_target"] == "mean_axis" and summary["n_modes"] == 2
+    assert summary["controller"]["orientation_target"] == {"name": "mean_axis", "acceleration_feedforward": 1.0}
+    assert summary["n_modes"] == 2
     assert summary["conformity"]["rms_gap"] < 1e-4 < json.loads(
         (tmp_path / "out" / "summary.json").read_text())["conformity"]["rms_gap"]
     out = capsys.readouterr().out
