@@ -25,7 +25,7 @@ step budget), :mod:`~exu_floatbeam.exudyn_model.run` (:func:`build_system`,
 
 import numpy as np
 
-from .body import FloatBeamItems, ForceComposer, add_float_beam
+from .body import FloatBeamItems, ForceComposer, add_float_beam, add_floating_body
 from .body_forces import GravityItems, add_gravity, add_plane_friction, set_modal_damping
 from .body_loads import LOAD_ADAPTERS, add_body_load
 from .contact import ContactItems, add_contact, add_substrate_contact
@@ -33,7 +33,7 @@ from .loads import PathFollowingItems, add_path_following
 from .run import ExudynSystem, build_system, simulate
 from .solver import ExudynOptions, integrate, simulation_settings
 
-__all__ = ["add_float_beam", "add_path_following", "add_body_load", "build_system", "simulate", "integrate",
+__all__ = ["add_float_beam", "add_floating_body", "add_path_following", "add_body_load", "build_system", "simulate", "integrate",
            "simulation_settings", "FloatBeamItems", "PathFollowingItems", "ExudynSystem", "ExudynOptions",
            "ForceComposer", "add_substrate_contact", "add_contact", "ContactItems", "add_gravity", "GravityItems",
            "add_plane_friction", "set_modal_damping"]

@@ -284,13 +284,48 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
     instance("basis", basis, Basis, "Basis (e.g. exu_floatbeam.modal_basis(beam, n))")
     body = make_body(beam, basis, n_stations=n_stations)       # raises if the basis is another beam's
     law = ElasticLaw.resolve("elastic", elastic)
+    return add_floating_body(mbs, body, law.bind(body), position=position, angle=angle, velocity=velocity,
+                             angular_velocity=angular_velocity, modal_coordinates=modal_coordinates,
+                             modal_velocities=modal_velocities, modal_damping=modal_damping)
+
+
+def add_floating_body(mbs, body: FloatingBody, elastic_force: ElasticForce, *, position=(0.0, 0.0),
+                      angle: float = 0.0, velocity=(0.0, 0.0), angular_velocity: float = 0.0,
+                      modal_coordinates=None, modal_velocities=None, modal_damping: float = 0.0) -> FloatBeamItems:
+    """Add an already discretized floating body to ``mbs`` (what :func:`add_float_beam` does after ``make_body``).
+
+    For bodies that :func:`~exu_floatbeam.model.body.make_body` does not build directly, e.g. a substructure of
+    a longer beam in that beam's units (``validation/segments_trial.py``). The object is formed from the body's
+    point cloud, shapes and masses as they are: ``body.stations - 1`` are the axis nodes' X1 offsets from the
+    frame origin, ``body.local_positions``, ``body.point_mass`` and ``body.shapes`` the mesh, and
+    ``elastic_force.stiffness`` the reduced stiffness. Every argument is checked before the first item is added.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    body : FloatingBody
+    elastic_force : ElasticForce
+        The elastic law bound to ``body``; its linear part becomes the object's reduced stiffness, the rest a
+        ``forceUserFunction`` contribution.
+    position, angle, velocity, angular_velocity, modal_coordinates, modal_velocities, modal_damping
+        As in :func:`add_float_beam`.
+
+    Returns
+    -------
+    FloatBeamItems
+    """
+    check_mbs(mbs)
+    instance("body", body, FloatingBody)
+    instance("elastic_force", elastic_force, ElasticForce)
     m = body.n_elastic
+    if np.shape(elastic_force.stiffness) != (m, m):
+        raise ParameterError(f"elastic_force has a {np.shape(elastic_force.stiffness)} stiffness, the body "
+                             f"{m} elastic coordinates: bind the law to this body")
     pos, vel = vector2("position", position), vector2("velocity", velocity)
     theta0, omega0 = finite_float("angle", angle), finite_float("angular_velocity", angular_velocity)
     q0 = np.zeros(m) if modal_coordinates is None else real_vector("modal_coordinates", modal_coordinates, m)
     q0_t = np.zeros(m) if modal_velocities is None else real_vector("modal_velocities", modal_velocities, m)
     damping = modal_damping_matrix(body, modal_damping) if nonnegative("modal_damping", modal_damping) else None
-    elastic_force = law.bind(body)
     rigid, modal, obj = _add_object(mbs, body, elastic_force, vel, omega0)
     mbs.SetNodeParameter(rigid, "initialCoordinates", [pos[0], pos[1], 0.0, 0.0, 0.0, theta0])
     mbs.SetNodeParameter(modal, "initialCoordinates", list(q0))
