@@ -25,7 +25,7 @@ curvature psi' gains a factor k, and the strain energy
 the analytic free-free frequencies of the short beam, a two-segment chain's lowest free-free bending
 frequencies converge to the whole beam's, and the k = 1 chain reproduces the package's own Exudyn run.
 
-    .venv/bin/python -m validation.segments_trial [--publish]     # about 15 min, one process
+    .venv/bin/python -m validation.segments_trial [--publish]     # about 20 min, one process
     .venv/bin/python -m validation.segments_trial --fast          # t in [0, 3], k <= 2, n <= 2, 16 elements
     .venv/bin/python -m validation.segments_trial --render results/validation/segments_trial.json --publish
 
@@ -73,10 +73,14 @@ and a moment where a segment is loaded by a joint or the head PD (``Attachment(p
 segment, also at X_s = 0 on all but the tail segment): free-interface component mode synthesis. At the free
 tail no fields are added (the single body's Attachment(points=(0, 1)) with linear elasticity is 0.2 off the mesh
 at t = 3, with the tail far off)."""
+JOINTS_TAIL = "joint_attachment+tail"
+"""As :data:`JOINTS` with what the single body's krylov basis found at the free tail: 2n axial modes per segment
+and, on the tail segment, the free tail's axial end slope field (``free_end_axial``)."""
 # (label, basis, elastic, k, n): the single body's best variant (k = 1), and the extra chains
 BEST_SINGLE = tuple(("krylov", "krylov", "exact_strain", 1, n) for n in (1, 2, 4, 8))
 EXTRA = (tuple((JOINTS, JOINTS, "exact_strain", k, 1) for k in (2, 3, 4)) + ((JOINTS, JOINTS, "exact_strain", 2, 2),)
-         + ((JOINTS, JOINTS, "linear", 2, 1),))
+         + ((JOINTS, JOINTS, "linear", 2, 1),)
+         + tuple((JOINTS_TAIL, JOINTS_TAIL, "exact_strain", k, 1) for k in (2, 3, 4)))
 PUBLISHED = {("free_free", "linear", 1): 1.29e-2, ("free_free", "linear", 2): 1.54e-2,
              ("free_free", "linear", 4): 1.22e-2, ("free_free", "exact_strain", 1): 1.25e-2,
              ("free_free", "exact_strain", 2): 1.54e-2, ("free_free", "exact_strain", 4): 1.22e-2,
@@ -92,7 +96,8 @@ def segment_family(basis, j: int, k: int) -> BasisFamily:
     Parameters
     ----------
     basis : str or BasisFamily
-        A family for every segment, or :data:`JOINTS`: the attachment fields at the segment's loaded ends.
+        A family for every segment, or :data:`JOINTS` (:data:`JOINTS_TAIL`): the attachment fields at the
+        segment's loaded ends (and the tail's axial end slope).
     j, k : int
 
     Returns
@@ -101,6 +106,10 @@ def segment_family(basis, j: int, k: int) -> BasisFamily:
     """
     if isinstance(basis, str) and basis == JOINTS:
         return fb.Attachment(points=(1.0,) if j == 0 else (0.0, 1.0))
+    if isinstance(basis, str) and basis == JOINTS_TAIL:
+        if j == 0:
+            return fb.Attachment(points=(1.0,), axial_modes=2, free_end_axial=True)
+        return fb.Attachment(points=(0.0, 1.0), axial_modes=2)
     return BasisFamily.resolve("basis", basis)
 
 
@@ -543,7 +552,9 @@ def markdown(r: dict) -> str:
              f"3 constraints per joint). Joint gap: the largest position / section-angle mismatch of the joined "
              f"end sections at the output times. Wall: seconds in the solver for the whole run (one run at a "
              f"time, other jobs on the machine). {JOINTS}: the free-free modes plus the attachment fields of a "
-             f"force and a moment at the segment's ends loaded by a joint or the head PD (not at the free tail).",
+             f"force and a moment at the segment's ends loaded by a joint or the head PD (not at the free tail); "
+             f"{JOINTS_TAIL}: the same with 2n axial modes and, on the tail segment, the free tail's axial end "
+             f"slope field (what the single body's krylov basis adds at the tail).",
              "",
              "| k | n | basis/elastic | coordinates (dof) | max error | tail / middle / head | wall [s] "
              "| s per unit | joint gap (pos, angle) |", "|---|---|---|---|---|---|---|---|---|"]
