@@ -157,3 +157,17 @@ def test_shape_adaptation_fast(load_script, tmp_path):
     docs.write_text(f"before\n{mod.DOCS_BEGIN}\nold\n{mod.DOCS_END}\nafter\n")
     mod.update_docs("new\n", docs)
     assert docs.read_text() == f"before\n{mod.DOCS_BEGIN}\nnew\n{mod.DOCS_END}\nafter\n"
+
+
+def test_segments_trial_fast(load_script):
+    mod = load_script("validation", "segments_trial")
+    r = mod.compute(fast=True, progress=lambda line: None)
+    rows = r["rows"]
+    assert rows and not any("failed" in row for row in rows)
+    assert all(np.isfinite(row["error"]) and 0.0 < row["error"] < 0.05 and row["wall"] > 0 for row in rows)
+    assert all(max(row["joint_gap"]) < 1e-10 for row in rows if row["k"] > 1)
+    by = {(row["k"], row["n"], row["basis"], row["elastic"]): row for row in rows}
+    assert by[1, 1, "krylov", "exact_strain"]["error"] < by[1, 1, "free_free", "exact_strain"]["error"]
+    assert by[2, 2, "free_free", "linear"]["coordinates"] == 18 and by[2, 2, "free_free", "linear"]["dof"] == 15
+    text = mod.markdown(r)
+    assert "## What the numbers show" in text and "| 2 | 2 | free_free/linear | 18 (15) |" in text
