@@ -568,6 +568,8 @@ def markdown(r: dict) -> str:
                      + " / ".join(f"{v:.1e}" for v in row["points"])
                      + f" | {row['wall']:.1f} | {row['cost']:.2f} | {gap} |")
     lines += ["", "## The k = 1 check: the chain code with one segment against the published single body", "",
+              "The published errors are the standalone solver's (adaptive Radau, rtol 1e-9); the rows here are "
+              f"Exudyn's at h = {r['step']:g}, whose own time-step error shows where the error is small (n = 8).", "",
               "| variant | n | this run | published (fine_beam_comparison.md) |", "|---|---|---|---|"]
     for row in _ok(rows):
         published = PUBLISHED.get((row["basis"], row["elastic"], row["n"]))
