@@ -61,7 +61,7 @@ import numpy as np
 from .._validate import finite_float, integer
 from ..errors import ParameterError
 from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
-from .quadrature import gauss_legendre
+from .quadrature import piecewise_gauss_legendre
 
 if TYPE_CHECKING:
     from ..parameters import BeamParameters
@@ -72,21 +72,40 @@ _X = np.polynomial.Polynomial([0.0, 1.0])
 
 @dataclass(frozen=True)
 class _PiecewiseField:
-    """``P(X1) + [X1 > cut] D(X1 - cut) - modal(X1) . coefficients`` (one kind of field: u, w or psi)."""
+    """``P(X1) + sum_c [X1 > c] D_c(X1 - c) - modal(X1) . coefficients`` (one kind of field: u, w or psi).
+
+    ``jumps`` holds ``(c, D_c)`` for every cut c the field has a kink at: a combination of fields of several
+    load points keeps each point's jump at its own cut.
+    """
 
     left: np.polynomial.Polynomial
-    jump: np.polynomial.Polynomial
-    cut: float
+    jumps: tuple
     coefficients: np.ndarray
 
+    @classmethod
+    def at(cls, left, jump, cut: float, coefficients) -> _PiecewiseField:
+        """The field ``left + [X1 > cut] jump(X1 - cut) - modal . coefficients``.
+
+        Parameters
+        ----------
+        left, jump : numpy.polynomial.Polynomial
+        cut : float
+        coefficients : ndarray
+
+        Returns
+        -------
+        _PiecewiseField
+        """
+        return cls(left, ((float(cut), jump),), np.asarray(coefficients, dtype=float))
+
     def __call__(self, x: np.ndarray, derivative: int, modal) -> np.ndarray:
-        left = self.left.deriv(derivative) if derivative else self.left
-        jump = self.jump.deriv(derivative) if derivative else self.jump
-        values = left(x) + np.where(x > self.cut, jump(x - self.cut), 0.0)
+        values = (self.left.deriv(derivative) if derivative else self.left)(x)
+        for cut, jump in self.jumps:
+            values = values + np.where(x > cut, (jump.deriv(derivative) if derivative else jump)(x - cut), 0.0)
         return values - modal(x, derivative) @ self.coefficients
 
     def combine(self, scale: float, other: _PiecewiseField) -> _PiecewiseField:
-        """``self - scale * other`` (both with the same cut).
+        """``self - scale * other``.
 
         Parameters
         ----------
@@ -97,7 +116,10 @@ class _PiecewiseField:
         -------
         _PiecewiseField
         """
-        return _PiecewiseField(self.left - scale * other.left, self.jump - scale * other.jump, self.cut,
+        jumps = dict(self.jumps)
+        for cut, jump in other.jumps:
+            jumps[cut] = jumps.get(cut, _ZERO) - scale * jump
+        return _PiecewiseField(self.left - scale * other.left, tuple(sorted(jumps.items(), key=lambda j: j[0])),
                                self.coefficients - scale * other.coefficients)
 
     def scaled(self, factor: float) -> _PiecewiseField:
@@ -111,7 +133,8 @@ class _PiecewiseField:
         -------
         _PiecewiseField
         """
-        return _PiecewiseField(self.left * factor, self.jump * factor, self.cut, self.coefficients * factor)
+        return _PiecewiseField(self.left * factor, tuple((c, j * factor) for c, j in self.jumps),
+                               self.coefficients * factor)
 
     def shifted(self, polynomial: np.polynomial.Polynomial) -> _PiecewiseField:
         """``self + polynomial`` on the whole beam.
@@ -124,17 +147,25 @@ class _PiecewiseField:
         -------
         _PiecewiseField
         """
-        return _PiecewiseField(self.left + polynomial, self.jump, self.cut, self.coefficients)
+        return _PiecewiseField(self.left + polynomial, self.jumps, self.coefficients)
+
+    def with_coefficients(self, coefficients: np.ndarray) -> _PiecewiseField:
+        """The same polynomial pieces with other modal ``coefficients``.
+
+        Parameters
+        ----------
+        coefficients : ndarray
+
+        Returns
+        -------
+        _PiecewiseField
+        """
+        return _PiecewiseField(self.left, self.jumps, np.asarray(coefficients, dtype=float))
 
 
 def _quadrature(cuts):
     """Gauss-Legendre points and weights on [0, 1], split at the ``cuts`` (the fields' kinks)."""
-    x, w = gauss_legendre(_QUADRATURE_POINTS)
-    edges = sorted({0.0, 1.0, *cuts})
-    pieces = list(zip(edges[:-1], edges[1:]))
-    xs = [(b - a) * x + a for a, b in pieces]
-    ws = [(b - a) * w for a, b in pieces]
-    return np.concatenate(xs), np.concatenate(ws)
+    return piecewise_gauss_legendre(_QUADRATURE_POINTS, cuts)
 
 
 def point_load_fields(beam: BeamParameters, point: float):
@@ -178,12 +209,12 @@ def _point_sequence(beam, point: float, order: int):
     ``order`` is the Krylov depth.
     """
     axial, transverse = point_load_fields(beam, point)
-    u_fields = [_PiecewiseField(axial[0], axial[1], point, np.zeros(0))]
+    u_fields = [_PiecewiseField.at(axial[0], axial[1], point, np.zeros(0))]
     pairs = [(wl, wj, pl, pj, point) for wl, wj, pl, pj in transverse]
     last_u, last = axial[0], [(wl, pl) for wl, _, pl, _ in transverse]
     for _ in range(order - 1):           # at the ends the fields are single polynomials (no jump)
         last_u = distributed_load_response(beam, _ZERO, _ZERO, last_u)[0]
-        u_fields.append(_PiecewiseField(last_u, _ZERO, point, np.zeros(0)))
+        u_fields.append(_PiecewiseField.at(last_u, _ZERO, point, np.zeros(0)))
         last = [distributed_load_response(beam, w, beam.alpha2 * p, _ZERO)[1:] for w, p in last]
         pairs += [(w, _ZERO, p, _ZERO, point) for w, p in last]
     return u_fields, pairs
@@ -193,7 +224,7 @@ def _less_mean(u: _PiecewiseField, x, wq, n_axial: int) -> _PiecewiseField:
     """An axial field less its mean (a constant u is the rigid translation along e1)."""
     def _no_modal(x_, d):
         return np.zeros((len(x_), n_axial))
-    f = _PiecewiseField(u.left, u.jump, u.cut, np.zeros(n_axial))
+    f = u.with_coefficients(np.zeros(n_axial))
     return f.shifted(np.polynomial.Polynomial([-(wq @ f(x, 0, _no_modal))]))
 
 
@@ -224,7 +255,7 @@ def _orthonormal(fields, modal, weight: float, x, wq, rigid=(), previous=()):
         size = np.sqrt(weight * (wq @ f(x, 0, modal) ** 2))
         for _ in range(2):
             fit = np.linalg.lstsq(g, sqrt_w * f(x, 0, modal), rcond=None)[0]
-            f = _PiecewiseField(f.left, f.jump, f.cut, f.coefficients + fit[:n_modal])
+            f = f.with_coefficients(f.coefficients + fit[:n_modal])
             for c, r in zip(fit[n_modal:], rigid):
                 f = f.shifted(-c * r)
             for e in out:
@@ -297,22 +328,31 @@ class AttachmentBasis(Basis):
             for end in (0.0, 1.0):
                 if end not in self.points:
                     left, jump = point_load_fields(beam, end)[0]
-                    axial.append(_PiecewiseField(left + jump if end == 0.0 else left, _ZERO, 1.0, np.zeros(0)))
+                    axial.append(_PiecewiseField.at(left + jump if end == 0.0 else left, _ZERO, 1.0, np.zeros(0)))
         self._u = _orthonormal([_less_mean(u, x, wq, self.axial.n) for u in axial], self.axial.u, 1.0, x, wq)
         zero = np.zeros(self.n_modes)
-        pairs = [_rigid_free(beam, _PiecewiseField(wl, wj, c, zero), _PiecewiseField(pl, pj, c, zero), x, wq,
+        pairs = [_rigid_free(beam, _PiecewiseField.at(wl, wj, c, zero), _PiecewiseField.at(pl, pj, c, zero), x, wq,
                              self._no_modal) for wl, wj, pl, pj, c in pairs]
         one = np.polynomial.Polynomial([1.0])
         self._w = _orthonormal([w for w, _ in pairs], self.modes.w, 1.0, x, wq, rigid=(one, _X))
         self._psi = _orthonormal([s for _, s in pairs], self.modes.psi, beam.alpha2, x, wq, rigid=(one,))
         if pairs:                # the uniform shear psi = 1 that the lines above took out, once
-            shear = _PiecewiseField(one, _ZERO, 1.0, np.zeros(self.n_modes))
+            shear = _PiecewiseField.at(one, _ZERO, 1.0, np.zeros(self.n_modes))
             self._psi += _orthonormal([shear], self.modes.psi, beam.alpha2, x, wq, previous=self._psi)
         self.layout = FieldLayout(self.axial.n + len(self._u), self.n_modes + len(self._w),
                                   self.n_modes + len(self._psi))
 
     def _no_modal(self, x, d):
         return np.zeros((len(x), self.n_modes))
+
+    def kinks(self) -> tuple[float, ...]:
+        """The interior load points: the fields' derivatives jump there (shear and bending moment do).
+
+        Returns
+        -------
+        tuple of float
+        """
+        return tuple(p for p in self.points if 0.0 < p < 1.0)
 
     def default_station_count(self) -> int:
         """``10 + 6 (n_modes + 2 order)``: the polynomials need more stations than the modes alone.

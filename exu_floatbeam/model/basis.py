@@ -25,7 +25,7 @@ import numpy as np
 
 from .._validate import integer
 from ..errors import ParameterError
-from .quadrature import gauss_legendre
+from .quadrature import piecewise_gauss_legendre
 from .variants import Variant
 
 if TYPE_CHECKING:
@@ -143,6 +143,18 @@ class Basis(abc.ABC):
         return bool(np.isclose(self.alpha1, beam.alpha1, rtol=1e-12)
                     and np.isclose(self.alpha2, beam.alpha2, rtol=1e-12))
 
+    def kinks(self) -> tuple[float, ...]:
+        """Material coordinates in (0, 1) where a derivative of the fields jumps (none by default).
+
+        The integrals over the fields (:meth:`reduced_stiffness`, the exact-strain law) split their
+        Gauss-Legendre rule there.
+
+        Returns
+        -------
+        tuple of float
+        """
+        return ()
+
     def default_station_count(self) -> int:
         """Gauss-Lobatto stations that integrate the products of the fields to ~1e-13 (``10 + 6 n_modes``).
 
@@ -157,7 +169,7 @@ class Basis(abc.ABC):
 
         ``aa: alpha1 int u'u'``, ``bb: int w'w'``, ``bc: -int w' psi``,
         ``cc: alpha1 alpha2 int psi'psi' + int psi psi``, by Gauss-Legendre
-        quadrature (``64 + 16 n_modes`` points unless given).
+        quadrature (``64 + 16 n_modes`` points unless given, on each piece between the :meth:`kinks`).
 
         Parameters
         ----------
@@ -169,7 +181,7 @@ class Basis(abc.ABC):
         ndarray, shape (size, size)
         """
         nq = n_quadrature or 64 + 16 * self.n_modes
-        x, wq = gauss_legendre(nq)
+        x, wq = piecewise_gauss_legendre(nq, self.kinks())
         a1, a2, lay = self.alpha1, self.alpha2, self.layout
         du, dw = self.u(x, 1), self.w(x, 1)
         p, dp = self.psi(x), self.psi(x, 1)

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from .quadrature import gauss_legendre
+from .quadrature import piecewise_gauss_legendre
 from .variants import Variant
 
 if TYPE_CHECKING:
@@ -192,12 +192,12 @@ class ExactStrainForce(ElasticForce):
     ----------
     body : FloatingBody
     n_quadrature : int, optional
-        Gauss-Legendre points (default ``64 + 16 n_modes``).
+        Gauss-Legendre points (default ``64 + 16 n_modes``) on each piece between the basis' kinks.
     """
 
     def __init__(self, body: FloatingBody, n_quadrature: int | None = None):
-        x, self.wq = gauss_legendre(n_quadrature or 64 + 16 * body.basis.n_modes)
         b = body.basis
+        x, self.wq = piecewise_gauss_legendre(n_quadrature or 64 + 16 * b.n_modes, b.kinks())
         self.du, self.dw, self.p, self.dp = b.u(x, 1), b.w(x, 1), b.psi(x), b.psi(x, 1)
         self.layout, self.a1, self.a2 = body.layout, body.beam.alpha1, body.beam.alpha2
         self.stiffness = body.stiffness

@@ -1,4 +1,4 @@
-"""Gauss-Legendre quadrature on [0, 1], computed once per point count.
+"""Gauss-Legendre quadrature on [0, 1] (whole, or split at the fields' kinks), computed once per point count.
 
 The bases, the elastic laws and the attachment construction integrate with 64 to
 200 points; numpy's ``leggauss`` solves an eigenvalue problem for them every time,
@@ -39,3 +39,40 @@ def _gauss_legendre(n: int):
     x.flags.writeable = False
     w.flags.writeable = False
     return x, w
+
+
+def piecewise_gauss_legendre(n_points: int, cuts=()):
+    """Gauss-Legendre nodes and weights with ``n_points`` on each piece of [0, 1] split at ``cuts``.
+
+    A field with a kink (a derivative that jumps, as at an interior load point of the attachment basis) makes
+    a rule on the whole interval converge slowly; on the pieces it stays exact for polynomial pieces.
+
+    Parameters
+    ----------
+    n_points : int
+        Nodes per piece (>= 1).
+    cuts : iterable of float
+        Interior points of (0, 1); others (the ends) are ignored.
+
+    Returns
+    -------
+    x : ndarray
+        Increasing nodes (read-only).
+    weights : ndarray
+        Weights summing to 1 (read-only).
+    """
+    inner = tuple(sorted({float(c) for c in cuts if 0.0 < c < 1.0}))
+    return _piecewise(integer("n_points", n_points, 1), inner)
+
+
+@lru_cache(maxsize=64)
+def _piecewise(n: int, cuts: tuple):
+    if not cuts:
+        return _gauss_legendre(n)
+    x, w = _gauss_legendre(n)
+    edges = (0.0, *cuts, 1.0)
+    xs = np.concatenate([a + (b - a) * x for a, b in zip(edges[:-1], edges[1:])])
+    ws = np.concatenate([(b - a) * w for a, b in zip(edges[:-1], edges[1:])])
+    xs.flags.writeable = False
+    ws.flags.writeable = False
+    return xs, ws

@@ -4,7 +4,7 @@ import pytest
 import scipy.linalg as la
 
 import exu_floatbeam as fb
-from exu_floatbeam.model.attachment import Attachment, AttachmentBasis, point_load_fields
+from exu_floatbeam.model.attachment import Attachment, AttachmentBasis, _quadrature, point_load_fields
 from exu_floatbeam.model.body import make_body
 
 BEAM = fb.BeamParameters.nondimensional(alpha1=3.12, alpha2=1 / 600)   # non-degenerate numbers
@@ -65,6 +65,37 @@ def test_the_basis_spans_the_exact_static_response_to_a_head_force():
     target = np.concatenate([wl(X), pl(X)])
     residual = target - columns @ np.linalg.lstsq(columns, target, rcond=None)[0]
     assert np.linalg.norm(residual) < 1e-10 * np.linalg.norm(target)
+
+
+@pytest.mark.parametrize("points", [(0.0, 1.0), (0.3, 0.7), (0.0, 0.5, 1.0)])
+def test_several_load_points_keep_each_points_jump_and_the_body_well_conditioned(points):
+    """The fields of several load points are combined with each point's kink at its own cut: the Gram-Schmidt
+    then removes the rigid motions, so the body stays as well conditioned as with one point (it was 1.4e5 to 9e7
+    when a combination put every jump at the first field's cut) and no field combination is nearly rigid."""
+    basis = AttachmentBasis(BEAM, 2, points=points)
+    body = make_body(BEAM, basis)
+    assert np.linalg.cond(body.mass_matrix(0.4, np.zeros(body.n_elastic))) < 1e2
+    mass = body.mass_matrix(0.0, np.zeros(body.n_elastic))
+    stiffness = np.zeros_like(mass)
+    stiffness[3:, 3:] = body.stiffness
+    omega = np.sqrt(np.abs(la.eigh(stiffness, mass, eigvals_only=True)))
+    exact = fb.bending_frequencies(BEAM, 1)[0]
+    # the stations' mass integrals across an interior kink are second order: within 1e-6 (3.8e-7 measured)
+    assert np.all(omega[:3] < 1e-6) and omega[3] == pytest.approx(exact, rel=1e-6)
+    # Kbar and the exact-strain law integrate piecewise between the kinks: converged against a 4000-point rule
+    np.testing.assert_allclose(body.stiffness, basis.reduced_stiffness(4000), atol=1e-7 * np.abs(body.stiffness).max())
+    assert basis.kinks() == tuple(p for p in points if 0.0 < p < 1.0)
+    xs, ws = _quadrature(points)
+    rigid = [np.concatenate([np.ones_like(xs), 0 * xs]), np.concatenate([xs - 1.0, np.ones_like(xs)])]
+    columns = np.column_stack(rigid + [np.concatenate([c, 0 * xs]) for c in basis.w(xs).T]
+                              + [np.concatenate([0 * xs, c]) for c in basis.psi(xs).T])
+    for point in points:
+        for wl, wj, pl, pj in point_load_fields(BEAM, point)[1]:
+            step = xs > point
+            target = np.concatenate([wl(xs) + np.where(step, wj(xs - point), 0.0),
+                                     pl(xs) + np.where(step, pj(xs - point), 0.0)])
+            residual = target - columns @ np.linalg.lstsq(columns, target, rcond=None)[0]
+            assert np.linalg.norm(residual) < 1e-9 * np.linalg.norm(target), point
 
 
 def test_free_body_frequencies_keep_the_modes_and_bound_the_rest_from_above():
