@@ -33,8 +33,8 @@ from .loads import PathFollowingItems, add_path_following
 from .run import ExudynSystem, build_system, simulate
 from .solver import ExudynOptions, integrate, simulation_settings
 
-__all__ = ["add_float_beam", "add_floating_body", "add_path_following", "add_body_load", "build_system", "simulate", "integrate",
-           "simulation_settings", "FloatBeamItems", "PathFollowingItems", "ExudynSystem", "ExudynOptions",
+__all__ = ["add_float_beam", "add_floating_body", "add_path_following", "add_body_load", "build_system", "simulate",
+           "integrate", "simulation_settings", "FloatBeamItems", "PathFollowingItems", "ExudynSystem", "ExudynOptions",
            "ForceComposer", "add_substrate_contact", "add_contact", "ContactItems", "add_gravity", "GravityItems",
            "add_plane_friction", "set_modal_damping"]
 
