@@ -36,7 +36,7 @@ import numpy as np
 import exu_floatbeam as fb
 from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
 from exu_floatbeam.model.basis import Basis, FieldLayout
-from exu_floatbeam.model.body import FloatingBody, point_cloud
+from exu_floatbeam.model.body import FloatingBody, _point_cloud
 from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw, ExactStrainForce, LinearElasticForce
 from exu_floatbeam.model.kinematics import axis_shape_rows, rotation
 from exu_floatbeam.model.stations import station_psi
@@ -225,7 +225,7 @@ def candidate_body(beam, basis: Basis, *, frame: str = "head", exact_rotation: b
     """
     if frame not in ("head", "mean_axis"):
         raise fb.ParameterError(f"frame must be 'head' or 'mean_axis', got {frame!r}")
-    appended = point_cloud(beam, RigidAppended(basis).check(beam), n_stations or basis.default_station_count())
+    appended = _point_cloud(beam, RigidAppended(basis).check(beam), n_stations or basis.default_station_count())
     t = appended.basis.embedding() if frame == "head" else mean_axis_transform(appended)
     fields = {f.name: getattr(appended, f.name) for f in dataclasses.fields(FloatingBody)}
     fields.update(layout=FieldLayout(t.shape[1], 0, 0), shapes=appended.shapes @ t,

@@ -406,8 +406,8 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
 
 
 def _assemble(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
-    """:func:`point_cloud`, refused when its FFRF mass matrix is singular."""
-    body = point_cloud(beam, basis, n_st)
+    """:func:`_point_cloud`, refused when its FFRF mass matrix is singular (fields repeating a rigid motion)."""
+    body = _point_cloud(beam, basis, n_st)
     condition = np.linalg.cond(body.mass_matrix(0.0, np.zeros(body.layout.size)))
     if not condition < _MAX_MASS_CONDITION:
         raise ParameterError(f"the basis makes the FFRF mass matrix singular (condition number {condition:.3g} "
@@ -416,23 +416,8 @@ def _assemble(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
     return body
 
 
-def point_cloud(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
-    """The point cloud, its shape rows and the inertia invariants (see the module docstring), unchecked.
-
-    :func:`make_body` refuses a basis whose fields repeat a rigid motion; this builds the body anyway (its
-    mass matrix is then singular), for work on the fields themselves, such as projecting them.
-
-    Parameters
-    ----------
-    beam : BeamParameters
-    basis : Basis
-    n_st : int
-        Gauss-Lobatto stations.
-
-    Returns
-    -------
-    FloatingBody
-    """
+def _point_cloud(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
+    """The point cloud, shape rows and inertia invariants (module docstring), unchecked: for work on the fields."""
     lay = basis.layout
     x, wts = gauss_lobatto(n_st)
     r = np.sqrt(beam.alpha2)
