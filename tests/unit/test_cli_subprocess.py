@@ -58,8 +58,10 @@ def test_a_read_only_output_folder_fails_at_once(tmp_path):
 
 
 # Ctrl-C at t = 20 of the run, however fast the machine: the progress callback sends SIGINT to its own process
+# (the default SIGINT handler first: a suite started as a background job inherits SIGINT ignored)
 _INTERRUPT_AT_20 = """
 import os, signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import exu_floatbeam.cli as cli
 real = cli.ProgressPrinter.__call__
 def call(self, t):

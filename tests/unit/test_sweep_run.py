@@ -70,7 +70,8 @@ def test_memory_sweep_without_out_writes_nothing(tmp_path, base, monkeypatch):
 
 
 INTERRUPTED = """
-import sys
+import signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)   # as in a terminal, also when run as a background job
 sys.path.insert(0, {helpers!r})
 import exu_floatbeam as fb
 import _sweep_helpers as helpers
