@@ -41,11 +41,14 @@ def scenario(offset: float, angle: float, n_modes: int = 1, t_end: float = 30.0)
                              rtol=1e-9, atol=1e-11)
 
 
+def axis_errors(points: np.ndarray, ref) -> np.ndarray:
+    """Distance of the tail, middle and head axis points, shape (T, 3, 2), to the reference's, shape (T, 3)."""
+    return np.linalg.norm(np.asarray(points) - np.stack([ref.tail, ref.middle, ref.head], axis=1), axis=2)
+
+
 def point_errors(reduced: fb.Solution, ref) -> np.ndarray:
     """Position difference of the tail, middle and head axis points at every output time, shape (T, 3)."""
-    return np.array([np.linalg.norm(reduced.centerline(t, POINTS)
-                                    - np.array([ref.tail[k], ref.middle[k], ref.head[k]]), axis=1)
-                     for k, t in enumerate(reduced.t)])
+    return axis_errors([reduced.centerline(t, POINTS) for t in reduced.t], ref)
 
 
 def reference_differences(a, b) -> np.ndarray:

@@ -42,7 +42,7 @@ from exu_floatbeam.model.kinematics import axis_shape_rows, rotation
 from exu_floatbeam.model.stations import station_psi
 from validation._common import out_dir, parser, report
 from validation._reference_beam import DEFAULT_STEP, simulate_reference
-from validation.fine_beam_comparison import POINTS, scenario
+from validation.fine_beam_comparison import POINTS, axis_errors, scenario
 
 START = (0.02, 0.03)
 
@@ -75,23 +75,23 @@ class RigidAppended(Basis):
         return self.inner.default_station_count()
 
     @staticmethod
-    def _polynomials(x, derivative: int, degrees) -> np.ndarray:
+    def _rigid(x, derivative: int, linear: bool) -> np.ndarray:
+        """The columns 1 and (if ``linear``) X1 - 1, or their X1-derivative."""
         x = np.asarray(x, dtype=float)
-        cols = []
-        for p in degrees:   # the polynomials 1 (p = 0) and X1 - 1 (p = 1)
-            value = {0: np.ones_like(x), 1: x - 1.0}[p]
-            cols.append(value if derivative == 0 else (np.ones_like(x) if (p, derivative) == (1, 1)
-                                                       else np.zeros_like(x)))
-        return np.stack(cols, axis=1)
+        one = np.ones_like(x) if derivative == 0 else np.zeros_like(x)
+        if not linear:
+            return one[:, None]
+        slope = {0: x - 1.0, 1: np.ones_like(x)}.get(derivative, np.zeros_like(x))
+        return np.stack([one, slope], axis=1)
 
     def u(self, x, derivative: int = 0) -> np.ndarray:
-        return np.hstack([self.inner.u(x, derivative), self._polynomials(x, derivative, (0,))])
+        return np.hstack([self.inner.u(x, derivative), self._rigid(x, derivative, False)])
 
     def w(self, x, derivative: int = 0) -> np.ndarray:
-        return np.hstack([self.inner.w(x, derivative), self._polynomials(x, derivative, (0, 1))])
+        return np.hstack([self.inner.w(x, derivative), self._rigid(x, derivative, True)])
 
     def psi(self, x, derivative: int = 0) -> np.ndarray:
-        return np.hstack([self.inner.psi(x, derivative), self._polynomials(x, derivative, (0,))])
+        return np.hstack([self.inner.psi(x, derivative), self._rigid(x, derivative, False)])
 
     def rigid_columns(self) -> np.ndarray:
         """The rigid motions as amplitude vectors on this basis, shape (size, 3): e1, e2, rotation about the head."""
@@ -138,11 +138,13 @@ class CandidateBody(FloatingBody):
     """A :class:`FloatingBody` on amplitudes ``z`` with ``q = transform z`` and an optional exact section rotation.
 
     ``transform`` maps the coordinates to the amplitudes of ``basis`` (the embedding: the package's body);
-    ``rotary`` is ``P`` of candidate (a) in the coordinates z, or zeros (the package's linear kinematics).
+    ``rotary`` is ``P`` of candidate (a) in the coordinates z, or zeros (the package's linear kinematics);
+    ``appended`` the body on the :class:`RigidAppended` basis that ``transform`` maps into.
     """
 
     transform: np.ndarray = None
     rotary: np.ndarray = None
+    appended: FloatingBody = None
 
     def mass_matrix(self, theta: float, q: np.ndarray) -> np.ndarray:
         mat = super().mass_matrix(theta, q)
@@ -235,9 +237,8 @@ def candidate_body(beam, basis: Basis, *, frame: str = "head", exact_rotation: b
                   h0=t.T @ appended.h0, g0=t.T @ appended.g0, gyro=t.T @ appended.gyro @ t)
     psi_rows = station_psi(appended) @ t
     rotary = beam.alpha2 * (psi_rows.T * appended.weights) @ psi_rows if exact_rotation else np.zeros((t.shape[1],) * 2)
-    body = CandidateBody(**fields, transform=t, rotary=rotary)
-    body.__dict__["_station_psi"] = psi_rows
-    body.__dict__["_appended"] = appended
+    body = CandidateBody(**fields, transform=t, rotary=rotary, appended=appended)
+    body.__dict__["_station_psi"] = psi_rows           # station_psi's cache: the basis' psi rows seen through T
     return body
 
 
@@ -262,17 +263,16 @@ def run(n: int, basis: str, law: str, *, frame: str = "head", exact_rotation: bo
     sc = scenario(*START, n_modes=n, t_end=t_end).replace(basis=basis)
     body = candidate_body(sc.beam, sc.basis.build(sc.beam, n), frame=frame, exact_rotation=exact_rotation,
                           n_stations=sc.n_stations)
-    sc = sc.replace(elastic=TransformedLaw(law, body.__dict__["_appended"], body.transform))
+    sc = sc.replace(elastic=TransformedLaw(law, body.appended, body.transform))
     model = GalerkinModel(sc, body=body, options=GalerkinOptions(backend="numpy"))
     t_eval = sc.output_times()
     start = time.perf_counter()
     zeta, _ = model.coordinates(model.integrate(model.initial_state(), t_eval))
     wall = time.perf_counter() - start
     points = np.array([body.axis_points(z, POINTS) for z in zeta])
-    errors = {name: np.linalg.norm(points - np.stack([ref.tail, ref.middle, ref.head], axis=1), axis=2)
-              for name, ref in refs.items()}
+    errors = {name: axis_errors(points, ref) for name, ref in refs.items()}
     first = next(iter(errors.values()))
-    rot = float(np.abs(zeta[:, 3:] @ (body.__dict__["_appended"].g0 @ body.transform)).max())
+    rot = float(np.abs(zeta[:, 3:] @ body.g0).max())            # g0 = T^T g0 of the appended basis
     return {"errors": {name: float(e.max()) for name, e in errors.items()}, "points": first.max(axis=0).tolist(),
             "wall": wall, "coordinates": body.n_coordinates, "g0_q": rot}
 

@@ -60,7 +60,7 @@ from exu_floatbeam.model.kinematics import axis_shape_rows, rotation
 from exu_floatbeam.model.shape import NodalShape
 from validation._common import out_dir, parser, report, write_text
 from validation._reference_beam import simulate_reference
-from validation.fine_beam_comparison import POINTS, scenario
+from validation.fine_beam_comparison import POINTS, axis_errors, scenario
 
 START = (0.02, 0.03)                 # head offset from the path, angle offset [rad]
 IMPLICIT_STEP = 0.0025               # the step at which the single body's Exudyn run keeps its accuracy
@@ -467,8 +467,7 @@ def errors(run: dict, ref) -> np.ndarray:
     -------
     ndarray, shape (N, 3)
     """
-    reference = np.stack([ref.tail, ref.middle, ref.head], axis=1)
-    return np.linalg.norm(run["points"] - reference, axis=2)
+    return axis_errors(run["points"], ref)
 
 
 def _row(k, n, basis, elastic, run, ref, t_end):

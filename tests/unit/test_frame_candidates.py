@@ -13,8 +13,7 @@ import exu_floatbeam as fb
 from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
 from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.stations import station_psi
-
-fc = pytest.importorskip("validation.frame_candidates")
+from validation import frame_candidates as fc
 
 
 @pytest.fixture(scope="module")
@@ -22,13 +21,13 @@ def beam():
     return fb.BeamParameters.nondimensional(alpha1=2.7, alpha2=0.013)
 
 
-def test_head_frame_is_the_package_body(beam):
+def test_head_frame_is_the_package_body():
     sc = fc.scenario(0.02, 0.03, n_modes=2, t_end=1.0).replace(basis="krylov", elastic="exact_strain")
     package = GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))
     body = fc.candidate_body(sc.beam, package.body.basis, frame="head", n_stations=sc.n_stations)
     for name in ("shapes", "modal_mass", "g0", "gyro", "h0", "shape_sum", "stiffness", "head_shape"):
         np.testing.assert_array_equal(getattr(body, name), getattr(package.body, name), err_msg=name)
-    law = fc.TransformedLaw("exact_strain", body.__dict__["_appended"], body.transform)
+    law = fc.TransformedLaw("exact_strain", body.appended, body.transform)
     candidate = GalerkinModel(sc.replace(elastic=law), body=body, options=GalerkinOptions(backend="numpy"))
     y = package.initial_state() + 1e-2 * np.random.default_rng(3).standard_normal(package.initial_state().shape)
     np.testing.assert_allclose(candidate.rhs(0.4, y), package.rhs(0.4, y), rtol=1e-12, atol=1e-12)
