@@ -30,7 +30,9 @@ TOLERANCES = {  # name: (rtol, atol)
 def test_matches_stored_reference(name):
     ref = Solution.load(HERE / "data" / f"{name}.npz")
     new = make_reference.run(name)
-    np.testing.assert_array_equal(new.t, ref.t)
+    # the output grid i * output_step (t_end appended): the same times to round-off of t_end, on any platform
+    assert new.t.shape == ref.t.shape
+    np.testing.assert_allclose(new.t, ref.t, rtol=0.0, atol=1e-12 * ref.t[-1])
     for quantity, (rtol, atol) in TOLERANCES.items():
         np.testing.assert_allclose(getattr(new, quantity), getattr(ref, quantity), rtol=rtol, atol=atol,
                                    err_msg=f"{name}: {quantity}")

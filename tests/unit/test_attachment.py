@@ -4,7 +4,7 @@ import pytest
 import scipy.linalg as la
 
 import exu_floatbeam as fb
-from exu_floatbeam.model.attachment import Attachment, AttachmentBasis, _quadrature, point_load_fields
+from exu_floatbeam.model.attachment import _DEFLATION, Attachment, AttachmentBasis, _quadrature, point_load_fields
 from exu_floatbeam.model.body import make_body
 
 BEAM = fb.BeamParameters.nondimensional(alpha1=3.12, alpha2=1 / 600)   # non-degenerate numbers
@@ -176,16 +176,26 @@ def test_krylov_spans_the_second_krylov_field_and_the_tails_axial_end_slope():
     assert np.abs(plain).max() < 1e-9                       # the head's attachment alone has u'(0) = 0
 
 
+def _cosines(fields: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """|int f g| / (|f| |g|) of each column f of ``fields`` (on the quadrature X, WQ) with the function ``g``."""
+    return np.abs(WQ @ (fields * g[:, None])) / np.sqrt((WQ @ fields ** 2) * (WQ @ g ** 2))
+
+
 @pytest.mark.parametrize("order", [1, 2, 3])
 def test_deep_krylov_sequences_keep_the_mass_matrix_well_conditioned(order):
     """The extras' w are orthogonal to 1 and X1, their psi to 1 (then psi = 1 once): they cannot nearly span the
     rigid rotation (X1 - 1, 1) with separate amplitudes (condition 2.8e8 at order 3, n = 8 before)."""
+    # To round-off, scaled to the construction: Gram-Schmidt (twice) leaves a field whose part outside the span so
+    # far is a fraction rho of its raw size with cosines of about eps / rho to that span, and the construction keeps
+    # fields down to rho = _DEFLATION (deep Krylov fields come close: rho = 1.5e-10 at order 3, n = 8). So the
+    # cosines are bounded by 10 eps / _DEFLATION = 2.2e-5; measured: at most 1.7e-7 (order 3), 6e-14 (order 1). A
+    # field left unorthogonalized against the rigid motions has cosines of 0.6 to 1.
+    bound = 10.0 * np.finfo(float).eps / _DEFLATION
+    one = np.ones_like(X)
     for n in (2, 8):
         basis = Attachment(order=order, axial_modes=2, free_end_axial=True).build(fb.paper_beam(), n)
         body = make_body(fb.paper_beam(), basis)
         assert np.linalg.cond(body.mass_matrix(0.3, np.zeros(body.n_elastic))) < 1e2
-        if n == 2:    # deeper fields, kept at 1e-10 of their size, carry round-off (up to 2e-4 at order 3, n = 8)
-            extra_w = basis.w(X)[:, n:]
-            np.testing.assert_allclose(WQ @ extra_w, 0.0, atol=1e-6)
-            np.testing.assert_allclose((WQ * X) @ extra_w, 0.0, atol=1e-6)
-            np.testing.assert_allclose(WQ @ basis.psi(X)[:, n:-1], 0.0, atol=1e-6)
+        extra_w = basis.w(X)[:, n:]
+        assert _cosines(extra_w, one).max() < bound and _cosines(extra_w, X).max() < bound
+        assert _cosines(basis.psi(X)[:, n:-1], one).max() < bound       # the last psi is the uniform field
