@@ -1,4 +1,6 @@
 """Every validation script runs (compute(fast=True)) and returns sane numbers."""
+import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -24,19 +26,24 @@ def test_modes_table_fast(load_script):
 
 def test_paper_figures_fast(load_script):
     mod = load_script("validation", "paper_figures")
-    result = mod.compute(fast=True)
-    run = result["run"]
+    first, again = mod.compute(fast=True), mod.compute(fast=True)
+    run = first["run"]
     assert run.solution.t[-1] == pytest.approx(40.0)
     assert np.all(np.isfinite(run.solution.tracking_error))
-    assert set(result["adaptation"]) == {1, 2}
-    assert "| 1 |" in mod.markdown(result)
+    files = mod.published(first)
+    assert sorted(files) == ["paper/fig1_tracking_errors.png", "paper/fig2_snapshots.png", "paper/summary.json"]
+    assert files == mod.published(again)            # the same computation repeated publishes the same bytes
+    summary = json.loads(files["paper/summary.json"])
+    assert not set(mod.RUN_DEPENDENT) & set(summary) and summary["t_end"] == 40.0
+    peak = summary["peak_error_before"]["e1"]
+    assert peak == float(f"{peak:.6g}") and peak == pytest.approx(run.peaks.before[0], rel=1e-5)   # rounded
 
 
 def test_exudyn_crosscheck_fast(load_script):
     mod = load_script("validation", "exudyn_crosscheck")
     rows = mod.compute(fast=True)
     assert len(rows) == 5
-    for name, agree, worst, *_ in rows:
+    for name, agree, *_ in rows:
         assert agree.within(**mod.BOUNDS), (name, agree)
     assert "| n=1, paper start, modal |" in mod.markdown(rows)
 
@@ -59,29 +66,6 @@ def test_fine_beam_comparison_fast(load_script):
     assert ex[mod.BEST, mod.EXUDYN_STEPS[-1]]["all"] < ex[mod.PAPER, mod.EXUDYN_STEPS[-1]]["all"]
     text = mod.markdown(r)
     assert "Validity map" in text and "own accuracy" in text and "Exudyn engine" in text
-
-
-def test_fine_beam_diagnosis_fast(load_script):
-    mod = load_script("validation", "fine_beam_comparison")
-    d = mod.diagnose(fast=True)
-    assert all(np.isfinite(v) and 0.0 < v < 0.05 for v in d["max"].values())
-    assert set(d["over_time"]) == {1.0, 2.0, 3.0}
-    assert set(d["curvature"]) == {(c, start) for c in mod.CURVATURES[:2] for start in ((0.0, 0.0), mod.STARTS[0])}
-    assert all(0.0 < w["settled"] <= w["all"] < 0.05 for w in d["curvature"].values())
-    assert 0.0 < d["soft_angle_gains"] < 0.05
-    assert set(d["swing"]) == {"mesh", 1, 2} and all(2.5 < w < 4.5 for w in d["swing"].values())
-    assert set(d["plateau"]) == {2, 4} and all(0.0 < r["tail"] < 0.05 and r["tail frequency"] > 0.0
-                                                for r in d["plateau"].values())
-    text = mod.diagnosis_markdown(d)
-    assert "that remains" in text and "100 stations" in text and "Substrate curvature" in text and "Tail swing frequency" in text
-
-
-def test_swing_frequency_of_a_damped_tone_beside_another(load_script):
-    mod = load_script("validation", "fine_beam_comparison")
-    t = np.arange(0.0, 60.0 + 1e-9, 0.05)
-    for omega in (3.29, 3.3123):
-        y = 0.01 * np.exp(-0.01 * t) * np.sin(omega * t + 0.3) + 0.003 * np.sin(4.4 * t)
-        assert abs(mod.swing_frequency(t, y, 5.0) - omega) < 1e-4
 
 
 def test_head_load_correction_fast(load_script):
@@ -159,40 +143,27 @@ def test_shape_adaptation_fast(load_script, tmp_path):
     assert docs.read_text() == f"before\n{mod.DOCS_BEGIN}\nnew\n{mod.DOCS_END}\nafter\n"
 
 
-def test_frame_candidates_fast(load_script):
-    mod = load_script("validation", "frame_candidates")
-    r = mod.compute(fast=True)
-    rows = r["rows"]
-    assert len(rows) == len(mod.CASES)
-    for (label, _), row in rows.items():
-        assert all(0.0 < e < 0.05 for e in row["errors"].values()), label
-    package = rows[mod.CASES[0][0], 1]
-    mean_axis = rows[mod.CASES[2][0], 1]
-    assert package["g0_q"] > 1e-8 > 1e-14 > mean_axis["g0_q"]     # the frames differ; the projection holds
-    assert "| (b) mean-axis frame | 1 |" in mod.markdown(r)
+def test_the_command_line_writes_where_asked_and_publishes_no_fast_run(load_script, tmp_path, capsys):
+    mod = load_script("validation", "modes_table")
+    assert mod.main(["--fast", "--out", str(tmp_path)]) == 0
+    assert "| 10 | 1 |" in (tmp_path / "modes_table.md").read_text()
+    with pytest.raises(SystemExit) as stop:
+        mod.main(["--fast", "--publish"])
+    assert stop.value.code == 2 and "--fast runs are not published" in capsys.readouterr().err
+    paper = load_script("validation", "paper_figures")
+    paper.main(["--fast", "--out", str(tmp_path)])              # what `exu-floatbeam paper` writes, wall time included
+    summary = json.loads((tmp_path / "paper" / "summary.json").read_text())
+    assert summary["t_end"] == 40.0 and summary["wall_time_s"] > 0.0
+    assert sorted(p.name for p in (tmp_path / "paper").iterdir()) == ["fig1_tracking_errors.png", "fig2_snapshots.png",
+                                                                     "solution.npz", "summary.json"]
 
 
-def test_pd_lag_fast(load_script):
-    mod = load_script("validation", "pd_lag")
-    r = mod.compute(fast=True)
-    rows = r["rows"]
-    alone = rows["PD alone (mean_axis)"]["peaks"][0]
-    fed = rows["acceleration feedforward k = 1 (conforming_scenario)"]["peaks"][0]
-    assert fed[0] < 1e-2 * alone[0] and np.all(fed < alone)
-    foot = rows["d* = foot of eta(s) on the chord"]["peaks"][0]
-    assert foot[0] == pytest.approx(alone[0], rel=0.02)          # another chord point leaves the lag
-    assert "| centrifugal part only |" in mod.markdown(r)
-
-
-def test_segments_trial_fast(load_script):
-    mod = load_script("validation", "segments_trial")
-    r = mod.compute(fast=True, progress=lambda line: None)
-    rows = r["rows"]
-    assert rows and not any("failed" in row for row in rows)
-    assert all(np.isfinite(row["error"]) and 0.0 < row["error"] < 0.05 and row["wall"] > 0 for row in rows)
-    assert all(max(row["joint_gap"]) < 1e-10 for row in rows if row["k"] > 1)
-    by = {(row["k"], row["n"], row["basis"], row["elastic"]): row for row in rows}
-    assert by[1, 1, "krylov", "exact_strain"]["error"] < by[1, 1, "free_free", "exact_strain"]["error"]
-    assert by[2, 2, "free_free", "linear"]["coordinates"] == 18 and by[2, 2, "free_free", "linear"]["dof"] == 15
-    text = mod.markdown(r)
-    assert "## What the numbers show" in text and "| 2 | 2 | free_free/linear | 18 (15) |" in text
+def test_the_docs_cite_every_validation_script_and_no_other():
+    """validation/ holds what the docs report: every script is run by a command printed in docs/ or the README,
+    and every such command names a script that exists."""
+    pages = [*(VALIDATION.parent / "docs").glob("*.md"), VALIDATION.parent / "README.md"]
+    text = "\n".join(p.read_text() for p in pages)
+    cited = set(re.findall(r"-m validation\.(\w+)", text))
+    scripts = {p.stem for p in VALIDATION.glob("*.py") if not p.name.startswith("_")}
+    assert cited - scripts == set(), "commands in the docs name scripts that do not exist"
+    assert scripts - cited == set(), "scripts that no page of docs/ (or the README) cites"

@@ -6,5 +6,7 @@ Run one from the repository root with the project's environment, e.g.::
     .venv/bin/python -m validation.modes_table --publish    # updates the tracked validation/out/modes_table.md
 
 Every script exposes ``compute(fast=False)`` and ``main(argv=None)``; the test
-suite runs ``compute(fast=True)`` of each.
+suite runs ``compute(fast=True)`` of each (tests/test_validation_smoke.py), and
+``--fast`` runs it from the command line. What the scripts share is in
+``validation/_lib/``.
 """

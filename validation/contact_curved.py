@@ -35,8 +35,8 @@ import exu_floatbeam as fb
 from exu_floatbeam.exudyn_model.contact import STRIP_HALF_WIDTH, TRIANGLE_STIFFNESS_FACTOR, strip_triangles
 from exu_floatbeam.model.contact import Contact
 from exu_floatbeam.model.facets import Facets
-from validation._common import out_dir, parser, report
-from validation._reference_beam import _add_mesh, nodal_weights
+from validation._lib.publish import table_main
+from validation._lib.reference_beam import add_mesh, nodal_weights
 
 RHO, K, G, R, ZETA, MU = 2.0, 1e4, 1.0, 0.05, 0.5, 0.3
 PROBES = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
@@ -87,7 +87,7 @@ def mesh_run(sc: fb.Scenario, n_elements: int, facets: Facets, tolerance: float 
     mbs_container = exu.SystemContainer()
     mbs = mbs_container.AddSystem()
     head, angle = sc.initial_placement()
-    nodes, _, x1 = _add_mesh(mbs, sc.beam, n_elements, 3, head, angle)
+    nodes, _, x1 = add_mesh(mbs, sc.beam, n_elements, 3, head, angle)
     weights = nodal_weights(n_elements, 3)
     ground = mbs.AddObject(eii.ObjectGround())
     ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground))
@@ -198,11 +198,8 @@ def markdown(r: dict) -> str:
 
 
 def main(argv=None) -> int:
-    p = parser(__doc__)
-    p.add_argument("--fast", action="store_true")
-    args = p.parse_args(argv)
-    report({"contact_curved.md": markdown(compute(fast=args.fast))}, out_dir(args))
-    return 0
+    """Command line: ``--fast``, ``--out DIR`` or ``--publish``; writes ``contact_curved.md``."""
+    return table_main("contact_curved.md", compute, markdown, __doc__, argv)
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ import exu_floatbeam as fb
 from exu_floatbeam.model.body_forces import Gravity, PlaneFrictionLaw
 from exu_floatbeam.model.contact import Contact
 from exu_floatbeam.model.system import discrete_model
-from validation._common import out_dir, parser, report
+from validation._lib.publish import table_main
 
 K, R, G = 1e4, 0.05, 1.0
 VREG = 1e-3
@@ -330,11 +330,8 @@ def markdown(r: dict) -> str:
 
 
 def main(argv=None) -> int:
-    p = parser(__doc__)
-    p.add_argument("--fast", action="store_true")
-    args = p.parse_args(argv)
-    report({"contact_rigid.md": markdown(compute(fast=args.fast))}, out_dir(args))
-    return 0
+    """Command line: ``--fast``, ``--out DIR`` or ``--publish``; writes ``contact_rigid.md``."""
+    return table_main("contact_rigid.md", compute, markdown, __doc__, argv)
 
 
 if __name__ == "__main__":

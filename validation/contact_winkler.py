@@ -36,7 +36,7 @@ from exu_floatbeam.model.contact import Contact
 from exu_floatbeam.model.kinematics import axis_shape_rows
 from exu_floatbeam.model.loads import BodyLoad
 from exu_floatbeam.model.system import discrete_model
-from validation._common import out_dir, parser, report
+from validation._lib.publish import table_main
 
 K, P, G, R = 100.0, 0.1, 1.0, 0.05
 X_PROBE = np.linspace(0.0, 1.0, 41)
@@ -160,11 +160,8 @@ def markdown(r: dict) -> str:
 
 
 def main(argv=None) -> int:
-    p = parser(__doc__)
-    p.add_argument("--fast", action="store_true")
-    args = p.parse_args(argv)
-    report({"contact_winkler.md": markdown(compute(fast=args.fast))}, out_dir(args))
-    return 0
+    """Command line: ``--fast``, ``--out DIR`` or ``--publish``; writes ``contact_winkler.md``."""
+    return table_main("contact_winkler.md", compute, markdown, __doc__, argv)
 
 
 if __name__ == "__main__":

@@ -3,9 +3,9 @@
 Cases (issue 3, Sec. 4): the paper scenario with n = 1 and n = 3, the same with
 the head started 0.2 off the path (normal) and 0.3 rad turned, each with the
 modal and the nodal shape feedback; and a free-floating spin with modal
-excitation and no loads. Writes ``validation/out/exudyn_crosscheck.md``.
+excitation and no loads. Writes ``exudyn_crosscheck.md``.
 
-    python validation/exudyn_crosscheck.py [--jobs 2]
+    .venv/bin/python -m validation.exudyn_crosscheck [--publish] [--jobs 2]   # about 12 min with --jobs 2
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 
 import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
-from validation._common import out_dir, parser, report
+from validation._lib.publish import out_dir, parser, report
 
 # DOPRI5 at 1e-10 leaves ~1e-11 absolute errors: 1e-4 of the tiny axial amplitudes (peaks ~1e-9) that only the
 # inertial coupling excites. 1e-12 is too tight for full runs: Exudyn 1.13.6's step control stalls where a
@@ -37,8 +37,8 @@ def cases(fast: bool):
             for shape in ("modal", "nodal"):
                 offsets = dict(initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3) if start == "offset" else {}
                 out.append((f"n={n}, {start} start, {shape}",
-                            dict(n_modes=n, deformation="dynamic", t_end=t_end, rtol=RTOL, atol=ATOL, shape_feedback=shape,
-                                 **offsets)))
+                            dict(n_modes=n, deformation="dynamic", t_end=t_end, rtol=RTOL, atol=ATOL,
+                                 shape_feedback=shape, **offsets)))
     return out
 
 
@@ -88,7 +88,9 @@ def free_spin(fast: bool):
     t0 = time.perf_counter()
     ex = integrate(mbs, items, t, tolerance=1e-12)
     t1 = time.perf_counter()
-    model = GalerkinModel(fb.Scenario(beam=beam, gains=fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0), n_modes=n, deformation="dynamic",
+    no_gains = fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0,
+                               shape_gain=0.0)
+    model = GalerkinModel(fb.Scenario(beam=beam, gains=no_gains, n_modes=n, deformation="dynamic",
                                       rtol=1e-12, atol=1e-13))
     y0 = np.concatenate([[1.0, -2.0, 0.4], q0, [0.05, -0.02, 0.8], q0_t])
     ref = model.integrate(y0, t)
@@ -136,7 +138,6 @@ def markdown(rows) -> str:
 def main(argv=None) -> None:
     p = parser(__doc__)
     p.add_argument("--jobs", type=int, default=2)
-    p.add_argument("--fast", action="store_true")
     args = p.parse_args(argv)
     folder = out_dir(args)
     report({"exudyn_crosscheck.md": markdown(compute(fast=args.fast, jobs=args.jobs))}, folder)

@@ -20,7 +20,7 @@ import numpy as np
 
 import exu_floatbeam as fb
 from exu_floatbeam.sweeps import save_figure
-from validation._common import out_dir, parser, report
+from validation._lib.publish import out_dir, parser, report
 
 POSITION = "gains.position_gain"
 VELOCITY = "gains.velocity_gain"
@@ -71,17 +71,7 @@ def compute(fast: bool = False, *, out=None, workers: int | None = None, resume:
 
 
 def figure(r: dict):
-    """The three heat maps side by side.
-
-    Parameters
-    ----------
-    r : dict
-        From :func:`compute`.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
+    """The three heat maps of :func:`compute`'s result ``r`` side by side."""
     from matplotlib.figure import Figure
 
     n = len(r["position_gains"])
@@ -106,17 +96,7 @@ def _table(r: dict, column: str) -> list[str]:
 
 
 def markdown(r: dict) -> str:
-    """The gain map as markdown tables.
-
-    Parameters
-    ----------
-    r : dict
-        From :func:`compute`.
-
-    Returns
-    -------
-    str
-    """
+    """The gain map of :func:`compute`'s result ``r`` as markdown tables."""
     res = r["result"]
     c = res.counts()
     run_time = res.column("run_time_s")
@@ -163,7 +143,7 @@ def main(argv=None) -> None:
     if not args.resume:
         for old in (out, out.with_name(out.name + ".json")):
             old.unlink(missing_ok=True)
-    r = compute(out=out, workers=args.workers, resume=args.resume)
+    r = compute(fast=args.fast, out=out, workers=args.workers, resume=args.resume)
     png = save_figure(figure(r), folder / "gain_map.png")
     print(f"wrote {out}, {png}")
     report({"gain_map.md": markdown(r)}, root)

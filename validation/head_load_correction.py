@@ -44,7 +44,7 @@ import scipy.sparse.linalg as spla
 import exu_floatbeam as fb
 from exu_floatbeam.model.attachment import AttachmentBasis, point_load_fields
 from exu_floatbeam.model.fe import fe_bending_matrices
-from validation._common import out_dir, parser, report
+from validation._lib.publish import table_main
 
 N_EIGEN = 4          # lowest oscillatory closed-loop eigenvalues compared
 SHIFT = 5.0j         # shift-invert centre for the FE eigenvalues
@@ -177,11 +177,10 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(argv=None) -> None:
-    p = parser(__doc__)
-    args = p.parse_args(argv)
-    report({"head_load_correction.md": markdown(compute())}, out_dir(args))
+def main(argv=None) -> int:
+    """Command line: ``--fast``, ``--out DIR`` or ``--publish``; writes ``head_load_correction.md``."""
+    return table_main("head_load_correction.md", compute, markdown, __doc__, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -1,6 +1,6 @@
 """Free-free Timoshenko bending frequencies: analytic vs FE vs Euler-Bernoulli, as a markdown table.
 
-Run ``python validation/modes_table.py`` to write ``validation/out/modes_table.md``.
+    .venv/bin/python -m validation.modes_table [--publish]   # writes modes_table.md (2 s)
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import numpy as np
 from exu_floatbeam import BeamParameters, bending_frequencies
 from exu_floatbeam.model.fe import fe_bending_frequencies
 from exu_floatbeam.model.modes import euler_bernoulli_roots
-from validation._common import out_dir, parser, report
+from validation._lib.publish import table_main
 
 ALPHA1 = 3.12
 
@@ -45,10 +45,10 @@ def markdown(result: dict) -> str:
     return "\n".join(lines)
 
 
-def main(argv=None) -> None:
-    args = parser(__doc__).parse_args(argv)
-    report({"modes_table.md": markdown(compute())}, out_dir(args))
+def main(argv=None) -> int:
+    """Command line: ``--fast``, ``--out DIR`` or ``--publish``; writes ``modes_table.md``."""
+    return table_main("modes_table.md", compute, markdown, __doc__, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -28,11 +28,7 @@ import numpy as np
 import exu_floatbeam as fb
 from exu_floatbeam._io import atomic_write_bytes
 from exu_floatbeam.analysis import agreement, conformity, shape_adaptation
-
-try:
-    from . import _common
-except ImportError:                       # run as a file
-    import _common
+from validation._lib.publish import ROOT, out_dir, parser, report, write_files
 
 COMBINATIONS = {
     "paper (head_tangent)": {},
@@ -138,15 +134,6 @@ def _dynamic(fast: bool) -> dict:
 
 def figure(result: dict):
     """The paper's controller and the best one side by side (quasi-static, n = 2, fast: 1) at t = 310 (fast: the end).
-
-    Parameters
-    ----------
-    result : dict
-        From :func:`compute`.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
     """
     from exu_floatbeam.plotting import plot_conformity_comparison
     sols = result["figure_solutions"]
@@ -161,16 +148,7 @@ def _fmt(v: float) -> str:
 
 
 def markdown(result: dict) -> str:
-    """The measured section (tables and the goals' verdicts) as markdown.
-
-    Parameters
-    ----------
-    result : dict
-
-    Returns
-    -------
-    str
-    """
+    """The measured section of :func:`compute`'s ``result`` (tables and the goals' verdicts) as markdown."""
     cmd = ".venv/bin/python -m validation.shape_adaptation" + (" --fast" if result["fast"] else "")
     lines = [f"Measured by `{cmd}` (quasi-static unless stated; n = modes per field, the curvature field adds one "
              f"w- and one psi-field: n+1). Gap: distance of the deformed axis to the substrate over X1; PD: peak "
@@ -275,7 +253,7 @@ def update_docs(section: str, path=None):
     -------
     pathlib.Path
     """
-    path = path or _common.ROOT / "docs" / "validation.md"
+    path = path or ROOT / "docs" / "validation.md"
     text = path.read_text()
     pattern = re.compile(re.escape(DOCS_BEGIN) + ".*?" + re.escape(DOCS_END), re.S)
     if not pattern.search(text):
@@ -291,16 +269,15 @@ def main(argv=None) -> None:
     ----------
     argv : list of str, optional
     """
-    p = _common.parser(__doc__.split("\n\n")[0])
-    p.add_argument("--fast", action="store_true", help="n = 1 and short runs only (seconds)")
+    p = parser(__doc__.split("\n\n")[0])
     args = p.parse_args(argv)
-    folder = _common.out_dir(args)
+    folder = out_dir(args)
     result = compute(fast=args.fast)
     text = markdown(result)
     from exu_floatbeam.plotting import figure_bytes
-    _common.report({"shape_adaptation.md": text}, folder)
-    figures = _common.check_output_folder(folder / "shape_adaptation")     # (top-level png files are not tracked)
-    paths = [atomic_write_bytes(figures / "shape_adaptation.png", figure_bytes(figure(result)))]
+    report({"shape_adaptation.md": text}, folder)
+    # in a subfolder: the top-level png files of validation/out are not tracked
+    paths = write_files({"shape_adaptation/shape_adaptation.png": figure_bytes(figure(result))}, folder)
     if args.publish and not args.fast:
         paths.append(update_docs(text))
     print("wrote " + ", ".join(map(str, paths)))

@@ -23,9 +23,9 @@ import numpy as np
 
 import exu_floatbeam as fb
 from exu_floatbeam.sweeps import save_figure
-from validation import fine_beam_comparison as fbc
-from validation._common import out_dir, parser, report
-from validation._reference_beam import simulate_reference
+from validation._lib.mesh_comparison import STARTS, point_errors, scenario
+from validation._lib.publish import out_dir, parser, report
+from validation._lib.reference_beam import simulate_reference
 
 OFFSET, ANGLE, N, BASIS, ELASTIC = ("initial_head_offset.1", "initial_angle_offset", "n_modes", "basis", "elastic")
 VARIANTS = {"paper": ("free_free", "linear"), "best": ("krylov", "exact_strain")}
@@ -49,7 +49,7 @@ def mesh_error(solution: fb.Solution) -> float:
     if key not in _REFERENCES:
         _REFERENCES[key] = simulate_reference(sc.replace(basis="free_free", elastic="linear", n_modes=1),
                                               n_elements=16 if sc.t_end < 10 else 64)
-    return float(fbc.point_errors(solution, _REFERENCES[key]).max())
+    return float(point_errors(solution, _REFERENCES[key]).max())
 
 
 def points(fast: bool = False) -> list[dict]:
@@ -64,7 +64,7 @@ def points(fast: bool = False) -> list[dict]:
     -------
     list of dict
     """
-    starts = fbc.STARTS[:2] if fast else fbc.STARTS
+    starts = STARTS[:2] if fast else STARTS
     ns = (2,) if fast else (2, 4, 8)
     return [{OFFSET: offset, ANGLE: angle, N: n, BASIS: basis, ELASTIC: elastic}
             for offset, angle in starts for n in ns for basis, elastic in VARIANTS.values()]
@@ -87,7 +87,7 @@ def compute(fast: bool = False, *, out=None, workers: int | None = None) -> dict
     dict
         ``result`` (SweepResult) and ``wall_time`` [s].
     """
-    base = fbc.scenario(0.0, 0.0, t_end=3.0 if fast else 30.0)
+    base = scenario(0.0, 0.0, t_end=3.0 if fast else 30.0)
     start = time.perf_counter()
     result = fb.sweep(base, points(fast), [mesh_error, "run_time"], out=out, workers=workers, progress="line")
     return {"result": result, "wall_time": time.perf_counter() - start, "fast": fast}
@@ -99,17 +99,7 @@ def _grid(result, variant: str):
 
 
 def markdown(r: dict) -> str:
-    """The map as markdown: error per start and n, for each variant, and the ratio.
-
-    Parameters
-    ----------
-    r : dict
-        From :func:`compute`.
-
-    Returns
-    -------
-    str
-    """
+    """The map of :func:`compute`'s result ``r`` as markdown: error per start and n, each variant, the ratio."""
     res = r["result"]
     offsets, ns, paper = _grid(res, "paper")
     _, _, best = _grid(res, "best")
@@ -128,17 +118,7 @@ def markdown(r: dict) -> str:
 
 
 def figure(r: dict):
-    """The two heat maps, paper's and best, on one colour scale.
-
-    Parameters
-    ----------
-    r : dict
-        From :func:`compute`.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
+    """The two heat maps of :func:`compute`'s result ``r``, paper's and best, on one colour scale."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(11.0, 3.8), layout="constrained")
@@ -154,7 +134,6 @@ def figure(r: dict):
 def main(argv=None) -> None:
     p = parser(__doc__)
     p.add_argument("--workers", type=int, default=None, help="local pool size (default: the CPUs)")
-    p.add_argument("--fast", action="store_true")
     args = p.parse_args(argv)
     root = out_dir(args)
     folder = root / "validity_map"

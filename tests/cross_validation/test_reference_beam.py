@@ -1,10 +1,10 @@
-"""The Exudyn reference mesh (validation/_reference_beam.py): frequencies, a short controlled run, no files."""
+"""The Exudyn reference mesh (validation/_lib/reference_beam.py): frequencies, a short controlled run, no files."""
 import numpy as np
 import pytest
 
 from exu_floatbeam import ParameterError, bending_frequencies, paper_beam, paper_scenario
 from exu_floatbeam.model.control import target_state
-from validation import _reference_beam as rb
+from validation._lib import reference_beam as rb
 
 
 def physical(**overrides):

@@ -30,8 +30,8 @@ elements), which rules out explicit integrators.
 Time integration: generalized-alpha with ``SPECTRAL_RADIUS`` and the fixed step
 ``DEFAULT_STEP``; see there for the refinement study behind both.
 
-This is a helper of the validation scripts (``validation/``), not part of the
-package: it imports Exudyn, writes no file and never starts the renderer.
+Shared by the validation scripts (``validation/``), not part of the package: it
+imports Exudyn, writes no file and never starts the renderer.
 """
 
 from __future__ import annotations
@@ -173,7 +173,7 @@ def _check_mesh(n_elements, nodes_per_element):
     return n_elements, int(nodes_per_element)
 
 
-def _add_mesh(mbs, beam: BeamParameters, n_elements: int, nodes_per_element: int, head, angle: float):
+def add_mesh(mbs, beam: BeamParameters, n_elements: int, nodes_per_element: int, head, angle: float):
     """Straight, stress-free mesh from the tail to ``head`` along ``(cos angle, sin angle)``.
 
     Reference coordinates are the initial configuration (initial displacements
@@ -310,7 +310,7 @@ def build_reference(mbs, scenario: Scenario, *, n_elements: int = 64, nodes_per_
     along, off = scenario.initial_head_offset
     head = sub.position(0.0) + along * tangent + off * normal
     angle = float(sub.angle(0.0)) + scenario.initial_angle_offset
-    nodes, elements, x1 = _add_mesh(mbs, scenario.beam, n_elements, nodes_per_element, head, angle)
+    nodes, elements, x1 = add_mesh(mbs, scenario.beam, n_elements, nodes_per_element, head, angle)
 
     n_nodes = len(nodes)
     weights = nodal_weights(n_elements, nodes_per_element, spring_weights)
@@ -503,7 +503,7 @@ def reference_frequencies(beam: BeamParameters, n_elements: int = 64, n: int = 5
     n_elements, nodes_per_element = _check_mesh(n_elements, nodes_per_element)
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    nodes, _, _ = _add_mesh(mbs, beam, n_elements, nodes_per_element, head=(1.0, 0.0), angle=0.0)
+    nodes, _, _ = add_mesh(mbs, beam, n_elements, nodes_per_element, head=(1.0, 0.0), angle=0.0)
     mbs.Assemble()
     values, vectors = mbs.ComputeODE2Eigenvalues()
     values, vectors = np.asarray(values), np.asarray(vectors)
