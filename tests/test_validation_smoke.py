@@ -143,6 +143,19 @@ def test_shape_adaptation_fast(load_script, tmp_path):
     assert docs.read_text() == f"before\n{mod.DOCS_BEGIN}\nnew\n{mod.DOCS_END}\nafter\n"
 
 
+def test_frame_candidates_fast(load_script):
+    mod = load_script("validation", "frame_candidates")
+    r = mod.compute(fast=True)
+    rows = r["rows"]
+    assert len(rows) == len(mod.CASES)
+    for (label, _), row in rows.items():
+        assert all(0.0 < e < 0.05 for e in row["errors"].values()), label
+    package = rows[mod.CASES[0][0], 1]
+    mean_axis = rows[mod.CASES[2][0], 1]
+    assert package["g0_q"] > 1e-8 > 1e-14 > mean_axis["g0_q"]     # the frames differ; the projection holds
+    assert "| (b) mean-axis frame | 1 |" in mod.markdown(r)
+
+
 def test_the_command_line_writes_where_asked_and_publishes_no_fast_run(load_script, tmp_path, capsys):
     mod = load_script("validation", "modes_table")
     assert mod.main(["--fast", "--out", str(tmp_path)]) == 0

@@ -39,6 +39,22 @@ def scenario(offset: float, angle: float, n_modes: int = 1, t_end: float = 30.0)
                              initial_angle_offset=angle, rtol=1e-9, atol=1e-11)
 
 
+def axis_errors(points: np.ndarray, ref) -> np.ndarray:
+    """Distance of axis points to the mesh's tail, middle and head, shape (T, 3).
+
+    Parameters
+    ----------
+    points : ndarray, shape (T, 3, 2)
+        Global positions of the axis points ``POINTS`` at the mesh's output times.
+    ref : ReferenceResult
+
+    Returns
+    -------
+    ndarray, shape (T, 3)
+    """
+    return np.linalg.norm(np.asarray(points) - np.stack([ref.tail, ref.middle, ref.head], axis=1), axis=2)
+
+
 def point_errors(reduced: fb.Solution, ref) -> np.ndarray:
     """Distance of the reduced body's tail, middle and head axis points to the mesh's, shape (T, 3).
 
@@ -52,8 +68,7 @@ def point_errors(reduced: fb.Solution, ref) -> np.ndarray:
     -------
     ndarray, shape (T, 3)
     """
-    points = np.array([reduced.centerline(t, POINTS) for t in reduced.t])
-    return np.linalg.norm(points - np.stack([ref.tail, ref.middle, ref.head], axis=1), axis=2)
+    return axis_errors([reduced.centerline(t, POINTS) for t in reduced.t], ref)
 
 
 def reference_differences(a, b) -> np.ndarray:
