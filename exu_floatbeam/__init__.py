@@ -10,7 +10,7 @@ substrate curves (:mod:`exu_floatbeam.substrate`), :func:`simulate`,
 :mod:`exu_floatbeam.model`, the Exudyn plug-in in :mod:`exu_floatbeam.exudyn_model`.
 """
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 from .analysis import Agreement, agreement
 from .errors import (

@@ -16,9 +16,8 @@ import warnings
 from dataclasses import dataclass
 
 from . import _validate
-from ._compat import keyword_only_dataclass
 from ._validate import FieldsDict, finite_float, integer, known_fields, nonnegative, positive, vector2
-from .errors import FloatBeamDeprecationWarning, ParameterError
+from .errors import ParameterError
 
 # Slenderness l/r below which a body is no beam (Timoshenko theory needs l/h >~ 1, l/r = sqrt(12) l/h for a
 # rectangle), and below which the rotary inertia's second spectrum reaches the lowest modes.
@@ -36,10 +35,9 @@ def _check_slenderness(beam) -> None:
             f"(e.g. I in mm^4 with A in m^2)")
     if slenderness < QUESTIONABLE_SLENDERNESS:
         warnings.warn(f"the beam's slenderness l/r = {slenderness:.3g} is below {QUESTIONABLE_SLENDERNESS:g}: "
-                      f"a beam model of so stubby a body is questionable", stacklevel=5)
+                      f"a beam model of so stubby a body is questionable", stacklevel=4)
 
 
-@keyword_only_dataclass
 @dataclass(frozen=True, kw_only=True)
 class BeamParameters:
     """Uniform Timoshenko beam of rectangular or any other cross-section.
@@ -197,7 +195,6 @@ def paper_beam() -> BeamParameters:
     return BeamParameters.nondimensional(alpha1=3.12, alpha2=1.0 / 1200.0)
 
 
-@keyword_only_dataclass
 @dataclass(frozen=True, kw_only=True)
 class ControlGains(FieldsDict):
     """Gains of the feedback laws (10a)-(10c), nondimensional, all >= 0.
@@ -222,18 +219,3 @@ class ControlGains(FieldsDict):
         for f in dataclasses.fields(self):
             object.__setattr__(self, f.name, nonnegative(f.name, getattr(self, f.name)))
 
-
-_DEPRECATED_CHECKS = {"check_finite": finite_float, "check_positive": positive, "check_nonnegative": nonnegative,
-                      "check_int": integer, "check_choice": _validate.choice, "check_vector2": vector2}
-
-
-def __getattr__(name: str):
-    if name in _DEPRECATED_CHECKS:
-        warnings.warn(f"exu_floatbeam.parameters.{name} is deprecated (an internal helper)",
-                      FloatBeamDeprecationWarning,
-                      stacklevel=2)
-        return _DEPRECATED_CHECKS[name]
-    if name in ("Scenario", "paper_scenario", "INTEGRATORS", "MODES", "HEAD_FEEDBACKS", "SHAPE_FEEDBACKS"):
-        from . import scenario  # the Scenario moved to its own module; these names stay importable from here
-        return getattr(scenario, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -10,7 +10,6 @@ from __future__ import annotations
 import io
 import json
 import platform
-import warnings
 import zipfile
 from dataclasses import asdict, dataclass, field, fields
 from functools import cached_property
@@ -20,7 +19,7 @@ import numpy as np
 
 from ._io import atomic_write_bytes
 from ._validate import named_arrays
-from .errors import FloatBeamDeprecationWarning, FloatBeamError, ParameterError, SolutionFileError
+from .errors import FloatBeamError, ParameterError, SolutionFileError
 from .model.control import tracking_errors
 from .scenario import Scenario
 
@@ -90,26 +89,6 @@ class RunInfo:
         dict
         """
         return asdict(self)
-
-    def __getitem__(self, key: str):
-        """Deprecated: ``info["solver"]`` etc. of the dict ``Solution.info`` was; use the fields.
-
-        Parameters
-        ----------
-        key : str
-
-        Returns
-        -------
-        object
-        """
-        renamed = {"solver": "method", "tolerance": "atol"}
-        field_name = renamed.get(key, key)
-        where = f"info.{field_name}" if field_name in self.__dataclass_fields__ else f"info.details[{key!r}]"
-        warnings.warn(f"Solution.info[{key!r}] is deprecated (info is a RunInfo); use {where}",
-                      FloatBeamDeprecationWarning, stacklevel=2)
-        if field_name in self.__dataclass_fields__:
-            return getattr(self, field_name)
-        return self.details[key]
 
     @classmethod
     def from_dict(cls, data: dict) -> RunInfo:
@@ -426,22 +405,4 @@ def _check_shapes(path: Path, arrays: dict) -> None:
     if n < 1 or m < 0 or wrong:
         raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: wrong array shapes: "
                                 + (", ".join(wrong) if wrong else "t must be 1-D and modal 2-D"))
-
-
-def _legacy_init(init):
-    """Accept ``Solution(..., engine=..., wall_time=..., info={...})`` of format 1, with a DeprecationWarning."""
-    import functools
-
-    @functools.wraps(init)
-    def __init__(self, *args, engine=None, wall_time=None, info=None, **kwargs):
-        if engine is not None or wall_time is not None or isinstance(info, dict):
-            warnings.warn("Solution(engine=..., wall_time=..., info={...}) is deprecated; pass info=RunInfo(...) "
-                          "or use Solution.from_coordinates", FloatBeamDeprecationWarning, stacklevel=2)
-            info = RunInfo(engine=engine or "", wall_time=float("nan") if wall_time is None else wall_time,
-                           details=dict(info or {}))
-        init(self, *args, info=info, **kwargs)
-    return __init__
-
-
-Solution.__init__ = _legacy_init(Solution.__init__)
 

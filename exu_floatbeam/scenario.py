@@ -11,16 +11,14 @@ grid (:meth:`Scenario.output_times`) live here.
 from __future__ import annotations
 
 import dataclasses
-import warnings
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 
 from . import _validate
-from ._compat import deprecated_attribute, keyword_only_dataclass, renamed_keywords
 from ._validate import finite_float, integer, known_fields, positive, vector2
-from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError
 from .model import attachment as _attachment  # noqa: F401 (registers basis="attachment" and "krylov")
 from .model import curvature as _curvature  # noqa: F401 (registers basis="curvature")
 from .model.basis import Basis, BasisFamily, resolve_basis
@@ -44,7 +42,6 @@ _VARIANT_FIELDS = {"deformation": Deformation, "head_feedback": HeadFeedback, "s
                    "elastic": ElasticLaw, "orientation_target": OrientationTarget}
 
 
-@keyword_only_dataclass(aliases={"n": "n_modes", "mode": "deformation"})
 @dataclass(frozen=True, kw_only=True)
 class Scenario:
     """Everything that defines one simulation, shared by both engines.
@@ -61,10 +58,10 @@ class Scenario:
     gains : ControlGains
         Feedback gains.
     n_modes : int
-        Modes per field (u, w, psi) of the basis (the old name ``n`` is deprecated).
+        Modes per field (u, w, psi) of the basis.
     deformation : {"quasi_static", "dynamic"} or Deformation
         ``"dynamic"`` integrates eq. (9); ``"quasi_static"`` drops the
-        deformation inertia (paper Sec. 5). The old name ``mode`` is deprecated.
+        deformation inertia (paper Sec. 5).
     speed : float
         Forward speed ``s_dot`` of the target point, ``s = speed * t`` (:meth:`path_parameter`).
     t_end : float
@@ -253,9 +250,6 @@ class Scenario:
                 "basis": self.basis.to_dict(), "head_feedback": self.head_feedback.to_dict(),
                 "shape_feedback": self.shape_feedback.to_dict()}
 
-    n = deprecated_attribute("n", "Scenario.n_modes", lambda self: self.n_modes)
-    mode = deprecated_attribute("mode", "Scenario.deformation", lambda self: self.deformation.name)
-
     # ------------------------------------------------------------------ timing
     def path_parameter(self, t):
         """The target's path parameter ``s = speed * t``.
@@ -309,7 +303,7 @@ class Scenario:
 
     # ------------------------------------------------------------- variants
     def replace(self, **changes) -> Scenario:
-        """A copy with some fields changed (``dataclasses.replace``; the deprecated names are accepted).
+        """A copy with some fields changed (``dataclasses.replace``).
 
         Parameters
         ----------
@@ -382,7 +376,6 @@ PAPER_CHOICES = dict(n_modes=1, deformation="quasi_static", speed=0.03, t_end=50
                      orientation_target="head_tangent", curvature_feedforward=0.0, spring_reaction=False)
 
 
-@renamed_keywords(n="n_modes", mode="deformation")
 def paper_scenario(**overrides: Any) -> Scenario:
     """The simulation of the paper's Sec. 5, fields overridable.
 
@@ -435,11 +428,3 @@ def conforming_scenario(**overrides: Any) -> Scenario:
     """
     return paper_scenario(**{**CONFORMING_CHOICES, **overrides})
 
-
-def __getattr__(name: str):
-    families = {"MODES": Deformation, "HEAD_FEEDBACKS": HeadFeedback, "SHAPE_FEEDBACKS": ShapeFeedback}
-    if name in families:   # the tuples of names these were before the variants became objects
-        warnings.warn(f"exu_floatbeam.{name} is deprecated; use {families[name].__name__}.names()",
-                      FloatBeamDeprecationWarning, stacklevel=2)
-        return families[name].names()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import exudyn.itemInterface as eii
 import numpy as np
 
-from .._compat import deprecated_attribute
 from .._validate import choice, instance, positive, vector2
 from ..errors import ParameterError
 from ..model.body import rotation
@@ -196,18 +195,6 @@ class PathFollowingItems:
     head_connectors: tuple = ()
     symbolic_functions: tuple = ()
     shape_force: ShapeFeedbackForce | ShapeHold | None = None
-
-    head_force_load = deprecated_attribute(
-        "head_force_load", "PathFollowingItems.loads",
-        lambda self: self.loads[0] if self.loads and self.head_loads == "python" else None)
-    head_torque_load = deprecated_attribute(
-        "head_torque_load", "PathFollowingItems.loads",
-        lambda self: self.loads[1] if self.loads and self.feedback.head == "frame" and self.head_loads == "python"
-        else None)
-    head_couple_loads = deprecated_attribute(
-        "head_couple_loads", "PathFollowingItems.loads",
-        lambda self: tuple(self.loads[1:]) if self.feedback.head == "section" and self.head_loads == "python"
-        else ())
 
     @property
     def hold(self) -> ShapeHold | None:

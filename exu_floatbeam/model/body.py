@@ -41,15 +41,13 @@ paper's reduced stiffness Kbar (Sec. 4), integrated with high-order Gauss-Legend
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
-from .._compat import renamed_keywords
 from .._validate import instance, integer
-from ..errors import FloatBeamDeprecationWarning, ParameterError
+from ..errors import ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout
 from .kinematics import J, axis_shape_rows, default_station_count, gauss_lobatto, reduced_stiffness, rotation  # noqa: F401 (re-exported)
@@ -372,9 +370,7 @@ class FloatingBody:
 _MAX_MASS_CONDITION = 1e13
 
 
-@renamed_keywords(n="n_modes")
-def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | None = None,
-              basis: Basis | None = None) -> FloatingBody:
+def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | None = None) -> FloatingBody:
     """Build the discrete body of ``beam`` on a basis.
 
     Parameters
@@ -385,8 +381,6 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
         (any :class:`~exu_floatbeam.model.basis.Basis` built for ``beam``).
     n_stations : int, optional
         Gauss-Lobatto stations along X1 (>= 3); default the basis' ``default_station_count()``.
-    basis : Basis, optional
-        Deprecated spelling: a basis built for ``beam`` and ``n_modes``; pass it as ``n_modes`` instead.
 
     Returns
     -------
@@ -395,10 +389,6 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
     instance("beam", beam, BeamParameters)
     if isinstance(n_modes, Basis):
         basis = n_modes.check(beam)
-    elif basis is not None:
-        warnings.warn("make_body(beam, n, basis=basis) is deprecated; pass make_body(beam, basis)",
-                      FloatBeamDeprecationWarning, stacklevel=3)
-        basis = instance("basis", basis, Basis).check(beam, integer("n_modes", n_modes, 1))
     else:
         basis = modal_basis(beam, integer("n_modes", n_modes, 1))
     n_st = basis.default_station_count() if n_stations is None else integer("n_stations", n_stations, 3, 100_000)

@@ -24,7 +24,7 @@ with ``P_i = L_i + omega^2`` (never zero for omega > 0). The shear force of each
 basis pair is ``-omega^2`` times ``S`` (symmetric) or ``C`` (antisymmetric),
 which is how the determinants were obtained. This is the content of Huang (1961)
 and Han, Benaroya & Wei (1999) eqs. (77)-(81) in another form; the package's FE
-model (:mod:`exu_floatbeam.fe`) checks the roots independently.
+model (:mod:`exu_floatbeam.model.fe`) checks the roots independently.
 
 Axial: ``u_k = sqrt(2) cos(k pi X1)``, ``omega_k = k pi sqrt(alpha1)``.
 
@@ -40,7 +40,6 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from .._compat import renamed_keywords
 from .._validate import instance, integer
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout, check_derivative, check_stations
@@ -348,7 +347,6 @@ class ModalBasis(Basis):
         return _eval_bending(self._modes, x, check_derivative(derivative))[1] * self._scale
 
 
-@renamed_keywords(n="n_modes")
 def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
     """The first ``n_modes`` axial and ``n_modes`` bending free-free modes of ``beam``.
 

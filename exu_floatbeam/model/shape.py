@@ -20,12 +20,11 @@ from __future__ import annotations
 
 import abc
 import math
-import warnings
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from ..errors import FloatBeamDeprecationWarning, ParameterError
+from ..errors import ParameterError
 from .control import shape_load, spring_forces
 from .variants import Variant
 
@@ -336,10 +335,6 @@ class FrozenModalFeedback:
     """
 
     def __init__(self, load: ModalShapeLoad, projector: TangentLineProjector):
-        if hasattr(load, "shape_load") and hasattr(load, "head"):     # the FeedbackLoads it took before
-            warnings.warn("FrozenModalFeedback(feedback_loads, ...) is deprecated; pass feedback_loads.shape_load",
-                          FloatBeamDeprecationWarning, stacklevel=2)
-            load = load.shape_load
         if not isinstance(load, ModalShapeLoad):
             raise ParameterError(f"FrozenModalFeedback needs the modal shape feedback, got {type(load).__name__}")
         if getattr(load, "curvature_feedforward", 0.0) > 0.0 or getattr(load, "spring_reaction", False):

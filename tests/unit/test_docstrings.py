@@ -9,14 +9,10 @@ import pytest
 
 import exu_floatbeam
 
-# modules that only forward deprecated names
-SHIMS = {"exu_floatbeam.body", "exu_floatbeam.modes", "exu_floatbeam.fe", "exu_floatbeam.control",
-         "exu_floatbeam.loads"}
-
 
 def _public_modules():
     for info in pkgutil.walk_packages(exu_floatbeam.__path__, "exu_floatbeam."):
-        if any(part.startswith("_") for part in info.name.split(".")) or info.name in SHIMS:
+        if any(part.startswith("_") for part in info.name.split(".")):
             continue
         yield importlib.import_module(info.name)
 

@@ -1,12 +1,11 @@
-"""Variants as objects, checked once where they enter; the old spellings keep working with a warning."""
-import dataclasses
+"""Variants as objects, checked once where they enter; the spellings removed in 0.3.0 are refused."""
+import importlib
 import warnings
 
 import numpy as np
 import pytest
 
 import exu_floatbeam as fb
-from exu_floatbeam.errors import FloatBeamDeprecationWarning
 from exu_floatbeam.model.deformation import Deformation, Dynamic, QuasiStatic
 from exu_floatbeam.model.head import FrameHead, HeadFeedback, SectionHead
 from exu_floatbeam.model.shape import ModalShape, NodalShape, ShapeFeedback
@@ -50,64 +49,43 @@ def test_wrong_types_are_type_errors_and_wrong_values_value_errors():
         assert isinstance(info.value, ValueError) and not isinstance(info.value, TypeError)
 
 
-def test_old_names_work_and_name_their_replacement():
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"Scenario\(n=...\) is deprecated; use n_modes="):
-        sc = fb.Scenario(n=2, deformation="dynamic")
-    assert sc.n_modes == 2
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"paper_scenario\(mode=...\) is deprecated; use deformation="):
-        assert fb.paper_scenario(mode="dynamic").deformation == "dynamic"
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"Scenario.n is deprecated; use Scenario.n_modes"):
-        assert sc.n == 2
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"Scenario.mode is deprecated"):
-        assert sc.mode == "dynamic"
-    with pytest.warns(FloatBeamDeprecationWarning):
-        assert dataclasses.replace(sc, n=3).n_modes == 3 and sc.replace(n=4).n_modes == 4
-    with pytest.raises(fb.ParameterTypeError, match="got both n= and its replacement n_modes="):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            fb.Scenario(n=2, n_modes=3)
+def test_the_removed_spellings_are_refused():
+    # 0.3.0 removed the compatibility layer (CHANGELOG.md): old names are errors, not warnings
+    with pytest.raises(fb.ParameterError, match=r"unknown Scenario fields \['n'\]"):
+        fb.Scenario.from_dict({"n_modes": 2, "n": 2})
+    with pytest.raises(TypeError, match="unexpected keyword argument 'n'"):
+        fb.Scenario(n=2)
+    with pytest.raises(fb.ParameterError, match="paper_scenario got unknown fields \\['mode'\\]"):
+        fb.paper_scenario(mode="dynamic")
+    with pytest.raises(TypeError, match="positional"):
+        fb.ControlGains(1.0, 2.0, 3.0, 4.0, 5.0)
+    with pytest.raises(TypeError, match="positional"):
+        fb.BeamParameters(1.0, 3.12, 1.0, area=1.0, second_moment=1e-3)
+    assert not hasattr(fb.paper_scenario(), "n") and not hasattr(fb.paper_scenario(), "mode")
+    for module in ("body", "fe", "modes", "control", "loads", "_moved", "_compat"):
+        with pytest.raises(ModuleNotFoundError):
+            importlib.import_module(f"exu_floatbeam.{module}")
+    for module, name in (("scenario", "MODES"), ("parameters", "Scenario"), ("parameters", "check_finite")):
+        assert not hasattr(importlib.import_module(f"exu_floatbeam.{module}"), name)
+
+
+def test_files_of_the_old_format_still_load():
+    # Scenario files written before n and mode were renamed (the regression references are such files)
     with warnings.catch_warnings():
-        warnings.simplefilter("error")      # files of the old format load silently
+        warnings.simplefilter("error")
         assert fb.Scenario.from_dict({"n": 2, "mode": "dynamic"}) == fb.Scenario(n_modes=2, deformation="dynamic")
 
 
-def test_physics_arguments_are_keyword_only_with_a_deprecation_for_positions():
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"positional arguments to ControlGains are deprecated; "
-                                                         r"pass them by name \(position_gain=, velocity_gain="):
-        gains = fb.ControlGains(1.0, 2.0, 3.0, 4.0, 5.0)
-    assert gains == fb.ControlGains(position_gain=1.0, velocity_gain=2.0, angle_gain=3.0, angular_velocity_gain=4.0,
-                                    shape_gain=5.0)
-    with pytest.warns(FloatBeamDeprecationWarning, match="positional arguments to BeamParameters"):
-        beam = fb.BeamParameters(1.0, 3.12, 1.0, area=1.0, second_moment=1e-3)
-    assert (beam.length, beam.youngs_modulus, beam.shear_modulus) == (1.0, 3.12, 1.0)
-    with pytest.raises(fb.ParameterTypeError, match="ControlGains takes at most 5 arguments"):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            fb.ControlGains(1, 2, 3, 4, 5, 6)
-
-
-def test_moved_modules_forward_with_a_warning():
-    with pytest.warns(FloatBeamDeprecationWarning, match="exu_floatbeam.body.make_body is deprecated; use "
-                                                         "exu_floatbeam.model.body.make_body"):
-        from exu_floatbeam.body import make_body
-    with pytest.warns(FloatBeamDeprecationWarning, match="use exu_floatbeam.model.shape.FrozenModalFeedback"):
-        from exu_floatbeam.loads import FrozenModalFeedback  # noqa: F401
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"galerkin.output_times\(scenario\) is deprecated"):
-        from exu_floatbeam.galerkin import output_times
-    sc = fb.paper_scenario(t_end=2.0)
-    np.testing.assert_array_equal(output_times(sc), sc.output_times())
-    assert make_body(fb.paper_beam(), 1).n_coordinates == 6
-
-
-def test_the_solutions_info_is_typed_and_the_old_keys_still_read():
+def test_the_solutions_info_is_typed():
     sol = fb.simulate(fb.paper_scenario(t_end=1.0))
     # integrator="auto": the compiled Radau loop (BDF on the numpy backend)
     assert (sol.info.engine, sol.info.deformation, sol.info.method) == ("galerkin", "quasi_static", "Radau")
     assert sol.info.details["backend"] == "compiled"
     assert fb.simulate(fb.paper_scenario(t_end=1.0), backend="numpy").info.method == "BDF"
     assert sol.info.rtol == 1e-8 and sol.info.wall_time > 0.0 and "numpy" in sol.info.versions
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"Solution.info\['n_rhs'\] is deprecated .*details"):
-        assert sol.info["n_rhs"] == sol.info.details["n_rhs"] > 0
+    assert sol.info.details["n_rhs"] > 0
+    with pytest.raises(TypeError, match="not subscriptable"):
+        sol.info["n_rhs"]
 
 
 def test_tolerances_an_integrator_cannot_deliver_are_refused():
