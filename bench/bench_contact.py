@@ -18,8 +18,8 @@ import numpy as np
 
 import exu_floatbeam as fb
 from exu_floatbeam.model.body import make_body
-from exu_floatbeam.model.body_forces import PlaneFriction, PlaneFrictionLaw
-from exu_floatbeam.model.contact import Contact, SubstrateContact
+from exu_floatbeam.model.loads.body_forces import PlaneFriction, PlaneFrictionLaw
+from exu_floatbeam.model.loads.contact import Contact, SubstrateContact
 
 R = 0.05
 

@@ -24,9 +24,9 @@ from .errors import (
 )
 from .model.attachment import Attachment, Krylov
 from .model.basis import Basis, FieldLayout
-from .model.body_forces import PlaneFrictionLaw
-from .model.contact import Contact
 from .model.fe import fe_axial_frequencies, fe_bending_frequencies
+from .model.loads.body_forces import PlaneFrictionLaw
+from .model.loads.contact import Contact
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
 from .model.target import MeanAxis
 from .parameters import BeamParameters, ControlGains, paper_beam

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from .discretization import contact_step_hint
 from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
-from .model.contact import contact_step_hint
 
 EXPLICIT = ("DOP853", "RK45")
 

@@ -1,13 +1,20 @@
-"""Post-processing of a :class:`~exu_floatbeam.results.Solution`: tracking peaks, shape adaptation, conformity."""
+"""Post-processing of a :class:`~exu_floatbeam.results.Solution`: tracking peaks, shape adaptation, conformity.
+
+It reads a solution's arrays and its scenario (any object with them will do) and never imports the results
+module: :class:`~exu_floatbeam.results.Solution` builds on this one (``Solution.summary``).
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import ParameterError
-from .results import Solution
+
+if TYPE_CHECKING:
+    from .results import Solution
 
 
 @dataclass(frozen=True)

@@ -30,12 +30,11 @@ from scipy.integrate import solve_ivp
 
 from ._galerkin_support import EXPLICIT, Budget, compiled_for_backend  # noqa: F401 (EXPLICIT re-exported)
 from ._validate import choice, instance, integer
+from .discretization import discrete_model, stiff_step
 from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
 from .galerkin_rows import DeformationRows, DynamicRows, QuasiStaticRows  # noqa: F401 (the adapters)
 from .model.body import FloatingBody
-from .model.contact import stiff_step
 from .model.deformation import Dynamic, QuasiStatic
-from .model.system import discrete_model
 from .results import RunInfo, Solution, package_versions
 from .scenario import Scenario
 

@@ -15,8 +15,7 @@ import math
 import warnings
 from dataclasses import dataclass
 
-from . import _validate
-from ._validate import FieldsDict, finite_float, integer, known_fields, nonnegative, positive, vector2
+from ._validate import FieldsDict, finite_float, known_fields, nonnegative, positive
 from .errors import ParameterError
 
 # Slenderness l/r below which a body is no beam (Timoshenko theory needs l/h >~ 1, l/r = sqrt(12) l/h for a

@@ -10,13 +10,16 @@ the figure; none shows a window or writes a file (callers decide, see
 from __future__ import annotations
 
 import io
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 from .analysis import shape_adaptation
 from .errors import ParameterError
-from .results import Solution
+
+if TYPE_CHECKING:     # the figures read a solution's arrays; Solution.plot builds on this module
+    from .results import Solution
 
 
 def figure_bytes(fig, dpi: int = 150) -> bytes:

@@ -19,6 +19,8 @@ import numpy as np
 
 from ._io import atomic_write_bytes
 from ._validate import named_arrays
+from .analysis import conformity
+from .discretization import build_body
 from .errors import FloatBeamError, ParameterError, SolutionFileError
 from .model.control import tracking_errors
 from .scenario import Scenario
@@ -179,7 +181,6 @@ class Solution:
         -------
         Solution
         """
-        from .model.system import build_body  # deferred: the body costs a basis
         t, zeta, zeta_dot = (np.asarray(a, dtype=float) for a in (t, zeta, zeta_dot))
         if t.ndim != 1 or zeta.ndim != 2 or zeta.shape[0] != t.size or zeta_dot.shape != zeta.shape:
             raise ParameterError(f"zeta and zeta_dot must have shape (len(t), 3 + m) = ({t.size}, 3 + m), got "
@@ -218,7 +219,6 @@ class Solution:
     @cached_property
     def body(self):
         """The discrete body (:class:`~exu_floatbeam.model.body.FloatingBody`) of the scenario, rebuilt on demand."""
-        from .model.system import build_body
         return build_body(self.scenario)
 
     def state_at(self, t: float) -> np.ndarray:
@@ -271,7 +271,6 @@ class Solution:
             ``engine``, ``controller`` and :meth:`~exu_floatbeam.analysis.Conformity.to_dict` of
             :func:`~exu_floatbeam.analysis.conformity` (peaks over t in [50, 330]).
         """
-        from .analysis import conformity  # deferred: analysis builds on this module
         t = float(self.t[-1]) if t is None else float(t)
         return {"engine": self.engine, "controller": self.scenario.controller_options(), "n_modes": self.n,
                 "deformation": self.scenario.deformation.name, **conformity(self, t).to_dict()}
@@ -288,7 +287,7 @@ class Solution:
         -------
         matplotlib.figure.Figure
         """
-        from .plotting import plot_tracking_errors
+        from .plotting import plot_tracking_errors  # deferred: importing the package imports no matplotlib
         return plot_tracking_errors(self, axes=ax)
 
     # ------------------------------------------------------------------ files

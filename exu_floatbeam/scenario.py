@@ -19,14 +19,12 @@ import numpy as np
 from . import _validate
 from ._validate import finite_float, integer, known_fields, positive, vector2
 from .errors import ParameterError, ParameterTypeError
-from .model import attachment as _attachment  # noqa: F401 (registers basis="attachment" and "krylov")
-from .model import curvature as _curvature  # noqa: F401 (registers basis="curvature")
 from .model.basis import Basis, BasisFamily, resolve_basis
-from .model.body_forces import PlaneFrictionLaw, gravity_vector
-from .model.contact import Contact
 from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
+from .model.loads.body_forces import PlaneFrictionLaw, gravity_vector
+from .model.loads.contact import Contact
 from .model.shape import ModalShape, ShapeFeedback
 from .model.target import MeanAxis, OrientationTarget
 from .parameters import BeamParameters, ControlGains, paper_beam

@@ -33,8 +33,8 @@ import numpy as np
 
 import exu_floatbeam as fb
 from exu_floatbeam.exudyn_model.contact import STRIP_HALF_WIDTH, TRIANGLE_STIFFNESS_FACTOR, strip_triangles
-from exu_floatbeam.model.contact import Contact
-from exu_floatbeam.model.facets import Facets
+from exu_floatbeam.model.loads.contact import Contact
+from exu_floatbeam.model.loads.facets import Facets
 from validation._common import out_dir, parser, report
 from validation._reference_beam import _add_mesh, nodal_weights
 

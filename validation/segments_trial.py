@@ -55,8 +55,8 @@ from exu_floatbeam.exudyn_model.solver import HOLD_TOLERANCE
 from exu_floatbeam.model.basis import BasisFamily
 from exu_floatbeam.model.body import FloatingBody, make_body
 from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw
-from exu_floatbeam.model.feedback import FeedbackLoads
 from exu_floatbeam.model.kinematics import axis_shape_rows, rotation
+from exu_floatbeam.model.loads.feedback import FeedbackLoads
 from exu_floatbeam.model.shape import NodalShape
 from validation._common import out_dir, parser, report, write_text
 from validation._reference_beam import simulate_reference

@@ -41,8 +41,8 @@ __all__ = ["add_float_beam", "add_floating_body", "add_path_following", "add_bod
 
 def _register_adapters() -> None:
     """Register the Exudyn adapters of the environment loads in ``body_loads.LOAD_ADAPTERS``."""
-    from ..model.body_forces import Gravity, ModalDamping, PlaneFriction
-    from ..model.contact import SubstrateContact
+    from ..model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
+    from ..model.loads.contact import SubstrateContact
     from .body_forces import add_plane_friction_load
 
     LOAD_ADAPTERS[Gravity] = lambda mbs, items, load: add_gravity(mbs, items, float(np.linalg.norm(load.vector)),

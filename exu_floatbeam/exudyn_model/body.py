@@ -31,8 +31,8 @@ from .._validate import finite_float, instance, nonnegative, real_vector, vector
 from ..errors import ParameterError
 from ..model.basis import Basis
 from ..model.body import FloatingBody, make_body
-from ..model.body_forces import modal_damping_matrix
 from ..model.elastic import ElasticForce, ElasticLaw
+from ..model.loads.body_forces import modal_damping_matrix
 from ..parameters import BeamParameters
 
 OVT = exu.OutputVariableType

@@ -16,7 +16,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from .._validate import instance
-from ..model.body_forces import PlaneFriction, PlaneFrictionLaw, gravity_vector, modal_damping_matrix
+from ..model.loads.body_forces import PlaneFriction, PlaneFrictionLaw, gravity_vector, modal_damping_matrix
 from .body import FloatBeamItems, check_items
 from .body_loads import BodyLoadForce
 

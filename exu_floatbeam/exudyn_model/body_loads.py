@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._validate import instance
-from ..model.loads import BodyLoad
+from ..model.loads.base import BodyLoad
 from .body import PLANE, FloatBeamItems, check_items
 
 

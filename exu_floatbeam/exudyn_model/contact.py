@@ -30,7 +30,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from .._validate import instance
-from ..model.contact import Contact, ContactState, SubstrateContact
+from ..model.loads.contact import Contact, ContactState, SubstrateContact
 from ..substrate import Curve
 from .body import FloatBeamItems, check_items
 

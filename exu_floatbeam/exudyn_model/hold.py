@@ -41,7 +41,7 @@ from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from .._validate import positive
 from ..errors import ParameterError, SolverError
 from ..model.expansion import ModalRestExpansion, OsculatingCircles, axis_velocities
-from ..model.feedback import FeedbackLoads
+from ..model.loads.feedback import FeedbackLoads
 from ..model.shape import ModalShape, ModalShapeLoad, NodalShape
 from .body import OVT, PLANE, FloatBeamItems
 from .solver import chain_post_step, check_finite_state

@@ -22,8 +22,8 @@ import numpy as np
 from .._validate import choice, instance, positive, vector2
 from ..errors import ParameterError
 from ..model.body import rotation
-from ..model.feedback import FeedbackLoads
 from ..model.head import FrameHead, HeadFeedback, SectionHead
+from ..model.loads.feedback import FeedbackLoads
 from ..model.shape import ShapeFeedback
 from ..parameters import ControlGains
 from ..substrate import Curve

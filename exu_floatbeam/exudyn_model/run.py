@@ -14,9 +14,8 @@ from dataclasses import dataclass
 import exudyn as exu
 
 from .._validate import instance
+from ..discretization import build_body, contact_step_hint, load_outputs, scenario_loads
 from ..errors import ParameterError, SolverError
-from ..model.contact import contact_step_hint
-from ..model.system import build_body, load_outputs, scenario_loads
 from ..results import RunInfo, Solution, package_versions
 from ..scenario import Scenario
 from .body import FloatBeamItems, add_float_beam

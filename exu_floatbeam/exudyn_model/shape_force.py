@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SolverError
-from ..model.feedback import FeedbackLoads
+from ..model.loads.feedback import FeedbackLoads
 from ..model.shape import FrozenModalFeedback, ModalShape, NodalShape, TangentLineProjector
 from .body import OVT, PLANE, FloatBeamItems
 from .solver import chain_pre_step, check_finite_state

@@ -63,6 +63,7 @@ from ..errors import ParameterError
 from ._piecewise import ZERO as _ZERO
 from ._piecewise import PiecewiseField as _PiecewiseField
 from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
+from .modes import modal_basis
 from .quadrature import piecewise_gauss_legendre
 
 if TYPE_CHECKING:
@@ -219,7 +220,6 @@ class AttachmentBasis(Basis):
 
     def __init__(self, beam: BeamParameters, n_modes: int, points=(1.0,), order: int = 1, axial_modes: int = 1,
                  free_end_axial: bool = False):
-        from .modes import modal_basis
         self.n_modes = integer("n_modes", n_modes, 1)
         self.points = _check_points(points)
         self.order = integer("order", order, 1, 6)

@@ -23,7 +23,6 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from .._validate import integer
 from ..errors import ParameterError
 from .quadrature import piecewise_gauss_legendre
 from .variants import Variant
@@ -279,27 +278,6 @@ class BasisFamily(Variant):
         -------
         Basis
         """
-
-
-class FreeFree(BasisFamily):
-    """The paper's basis: ``n_modes`` free-free axial modes and ``n_modes`` bending modes (w and psi parts)."""
-
-    name = "free_free"
-
-    def build(self, beam: BeamParameters, n_modes: int) -> Basis:
-        """The free-free modes of ``beam`` (:func:`~exu_floatbeam.model.modes.modal_basis`).
-
-        Parameters
-        ----------
-        beam : BeamParameters
-        n_modes : int
-
-        Returns
-        -------
-        ModalBasis
-        """
-        from .modes import modal_basis  # deferred: modes imports the parameters, which import this module
-        return modal_basis(beam, integer("n_modes", n_modes, 1))
 
 
 class GivenBasis(BasisFamily):

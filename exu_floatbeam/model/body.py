@@ -392,11 +392,26 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
     else:
         basis = modal_basis(beam, integer("n_modes", n_modes, 1))
     n_st = basis.default_station_count() if n_stations is None else integer("n_stations", n_stations, 3, 100_000)
-    return _assemble(beam, basis, n_st)
+    return assemble_body(beam, basis, n_st)
 
 
-def _assemble(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
-    """:func:`_point_cloud`, refused when its FFRF mass matrix is singular (fields repeating a rigid motion)."""
+def assemble_body(beam: BeamParameters, basis: Basis, n_stations: int) -> FloatingBody:
+    """The body of checked arguments (:func:`make_body` checks them; so does a Scenario), refused when its FFRF
+    mass matrix is singular (fields repeating a rigid motion or each other).
+
+    Parameters
+    ----------
+    beam : BeamParameters
+    basis : Basis
+        Built for ``beam``.
+    n_stations : int
+        Gauss-Lobatto stations (>= 3).
+
+    Returns
+    -------
+    FloatingBody
+    """
+    n_st = n_stations
     body = _point_cloud(beam, basis, n_st)
     condition = np.linalg.cond(body.mass_matrix(0.0, np.zeros(body.layout.size)))
     if not condition < _MAX_MASS_CONDITION:

@@ -13,6 +13,7 @@ standalone solver keeps the numpy reference path for it: among them the conformi
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,10 +21,12 @@ from ..errors import ParameterError
 from ..substrate._compiled import curve_spec
 from . import _compiled as kernels
 from .elastic import ExactStrainForce, LinearElasticForce
-from .feedback import FeedbackLoads
 from .head import FrameHead, SectionHead
+from .loads.feedback import FeedbackLoads
 from .shape import ModalShapeLoad, NodalShapeLoad
-from .system import DiscreteModel
+
+if TYPE_CHECKING:
+    from ..discretization import DiscreteModel
 
 _HEADS = {FrameHead: kernels.FRAME, SectionHead: kernels.SECTION}
 _SHAPES = {ModalShapeLoad: kernels.MODAL, NodalShapeLoad: kernels.NODAL}

@@ -25,6 +25,7 @@ import numpy as np
 
 from .._validate import integer
 from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
+from .modes import modal_basis
 
 if TYPE_CHECKING:
     from ..parameters import BeamParameters
@@ -83,7 +84,6 @@ class CurvatureBasis(Basis):
     """
 
     def __init__(self, beam: BeamParameters, n_modes: int):
-        from .modes import modal_basis
         self.n_modes = integer("n_modes", n_modes, 1)
         self.alpha1, self.alpha2 = beam.alpha1, beam.alpha2
         self.modes = modal_basis(beam, self.n_modes)

@@ -42,7 +42,7 @@ from scipy.optimize import brentq
 
 from .._validate import instance, integer
 from ..parameters import BeamParameters
-from .basis import Basis, FieldLayout, check_derivative, check_stations
+from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
 from .quadrature import gauss_legendre
 
 # Euler-Bernoulli free-free roots solve cos(a) cosh(a) = 1.
@@ -381,3 +381,22 @@ def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
                       symmetric=np.array([m.symmetric for m in modes]),
                       _modes=modes, _scale=scale)
 
+
+class FreeFree(BasisFamily):
+    """The paper's basis: ``n_modes`` free-free axial modes and ``n_modes`` bending modes (w and psi parts)."""
+
+    name = "free_free"
+
+    def build(self, beam: BeamParameters, n_modes: int) -> Basis:
+        """The free-free modes of ``beam`` (:func:`~exu_floatbeam.model.modes.modal_basis`).
+
+        Parameters
+        ----------
+        beam : BeamParameters
+        n_modes : int
+
+        Returns
+        -------
+        ModalBasis
+        """
+        return modal_basis(beam, n_modes)

@@ -22,7 +22,7 @@ from ..errors import ParameterError
 from .conform import ConformingModalLoad
 from .control import substrate_gap
 from .elastic import ElasticForce
-from .feedback import FeedbackLoads
+from .loads.feedback import FeedbackLoads
 from .shape import ModalShapeLoad
 
 

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import exu_floatbeam as fb
-from exu_floatbeam.model.body_forces import PlaneFrictionLaw
-from exu_floatbeam.model.contact import Contact
+from exu_floatbeam.model.loads.body_forces import PlaneFrictionLaw
+from exu_floatbeam.model.loads.contact import Contact
 
 pytest.importorskip("exudyn")
 

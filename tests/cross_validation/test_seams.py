@@ -120,8 +120,8 @@ class Drag(BodyLoad):
 def test_a_users_load_runs_in_both_engines():
     import exudyn as exu
 
+    from exu_floatbeam.discretization import build_body
     from exu_floatbeam.exudyn_model import add_body_load, add_float_beam, integrate
-    from exu_floatbeam.model.system import build_body
 
     sc = fb.Scenario(gains=fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0,
                                            angular_velocity_gain=0.0, shape_gain=0.0),

@@ -156,7 +156,7 @@ def test_krylov_family_defaults_layout_and_round_trip():
 
 def test_krylov_spans_the_second_krylov_field_and_the_tails_axial_end_slope():
     from exu_floatbeam.model.attachment import Krylov, distributed_load_response
-    from exu_floatbeam.model.basis import FreeFree
+    from exu_floatbeam.model.modes import FreeFree
     basis = Krylov().build(BEAM, 2)
     _, transverse = point_load_fields(BEAM, 1.0)
     wl, _, pl, _ = transverse[0]

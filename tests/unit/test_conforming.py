@@ -7,11 +7,11 @@ import pytest
 from scipy.integrate import quad
 
 import exu_floatbeam as fb
+from exu_floatbeam.discretization import discrete_model
 from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.compiled import unsupported
 from exu_floatbeam.model.conform import ConformingModalLoad
 from exu_floatbeam.model.curvature import SCALE, CurvatureBasis
-from exu_floatbeam.model.system import discrete_model
 from exu_floatbeam.model.target import ArcLength, MeanAxis, MeanAxisTarget
 
 BEAM = fb.paper_beam()

@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 
 import exu_floatbeam as fb
+from exu_floatbeam.discretization import contact_step_hint, discrete_model
 from exu_floatbeam.errors import ParameterError, SolutionFileError
 from exu_floatbeam.model.body import make_body
-from exu_floatbeam.model.body_forces import Gravity, ModalDamping, PlaneFriction, PlaneFrictionLaw
-from exu_floatbeam.model.contact import Contact, SubstrateContact, contact_step_hint
-from exu_floatbeam.model.facets import Facets, facet_contacts
+from exu_floatbeam.model.loads.body_forces import Gravity, ModalDamping, PlaneFriction, PlaneFrictionLaw
+from exu_floatbeam.model.loads.contact import Contact, SubstrateContact
+from exu_floatbeam.model.loads.facets import Facets, facet_contacts
 from exu_floatbeam.model.stations import station_generalized_force, station_motion
-from exu_floatbeam.model.system import discrete_model
 
 R, K = 0.05, 1e4
 

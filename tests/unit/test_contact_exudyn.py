@@ -4,7 +4,7 @@ import pytest
 
 import exu_floatbeam as fb
 from exu_floatbeam.errors import ParameterError, SolverError
-from exu_floatbeam.model.contact import Contact
+from exu_floatbeam.model.loads.contact import Contact
 
 exu = pytest.importorskip("exudyn")
 from exu_floatbeam.exudyn_model import (  # noqa: E402

@@ -8,7 +8,7 @@ import exu_floatbeam as fb
 from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.control import spring_forces
 from exu_floatbeam.model.expansion import ModalRestExpansion, OsculatingCircles, axis_velocities
-from exu_floatbeam.model.feedback import FeedbackLoads
+from exu_floatbeam.model.loads.feedback import FeedbackLoads
 
 SUBSTRATES = [fb.PaperPath(), fb.CircularArc((0.0, 0.0), 2.0, -2.0, 2.5), fb.StraightLine((0.0, 1.0), (6.0, -1.0))]
 

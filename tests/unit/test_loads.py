@@ -5,7 +5,7 @@ import pytest
 
 import exu_floatbeam as fb
 from exu_floatbeam.model.body import make_body
-from exu_floatbeam.model.feedback import FeedbackLoads
+from exu_floatbeam.model.loads.feedback import FeedbackLoads
 from exu_floatbeam.model.shape import FrozenModalFeedback, TangentLineProjector
 
 

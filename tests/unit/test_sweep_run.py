@@ -270,7 +270,7 @@ def test_spawned_workers_give_the_same_rows(tmp_path, base):
 
 def test_a_sweep_over_contact_and_gravity_fields(tmp_path):
     """Dotted keys reach the contact law's fields; every run comes to rest on its weight."""
-    from exu_floatbeam.model.contact import Contact
+    from exu_floatbeam.model.loads.contact import Contact
     radius = 0.05
     base = fb.Scenario(deformation="dynamic", n_modes=1, substrate=fb.StraightLine(start=(0.0, 0.0), end=(5.0, 0.0)),
                        path_following=False, gravity=1.0, contact=Contact(stiffness=1e4, radius=radius,

@@ -2,7 +2,6 @@
 import importlib
 import warnings
 
-import numpy as np
 import pytest
 
 import exu_floatbeam as fb

@@ -13,16 +13,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import instance, nonnegative, positive, vector2
-from ..errors import ParameterError, ParameterTypeError
-from ..parameters import ControlGains
-from ..substrate import Curve
-from .body import FloatingBody, J, rotation
-from .conform import ConformingModalLoad
-from .control import Target, head_force, head_torque
-from .head import HeadFeedback, HeadMeasurement
-from .shape import ModalShape, ShapeFeedback
-from .target import OrientationTarget
+from ..._validate import instance, nonnegative, positive, vector2
+from ...errors import ParameterError, ParameterTypeError
+from ...parameters import ControlGains
+from ...substrate import Curve
+from ..body import FloatingBody, J, rotation
+from ..conform import ConformingModalLoad
+from ..control import Target, head_force, head_torque
+from ..head import HeadFeedback, HeadMeasurement
+from ..shape import ModalShape, ShapeFeedback
+from ..target import OrientationTarget
 
 
 class FeedbackLoads:

@@ -1,11 +1,11 @@
-"""The load seam: loads on the discrete body beyond the path-following feedback.
+"""The base of every load on the discrete body beyond the path-following feedback: :class:`BodyLoad`.
 
 A :class:`BodyLoad` gives its generalized forces on ``zeta = (d1, d2, theta, q)``
 at a state. The standalone solver adds them to the right-hand side; the Exudyn
-engine adds each through an adapter registered for its type, or else through a
-generic contribution to the FFRF object's force user function
-(:mod:`exu_floatbeam.exudyn_model.loads`). A Scenario's loads are built by
-:func:`~exu_floatbeam.model.system.discrete_model`.
+engine adds each through the adapter of its type, or else through a generic
+contribution to the FFRF object's force user function
+(:func:`exu_floatbeam.exudyn_model.add_body_load`). A Scenario's loads are built by
+:func:`~exu_floatbeam.discretization.scenario_loads`; a user's own load is a subclass.
 """
 
 from __future__ import annotations

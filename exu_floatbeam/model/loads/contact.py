@@ -30,13 +30,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import FieldsDict, choice, instance, nonnegative, positive
-from ..errors import ParameterError
-from ..substrate import Curve
-from .body import FloatingBody
+from ..._validate import FieldsDict, choice, instance, nonnegative, positive
+from ...errors import ParameterError
+from ...substrate import Curve
+from ..body import FloatingBody
+from ..stations import station_generalized_force, station_motion
+from .base import BodyLoad
 from .facets import Facets, exact_projection, facet_contacts
-from .loads import BodyLoad
-from .stations import station_generalized_force, station_motion
 
 SIDES = ("left", "right")
 GEOMETRIES = ("exact", "facets")
@@ -301,41 +301,3 @@ class SubstrateContact(BodyLoad):
                 "contact_energy": np.array([s.energy for s in states]),
                 "contact_dissipation": np.array([s.dissipation for s in states])}
 
-
-def stiff_step(scenario) -> float | None:
-    """The largest stable explicit step of a scenario's contact and plane friction, or None without them.
-
-    Parameters
-    ----------
-    scenario : Scenario
-
-    Returns
-    -------
-    float or None
-    """
-    steps = []
-    if scenario.contact is not None:
-        steps.append(scenario.contact.stable_step(scenario.gravity))
-    if scenario.plane_friction is not None:
-        steps.append(scenario.plane_friction.stable_step())
-    return min(steps) if steps else None
-
-
-def contact_step_hint(scenario) -> str:
-    """The clause an integrator failure of a contact scenario adds: the step size an explicit solver needs.
-
-    Parameters
-    ----------
-    scenario : Scenario
-
-    Returns
-    -------
-    str
-        Empty without contact and plane friction.
-    """
-    step = stiff_step(scenario)
-    if step is None:
-        return ""
-    return (f"; contact makes the motion stiff: an explicit solver needs steps below h = {step:.3g} (contact "
-            f"stiffness sqrt(k) and friction mu g / v_reg, docs/contact.md); lower the stiffness, raise "
-            f"regularization_velocity, or allow more steps")

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .._validate import instance, positive
-from ..errors import ParameterError
-from ..substrate import Curve
+from ..._validate import instance, positive
+from ...errors import ParameterError
+from ...substrate import Curve
 
 DEFAULT_SAGITTA = 1e-5        # automatic facet length: the largest sagitta on the substrate
 MAX_FACETS = 20_000

@@ -28,11 +28,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import FieldsDict, instance, nonnegative, positive, vector2
-from ..errors import ParameterError
-from .body import FloatingBody, J, rotation
-from .loads import BodyLoad
-from .stations import section_angles, station_generalized_force, station_motion, station_psi
+from ..._validate import FieldsDict, instance, nonnegative, positive, vector2
+from ...errors import ParameterError
+from ..body import FloatingBody, J, rotation
+from ..stations import section_angles, station_generalized_force, station_motion, station_psi
+from .base import BodyLoad
 
 
 def gravity_vector(gravity: float, direction) -> np.ndarray:
@@ -243,7 +243,7 @@ class PlaneFriction(BodyLoad):
 
     def generalized_force(self, t, zeta, zeta_dot):
         """See :meth:`BodyLoad.generalized_force` (compiled: :mod:`~exu_floatbeam.model.plane_friction_kernel`)."""
-        from .plane_friction_kernel import plane_friction_force
+        from ..plane_friction_kernel import plane_friction_force
         b, law = self.body, self.law
         return plane_friction_force(np.ascontiguousarray(zeta, dtype=float),
                                     np.ascontiguousarray(zeta_dot, dtype=float), b.stations, b.axis_shapes,

@@ -1,11 +1,14 @@
-"""The discrete model of one Scenario, as both engines build it: body, elastic forces, feedback.
+"""The discrete model of one Scenario, as both engines build it: body, elastic forces, feedback, loads.
 
-:func:`discrete_model` is the one place where a
-:class:`~exu_floatbeam.parameters.Scenario`'s variants turn into the objects
-the engines use: the basis (``scenario.basis``), the body on its Gauss-Lobatto
-stations, the bound elastic law (``scenario.elastic``), the feedback loads
-(``scenario.head_feedback``, ``scenario.shape_feedback``) and, for the
-quasi-static deformation, its static solver.
+This is the one place where a :class:`~exu_floatbeam.scenario.Scenario`'s
+variants turn into the objects of :mod:`exu_floatbeam.model` that the engines
+use: the basis (``scenario.basis``) and the body on its Gauss-Lobatto stations
+(:func:`build_body`), the bound elastic law (``scenario.elastic``), the
+feedback loads (``scenario.head_feedback``, ``scenario.shape_feedback``, ...),
+the loads beyond the feedback (:func:`scenario_loads`) and, for the
+quasi-static deformation, its static solver (:func:`discrete_model`). It sits
+above the scenario, which sits above the model: the model never sees a
+Scenario, only the checked values it carries, so its constructors trust them.
 """
 
 from __future__ import annotations
@@ -14,16 +17,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import instance
-from ..errors import ParameterError
-from ..scenario import Scenario
-from .body import FloatingBody, make_body
-from .body_forces import Gravity, ModalDamping, PlaneFriction
-from .contact import SubstrateContact
-from .elastic import ElasticForce
-from .feedback import FeedbackLoads
-from .loads import BodyLoad
-from .quasi_static import QuasiStaticDeformation
+from ._validate import instance
+from .errors import ParameterError
+from .model.body import FloatingBody, assemble_body
+from .model.elastic import ElasticForce
+from .model.loads.base import BodyLoad
+from .model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
+from .model.loads.contact import SubstrateContact
+from .model.loads.feedback import FeedbackLoads
+from .model.quasi_static import QuasiStaticDeformation
+from .scenario import Scenario
 
 
 @dataclass(frozen=True, eq=False)
@@ -39,7 +42,7 @@ class DiscreteModel:
     quasi_static : QuasiStaticDeformation or None
         The static solver (``deformation="quasi_static"`` only).
     loads : tuple of BodyLoad
-        Loads beyond the feedback (the load seam, :mod:`exu_floatbeam.model.loads`).
+        Loads beyond the feedback (the load catalogue, :mod:`exu_floatbeam.model.loads`).
     """
 
     scenario: Scenario
@@ -125,9 +128,13 @@ def build_body(scenario: Scenario) -> FloatingBody:
     -------
     FloatingBody
     """
-    instance("scenario", scenario, Scenario)
+    return _body(instance("scenario", scenario, Scenario))
+
+
+def _body(scenario: Scenario) -> FloatingBody:
     basis = scenario.basis.build(scenario.beam, scenario.n_modes)
-    return make_body(scenario.beam, basis, n_stations=scenario.n_stations)
+    n_stations = basis.default_station_count() if scenario.n_stations is None else scenario.n_stations
+    return assemble_body(scenario.beam, basis, n_stations)
 
 
 def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ...]:
@@ -137,6 +144,7 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
     ----------
     scenario : Scenario
     body : FloatingBody
+        Built for ``scenario`` (:func:`build_body`).
 
     Returns
     -------
@@ -144,6 +152,11 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
         Gravity, substrate contact (on ``scenario.contact.geometry``), plane friction and modal damping,
         those the scenario asks for, in this order.
     """
+    instance("scenario", scenario, Scenario)
+    return _loads(scenario, instance("body", body, FloatingBody))
+
+
+def _loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ...]:
     loads: list[BodyLoad] = []
     if scenario.gravity > 0.0:
         loads.append(Gravity(body, scenario.gravity, scenario.gravity_direction))
@@ -154,6 +167,31 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
     if scenario.modal_damping > 0.0:
         loads.append(ModalDamping(body, scenario.modal_damping))
     return tuple(loads)
+
+
+def feedback_loads(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
+    """The path-following feedback (10a)-(10c) of ``scenario`` on ``body``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    body : FloatingBody
+        Built for ``scenario`` (:func:`build_body`).
+
+    Returns
+    -------
+    FeedbackLoads
+    """
+    instance("scenario", scenario, Scenario)
+    return _feedback(scenario, instance("body", body, FloatingBody))
+
+
+def _feedback(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
+    return FeedbackLoads(body, scenario.substrate, scenario.gains, scenario.speed,
+                         head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
+                         gap=np.array(scenario.gap), orientation_target=scenario.orientation_target,
+                         curvature_feedforward=scenario.curvature_feedforward,
+                         spring_reaction=scenario.spring_reaction)
 
 
 def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
@@ -173,15 +211,11 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
     DiscreteModel
     """
     instance("scenario", scenario, Scenario)
-    body = build_body(scenario) if body is None else instance("body", body, FloatingBody)
+    body = _body(scenario) if body is None else instance("body", body, FloatingBody)
     elastic = scenario.elastic.bind(body)
-    feedback = FeedbackLoads(body, scenario.substrate, scenario.gains, scenario.speed,
-                             head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
-                             gap=scenario.gap, orientation_target=scenario.orientation_target,
-                             curvature_feedforward=scenario.curvature_feedforward,
-                             spring_reaction=scenario.spring_reaction)
+    feedback = _feedback(scenario, body)
     quasi = None if scenario.deformation.inertia else QuasiStaticDeformation(feedback, elastic)
-    all_loads = scenario_loads(scenario, body) + tuple(instance("loads", load, BodyLoad) for load in loads)
+    all_loads = _loads(scenario, body) + tuple(instance("loads", load, BodyLoad) for load in loads)
     if all_loads and quasi is not None:
         raise ParameterError(f"deformation='quasi_static' carries the feedback only; the loads "
                              f"{', '.join(load.name for load in all_loads)} need deformation='dynamic'")
@@ -197,3 +231,42 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
         if hasattr(load, "check_start"):
             load.check_start(zeta0)
     return model
+
+
+def stiff_step(scenario: Scenario) -> float | None:
+    """The largest stable explicit step of a scenario's contact and plane friction, or None without them.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    float or None
+    """
+    steps = []
+    if scenario.contact is not None:
+        steps.append(scenario.contact.stable_step(scenario.gravity))
+    if scenario.plane_friction is not None:
+        steps.append(scenario.plane_friction.stable_step())
+    return min(steps) if steps else None
+
+
+def contact_step_hint(scenario: Scenario) -> str:
+    """The clause an integrator failure of a contact scenario adds: the step size an explicit solver needs.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    str
+        Empty without contact and plane friction.
+    """
+    step = stiff_step(scenario)
+    if step is None:
+        return ""
+    return (f"; contact makes the motion stiff: an explicit solver needs steps below h = {step:.3g} (contact "
+            f"stiffness sqrt(k) and friction mu g / v_reg, docs/contact.md); lower the stiffness, raise "
+            f"regularization_velocity, or allow more steps")
