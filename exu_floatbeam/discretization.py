@@ -138,7 +138,7 @@ def _body(scenario: Scenario) -> FloatingBody:
 
 
 def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ...]:
-    """The loads beyond the feedback that ``scenario`` asks for (none in the paper's model).
+    """The loads beyond the feedback that ``scenario`` asks for (none in the paper's model); trusts its arguments.
 
     Parameters
     ----------
@@ -152,11 +152,6 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
         Gravity, substrate contact (on ``scenario.contact.geometry``), plane friction and modal damping,
         those the scenario asks for, in this order.
     """
-    instance("scenario", scenario, Scenario)
-    return _loads(scenario, instance("body", body, FloatingBody))
-
-
-def _loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ...]:
     loads: list[BodyLoad] = []
     if scenario.gravity > 0.0:
         loads.append(Gravity(body, scenario.gravity, scenario.gravity_direction))
@@ -170,7 +165,7 @@ def _loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ...]:
 
 
 def feedback_loads(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
-    """The path-following feedback (10a)-(10c) of ``scenario`` on ``body``.
+    """The path-following feedback (10a)-(10c) of ``scenario`` on ``body``; trusts its arguments.
 
     Parameters
     ----------
@@ -182,11 +177,6 @@ def feedback_loads(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
     -------
     FeedbackLoads
     """
-    instance("scenario", scenario, Scenario)
-    return _feedback(scenario, instance("body", body, FloatingBody))
-
-
-def _feedback(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
     return FeedbackLoads(body, scenario.substrate, scenario.gains, scenario.speed,
                          head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
                          gap=np.array(scenario.gap), orientation_target=scenario.orientation_target,
@@ -213,9 +203,9 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
     instance("scenario", scenario, Scenario)
     body = _body(scenario) if body is None else instance("body", body, FloatingBody)
     elastic = scenario.elastic.bind(body)
-    feedback = _feedback(scenario, body)
+    feedback = feedback_loads(scenario, body)
     quasi = None if scenario.deformation.inertia else QuasiStaticDeformation(feedback, elastic)
-    all_loads = _loads(scenario, body) + tuple(instance("loads", load, BodyLoad) for load in loads)
+    all_loads = scenario_loads(scenario, body) + tuple(instance("loads", load, BodyLoad) for load in loads)
     if all_loads and quasi is not None:
         raise ParameterError(f"deformation='quasi_static' carries the feedback only; the loads "
                              f"{', '.join(load.name for load in all_loads)} need deformation='dynamic'")

@@ -25,7 +25,8 @@ from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
 from .model.loads.body_forces import PlaneFrictionLaw, gravity_vector
 from .model.loads.contact import Contact
-from .model.shape import ModalShape, ShapeFeedback
+from .model.loads.feedback import conforming_terms
+from .model.shape import ShapeFeedback
 from .model.target import MeanAxis, OrientationTarget
 from .parameters import BeamParameters, ControlGains, paper_beam
 from .substrate import Curve, PaperPath, curve_from_dict
@@ -120,11 +121,11 @@ class Scenario:
     gravity_direction : (float, float)
         Its direction (normalized), default -y.
     contact : Contact, dict or None
-        Unilateral contact with ``substrate`` and friction (:class:`~exu_floatbeam.model.contact.Contact`);
+        Unilateral contact with ``substrate`` and friction (:class:`~exu_floatbeam.model.loads.contact.Contact`);
         None (default): the body does not touch the substrate.
     plane_friction : PlaneFrictionLaw, dict or None
         Anisotropic friction on a horizontal plane, the body's plane of motion
-        (:class:`~exu_floatbeam.model.body_forces.PlaneFrictionLaw`); None: none.
+        (:class:`~exu_floatbeam.model.loads.body_forces.PlaneFrictionLaw`); None: none.
     modal_damping : float
         Damping ratio of every elastic mode (0: undamped, the paper's model).
     initial_velocity : (float, float)
@@ -194,14 +195,8 @@ class Scenario:
 
     def _check_conforming(self) -> None:
         """The orientation target on the substrate, the feedforward gain, the springs' reaction."""
-        object.__setattr__(self, "curvature_feedforward", _validate.nonnegative("curvature_feedforward",
-                                                                                self.curvature_feedforward))
-        if not isinstance(self.spring_reaction, bool):
-            raise ParameterTypeError(f"spring_reaction must be True or False, got {self.spring_reaction!r}")
-        if (self.curvature_feedforward > 0.0 or self.spring_reaction) and not isinstance(self.shape_feedback,
-                                                                                          ModalShape):
-            raise ParameterError(f"curvature_feedforward and spring_reaction extend the modal shape feedback, got "
-                                 f"shape_feedback={self.shape_feedback.name!r}; use shape_feedback='modal'")
+        gain, _ = conforming_terms(self.curvature_feedforward, self.spring_reaction, self.shape_feedback)
+        object.__setattr__(self, "curvature_feedforward", gain)
         self.orientation_target.check(self.substrate, self.speed)
 
     def _check_environment(self) -> None:

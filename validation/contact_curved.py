@@ -32,7 +32,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 import exu_floatbeam as fb
-from exu_floatbeam.exudyn_model.contact import STRIP_HALF_WIDTH, TRIANGLE_STIFFNESS_FACTOR, strip_triangles
+from exu_floatbeam.exudyn_model.environment import STRIP_HALF_WIDTH, TRIANGLE_STIFFNESS_FACTOR, strip_triangles
 from exu_floatbeam.model.loads.contact import Contact
 from exu_floatbeam.model.loads.facets import Facets
 from validation._common import out_dir, parser, report

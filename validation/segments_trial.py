@@ -50,14 +50,13 @@ from exu_floatbeam._validate import instance, integer
 from exu_floatbeam.errors import ParameterError
 from exu_floatbeam.exudyn_model import add_path_following, integrate
 from exu_floatbeam.exudyn_model.body import add_floating_body
-from exu_floatbeam.exudyn_model.hold import HOLD_ADAPTERS, hold_schedule
-from exu_floatbeam.exudyn_model.solver import HOLD_TOLERANCE
+from exu_floatbeam.exudyn_model.shape_hold import HOLD_ADAPTERS, hold_schedule
+from exu_floatbeam.exudyn_model.options import HOLD_TOLERANCE
 from exu_floatbeam.model.basis import BasisFamily
 from exu_floatbeam.model.body import FloatingBody, make_body
 from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw
 from exu_floatbeam.model.kinematics import axis_shape_rows, rotation
 from exu_floatbeam.model.loads.feedback import FeedbackLoads
-from exu_floatbeam.model.shape import NodalShape
 from validation._common import out_dir, parser, report, write_text
 from validation._reference_beam import simulate_reference
 from validation.fine_beam_comparison import POINTS, axis_errors, scenario
@@ -361,9 +360,9 @@ def add_chain_following(mbs, chain: Chain, sc: fb.Scenario) -> tuple:
                               shape_feedback="nodal", closest_points="hold")
     holds = []
     for items in chain.segments[:-1]:
-        feedback = FeedbackLoads(items.body, sc.substrate, sc.gains, sc.speed, head_feedback="section",
-                                 shape_feedback="nodal")
-        holds.append(HOLD_ADAPTERS[NodalShape](mbs, items, feedback, hold_schedule(feedback, HOLD_TOLERANCE)))
+        feedback = FeedbackLoads(items.body, sc.substrate, sc.gains, sc.speed, head_feedback=sc.head_feedback,
+                                 shape_feedback=sc.shape_feedback)
+        holds.append(HOLD_ADAPTERS["nodal"](mbs, items, feedback, hold_schedule(feedback, HOLD_TOLERANCE)))
     return (head, *holds)
 
 

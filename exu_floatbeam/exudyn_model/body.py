@@ -34,32 +34,11 @@ from ..model.body import FloatingBody, make_body
 from ..model.elastic import ElasticForce, ElasticLaw
 from ..model.loads.body_forces import modal_damping_matrix
 from ..parameters import BeamParameters
+from .supported import check_supported
+from .user_functions import recording_errors
 
 OVT = exu.OutputVariableType
 PLANE = (0, 1, 5)  # rigid-node coordinates of (d1, d2, theta)
-# The last exception raised inside one of the package's user functions: Exudyn turns it into a RuntimeError with
-# its own trace text; the solver driver raises the original (exudyn_model.solver) with the time reached.
-USER_FUNCTION_ERRORS: list = []
-
-
-def recording_errors(function: Callable) -> Callable:
-    """``function`` as an Exudyn user function whose exceptions are also kept in :data:`USER_FUNCTION_ERRORS`.
-
-    Parameters
-    ----------
-    function : callable
-
-    Returns
-    -------
-    callable
-    """
-    def wrapper(*args):
-        try:
-            return function(*args)
-        except BaseException as err:
-            USER_FUNCTION_ERRORS[:] = [err]
-            raise
-    return wrapper
 
 
 class ForceComposer:
@@ -205,10 +184,11 @@ class FloatBeamItems:
         -------
         bool
         """
-        if self.object >= mbs.systemData.NumberOfObjects():
+        if int(self.object) >= mbs.systemData.NumberOfObjects():
             return False
-        return mbs.GetObject(self.object)["objectType"] == "FFRFreducedOrder" and \
-            mbs.GetObject(self.object)["nodeNumbers"] == [self.rigid_node, self.modal_node]
+        item = mbs.GetObject(self.object)
+        return item["objectType"] == "FFRFreducedOrder" and \
+            [int(n) for n in item["nodeNumbers"]] == [int(self.rigid_node), int(self.modal_node)]
 
 
 def check_mbs(mbs) -> None:
@@ -273,7 +253,7 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
         ``forceUserFunction`` contribution.
     modal_damping : float
         Damping ratio of every elastic mode (the object's ``dampingMatrixReduced``,
-        :func:`~exu_floatbeam.model.body_forces.modal_damping_matrix`); 0: undamped.
+        :func:`~exu_floatbeam.model.loads.body_forces.modal_damping_matrix`); 0: undamped.
 
     Returns
     -------
@@ -284,6 +264,7 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
     instance("basis", basis, Basis, "Basis (e.g. exu_floatbeam.modal_basis(beam, n))")
     body = make_body(beam, basis, n_stations=n_stations)       # raises if the basis is another beam's
     law = ElasticLaw.resolve("elastic", elastic)
+    check_supported("elastic", law)
     return add_floating_body(mbs, body, law.bind(body), position=position, angle=angle, velocity=velocity,
                              angular_velocity=angular_velocity, modal_coordinates=modal_coordinates,
                              modal_velocities=modal_velocities, modal_damping=modal_damping)
@@ -326,7 +307,36 @@ def add_floating_body(mbs, body: FloatingBody, elastic_force: ElasticForce, *, p
     q0 = np.zeros(m) if modal_coordinates is None else real_vector("modal_coordinates", modal_coordinates, m)
     q0_t = np.zeros(m) if modal_velocities is None else real_vector("modal_velocities", modal_velocities, m)
     damping = modal_damping_matrix(body, modal_damping) if nonnegative("modal_damping", modal_damping) else None
-    rigid, modal, obj = _add_object(mbs, body, elastic_force, vel, omega0)
+    return add_body_trusted(mbs, body, elastic_force, pos, theta0, vel, omega0, q0, q0_t, damping)
+
+
+def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, position, angle: float, velocity,
+                     angular_velocity: float, q0: np.ndarray, q0_t: np.ndarray,
+                     damping: np.ndarray | None) -> FloatBeamItems:
+    """:func:`add_floating_body` that trusts its arguments (the engine's own path, from a Scenario).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    body : FloatingBody
+    elastic_force : ElasticForce
+        Bound to ``body``.
+    position : (float, float)
+    angle : float
+    velocity : (float, float)
+    angular_velocity : float
+    q0, q0_t : ndarray, shape (m,)
+        Initial modal coordinates and rates.
+    damping : ndarray, shape (m, m), or None
+        The object's ``dampingMatrixReduced`` (None: undamped).
+
+    Returns
+    -------
+    FloatBeamItems
+    """
+    m = body.n_elastic
+    pos, theta0 = position, angle
+    rigid, modal, obj = _add_object(mbs, body, elastic_force, velocity, angular_velocity)
     mbs.SetNodeParameter(rigid, "initialCoordinates", [pos[0], pos[1], 0.0, 0.0, 0.0, theta0])
     mbs.SetNodeParameter(modal, "initialCoordinates", list(q0))
     mbs.SetNodeParameter(modal, "initialCoordinates_t", list(q0_t))

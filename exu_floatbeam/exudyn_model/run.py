@@ -12,18 +12,19 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import exudyn as exu
+import numpy as np
 
 from .._validate import instance
-from ..discretization import build_body, contact_step_hint, load_outputs, scenario_loads
+from ..discretization import build_body, contact_step_hint, feedback_loads, load_outputs, scenario_loads
 from ..errors import ParameterError, SolverError
 from ..results import RunInfo, Solution, package_versions
 from ..scenario import Scenario
-from .body import FloatBeamItems, add_float_beam
-from .body_loads import add_body_load
-from .loads import PathFollowingItems, add_path_following
-from .solver import IMPLICIT_SOLVERS, ExudynOptions, integrate
-
-_SUPPORTED_DEFORMATIONS = ("dynamic",)
+from .body import FloatBeamItems, add_body_trusted
+from .environment import add_load_trusted
+from .feedback import PathFollowingItems, add_feedback_trusted
+from .options import IMPLICIT_SOLVERS, ExudynOptions
+from .solver import integrate_trusted
+from .supported import check_scenario
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,27 +89,19 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
     """
     instance("scenario", scenario, Scenario)
     options = _options(options, kwargs)
-    if scenario.deformation.name not in _SUPPORTED_DEFORMATIONS:
-        raise ParameterError(
-            f"engine 'exudyn' integrates the full dynamics (the FFRF object carries the modal inertia), so it "
-            f"supports deformation='dynamic' only, got {scenario.deformation.name!r}; use engine='galerkin' for "
-            f"'quasi_static'")
+    check_scenario(scenario)
     body = build_body(scenario)
     container = exu.SystemContainer()
     mbs = container.AddSystem()
     head, angle = scenario.initial_placement()
-    items = add_float_beam(mbs, scenario.beam, body.basis, position=head, angle=angle, n_stations=scenario.n_stations,
-                           elastic=scenario.elastic, velocity=scenario.initial_velocity)
+    q0 = np.zeros(body.n_elastic)
+    items = add_body_trusted(mbs, body, scenario.elastic.bind(body), head, angle, scenario.initial_velocity, 0.0, q0,
+                             q0, None)
     following = None
     if path_following and scenario.path_following:
-        following = add_path_following(mbs, items, scenario.substrate, scenario.gains, scenario.speed,
-                                       head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
-                                       gap=scenario.gap, closest_points=options.closest_points,
-                                       head_loads=options.head_loads, hold_tolerance=options.hold_tolerance,
-                                       orientation_target=scenario.orientation_target,
-                                       curvature_feedforward=scenario.curvature_feedforward,
-                                       spring_reaction=scenario.spring_reaction)
-    added = tuple(add_body_load(mbs, items, load) for load in scenario_loads(scenario, items.body))
+        following = add_feedback_trusted(mbs, items, feedback_loads(scenario, body), options.closest_points,
+                                         options.head_loads, options.hold_tolerance)
+    added = tuple(add_load_trusted(mbs, items, load) for load in scenario_loads(scenario, body))
     mbs.Assemble()
     return ExudynSystem(container=container, mbs=mbs, items=items, following=following, scenario=scenario,
                         options=options, loads=added)
@@ -159,10 +152,10 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     hold = following.hold if following is not None else None
     start = time.perf_counter()
     try:
-        states = integrate(system.mbs, system.items, t_eval, tolerance=opts.tolerance, max_step=opts.max_step,
-                           progress=progress, solver=method, max_steps_per_interval=opts.max_steps_per_interval,
-                           breakpoints=scenario.breakpoint_times(), implicit_step=opts.implicit_step,
-                           watch=() if hold is None else (hold,))
+        step = opts.implicit_step if method in IMPLICIT_SOLVERS else opts.max_step
+        states = integrate_trusted(system.mbs, system.items, t_eval, opts.tolerance, step, method,
+                                   opts.max_steps_per_interval, progress=progress,
+                                   breakpoints=scenario.breakpoint_times(), watch=() if hold is None else (hold,))
     except SolverError as err:
         hint = contact_step_hint(scenario)
         if not hint:

@@ -1,4 +1,4 @@
-"""Driving Exudyn's solvers for the floating beam: settings, options, integration, step budget.
+"""Driving Exudyn's solvers for the floating beam: settings, integration, step budget.
 
 Exudyn 1.13.6's adaptive explicit solvers scale each coordinate's error by
 ``atol + rtol * max(y_new, y_old)`` with the *signed* values
@@ -12,25 +12,15 @@ such point; the nondimensional coordinates are O(1) to O(10).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
 
 from .._validate import choice, instance, integer, positive
 from ..errors import FloatBeamError, ParameterError, SolverError
-from .body import USER_FUNCTION_ERRORS, FloatBeamItems, check_mbs, recording_errors
-
-ADAPTIVE_SOLVERS = ("DOPRI5", "ODE23")
-IMPLICIT_SOLVERS = ("GeneralizedAlpha",)
-FIXED_STEP_SOLVERS = ("RK67",)
-SOLVERS = ("auto",) + ADAPTIVE_SOLVERS + IMPLICIT_SOLVERS
-# The engine's defaults, chosen by the accuracy they deliver against a tight standalone reference
-# (bench/bench_exudyn.py prints both): DOPRI5's absolute tolerance, the implicit solver's fixed step,
-# and the C++-side shape feedback's window tolerance (exudyn_model.hold)
-DEFAULT_TOLERANCE = 1e-10
-DEFAULT_IMPLICIT_STEP = 0.01
-HOLD_TOLERANCE = 1e-7
+from .body import FloatBeamItems, check_mbs
+from .options import ADAPTIVE_SOLVERS, DEFAULT_IMPLICIT_STEP, DEFAULT_TOLERANCE, FIXED_STEP_SOLVERS, IMPLICIT_SOLVERS
+from .user_functions import USER_FUNCTION_ERRORS, chain_pre_step
 
 
 def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: float = 0.05,
@@ -57,6 +47,12 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     """
     choice("solver", solver, ADAPTIVE_SOLVERS + FIXED_STEP_SOLVERS + IMPLICIT_SOLVERS)
     end_time, max_step = positive("end_time", end_time), positive("max_step", max_step)
+    tolerance = positive("tolerance", tolerance) if solver in ADAPTIVE_SOLVERS else tolerance
+    return _settings(end_time, tolerance, max_step, solver)
+
+
+def _settings(end_time: float, tolerance: float, max_step: float, solver: str):
+    """:func:`simulation_settings` of checked arguments."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.solution.sensors.writePeriod = max_step
@@ -68,7 +64,7 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     ti.solverType = getattr(exu.DynamicSolverType, solver)
     ti.automaticStepSize = solver in ADAPTIVE_SOLVERS
     if solver in ADAPTIVE_SOLVERS:
-        ti.absoluteTolerance = positive("tolerance", tolerance)
+        ti.absoluteTolerance = tolerance
         ti.relativeTolerance = 0.0
         ti.minimumStepSize = 1e-12  # stiff variants (section feedback) need steps ~1e-4 and below
     if solver in IMPLICIT_SOLVERS:
@@ -80,132 +76,6 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
         ti.newton.relativeTolerance = max(1e-5 * scale, 1e-10)
         ti.newton.absoluteTolerance = max(1e-7 * scale, 1e-12)
     return s
-
-
-@dataclass(frozen=True)
-class ExudynOptions:
-    """Settings of the Exudyn engine beyond the scenario (``simulate(..., engine="exudyn", **options)``).
-
-    The defaults do not follow the scenario's ``rtol``/``atol`` (those are the
-    standalone solver's); they were chosen by the accuracy they deliver against
-    a tight standalone reference (``bench/bench_exudyn.py``, README).
-
-    Parameters
-    ----------
-    tolerance : float or None
-        Absolute tolerance of the explicit solvers' step-size control (None: the default, 1e-10).
-    max_step : float
-        Largest step of the explicit solvers.
-    closest_points : {"auto", "hold", "stage", "step"}
-        See :func:`~exu_floatbeam.exudyn_model.add_path_following` (the same default).
-    head_loads : {"auto", "python", "symbolic"}
-        See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
-    solver : {"auto", "DOPRI5", "ODE23", "GeneralizedAlpha"}
-        See :func:`integrate`. "auto": "GeneralizedAlpha" for a stiff head feedback
-        (``HeadFeedback.stiff``, the section PD with its pole near -1e4), "DOPRI5" otherwise.
-    implicit_step : float
-        The implicit solver's step (it is second order: its error falls as the step squared).
-    hold_tolerance : float
-        See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
-    max_steps_per_interval : int
-        See :func:`integrate`.
-    """
-
-    tolerance: float | None = DEFAULT_TOLERANCE
-    max_step: float = 0.05
-    closest_points: str = "auto"
-    head_loads: str = "auto"
-    solver: str = "auto"
-    implicit_step: float = DEFAULT_IMPLICIT_STEP
-    hold_tolerance: float = HOLD_TOLERANCE
-    max_steps_per_interval: int = 20_000
-
-    def __post_init__(self):
-        from .loads import CLOSEST_POINTS, HEAD_LOADS
-        tolerance = DEFAULT_TOLERANCE if self.tolerance is None else self.tolerance
-        object.__setattr__(self, "tolerance", positive("tolerance", tolerance))
-        for name in ("max_step", "implicit_step", "hold_tolerance"):
-            object.__setattr__(self, name, positive(name, getattr(self, name)))
-        choice("closest_points", self.closest_points, CLOSEST_POINTS)
-        choice("head_loads", self.head_loads, HEAD_LOADS)
-        choice("solver", self.solver, SOLVERS)
-        integer("max_steps_per_interval", self.max_steps_per_interval, 1)
-
-    def solver_for(self, head_feedback) -> str:
-        """The solver to use for ``head_feedback`` ("auto" resolved).
-
-        Parameters
-        ----------
-        head_feedback : HeadFeedback
-
-        Returns
-        -------
-        str
-        """
-        if self.solver != "auto":
-            return self.solver
-        return IMPLICIT_SOLVERS[0] if head_feedback.stiff else "DOPRI5"
-
-
-def check_finite_state(state, t: float) -> None:
-    """Raise a SolverError naming ``t`` if the state a refresh reads is not finite (the motion diverged).
-
-    Parameters
-    ----------
-    state : array_like
-    t : float
-    """
-    if not np.all(np.isfinite(state)):
-        raise SolverError(f"the body's state became non-finite by t = {t:.6g}: the motion diverged (feedback gains "
-                          f"too stiff for an explicit solver at this tolerance, or an unstable setting)")
-
-
-def _chain(mbs, first: Callable, stage: str) -> Callable | None:
-    """Set the ``stage`` ("Pre" or "Post") step user function to ``first`` then the one set before."""
-    previous = getattr(mbs, f"Get{stage}StepUserFunction")(asDict=True)  # 0 when none is set
-    previous = previous.get("function") if isinstance(previous, dict) else None
-
-    def _chained(mbs_, t):
-        if not first(mbs_, t):
-            return False
-        return previous(mbs_, t) if callable(previous) else True
-
-    getattr(mbs, f"Set{stage}StepUserFunction")(recording_errors(_chained))
-    return previous
-
-
-def chain_pre_step(mbs, first: Callable) -> Callable | None:
-    """Set a pre-step user function that runs ``first(mbs, t)`` and then the one set before (if ``first`` goes on).
-
-    Parameters
-    ----------
-    mbs : exudyn.MainSystem
-    first : callable
-        ``first(mbs, t) -> bool``; False stops the solver.
-
-    Returns
-    -------
-    callable or None
-        The previous function (None when there was none).
-    """
-    return _chain(mbs, first, "Pre")
-
-
-def chain_post_step(mbs, first: Callable) -> Callable | None:
-    """Set a post-step user function that runs ``first(mbs, t)`` and then the one set before (if ``first`` goes on).
-
-    Parameters
-    ----------
-    mbs : exudyn.MainSystem
-    first : callable
-        ``first(mbs, t) -> bool``; False stops the solver.
-
-    Returns
-    -------
-    callable or None
-        The previous function (None when there was none).
-    """
-    return _chain(mbs, first, "Post")
 
 
 class StepBudget:
@@ -325,7 +195,37 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_
     budget = integer("max_steps_per_interval", max_steps_per_interval, 1)
     implicit = method in IMPLICIT_SOLVERS
     step = positive("implicit_step", implicit_step) if implicit else positive("max_step", max_step)
-    settings = simulation_settings(float(t_eval[-1]), tolerance=tolerance, max_step=step, solver=method)
+    tolerance = tolerance if implicit else positive("tolerance", tolerance)
+    return integrate_trusted(mbs, items, t_eval, tolerance, step, method, budget, progress=progress,
+                             breakpoints=breakpoints, watch=watch)
+
+
+def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance: float, step: float, method: str,
+                      budget: int, *, progress: Callable[[float], None] | None = None, breakpoints=(),
+                      watch=()) -> np.ndarray:
+    """:func:`integrate` that trusts its arguments (the engine's own path, from a Scenario and its checked options).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    t_eval : ndarray, shape (N,)
+    tolerance : float
+    step : float
+        ``max_step`` of the explicit solvers, ``implicit_step`` of the implicit one.
+    method : str
+        The solver.
+    budget : int
+        ``max_steps_per_interval``.
+    progress, breakpoints, watch
+        As for :func:`integrate`.
+
+    Returns
+    -------
+    ndarray, shape (N, 2 (3 + m))
+    """
+    implicit = method in IMPLICIT_SOLVERS
+    settings = _settings(float(t_eval[-1]), tolerance, step, method)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
     guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]))

@@ -216,9 +216,7 @@ class ModalRestExpansion:
     def __init__(self, load: ModalShapeLoad, substrate: Curve, s_breaks=()):
         if not isinstance(load, ModalShapeLoad):
             raise ParameterError(f"ModalRestExpansion needs the modal shape feedback, got {type(load).__name__}")
-        from ..substrate import Curve
-        self.load = load
-        self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
+        self.load, self.substrate = load, substrate
         self.closest = ClosestPoints(substrate, s_breaks)
         self.xi = load.p_local
         self.weighted = load.gains.shape_gain * load.w_weighted        # kb diag(l) W, (N, n_w)

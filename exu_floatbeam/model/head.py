@@ -10,7 +10,7 @@
   closed-loop pole near -1e4 for the paper's beam (``stiff``).
 
 A new head feedback is a subclass here plus one adapter in the Exudyn engine
-(:mod:`exu_floatbeam.exudyn_model.loads`); the standalone solver uses
+(:mod:`exu_floatbeam.exudyn_model.feedback`); the standalone solver uses
 :meth:`HeadFeedback.measure` and :meth:`HeadFeedback.generalized_force` as they are.
 """
 

@@ -62,8 +62,10 @@ def euler_bernoulli_roots(n: int) -> np.ndarray:
     ndarray, shape (n,)
         ``a_k`` with bending frequencies ``omega_k = a_k^2 sqrt(EI/(rho A l^4))``.
     """
-    n = integer("n", n, 1)
+    return _euler_bernoulli_roots(integer("n", n, 1))
 
+
+def _euler_bernoulli_roots(n: int) -> np.ndarray:
     def _f(a):  # cos a cosh a - 1, scaled by 1/cosh a to stay O(1)
         return np.cos(a) - 1.0 / np.cosh(a)
 
@@ -155,7 +157,7 @@ def _bracket_roots(func, omega_grid):
 @lru_cache(maxsize=64)
 def _bending_roots(alpha1: float, alpha2: float, n: int):
     """First ``n`` elastic bending frequencies with their symmetry flags (True: symmetric); computed once."""
-    eb = euler_bernoulli_roots(n + 1) ** 2 * np.sqrt(alpha1 * alpha2)
+    eb = _euler_bernoulli_roots(n + 1) ** 2 * np.sqrt(alpha1 * alpha2)
     # Timoshenko frequencies lie below the Euler-Bernoulli ones; the lowest
     # elastic root is far above omega_lo, which stays clear of the rigid roots at 0.
     omega_lo = 1e-3 * min(eb[0], 1.0 / np.sqrt(alpha2))
@@ -363,7 +365,11 @@ def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
         normalized in the kinetic-energy inner product.
     """
     instance("beam", beam, BeamParameters)
-    n = integer("n_modes", n_modes, 1)
+    return _modal_basis(beam, integer("n_modes", n_modes, 1))
+
+
+def _modal_basis(beam: BeamParameters, n: int) -> ModalBasis:
+    """:func:`modal_basis` of checked arguments."""
     a1, a2 = beam.alpha1, beam.alpha2
     roots = _bending_roots(a1, a2, n)
     modes = tuple(_bending_mode(a1, a2, w, sym) for w, sym in roots)

@@ -28,7 +28,7 @@ tangent, normal and curvature at ``P_i``,
     d*_ddot = Pbar_ddot + (theta*_ddot e2* - theta*_dot^2 e1*) / 2,
 
 and the head loads add ``k`` times the rigid body's inverse dynamics of the
-commanded motion (:meth:`~exu_floatbeam.model.feedback.FeedbackLoads.feedforward`),
+commanded motion (:meth:`~exu_floatbeam.model.loads.feedback.FeedbackLoads.feedforward`),
 so that the PD only corrects what the rigid inertia does not explain: its lag
 behind the accelerating commanded pose falls.
 

@@ -15,7 +15,7 @@ from exu_floatbeam.exudyn_model import (  # noqa: E402
     integrate,
     set_modal_damping,
 )
-from exu_floatbeam.exudyn_model.contact import strip_triangles  # noqa: E402
+from exu_floatbeam.exudyn_model.environment import strip_triangles  # noqa: E402
 
 R, K = 0.05, 1e4
 LINE = fb.StraightLine(start=(0.0, 0.0), end=(5.0, 0.0))

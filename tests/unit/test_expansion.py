@@ -9,6 +9,7 @@ from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.control import spring_forces
 from exu_floatbeam.model.expansion import ModalRestExpansion, OsculatingCircles, axis_velocities
 from exu_floatbeam.model.loads.feedback import FeedbackLoads
+from exu_floatbeam.model.shape import NodalShape
 
 SUBSTRATES = [fb.PaperPath(), fb.CircularArc((0.0, 0.0), 2.0, -2.0, 2.5), fb.StraightLine((0.0, 1.0), (6.0, -1.0))]
 
@@ -50,11 +51,9 @@ def test_rest_expansion_is_the_exact_rest_force_with_its_derivatives(substrate):
 
 def test_rest_expansion_needs_the_modal_feedback():
     body = make_body(fb.paper_beam(), 1)
-    nodal = FeedbackLoads(body, fb.PaperPath(), fb.ControlGains(), 0.03, shape_feedback="nodal").shape_load
+    nodal = FeedbackLoads(body, fb.PaperPath(), fb.ControlGains(), 0.03, shape_feedback=NodalShape()).shape_load
     with pytest.raises(fb.ParameterError, match="needs the modal shape feedback, got NodalShapeLoad"):
         ModalRestExpansion(nodal, fb.PaperPath())
-    with pytest.raises(fb.ParameterTypeError, match="substrate must be a substrate Curve"):
-        ModalRestExpansion(_load(1, fb.PaperPath())[0], "paper")
 
 
 @pytest.mark.parametrize("substrate", SUBSTRATES, ids=["paper", "arc", "line"])

@@ -9,7 +9,7 @@ import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
 from exu_floatbeam.exudyn_model import ExudynOptions, add_float_beam, add_path_following, integrate
 from exu_floatbeam.exudyn_model import simulate as exudyn_simulate
-from exu_floatbeam.exudyn_model.hold import HoldSchedule
+from exu_floatbeam.exudyn_model.shape_hold import HoldSchedule
 from exu_floatbeam.exudyn_model.solver import _stop_times
 from exu_floatbeam.model.head import FrameHead, SectionHead
 

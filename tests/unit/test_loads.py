@@ -6,14 +6,14 @@ import pytest
 import exu_floatbeam as fb
 from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.loads.feedback import FeedbackLoads
-from exu_floatbeam.model.shape import FrozenModalFeedback, TangentLineProjector
+from exu_floatbeam.model.shape import FrozenModalFeedback, ShapeFeedback, TangentLineProjector
 
 
 def _feedback(n, gap=(0.0, 0.0), shape_feedback="modal", substrate=None):
     beam = fb.paper_beam()
     body = make_body(beam, n)
     return FeedbackLoads(body, substrate or fb.PaperPath(), fb.ControlGains(), 0.03, gap=gap,
-                         shape_feedback=shape_feedback)
+                         shape_feedback=ShapeFeedback.resolve("shape_feedback", shape_feedback))
 
 
 @pytest.mark.parametrize("n, gap, substrate", [(1, (0.0, 0.0), fb.PaperPath()),

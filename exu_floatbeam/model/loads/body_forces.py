@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..._validate import FieldsDict, instance, nonnegative, positive, vector2
+from ..._validate import FieldsDict, nonnegative, positive, vector2
 from ...errors import ParameterError
 from ..body import FloatingBody, J, rotation
 from ..stations import section_angles, station_generalized_force, station_motion, station_psi
@@ -72,8 +72,9 @@ class Gravity(BodyLoad):
     name = "gravity"
 
     def __init__(self, body: FloatingBody, gravity: float, direction=(0.0, -1.0)):
-        self.body = instance("body", body, FloatingBody)
-        self.vector = gravity_vector(gravity, direction)
+        self.body = body
+        unit = np.asarray(direction, dtype=float)
+        self.vector = gravity * unit / np.linalg.norm(unit)
 
     def generalized_force(self, t, zeta, zeta_dot):
         """See :meth:`BodyLoad.generalized_force`."""
@@ -109,14 +110,15 @@ def modal_damping_matrix(body: FloatingBody, ratio: float) -> np.ndarray:
     ----------
     body : FloatingBody
     ratio : float
-        zeta >= 0, the same for every mode.
+        zeta >= 0, the same for every mode (checked by the caller: a Scenario, ``add_float_beam``,
+        ``set_modal_damping``).
 
     Returns
     -------
     ndarray, shape (m, m)
     """
     from scipy.linalg import eigh
-    zeta = nonnegative("modal_damping", ratio)
+    zeta = ratio
     values, vectors = eigh(body.stiffness, body.modal_mass)
     omega = np.sqrt(np.clip(values, 0.0, None))
     left = body.modal_mass @ vectors
@@ -136,9 +138,8 @@ class ModalDamping(BodyLoad):
     name = "modal damping"
 
     def __init__(self, body: FloatingBody, ratio: float):
-        self.body = instance("body", body, FloatingBody)
-        self.ratio = nonnegative("modal_damping", ratio)
-        self.matrix = modal_damping_matrix(body, ratio)
+        self.body, self.ratio = body, float(ratio)
+        self.matrix = modal_damping_matrix(body, self.ratio)
 
     def generalized_force(self, t, zeta, zeta_dot):
         """See :meth:`BodyLoad.generalized_force`."""
@@ -223,8 +224,7 @@ class PlaneFriction(BodyLoad):
     name = "plane friction"
 
     def __init__(self, body: FloatingBody, law: PlaneFrictionLaw):
-        self.body = instance("body", body, FloatingBody)
-        self.law = instance("law", law, PlaneFrictionLaw)
+        self.body, self.law = body, law
 
     def station_forces(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
         """The friction force on every station, global.

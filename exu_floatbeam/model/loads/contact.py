@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..._validate import FieldsDict, choice, instance, nonnegative, positive
+from ..._validate import FieldsDict, choice, nonnegative, positive
 from ...errors import ParameterError
 from ...substrate import Curve
 from ..body import FloatingBody
@@ -189,10 +189,8 @@ class SubstrateContact(BodyLoad):
     name = "substrate contact"
 
     def __init__(self, body: FloatingBody, substrate: Curve, contact: Contact, geometry: str | None = None):
-        self.body = instance("body", body, FloatingBody)
-        self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
-        self.contact = instance("contact", contact, Contact)
-        self.geometry = choice("geometry", geometry or contact.geometry, GEOMETRIES)
+        self.body, self.substrate, self.contact = body, substrate, contact
+        self.geometry = geometry or contact.geometry
         self.radius = contact.contact_radius(body)
         self.side_sign = 1.0 if contact.side == "left" else -1.0
         self.stiffness = contact.stiffness * body.weights          # k w_j

@@ -6,27 +6,58 @@ the head force and torque through Exudyn markers (so Exudyn maps them to
 generalized forces itself) and the shape feedback through the FFRF object's
 force user function. Where the head feedback measures and acts is a
 :class:`~exu_floatbeam.model.head.HeadFeedback`, the shape feedback a
-:class:`~exu_floatbeam.model.shape.ShapeFeedback`.
+:class:`~exu_floatbeam.model.shape.ShapeFeedback`, the pose the head tracks an
+:class:`~exu_floatbeam.model.target.OrientationTarget`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..._validate import instance, nonnegative, positive, vector2
+from ..._validate import nonnegative
 from ...errors import ParameterError, ParameterTypeError
 from ...parameters import ControlGains
 from ...substrate import Curve
 from ..body import FloatingBody, J, rotation
 from ..conform import ConformingModalLoad
 from ..control import Target, head_force, head_torque
-from ..head import HeadFeedback, HeadMeasurement
+from ..head import FrameHead, HeadFeedback, HeadMeasurement
 from ..shape import ModalShape, ShapeFeedback
-from ..target import OrientationTarget
+from ..target import HeadTangent, OrientationTarget
+
+
+def conforming_terms(curvature_feedforward, spring_reaction, shape_feedback: ShapeFeedback) -> tuple[float, bool]:
+    """The conforming terms checked (a Scenario's and :func:`~exu_floatbeam.exudyn_model.add_path_following`'s).
+
+    Parameters
+    ----------
+    curvature_feedforward : float
+        Gain >= 0 of the preferred curvature.
+    spring_reaction : bool
+        The modal spring line load on the frame rows too.
+    shape_feedback : ShapeFeedback
+        Either term extends the modal shape feedback only.
+
+    Returns
+    -------
+    curvature_feedforward : float
+    spring_reaction : bool
+    """
+    gain = nonnegative("curvature_feedforward", curvature_feedforward)
+    if not isinstance(spring_reaction, bool):
+        raise ParameterTypeError(f"spring_reaction must be True or False, got {spring_reaction!r}")
+    if (gain > 0.0 or spring_reaction) and not isinstance(shape_feedback, ModalShape):
+        raise ParameterError(f"curvature_feedforward and spring_reaction extend the modal shape feedback, got "
+                             f"shape_feedback={shape_feedback.name!r} (its springs already load the frame); use "
+                             f"shape_feedback='modal'")
+    return gain, spring_reaction
 
 
 class FeedbackLoads:
     """Feedback (10a)-(10c) on a :class:`~exu_floatbeam.model.body.FloatingBody`.
+
+    It trusts its arguments: :func:`~exu_floatbeam.discretization.discrete_model` builds it from a checked
+    Scenario, :func:`~exu_floatbeam.exudyn_model.add_path_following` from the arguments it checked.
 
     Parameters
     ----------
@@ -34,18 +65,21 @@ class FeedbackLoads:
     substrate : Curve
     gains : ControlGains
     speed : float
-        Forward speed of the target, ``s = speed * t``.
-    head_feedback : {"frame", "section"} or HeadFeedback
-    shape_feedback : {"modal", "nodal"} or ShapeFeedback
-    gap : (float, float)
+        Forward speed of the target, ``s = speed * t`` (> 0).
+    head_feedback : HeadFeedback, optional
+        Default :class:`~exu_floatbeam.model.head.FrameHead`, the paper's.
+    shape_feedback : ShapeFeedback, optional
+        Default :class:`~exu_floatbeam.model.shape.ModalShape`, the paper's.
+    gap : array_like, shape (2,)
         The gap vector g in body-frame components.
-    orientation_target : {"head_tangent", "mean_axis"} or OrientationTarget
-        The pose (10a), (10b) track (:mod:`~exu_floatbeam.model.target`): the paper's target point and tangent,
-        or the pose of the substrate arc's chord behind the target; with ``acceleration_feedforward > 0`` (a
-        :class:`~exu_floatbeam.model.target.MeanAxis` parameter) the head loads add :meth:`feedforward`.
+    orientation_target : OrientationTarget, optional
+        The pose (10a), (10b) track (:mod:`~exu_floatbeam.model.target`); default
+        :class:`~exu_floatbeam.model.target.HeadTangent`, the paper's target point and tangent. With
+        ``acceleration_feedforward > 0`` (a :class:`~exu_floatbeam.model.target.MeanAxis` parameter) the head
+        loads add :meth:`feedforward`.
     curvature_feedforward : float
         Gain >= 0 of the preferred curvature on the psi-amplitudes (:mod:`~exu_floatbeam.model.conform`);
-        0 (default): off. Needs the modal shape feedback.
+        0 (default): off. Needs the modal shape feedback (:func:`conforming_terms`).
     spring_reaction : bool
         The modal spring line load acts on the frame rows too (:mod:`~exu_floatbeam.model.conform`).
 
@@ -61,26 +95,16 @@ class FeedbackLoads:
     """
 
     def __init__(self, body: FloatingBody, substrate: Curve, gains: ControlGains, speed: float, *,
-                 head_feedback="frame", shape_feedback="modal", gap=(0.0, 0.0), orientation_target="head_tangent",
-                 curvature_feedforward=0.0, spring_reaction=False):
-        self.body = instance("body", body, FloatingBody)
-        self.substrate = instance("substrate", substrate, Curve, "substrate Curve")
-        self.gains = instance("gains", gains, ControlGains)
-        self.speed = positive("speed", speed)
-        self.head = HeadFeedback.resolve("head_feedback", head_feedback)
-        self.shape = ShapeFeedback.resolve("shape_feedback", shape_feedback)
-        self.gap = np.array(vector2("gap", gap))
-        self.orientation = OrientationTarget.resolve("orientation_target", orientation_target)
-        self.curvature_feedforward = nonnegative("curvature_feedforward", curvature_feedforward)
-        if not isinstance(spring_reaction, bool):
-            raise ParameterTypeError(f"spring_reaction must be True or False, got {spring_reaction!r}")
-        self.spring_reaction = spring_reaction
+                 head_feedback: HeadFeedback | None = None, shape_feedback: ShapeFeedback | None = None,
+                 gap=(0.0, 0.0), orientation_target: OrientationTarget | None = None,
+                 curvature_feedforward: float = 0.0, spring_reaction: bool = False):
+        self.body, self.substrate, self.gains, self.speed = body, substrate, gains, float(speed)
+        self.head = FrameHead() if head_feedback is None else head_feedback
+        self.shape = ModalShape() if shape_feedback is None else shape_feedback
+        self.gap = np.array(gap, dtype=float)
+        self.orientation = HeadTangent() if orientation_target is None else orientation_target
+        self.curvature_feedforward, self.spring_reaction = float(curvature_feedforward), spring_reaction
         if self.conforming:
-            if not isinstance(self.shape, ModalShape):
-                raise ParameterError(
-                    f"curvature_feedforward and spring_reaction extend the modal shape feedback, got "
-                    f"shape_feedback={self.shape.name!r} (its springs already load the frame); use "
-                    f"shape_feedback='modal'")
             self.shape_load = ConformingModalLoad(body, gains, self.gap, substrate, self.curvature_feedforward,
                                                   spring_reaction)
         else:

@@ -1,15 +1,19 @@
 """The feedback (10a)-(10c) as Exudyn loads: :func:`add_path_following`.
 
-The laws are those of :class:`~exu_floatbeam.model.feedback.FeedbackLoads`
+The laws are those of :class:`~exu_floatbeam.model.loads.feedback.FeedbackLoads`
 (one implementation for both engines); this module only wires them into
 Exudyn. Each head-feedback variant has an adapter (:data:`HEAD_ADAPTERS`) that
 adds its loads (symbolic C++ items where they apply,
-:mod:`~exu_floatbeam.exudyn_model.symbolic`); each shape-feedback variant has
-a C++-side hold refreshed per time window
-(:mod:`~exu_floatbeam.exudyn_model.hold`, ``closest_points="hold"``, the
-default) and an exact Python force contribution (:data:`SHAPE_ADAPTERS`,
-``"stage"`` and ``"step"``) registered on the body's
-:class:`~exu_floatbeam.exudyn_model.body.ForceComposer`.
+:mod:`~exu_floatbeam.exudyn_model.symbolic_head`). Each shape-feedback variant
+has an exact Python contribution to the body's
+:class:`~exu_floatbeam.exudyn_model.body.ForceComposer` (:data:`SHAPE_ADAPTERS`):
+``closest_points="stage"``, exact closest points at every solver stage (the
+standalone solver's model, the cross-checks' setting), or ``"step"``, exact
+once per time step (pre-step) and projected onto the substrate's tangent lines
+during the step's stages; and it may have a C++-side hold refreshed per time
+window (:mod:`~exu_floatbeam.exudyn_model.shape_hold`, ``closest_points="hold"``,
+the default where it exists). Which variants there are adapters for is declared
+in :data:`~exu_floatbeam.exudyn_model.supported.SUPPORTED_VARIANTS`.
 """
 
 from __future__ import annotations
@@ -20,21 +24,20 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from .._validate import choice, instance, positive, vector2
-from ..errors import ParameterError
+from ..errors import ParameterError, SolverError
 from ..model.body import rotation
-from ..model.head import FrameHead, HeadFeedback, SectionHead
-from ..model.loads.feedback import FeedbackLoads
-from ..model.shape import ShapeFeedback
+from ..model.head import HeadFeedback
+from ..model.loads.feedback import FeedbackLoads, conforming_terms
+from ..model.shape import FrozenModalFeedback, ShapeFeedback, TangentLineProjector
+from ..model.target import OrientationTarget
 from ..parameters import ControlGains
 from ..substrate import Curve
 from .body import OVT, PLANE, FloatBeamItems, check_items
-from .hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
-from .shape_force import SHAPE_ADAPTERS, STALE_EVALUATIONS, ModalShapeFeedbackForce, ShapeFeedbackForce  # noqa: F401
-from .solver import HOLD_TOLERANCE
-from .symbolic import add_symbolic_head, has_closed_form
-
-HEAD_LOADS = ("auto", "python", "symbolic")
-CLOSEST_POINTS = ("auto", "hold", "stage", "step")
+from .options import CLOSEST_POINTS, HEAD_LOADS, HOLD_TOLERANCE
+from .shape_hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
+from .supported import check_supported
+from .symbolic_head import add_symbolic_head, has_closed_form
+from .user_functions import chain_pre_step, check_finite_state
 
 
 class StateCache:
@@ -159,7 +162,117 @@ class SectionHeadAdapter:
                                       for mk, sign in zip(items.head_node_markers, (1.0, -1.0)))
 
 
-HEAD_ADAPTERS = {FrameHead: FrameHeadAdapter, SectionHead: SectionHeadAdapter}
+# head_feedback name -> its adapter; shape_feedback name -> its Python contribution (SUPPORTED_VARIANTS)
+HEAD_ADAPTERS = {"frame": FrameHeadAdapter, "section": SectionHeadAdapter}
+
+
+# closest_points="step": more force evaluations than this without a pre-step refresh mean it was unhooked
+# (an explicit step takes at most 13 stages, an implicit one a few Newton iterations with a Jacobian)
+STALE_EVALUATIONS = 20_000
+
+
+class ShapeFeedbackForce:
+    """The shape feedback as a contribution to the body's forceUserFunction.
+
+    ``closest_points="stage"``: the feedback's generalized forces with exact
+    closest points at every solver stage. ``"step"``: the closest points are
+    refreshed once per time step in a pre-step user function, and projected on
+    the substrate's tangent lines there during the step's stages.
+    """
+
+    default_closest_points = "stage"
+
+    def __init__(self, mbs, items: FloatBeamItems, feedback: FeedbackLoads, closest_points: str):
+        self.items, self.feedback, self.closest_points = items, feedback, closest_points
+        self.unrefreshed = 0
+        if closest_points == "step":
+            self.projector = TangentLineProjector(feedback.substrate)
+            feedback.projector = self.projector
+            chain_pre_step(mbs, self.refresh)
+
+    def refresh(self, mbs, t) -> bool:
+        """Pre-step: exact closest points at the state at the start of the step.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+        t : float
+
+        Returns
+        -------
+        bool
+            True (the solver goes on).
+        """
+        self.unrefreshed = 0
+        zeta, _ = self.items.coordinates(mbs)
+        check_finite_state(zeta, t)
+        self.projector.refresh(self.feedback.shape_points(zeta))
+        return True
+
+    def check_refreshed(self, t: float) -> None:
+        """Stop the run if the per-step refresh no longer happens (its pre-step function was replaced).
+
+        Parameters
+        ----------
+        t : float
+        """
+        self.unrefreshed += 1
+        if self.unrefreshed > STALE_EVALUATIONS:
+            raise SolverError(
+                f"closest_points='step': the closest substrate points were not refreshed for {STALE_EVALUATIONS} "
+                f"force evaluations (t = {t:.6g}). Either the pre-step user function that add_path_following "
+                f"chained was replaced (set your own before add_path_following, it is chained, or use "
+                f"closest_points='stage'), or the solver keeps rejecting its step")
+
+    def __call__(self, t, q, q_t, out) -> None:
+        if self.closest_points == "step":
+            self.check_refreshed(t)
+        qa = np.asarray(q)
+        gen = self.feedback.shape_loads(np.concatenate([qa[list(PLANE)], qa[6:]]))
+        out[0] += gen[0]
+        out[1] += gen[1]
+        out[5] += gen[2]
+        out[6:] += gen[3:]
+
+
+class ModalShapeFeedbackForce(ShapeFeedbackForce):
+    """The modal shape feedback; with ``"step"`` the closed form of :class:`FrozenModalFeedback` per stage."""
+
+    default_closest_points = "step"
+
+    def __init__(self, mbs, items, feedback, closest_points):
+        super().__init__(mbs, items, feedback, closest_points)
+        self.frozen = FrozenModalFeedback(feedback.shape_load, self.projector) if closest_points == "step" else None
+        self.rows = slice(6 + items.body.layout.w.start, 6 + items.body.layout.w.stop)
+
+    def refresh(self, mbs, t) -> bool:
+        """Pre-step: the frozen closed form at the frame pose at the start of the step (all it needs).
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+        t : float
+
+        Returns
+        -------
+        bool
+        """
+        self.unrefreshed = 0
+        pose = mbs.GetNodeOutput(self.items.rigid_node, OVT.Coordinates)[list(PLANE)]
+        check_finite_state(pose, t)
+        self.frozen.refresh(pose)
+        return True
+
+    def __call__(self, t, q, q_t, out) -> None:
+        if self.frozen is None:
+            return super().__call__(t, q, q_t, out)
+        self.check_refreshed(t)
+        if self.frozen.coefficients is None:      # called before the first step (initial accelerations)
+            self.frozen.refresh([q[0], q[1], q[5]])
+        out[self.rows] += self.frozen.generalized_force(q[0], q[1], q[5], q[self.rows])
+
+
+SHAPE_ADAPTERS = {"modal": ModalShapeFeedbackForce, "nodal": ShapeFeedbackForce}
 
 
 @dataclass(frozen=True)
@@ -204,7 +317,6 @@ class PathFollowingItems:
 
 def _resolve_head_loads(head_loads: str, feedback: FeedbackLoads, adapter) -> str:
     """The head-load implementation to use: "symbolic" where it applies for "auto"."""
-    choice("head_loads", head_loads, HEAD_LOADS)
     if head_loads == "python":
         return "python"
     reason = None
@@ -235,7 +347,7 @@ def _resolve_closest_points(closest_points: str, feedback: FeedbackLoads, shape_
                                  f"paper's (10c) only); use closest_points='stage' or 'auto'")
         return "stage"
     closest = "hold" if closest_points == "auto" else closest_points
-    if closest == "hold" and type(feedback.shape) not in HOLD_ADAPTERS:
+    if closest == "hold" and feedback.shape.name not in HOLD_ADAPTERS:
         if closest_points == "hold":
             raise ParameterError(f"closest_points='hold' has no C++-side form for shape_feedback="
                                  f"{feedback.shape.name!r}; use 'stage' or 'step'")
@@ -246,8 +358,8 @@ def _resolve_closest_points(closest_points: str, feedback: FeedbackLoads, shape_
 def _add_shape_feedback(mbs, items: FloatBeamItems, feedback: FeedbackLoads, closest: str, hold_tolerance: float):
     """The shape feedback's Exudyn side: a C++-side hold or a forceUserFunction contribution."""
     if closest == "hold":
-        return HOLD_ADAPTERS[type(feedback.shape)](mbs, items, feedback, hold_schedule(feedback, hold_tolerance))
-    adapter = SHAPE_ADAPTERS[type(feedback.shape)](mbs, items, feedback, closest)
+        return HOLD_ADAPTERS[feedback.shape.name](mbs, items, feedback, hold_schedule(feedback, hold_tolerance))
+    adapter = SHAPE_ADAPTERS[feedback.shape.name](mbs, items, feedback, closest)
     items.forces.add("shape feedback", adapter)
     return adapter
 
@@ -284,7 +396,7 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         evaluated in C++, refreshed from exact closest points in a post-step
         user function (chained to any the user set before; set yours before
         this call) once per time window, within ``hold_tolerance``
-        (:mod:`~exu_floatbeam.exudyn_model.hold`; no Python at the solver's
+        (:mod:`~exu_floatbeam.exudyn_model.shape_hold`; no Python at the solver's
         stages; if the refreshes stop, the loads turn NaN and the run fails).
         "stage": exact closest substrate points at every solver stage, in the
         object's ``forceUserFunction`` (the cross-checks' setting). "step":
@@ -296,7 +408,7 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     head_loads : {"auto", "python", "symbolic"}
         "python": Python load user functions. "symbolic": the same laws (10a),
         (10b) as Exudyn items with symbolic laws evaluated in C++
-        (:mod:`~exu_floatbeam.exudyn_model.symbolic`), with the target in
+        (:mod:`~exu_floatbeam.exudyn_model.symbolic_head`), with the target in
         closed form; it needs a zero gap and a PaperPath, StraightLine or
         CircularArc. "auto" (default): "symbolic" where it applies.
     hold_tolerance : float
@@ -318,15 +430,38 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
     instance("gains", gains, ControlGains)
     head = HeadFeedback.resolve("head_feedback", head_feedback)
     shape = ShapeFeedback.resolve("shape_feedback", shape_feedback)
-    head_adapter, shape_adapter = HEAD_ADAPTERS.get(type(head)), SHAPE_ADAPTERS.get(type(shape))
-    if head_adapter is None or shape_adapter is None:
-        raise ParameterError(f"the Exudyn engine has no adapter for head_feedback={head!r} or "
-                             f"shape_feedback={shape!r}")
+    orientation = OrientationTarget.resolve("orientation_target", orientation_target)
+    for field, variant in (("head_feedback", head), ("shape_feedback", shape), ("orientation_target", orientation)):
+        check_supported(field, variant)
     choice("closest_points", closest_points, CLOSEST_POINTS)
+    choice("head_loads", head_loads, HEAD_LOADS)
     hold_tolerance = positive("hold_tolerance", hold_tolerance)
+    gain, reaction = conforming_terms(curvature_feedforward, spring_reaction, shape)
     feedback = FeedbackLoads(items.body, substrate, gains, positive("speed", speed), head_feedback=head,
-                             shape_feedback=shape, gap=vector2("gap", gap), orientation_target=orientation_target,
-                             curvature_feedforward=curvature_feedforward, spring_reaction=spring_reaction)
+                             shape_feedback=shape, gap=vector2("gap", gap), orientation_target=orientation,
+                             curvature_feedforward=gain, spring_reaction=reaction)
+    return add_feedback_trusted(mbs, items, feedback, closest_points, head_loads, hold_tolerance)
+
+
+def add_feedback_trusted(mbs, items: FloatBeamItems, feedback: FeedbackLoads, closest_points: str, head_loads: str,
+                         hold_tolerance: float) -> PathFollowingItems:
+    """:func:`add_path_following` of a built feedback that trusts its arguments (the engine's own path).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    feedback : FeedbackLoads
+        On ``items.body``.
+    closest_points, head_loads : str
+        As for :func:`add_path_following` (checked).
+    hold_tolerance : float
+
+    Returns
+    -------
+    PathFollowingItems
+    """
+    head_adapter, shape_adapter = HEAD_ADAPTERS[feedback.head.name], SHAPE_ADAPTERS[feedback.shape.name]
     closest = _resolve_closest_points(closest_points, feedback, shape_adapter)
     how = _resolve_head_loads(head_loads, feedback, head_adapter)
     items.forces.claim("path following")

@@ -1,8 +1,21 @@
-"""Contact with the substrate in Exudyn: GeneralContact spheres on the stations, the substrate as triangles.
+"""The environment in Exudyn: gravity, modal damping, plane friction and contact (the laws of
+:mod:`exu_floatbeam.model.loads`), and :func:`add_body_load` for any load beyond the feedback.
 
-:func:`add_substrate_contact` puts one sphere of radius R on every station
+* :func:`add_gravity`: a ``LoadMassProportional`` on a ``MarkerBodyMass`` of
+  the FFRF object (Exudyn forms it from the nodal masses, in C++);
+* :func:`set_modal_damping`: the object's ``dampingMatrixReduced`` (also
+  ``add_float_beam(..., modal_damping=zeta)``);
+* :func:`add_plane_friction`: the anisotropic law as one vectorized
+  contribution to the object's ``forceUserFunction``;
+* :func:`add_substrate_contact`, :func:`add_contact`: GeneralContact spheres on the stations, the substrate
+  as triangles (below);
+* :func:`add_body_load`: a :class:`~exu_floatbeam.model.loads.BodyLoad` through the adapter of its type
+  (:data:`LOAD_ADAPTERS`: the four above), or else as a generic ``forceUserFunction`` contribution
+  (:class:`BodyLoadForce`), e.g. a user's own load.
+
+Contact: :func:`add_substrate_contact` puts one sphere of radius R on every station
 marker (``MarkerSuperElementPosition`` of the station's axis point) and the
-substrate's facets (:class:`~exu_floatbeam.model.contact.Facets`), extruded in
+substrate's facets (:class:`~exu_floatbeam.model.loads.facets.Facets`), extruded in
 z to a strip of triangles with normals toward the body, on a ground
 ``MarkerBodyRigid`` (``staticTriangles=True``). The settings that matter in
 Exudyn 1.13.6 (measured; docs/contact.md):
@@ -17,7 +30,7 @@ Exudyn 1.13.6 (measured; docs/contact.md):
 * friction acts at the sphere centre, the axis point (Exudyn warns that position
   markers carry no orientation): the moment R F_t about the axis is left out, as in the model layer.
 
-The law is the model layer's :class:`~exu_floatbeam.model.contact.SubstrateContact`
+The law is the model layer's :class:`~exu_floatbeam.model.loads.contact.SubstrateContact`
 on the same facets; :class:`ContactItems` evaluates it at the current state (the
 forces per station) and reads Exudyn's generalized contact forces back.
 """
@@ -29,14 +42,163 @@ from dataclasses import dataclass
 import exudyn.itemInterface as eii
 import numpy as np
 
-from .._validate import instance
+from .._validate import instance, nonnegative
+from ..model.loads.base import BodyLoad
+from ..model.loads.body_forces import (
+    Gravity,
+    ModalDamping,
+    PlaneFriction,
+    PlaneFrictionLaw,
+    gravity_vector,
+    modal_damping_matrix,
+)
 from ..model.loads.contact import Contact, ContactState, SubstrateContact
 from ..substrate import Curve
-from .body import FloatBeamItems, check_items
+from .body import PLANE, FloatBeamItems, check_items
 
 STRIP_HALF_WIDTH = 1.0        # z extent of the triangle strip, beyond any contact radius used
 TRIANGLE_STIFFNESS_FACTOR = 1e3
 SEARCH_TREE_CELLS = 200       # most cells along the longer side of the search box
+
+
+class BodyLoadForce:
+    """A :class:`~exu_floatbeam.model.loads.BodyLoad` as a contribution to the body's forceUserFunction.
+
+    Parameters
+    ----------
+    load : BodyLoad
+    """
+
+    def __init__(self, load: BodyLoad):
+        self.load = load
+
+    def __call__(self, t, q, q_t, out) -> None:
+        qa, qa_t = np.asarray(q), np.asarray(q_t)
+        gen = self.load.generalized_force(t, np.concatenate([qa[list(PLANE)], qa[6:]]),
+                                          np.concatenate([qa_t[list(PLANE)], qa_t[6:]]))
+        out[0] += gen[0]
+        out[1] += gen[1]
+        out[5] += gen[2]
+        out[6:] += gen[3:]
+
+
+@dataclass(frozen=True)
+class GravityItems:
+    """What :func:`add_gravity` added.
+
+    Attributes
+    ----------
+    marker, load : int
+        The ``MarkerBodyMass`` and the ``LoadMassProportional``.
+    vector : ndarray, shape (2,)
+        g e_g.
+    """
+
+    marker: int
+    load: int
+    vector: np.ndarray
+
+
+def add_gravity(mbs, items: FloatBeamItems, g: float, direction=(0.0, -1.0)) -> GravityItems:
+    """Add a uniform gravity field on the body (a mass-proportional load); a body takes gravity once.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    g : float
+        Per unit mass (>= 0, nondimensional).
+    direction : (float, float)
+        Direction of the field (normalized), default -y.
+
+    Returns
+    -------
+    GravityItems
+    """
+    check_items(mbs, items)
+    return _add_gravity(mbs, items, gravity_vector(g, direction))
+
+
+def _add_gravity(mbs, items: FloatBeamItems, vector: np.ndarray) -> GravityItems:
+    items.forces.claim("gravity")
+    marker = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=items.object))
+    load = mbs.AddLoad(eii.LoadMassProportional(markerNumber=marker, loadVector=[vector[0], vector[1], 0.0]))
+    return GravityItems(marker=marker, load=load, vector=vector)
+
+
+def set_modal_damping(mbs, items: FloatBeamItems, ratio: float) -> np.ndarray:
+    """Give every elastic mode the damping ratio ``ratio`` (the object's ``dampingMatrixReduced``), before Assemble.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    ratio : float
+        zeta >= 0.
+
+    Returns
+    -------
+    ndarray, shape (m, m)
+        The damping matrix D.
+    """
+    check_items(mbs, items)
+    return _set_damping(mbs, items, modal_damping_matrix(items.body, nonnegative("ratio", ratio)))
+
+
+def _set_damping(mbs, items: FloatBeamItems, damping: np.ndarray) -> np.ndarray:
+    items.forces.claim("modal damping")
+    mbs.SetObjectParameter(items.object, "dampingMatrixReduced", damping)
+    return damping
+
+
+def add_plane_friction(mbs, items: FloatBeamItems, *, forward: float, backward: float, lateral: float,
+                       gravity: float = 1.0, regularization_velocity: float = 1e-3) -> BodyLoadForce:
+    """Add anisotropic friction on a horizontal plane (the body's plane of motion) at the stations.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    forward, backward, lateral : float
+        Kinetic coefficients against motion toward the head, toward the tail and across the section.
+    gravity : float
+        g pressing the body on the plane.
+    regularization_velocity : float
+        v_reg: below this speed friction grows linearly.
+
+    Returns
+    -------
+    BodyLoadForce
+        The contribution to the object's ``forceUserFunction``; ``.load.station_forces(*items.coordinates(mbs))``
+        gives the forces per station.
+    """
+    check_items(mbs, items)
+    law = PlaneFrictionLaw(forward=forward, backward=backward, lateral=lateral, gravity=gravity,
+                           regularization_velocity=regularization_velocity)
+    return _add_force(mbs, items, PlaneFriction(items.body, law))
+
+
+def add_plane_friction_load(mbs, items: FloatBeamItems, load: PlaneFriction) -> BodyLoadForce:
+    """Add a :class:`~exu_floatbeam.model.loads.body_forces.PlaneFriction` load (a forceUserFunction contribution).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    load : PlaneFriction
+
+    Returns
+    -------
+    BodyLoadForce
+    """
+    check_items(mbs, items)
+    return _add_force(mbs, items, instance("load", load, PlaneFriction))
+
+
+def _add_force(mbs, items: FloatBeamItems, load: BodyLoad) -> BodyLoadForce:
+    force = BodyLoadForce(load)
+    items.forces.add(load.name, force)
+    return force
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,7 +327,7 @@ def add_substrate_contact(mbs, items: FloatBeamItems, substrate: Curve, *, side:
 
 
 def add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) -> ContactItems:
-    """:func:`add_substrate_contact` with the settings as a :class:`~exu_floatbeam.model.contact.Contact`.
+    """:func:`add_substrate_contact` with the settings as a :class:`~exu_floatbeam.model.loads.contact.Contact`.
 
     Parameters
     ----------
@@ -180,7 +342,12 @@ def add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) 
     ContactItems
     """
     check_items(mbs, items)
+    instance("substrate", substrate, Curve, "substrate Curve")
     instance("contact", contact, Contact)
+    return _add_contact(mbs, items, substrate, contact)
+
+
+def _add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) -> ContactItems:
     law = SubstrateContact(items.body, substrate, contact, geometry="facets")
     law.check_start(_initial_zeta(mbs, items))
     items.forces.claim("substrate contact")
@@ -222,7 +389,50 @@ def _search_tree(gc, law: SubstrateContact) -> None:
 
 def _initial_zeta(mbs, items: FloatBeamItems) -> np.ndarray:
     """The body's initial coordinates from its nodes' initial values (before Assemble)."""
-    from .body import PLANE
     rigid = np.asarray(mbs.GetNodeParameter(items.rigid_node, "initialCoordinates"), dtype=float)
     modal = np.asarray(mbs.GetNodeParameter(items.modal_node, "initialCoordinates"), dtype=float)
     return np.concatenate([rigid[list(PLANE)], modal])
+
+
+# load type -> function(mbs, items, load) adding it to Exudyn; a type without one goes through BodyLoadForce
+LOAD_ADAPTERS = {
+    Gravity: lambda mbs, items, load: _add_gravity(mbs, items, load.vector),
+    SubstrateContact: lambda mbs, items, load: _add_contact(mbs, items, load.substrate, load.contact),
+    ModalDamping: lambda mbs, items, load: _set_damping(mbs, items, load.matrix),
+    PlaneFriction: _add_force,
+}
+
+
+def add_body_load(mbs, items: FloatBeamItems, load: BodyLoad):
+    """Add a body load to the Exudyn body: through its type's adapter, else as a forceUserFunction contribution.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    load : BodyLoad
+
+    Returns
+    -------
+    object
+        What the adapter returns (the :class:`BodyLoadForce` for the generic path).
+    """
+    check_items(mbs, items)
+    return add_load_trusted(mbs, items, instance("load", load, BodyLoad))
+
+
+def add_load_trusted(mbs, items: FloatBeamItems, load: BodyLoad):
+    """:func:`add_body_load` that trusts its arguments (the engine's own path, a Scenario's loads).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    load : BodyLoad
+        On ``items.body``.
+
+    Returns
+    -------
+    object
+    """
+    return LOAD_ADAPTERS.get(type(load), _add_force)(mbs, items, load)

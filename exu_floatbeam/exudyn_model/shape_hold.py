@@ -2,7 +2,7 @@
 
 Between two refreshes no Python runs at the solver's stages: the feedback is
 Exudyn items with constant data, refreshed in a post-step function (chained to
-the user's, :func:`~exu_floatbeam.exudyn_model.solver.chain_post_step`):
+the user's, :func:`~exu_floatbeam.exudyn_model.user_functions.chain_post_step`):
 
 * modal (:class:`ModalShapeHold`): the constant spring term ``kb W^T diag(l) W``
   goes into the object's ``stiffnessMatrixReduced`` (exact); the rest force
@@ -42,9 +42,9 @@ from .._validate import positive
 from ..errors import ParameterError, SolverError
 from ..model.expansion import ModalRestExpansion, OsculatingCircles, axis_velocities
 from ..model.loads.feedback import FeedbackLoads
-from ..model.shape import ModalShape, ModalShapeLoad, NodalShape
+from ..model.shape import ModalShape, ModalShapeLoad
 from .body import OVT, PLANE, FloatBeamItems
-from .solver import chain_post_step, check_finite_state
+from .user_functions import chain_post_step, check_finite_state
 
 _esym = exu.symbolic
 _NAN = float("nan")
@@ -75,7 +75,7 @@ class HoldSchedule:
 
     def __init__(self, tolerance: float, min_window: float, max_window: float, s_breaks=(), t_breaks=(),
                  speed: float = 0.0, rate_floor: float = 1.0):
-        self.tolerance = positive("hold_tolerance", tolerance)
+        self.tolerance = float(tolerance)
         self.min_window = positive("min_window", min_window)
         self.max_window = positive("max_window", max_window)
         if self.max_window < self.min_window:
@@ -381,7 +381,8 @@ class NodalShapeHold(ShapeHold):
         return error, fit.s, fit.s_rate
 
 
-HOLD_ADAPTERS = {ModalShape: ModalShapeHold, NodalShape: NodalShapeHold}
+# shape_feedback name -> its C++-side hold (optional for a variant: without one, closest_points='auto' is Python)
+HOLD_ADAPTERS = {"modal": ModalShapeHold, "nodal": NodalShapeHold}
 
 
 def hold_schedule(feedback: FeedbackLoads, tolerance: float, min_window: float | None = None,
