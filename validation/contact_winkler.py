@@ -33,7 +33,7 @@ from scipy.optimize import fsolve
 import exu_floatbeam as fb
 from exu_floatbeam.discretization import discrete_model
 from exu_floatbeam.model.attachment import Attachment
-from exu_floatbeam.model.kinematics import axis_shape_rows
+from exu_floatbeam.model.body import axis_shape_rows
 from exu_floatbeam.model.loads import BodyLoad
 from exu_floatbeam.model.loads.contact import Contact
 from validation._common import out_dir, parser, report

@@ -235,8 +235,6 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
     """
     import dataclasses
 
-    from exu_floatbeam.model.body import default_station_count
-
     t_end = 3.0 if fast else 30.0
     mesh = 16 if fast else n_elements
     settled = 1.0 if fast else SETTLED
@@ -280,7 +278,8 @@ def diagnose(fast: bool = False, n_elements: int = 64, n: int = 4) -> dict:
         lateral = np.array([-np.sin(reduced.theta), np.cos(reduced.theta)]).T   # e2 of the frame
         plateau[k] = {"tail": float(err[late, 0].max()), "head": float(err[late, 2].max()),
                       "tail frequency": swing_frequency(reduced.t, np.sum(tail * lateral, axis=1), settled)}
-    return {"t_end": t_end, "n": n, "n_elements": mesh, "default_stations": default_station_count(n),
+    default_stations = fb.modal_basis(fb.paper_beam(), n).default_station_count()
+    return {"t_end": t_end, "n": n, "n_elements": mesh, "default_stations": default_stations,
             "settled": settled, "over_time": rows, "plateau": plateau,
             "max": {"default": float(base.max()), "100 stations": float(stations.max()),
                     "trapezoid mesh springs": float(trapezoid.max())},

@@ -36,9 +36,8 @@ import numpy as np
 import exu_floatbeam as fb
 from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
 from exu_floatbeam.model.basis import Basis, FieldLayout
-from exu_floatbeam.model.body import FloatingBody, _point_cloud
+from exu_floatbeam.model.body import FloatingBody, _point_cloud, axis_shape_rows, rotation
 from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw, ExactStrainForce, LinearElasticForce
-from exu_floatbeam.model.kinematics import axis_shape_rows, rotation
 from exu_floatbeam.model.stations import station_psi
 from validation._common import out_dir, parser, report
 from validation._reference_beam import DEFAULT_STEP, simulate_reference

@@ -50,12 +50,11 @@ from exu_floatbeam._validate import instance, integer
 from exu_floatbeam.errors import ParameterError
 from exu_floatbeam.exudyn_model import add_path_following, integrate
 from exu_floatbeam.exudyn_model.body import add_floating_body
-from exu_floatbeam.exudyn_model.shape_hold import HOLD_ADAPTERS, hold_schedule
 from exu_floatbeam.exudyn_model.options import HOLD_TOLERANCE
+from exu_floatbeam.exudyn_model.shape_hold import HOLD_ADAPTERS, hold_schedule
 from exu_floatbeam.model.basis import BasisFamily
-from exu_floatbeam.model.body import FloatingBody, make_body
+from exu_floatbeam.model.body import FloatingBody, axis_shape_rows, make_body, rotation
 from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw
-from exu_floatbeam.model.kinematics import axis_shape_rows, rotation
 from exu_floatbeam.model.loads.feedback import FeedbackLoads
 from validation._common import out_dir, parser, report, write_text
 from validation._reference_beam import simulate_reference

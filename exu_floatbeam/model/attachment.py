@@ -60,8 +60,6 @@ import numpy as np
 
 from .._validate import finite_float, integer
 from ..errors import ParameterError
-from ._piecewise import ZERO as _ZERO
-from ._piecewise import PiecewiseField as _PiecewiseField
 from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
 from .modes import modal_basis
 from .quadrature import piecewise_gauss_legendre
@@ -71,6 +69,105 @@ if TYPE_CHECKING:
 
 _QUADRATURE_POINTS = 120     # Gauss-Legendre points per piece for the inner products of the construction
 _X = np.polynomial.Polynomial([0.0, 1.0])
+
+
+# Piecewise polynomial fields with modal parts, what the construction combines: a field of one kind (u, w or psi) is
+# a polynomial on the beam plus, for each load point c, a polynomial jump switched on for X1 > c, less a combination
+# of the modal fields. Combinations keep each jump at its own point.
+_ZERO = np.polynomial.Polynomial([0.0])
+
+
+@dataclass(frozen=True)
+class _PiecewiseField:
+    """``P(X1) + sum_c [X1 > c] D_c(X1 - c) - modal(X1) . coefficients`` (one kind of field: u, w or psi).
+
+    ``jumps`` holds ``(c, D_c)`` for every cut c the field has a kink at: a combination of fields of several
+    load points keeps each point's jump at its own cut.
+    """
+
+    left: np.polynomial.Polynomial
+    jumps: tuple
+    coefficients: np.ndarray
+
+    @classmethod
+    def at(cls, left, jump, cut: float, coefficients) -> _PiecewiseField:
+        """The field ``left + [X1 > cut] jump(X1 - cut) - modal . coefficients``.
+
+        Parameters
+        ----------
+        left, jump : numpy.polynomial.Polynomial
+        cut : float
+        coefficients : ndarray
+
+        Returns
+        -------
+        _PiecewiseField
+        """
+        return cls(left, ((float(cut), jump),), np.asarray(coefficients, dtype=float))
+
+    def __call__(self, x: np.ndarray, derivative: int, modal) -> np.ndarray:
+        values = (self.left.deriv(derivative) if derivative else self.left)(x)
+        for cut, jump in self.jumps:
+            values = values + np.where(x > cut, (jump.deriv(derivative) if derivative else jump)(x - cut), 0.0)
+        return values - modal(x, derivative) @ self.coefficients
+
+    def combine(self, scale: float, other: _PiecewiseField) -> _PiecewiseField:
+        """``self - scale * other``.
+
+        Parameters
+        ----------
+        scale : float
+        other : _PiecewiseField
+
+        Returns
+        -------
+        _PiecewiseField
+        """
+        jumps = dict(self.jumps)
+        for cut, jump in other.jumps:
+            jumps[cut] = jumps.get(cut, _ZERO) - scale * jump
+        return _PiecewiseField(self.left - scale * other.left, tuple(sorted(jumps.items(), key=lambda j: j[0])),
+                               self.coefficients - scale * other.coefficients)
+
+    def scaled(self, factor: float) -> _PiecewiseField:
+        """``factor * self``.
+
+        Parameters
+        ----------
+        factor : float
+
+        Returns
+        -------
+        _PiecewiseField
+        """
+        return _PiecewiseField(self.left * factor, tuple((c, j * factor) for c, j in self.jumps),
+                               self.coefficients * factor)
+
+    def shifted(self, polynomial: np.polynomial.Polynomial) -> _PiecewiseField:
+        """``self + polynomial`` on the whole beam.
+
+        Parameters
+        ----------
+        polynomial : numpy.polynomial.Polynomial
+
+        Returns
+        -------
+        _PiecewiseField
+        """
+        return _PiecewiseField(self.left + polynomial, self.jumps, self.coefficients)
+
+    def with_coefficients(self, coefficients: np.ndarray) -> _PiecewiseField:
+        """The same polynomial pieces with other modal ``coefficients``.
+
+        Parameters
+        ----------
+        coefficients : ndarray
+
+        Returns
+        -------
+        _PiecewiseField
+        """
+        return _PiecewiseField(self.left, self.jumps, np.asarray(coefficients, dtype=float))
 
 
 def _quadrature(cuts):

@@ -15,7 +15,7 @@ from its fields). The cross-section integral of the kinetic energy is exact
 with two points per station at ``X2 = +-r``, ``r = sqrt(alpha2)`` (the radius
 of gyration), each with half the station's mass. Stations are Gauss-Lobatto
 points in X1 with masses equal to the quadrature weights
-(:mod:`~exu_floatbeam.model.kinematics`), so every inertia integral below is
+(:func:`~exu_floatbeam.model.quadrature.gauss_lobatto`), so every inertia integral below is
 the same finite sum the Exudyn FFRF object forms from its nodes.
 
 Generalized coordinates ``zeta = (d1, d2, theta, q)``. With ``J`` the rotation by
@@ -50,8 +50,47 @@ from .._validate import instance, integer
 from ..errors import ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout
-from .kinematics import J, axis_shape_rows, default_station_count, gauss_lobatto, reduced_stiffness, rotation  # noqa: F401 (re-exported)
 from .modes import modal_basis
+from .quadrature import gauss_lobatto
+
+J = np.array([[0.0, -1.0], [1.0, 0.0]])    # rotation by +90 degrees
+
+
+def rotation(theta: float) -> np.ndarray:
+    """Planar rotation matrix ``A(theta)``.
+
+    Parameters
+    ----------
+    theta : float
+        Angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+    """
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def axis_shape_rows(basis: Basis, x1: np.ndarray) -> np.ndarray:
+    """``S`` of axis points (X2 = 0) at ``x1``, rows (u, w).
+
+    Parameters
+    ----------
+    basis : Basis
+    x1 : ndarray, shape (k,)
+        Material coordinates.
+
+    Returns
+    -------
+    ndarray, shape (k, 2, m)
+    """
+    lay = basis.layout
+    out = np.zeros((len(x1), 2, lay.size))
+    out[:, 0, lay.u] = basis.u(x1)
+    out[:, 1, lay.w] = basis.w(x1)
+    return out
+
 
 
 @dataclass(frozen=True, eq=False)

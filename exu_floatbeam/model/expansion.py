@@ -39,7 +39,7 @@ import numpy as np
 
 from .._validate import instance, positive
 from ..errors import ParameterError
-from .kinematics import J, rotation
+from .body import J, rotation
 from .shape import ModalShapeLoad
 
 if TYPE_CHECKING:

@@ -1,8 +1,12 @@
-"""Gauss-Legendre quadrature on [0, 1] (whole, or split at the fields' kinks), computed once per point count.
+"""Quadrature on [0, 1]: Gauss-Legendre (whole, or split at the fields' kinks) and Gauss-Lobatto (the stations).
 
 The bases, the elastic laws and the attachment construction integrate with 64 to
-200 points; numpy's ``leggauss`` solves an eigenvalue problem for them every time,
-which was a tenth of a short run. The arrays returned are shared: read-only.
+200 Gauss-Legendre points; numpy's ``leggauss`` solves an eigenvalue problem for
+them every time, which was a tenth of a short run, so they are computed once per
+point count (the arrays returned are shared: read-only). The body's stations are
+Gauss-Lobatto points (both ends included, where the head loads and sensors sit)
+with the quadrature weights as lumped station masses, so the FFRF inertia terms
+Exudyn forms from its nodes equal the standalone solver's integrals.
 """
 
 from __future__ import annotations
@@ -10,6 +14,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from scipy.special import eval_legendre, roots_jacobi
 
 from .._validate import integer
 
@@ -76,3 +81,25 @@ def _piecewise(n: int, cuts: tuple):
     xs.flags.writeable = False
     ws.flags.writeable = False
     return xs, ws
+
+
+def gauss_lobatto(n_points: int):
+    """Gauss-Lobatto nodes and weights on [0, 1].
+
+    Parameters
+    ----------
+    n_points : int
+        Number of nodes (>= 3), both ends included.
+
+    Returns
+    -------
+    x : ndarray, shape (n_points,)
+        Increasing nodes, ``x[0] = 0``, ``x[-1] = 1``.
+    weights : ndarray, shape (n_points,)
+        Positive weights summing to 1; exact for polynomials of degree <= 2 n_points - 3.
+    """
+    n = integer("n_points", n_points, 3)
+    interior, _ = roots_jacobi(n - 2, 1.0, 1.0)  # roots of P'_{n-1}
+    xi = np.concatenate(([-1.0], np.sort(interior), [1.0]))
+    w = 2.0 / (n * (n - 1) * eval_legendre(n - 1, xi) ** 2)
+    return 0.5 * (xi + 1.0), 0.5 * w

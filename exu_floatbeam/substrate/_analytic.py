@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from ..errors import CurveError
-from ._curve import _TWO_PI, Curve, _finite, _query_points, _vector2
+from ._curve import Curve, _finite, _vector2
+from ._search import _TWO_PI, _query_points
 
 _THIRDS = np.array([0.0, 2.0, 4.0]) * math.pi / 3.0  # phases of the three real roots of a cubic
 

@@ -7,7 +7,7 @@ import numpy as np
 
 from .._validate import finite_float
 from ..errors import CurveError
-from ._search import _TWO_PI, _query_points, build_table, closest_on_table  # noqa: F401 (_query_points re-exported)
+from ._search import _TWO_PI, build_table, closest_on_table
 
 
 @dataclasses.dataclass(frozen=True)
