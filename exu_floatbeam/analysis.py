@@ -7,14 +7,10 @@ module: :class:`~exu_floatbeam.results.Solution` builds on this one (``Solution.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import ParameterError
-
-if TYPE_CHECKING:
-    from .results import Solution
 
 
 @dataclass(frozen=True)
@@ -40,7 +36,7 @@ class PeakErrors:
     t_settle: float
 
 
-def peak_errors(solution: Solution, t_split: float, t_settle: float = 50.0) -> PeakErrors:
+def peak_errors(solution, t_split: float, t_settle: float = 50.0) -> PeakErrors:
     """Peaks of ``solution.tracking_error`` before/after ``t_split`` (see :class:`PeakErrors`).
 
     Parameters
@@ -105,7 +101,7 @@ class ShapeAdaptation:
         return self.axis_curvature / self.substrate_curvature
 
 
-def shape_adaptation(solution: Solution, t: float, n_points: int = 201) -> ShapeAdaptation:
+def shape_adaptation(solution, t: float, n_points: int = 201) -> ShapeAdaptation:
     """Curvature and gap of the deformed and undeformed axis against the substrate at ``t``.
 
     Parameters
@@ -189,7 +185,7 @@ class Agreement:
         return self.head <= head and self.theta <= theta and self.modal <= modal
 
 
-def agreement(a: Solution, b: Solution, modal_floor: float = 1e-12) -> Agreement:
+def agreement(a, b, modal_floor: float = 1e-12) -> Agreement:
     """Compare two solutions (see :class:`Agreement`); they must share their output times.
 
     Parameters
@@ -215,7 +211,7 @@ def agreement(a: Solution, b: Solution, modal_floor: float = 1e-12) -> Agreement
                      modal=float(rel.max()), modal_absolute=float(dq.max()))
 
 
-def commanded_errors(solution: Solution) -> np.ndarray:
+def commanded_errors(solution) -> np.ndarray:
     """The head PD's own errors against the pose it is commanded, at every output time.
 
     The commanded pose is the scenario's ``orientation_target`` (the paper's target point and tangent, or the
@@ -246,7 +242,7 @@ def commanded_errors(solution: Solution) -> np.ndarray:
     return out
 
 
-def head_point_errors(solution: Solution) -> np.ndarray:
+def head_point_errors(solution) -> np.ndarray:
     """Position and tangent-angle errors of the material head point (X1 = 1 of the deformed axis) against the target.
 
     Parameters
@@ -334,7 +330,7 @@ class Conformity:
             f"{self.head_point_peak[1]:.3e} rad"])
 
 
-def conformity(solution: Solution, t: float, window=(50.0, 330.0), n_points: int = 201) -> Conformity:
+def conformity(solution, t: float, window=(50.0, 330.0), n_points: int = 201) -> Conformity:
     """Gap, curvature ratio, the PD's own errors and the material head point's errors (see :class:`Conformity`).
 
     Parameters

@@ -1,5 +1,8 @@
 """Figures: the paper's Fig. 1 and Fig. 2 and engine cross-checks.
 
+They read a :class:`~exu_floatbeam.results.Solution`'s arrays and scenario (any object with them will do) and
+never import the results module: ``Solution.plot`` builds on this one.
+
 The only module of the core that imports matplotlib; it leaves the user's
 backend alone (the command line and the tests choose Agg). Every function
 draws into the axes it is given (``axes=``) or into a new figure, and returns
@@ -10,16 +13,12 @@ the figure; none shows a window or writes a file (callers decide, see
 from __future__ import annotations
 
 import io
-from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 from .analysis import shape_adaptation
 from .errors import ParameterError
-
-if TYPE_CHECKING:     # the figures read a solution's arrays; Solution.plot builds on this module
-    from .results import Solution
 
 
 def figure_bytes(fig, dpi: int = 150) -> bytes:
@@ -40,7 +39,7 @@ def figure_bytes(fig, dpi: int = 150) -> bytes:
     return buf.getvalue()
 
 
-def _curvature_change_time(solution: Solution):
+def _curvature_change_time(solution):
     return [tb for tb in solution.scenario.breakpoint_times() if solution.t[0] < tb < solution.t[-1]]
 
 
@@ -59,7 +58,7 @@ _ENGINE_NAMES = {"galerkin": "standalone solver", "exudyn": "Exudyn FFRF model"}
 _DEFORMATION_NAMES = {"quasi_static": "quasi-static deformation", "dynamic": "dynamic deformation"}
 
 
-def _run_title(solution: Solution) -> str:
+def _run_title(solution) -> str:
     sc = solution.scenario
     return (f"{_ENGINE_NAMES.get(solution.engine, solution.engine)}, "
             f"{_DEFORMATION_NAMES.get(sc.deformation.name, sc.deformation.name)}, n = {sc.n_modes} modes per field, "
@@ -85,7 +84,7 @@ def _clip_start_transient(ax, t: np.ndarray, values: np.ndarray) -> None:
                     arrowprops=dict(arrowstyle="->", color="0.5", lw=0.8))
 
 
-def _mark_curvature_changes(solution: Solution, axes) -> None:
+def _mark_curvature_changes(solution, axes) -> None:
     for tc in _curvature_change_time(solution):
         for ax in axes:
             ax.axvline(tc, color="0.45", lw=0.9, ls=":")
@@ -94,7 +93,7 @@ def _mark_curvature_changes(solution: Solution, axes) -> None:
                         color="0.35")
 
 
-def plot_tracking_errors(solution: Solution, *, axes=None):
+def plot_tracking_errors(solution, *, axes=None):
     """Fig. 1: (a) ``(eta(s_t) - p(1,t)) . e_i`` (solid i = 1, dashed i = 2), (b) ``theta_eta(s_t) - theta(t)``.
 
     The axes are scaled to the errors after the start transient (whose peak, 100x larger, is stated on the
@@ -134,7 +133,7 @@ def plot_tracking_errors(solution: Solution, *, axes=None):
     return fig
 
 
-def _deformation_scale(solution: Solution, t: float) -> float:
+def _deformation_scale(solution, t: float) -> float:
     """A magnification that makes the largest elastic displacement at ``t`` about 8 % of the body length."""
     zeta = solution.state_at(t)
     rigid = zeta.copy()
@@ -147,7 +146,7 @@ def _deformation_scale(solution: Solution, t: float) -> float:
     return float(10.0 ** np.floor(np.log10(raw)) * (5.0 if raw / 10.0 ** np.floor(np.log10(raw)) >= 5 else 1.0))
 
 
-def _snapshots_panel(ax, solution: Solution, times) -> None:
+def _snapshots_panel(ax, solution, times) -> None:
     sc, sub = solution.scenario, solution.scenario.substrate
     s = np.linspace(sub.s_start - 1.0, sub.s_end, 600)
     path = sub.position(s)
@@ -170,7 +169,7 @@ def _snapshots_panel(ax, solution: Solution, times) -> None:
     ax.grid(alpha=0.3)
 
 
-def _zoom_panel(ax, solution: Solution, zoom_time: float, magnification: float, label: str) -> None:
+def _zoom_panel(ax, solution, zoom_time: float, magnification: float, label: str) -> None:
     sub, body = solution.scenario.substrate, solution.body
     zeta = solution.state_at(zoom_time)
     rigid = zeta.copy()
@@ -193,7 +192,7 @@ def _zoom_panel(ax, solution: Solution, zoom_time: float, magnification: float, 
     ax.grid(alpha=0.3)
 
 
-def plot_snapshots(solution: Solution, times=(0.0, 200.0, 320.0, 500.0), zoom_time: float = 310.0,
+def plot_snapshots(solution, times=(0.0, 200.0, 320.0, 500.0), zoom_time: float = 310.0,
                    magnification: float | None = None, *, axes=None):
     """Fig. 2: (a) snapshots, (b) zoom at ``zoom_time`` at true scale, (c) magnified, (d) gap along X1.
 
@@ -242,7 +241,7 @@ def plot_snapshots(solution: Solution, times=(0.0, 200.0, 320.0, 500.0), zoom_ti
     return fig
 
 
-def plot_cross_check(a: Solution, b: Solution, *, axes=None):
+def plot_cross_check(a, b, *, axes=None):
     """Differences of head position, angle and modal coordinates between two solutions of one scenario.
 
     Parameters

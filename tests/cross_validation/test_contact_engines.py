@@ -1,6 +1,6 @@
 """Exudyn vs the standalone solver with gravity, contact, friction and modal damping.
 
-On the same facets the two engines solve the same discrete model and law (GeneralContact's rules, model/facets.py)
+On the same facets the two engines solve the same discrete model and law (GeneralContact's rules, model/loads/facets.py)
 and must agree to the integrators' tolerance: with the standalone solver at rtol 1e-9 / atol 1e-11 and Exudyn's
 DOPRI5 at absolute 1e-11, over these short runs 1e-8 in positions. Against the exact curve the facets move each
 station's rest height by at most their sagitta ds^2 / (8 rho), plus g / (2k) on concave parts, where GeneralContact
