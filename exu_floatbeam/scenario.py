@@ -243,6 +243,26 @@ class Scenario:
                 "basis": self.basis.to_dict(), "head_feedback": self.head_feedback.to_dict(),
                 "shape_feedback": self.shape_feedback.to_dict()}
 
+    def variant_choices(self) -> dict[str, str]:
+        """The choice this scenario makes in every field an engine may or may not support.
+
+        The keys are those of an engine's ``SUPPORTED_VARIANTS``
+        (:data:`exu_floatbeam.exudyn_model.SUPPORTED_VARIANTS`): the variant's name for ``deformation``,
+        ``head_feedback``, ``shape_feedback``, ``basis``, ``elastic`` and ``orientation_target``; ``"on"`` or
+        ``"off"`` for ``curvature_feedforward``, ``spring_reaction``, ``gravity``, ``contact``,
+        ``plane_friction``, ``modal_damping`` and ``path_following``.
+
+        Returns
+        -------
+        dict of str to str
+        """
+        on = {"curvature_feedforward": self.curvature_feedforward > 0.0, "spring_reaction": self.spring_reaction,
+              "gravity": self.gravity > 0.0, "contact": self.contact is not None,
+              "plane_friction": self.plane_friction is not None, "modal_damping": self.modal_damping > 0.0,
+              "path_following": self.path_following}
+        choices = {name: getattr(self, name).name for name in (*_VARIANT_FIELDS, "basis")}
+        return choices | {name: "on" if value else "off" for name, value in on.items()}
+
     # ------------------------------------------------------------------ timing
     def path_parameter(self, t):
         """The target's path parameter ``s = speed * t``.

@@ -7,7 +7,11 @@ the choices this engine builds. The engine's lookups ask :func:`check_supported`
 (build_system for a whole Scenario, add_path_following and add_float_beam for
 their variants) and refuse the others with an error that names the field and
 what is supported; ``tests/unit/test_exudyn_variants.py`` builds every declared
-choice and checks that every other registered one is refused.
+choice and checks that every other registered one of the package is refused.
+
+The families of :data:`BY_PROTOCOL` need no adapter: the engine takes any of
+their members through the family's protocol (a :class:`~exu_floatbeam.model.basis.Basis`,
+an elastic force, a target's ``bind``), a user's own as well; their entries name the package's.
 """
 
 from __future__ import annotations
@@ -33,6 +37,9 @@ SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "path_following": ON_OFF,
 }
 
+# the fields whose every variant the engine takes through the family's protocol (no adapter per variant)
+BY_PROTOCOL = frozenset({"basis", "elastic", "orientation_target"})
+
 _WHY_NOT = {"deformation": "the FFRF object carries the modal inertia; use engine='galerkin' for 'quasi_static'"}
 
 
@@ -44,7 +51,7 @@ def check_supported(field: str, choice) -> str:
     field : str
         A key of :data:`SUPPORTED_VARIANTS`.
     choice : str or Variant
-        The variant (its name) or ``"off"``/``"on"``.
+        The variant (its name) or ``"off"``/``"on"``; any for a field of :data:`BY_PROTOCOL`.
 
     Returns
     -------
@@ -52,44 +59,19 @@ def check_supported(field: str, choice) -> str:
     """
     name = str(choice)
     supported = SUPPORTED_VARIANTS[field]
-    if name not in supported:
+    if name not in supported and field not in BY_PROTOCOL:
         why = f" ({_WHY_NOT[field]})" if field in _WHY_NOT else ""
         what = f"={supported[0]!r} only" if len(supported) == 1 else f" in {supported}"
         raise ParameterError(f"engine 'exudyn' supports {field}{what}, got {name!r}{why}")
     return name
 
 
-def scenario_choices(scenario) -> dict[str, str]:
-    """The choice a Scenario makes for every field of :data:`SUPPORTED_VARIANTS`.
-
-    Parameters
-    ----------
-    scenario : Scenario
-
-    Returns
-    -------
-    dict of str to str
-    """
-    on = {"curvature_feedforward": scenario.curvature_feedforward > 0.0, "spring_reaction": scenario.spring_reaction,
-          "gravity": scenario.gravity > 0.0, "contact": scenario.contact is not None,
-          "plane_friction": scenario.plane_friction is not None, "modal_damping": scenario.modal_damping > 0.0,
-          "path_following": scenario.path_following}
-    choices = {field: ON_OFF[int(bool(value))] for field, value in on.items()}
-    for field in ("deformation", "head_feedback", "shape_feedback", "basis", "elastic", "orientation_target"):
-        choices[field] = getattr(scenario, field).name
-    return choices
-
-
 def check_scenario(scenario) -> None:
     """Raise a ParameterError naming the first field whose choice the Exudyn engine does not support.
 
-    A user's own basis object (``basis="custom"``) is supported: the engine takes any
-    :class:`~exu_floatbeam.model.basis.Basis`.
-
     Parameters
     ----------
     scenario : Scenario
     """
-    for field, name in scenario_choices(scenario).items():
-        if not (field == "basis" and name == "custom"):
-            check_supported(field, name)
+    for field, name in scenario.variant_choices().items():
+        check_supported(field, name)

@@ -1,8 +1,9 @@
 """The Exudyn engine's declaration of the variants it supports (exudyn_model.SUPPORTED_VARIANTS) is the truth.
 
-Every registered variant of every family is either declared, and then the engine builds a scenario with it,
-or not declared, and then the engine refuses it with an error that names the field and what is supported.
-The on/off parts of the model (gravity, contact, ...) likewise.
+Every variant the package registers in a family is either declared, and then the engine builds a scenario with
+it, or not declared, and then the engine refuses it with an error that names the field and what is supported.
+The on/off parts of the model (gravity, contact, ...) likewise. The families the engine takes through their
+protocol (BY_PROTOCOL) are declared whole; a user's own member of one runs (tests/cross_validation/test_seams.py).
 """
 import pytest
 
@@ -11,7 +12,7 @@ pytest.importorskip("exudyn")
 import exu_floatbeam as fb  # noqa: E402
 from exu_floatbeam.exudyn_model import SUPPORTED_VARIANTS, build_system  # noqa: E402
 from exu_floatbeam.exudyn_model.feedback import HEAD_ADAPTERS, SHAPE_ADAPTERS  # noqa: E402
-from exu_floatbeam.exudyn_model.supported import scenario_choices  # noqa: E402
+from exu_floatbeam.exudyn_model.supported import BY_PROTOCOL  # noqa: E402
 from exu_floatbeam.model.basis import BasisFamily  # noqa: E402
 from exu_floatbeam.model.deformation import Deformation  # noqa: E402
 from exu_floatbeam.model.elastic import ElasticLaw  # noqa: E402
@@ -29,7 +30,14 @@ SWITCHED_ON = {"curvature_feedforward": dict(curvature_feedforward=1.0), "spring
                "plane_friction": dict(plane_friction=fb.PlaneFrictionLaw()), "modal_damping": dict(modal_damping=0.01),
                "path_following": dict(path_following=True)}
 SWITCHED_OFF = {"path_following": dict(path_following=False)}
-CASES = [(field, name) for field, family in FAMILIES.items() for name in family.names()] + \
+
+
+def _package_names(family) -> tuple[str, ...]:
+    """The names the package registers in ``family`` (a user's, e.g. another test's, registers there too)."""
+    return tuple(n for n in family.names() if family._registry[n].__module__.startswith("exu_floatbeam."))
+
+
+CASES = [(field, name) for field, family in FAMILIES.items() for name in _package_names(family)] + \
         [(field, state) for field in SWITCHED_ON for state in ("off", "on")]
 
 
@@ -45,8 +53,10 @@ def _scenario(field: str, choice: str) -> fb.Scenario:
 def test_the_declaration_names_every_field_and_only_registered_choices():
     assert set(SUPPORTED_VARIANTS) == set(FAMILIES) | set(SWITCHED_ON)
     for field, names in SUPPORTED_VARIANTS.items():
-        known = FAMILIES[field].names() if field in FAMILIES else ("off", "on")
+        known = _package_names(FAMILIES[field]) if field in FAMILIES else ("off", "on")
         assert names and set(names) <= set(known), (field, names)
+        if field in BY_PROTOCOL:
+            assert set(names) == set(known), f"{field}: a family taken by its protocol is declared whole"
     # the adapters are those of the declared variants
     assert set(HEAD_ADAPTERS) == set(SUPPORTED_VARIANTS["head_feedback"])
     assert set(SHAPE_ADAPTERS) == set(SUPPORTED_VARIANTS["shape_feedback"])
@@ -55,7 +65,7 @@ def test_the_declaration_names_every_field_and_only_registered_choices():
 @pytest.mark.parametrize("field, choice", CASES, ids=[f"{f}={c}" for f, c in CASES])
 def test_every_registered_variant_is_built_if_declared_and_refused_if_not(field, choice):
     scenario = _scenario(field, choice)
-    assert scenario_choices(scenario)[field] == choice
+    assert scenario.variant_choices()[field] == choice
     if choice in SUPPORTED_VARIANTS[field]:
         system = build_system(scenario)
         assert system.items.belongs_to(system.mbs)

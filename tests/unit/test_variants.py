@@ -92,3 +92,15 @@ def test_tolerances_an_integrator_cannot_deliver_are_refused():
         fb.paper_scenario(rtol=1e-20)
     with pytest.raises(fb.ParameterError, match="max_step must be finite and > 0, got 0"):
         fb.simulate(fb.paper_scenario(deformation="dynamic", t_end=1.0), "exudyn", max_step=0)
+
+
+def test_a_scenario_names_its_choices_for_the_engines_declarations():
+    paper = fb.paper_scenario().variant_choices()
+    assert paper == {"deformation": "quasi_static", "head_feedback": "frame", "shape_feedback": "modal",
+                     "basis": "free_free", "elastic": "linear", "orientation_target": "head_tangent",
+                     "curvature_feedforward": "off", "spring_reaction": "off", "gravity": "off", "contact": "off",
+                     "plane_friction": "off", "modal_damping": "off", "path_following": "on"}
+    conforming = fb.conforming_scenario(deformation="dynamic", gravity=0.5).variant_choices()
+    assert (conforming["basis"], conforming["orientation_target"], conforming["gravity"]) == \
+        ("curvature", "mean_axis", "on")
+    assert conforming["curvature_feedforward"] == conforming["spring_reaction"] == "on"
