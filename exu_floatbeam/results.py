@@ -10,7 +10,6 @@ from __future__ import annotations
 import io
 import json
 import platform
-import warnings
 import zipfile
 from dataclasses import asdict, dataclass, field, fields
 from functools import cached_property
@@ -20,7 +19,9 @@ import numpy as np
 
 from ._io import atomic_write_bytes
 from ._validate import named_arrays
-from .errors import FloatBeamDeprecationWarning, FloatBeamError, ParameterError, SolutionFileError
+from .analysis import conformity
+from .discretization import build_body
+from .errors import FloatBeamError, ParameterError, SolutionFileError
 from .model.control import tracking_errors
 from .scenario import Scenario
 
@@ -90,26 +91,6 @@ class RunInfo:
         dict
         """
         return asdict(self)
-
-    def __getitem__(self, key: str):
-        """Deprecated: ``info["solver"]`` etc. of the dict ``Solution.info`` was; use the fields.
-
-        Parameters
-        ----------
-        key : str
-
-        Returns
-        -------
-        object
-        """
-        renamed = {"solver": "method", "tolerance": "atol"}
-        field_name = renamed.get(key, key)
-        where = f"info.{field_name}" if field_name in self.__dataclass_fields__ else f"info.details[{key!r}]"
-        warnings.warn(f"Solution.info[{key!r}] is deprecated (info is a RunInfo); use {where}",
-                      FloatBeamDeprecationWarning, stacklevel=2)
-        if field_name in self.__dataclass_fields__:
-            return getattr(self, field_name)
-        return self.details[key]
 
     @classmethod
     def from_dict(cls, data: dict) -> RunInfo:
@@ -200,7 +181,6 @@ class Solution:
         -------
         Solution
         """
-        from .model.system import build_body  # deferred: the body costs a basis
         t, zeta, zeta_dot = (np.asarray(a, dtype=float) for a in (t, zeta, zeta_dot))
         if t.ndim != 1 or zeta.ndim != 2 or zeta.shape[0] != t.size or zeta_dot.shape != zeta.shape:
             raise ParameterError(f"zeta and zeta_dot must have shape (len(t), 3 + m) = ({t.size}, 3 + m), got "
@@ -239,7 +219,6 @@ class Solution:
     @cached_property
     def body(self):
         """The discrete body (:class:`~exu_floatbeam.model.body.FloatingBody`) of the scenario, rebuilt on demand."""
-        from .model.system import build_body
         return build_body(self.scenario)
 
     def state_at(self, t: float) -> np.ndarray:
@@ -292,7 +271,6 @@ class Solution:
             ``engine``, ``controller`` and :meth:`~exu_floatbeam.analysis.Conformity.to_dict` of
             :func:`~exu_floatbeam.analysis.conformity` (peaks over t in [50, 330]).
         """
-        from .analysis import conformity  # deferred: analysis builds on this module
         t = float(self.t[-1]) if t is None else float(t)
         return {"engine": self.engine, "controller": self.scenario.controller_options(), "n_modes": self.n,
                 "deformation": self.scenario.deformation.name, **conformity(self, t).to_dict()}
@@ -309,7 +287,7 @@ class Solution:
         -------
         matplotlib.figure.Figure
         """
-        from .plotting import plot_tracking_errors
+        from .plotting import plot_tracking_errors  # deferred: importing the package imports no matplotlib
         return plot_tracking_errors(self, axes=ax)
 
     # ------------------------------------------------------------------ files
@@ -426,22 +404,4 @@ def _check_shapes(path: Path, arrays: dict) -> None:
     if n < 1 or m < 0 or wrong:
         raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: wrong array shapes: "
                                 + (", ".join(wrong) if wrong else "t must be 1-D and modal 2-D"))
-
-
-def _legacy_init(init):
-    """Accept ``Solution(..., engine=..., wall_time=..., info={...})`` of format 1, with a DeprecationWarning."""
-    import functools
-
-    @functools.wraps(init)
-    def __init__(self, *args, engine=None, wall_time=None, info=None, **kwargs):
-        if engine is not None or wall_time is not None or isinstance(info, dict):
-            warnings.warn("Solution(engine=..., wall_time=..., info={...}) is deprecated; pass info=RunInfo(...) "
-                          "or use Solution.from_coordinates", FloatBeamDeprecationWarning, stacklevel=2)
-            info = RunInfo(engine=engine or "", wall_time=float("nan") if wall_time is None else wall_time,
-                           details=dict(info or {}))
-        init(self, *args, info=info, **kwargs)
-    return __init__
-
-
-Solution.__init__ = _legacy_init(Solution.__init__)
 

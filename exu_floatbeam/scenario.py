@@ -11,25 +11,22 @@ grid (:meth:`Scenario.output_times`) live here.
 from __future__ import annotations
 
 import dataclasses
-import warnings
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 
 from . import _validate
-from ._compat import deprecated_attribute, keyword_only_dataclass, renamed_keywords
 from ._validate import finite_float, integer, known_fields, positive, vector2
-from .errors import FloatBeamDeprecationWarning, ParameterError, ParameterTypeError
-from .model import attachment as _attachment  # noqa: F401 (registers basis="attachment" and "krylov")
-from .model import curvature as _curvature  # noqa: F401 (registers basis="curvature")
+from .errors import ParameterError, ParameterTypeError
 from .model.basis import Basis, BasisFamily, resolve_basis
-from .model.body_forces import PlaneFrictionLaw, gravity_vector
-from .model.contact import Contact
 from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
-from .model.shape import ModalShape, ShapeFeedback
+from .model.loads.body_forces import PlaneFrictionLaw, gravity_vector
+from .model.loads.contact import Contact
+from .model.loads.feedback import conforming_terms
+from .model.shape import ShapeFeedback
 from .model.target import MeanAxis, OrientationTarget
 from .parameters import BeamParameters, ControlGains, paper_beam
 from .substrate import Curve, PaperPath, curve_from_dict
@@ -44,7 +41,6 @@ _VARIANT_FIELDS = {"deformation": Deformation, "head_feedback": HeadFeedback, "s
                    "elastic": ElasticLaw, "orientation_target": OrientationTarget}
 
 
-@keyword_only_dataclass(aliases={"n": "n_modes", "mode": "deformation"})
 @dataclass(frozen=True, kw_only=True)
 class Scenario:
     """Everything that defines one simulation, shared by both engines.
@@ -61,10 +57,10 @@ class Scenario:
     gains : ControlGains
         Feedback gains.
     n_modes : int
-        Modes per field (u, w, psi) of the basis (the old name ``n`` is deprecated).
+        Modes per field (u, w, psi) of the basis.
     deformation : {"quasi_static", "dynamic"} or Deformation
         ``"dynamic"`` integrates eq. (9); ``"quasi_static"`` drops the
-        deformation inertia (paper Sec. 5). The old name ``mode`` is deprecated.
+        deformation inertia (paper Sec. 5).
     speed : float
         Forward speed ``s_dot`` of the target point, ``s = speed * t`` (:meth:`path_parameter`).
     t_end : float
@@ -125,11 +121,11 @@ class Scenario:
     gravity_direction : (float, float)
         Its direction (normalized), default -y.
     contact : Contact, dict or None
-        Unilateral contact with ``substrate`` and friction (:class:`~exu_floatbeam.model.contact.Contact`);
+        Unilateral contact with ``substrate`` and friction (:class:`~exu_floatbeam.model.loads.contact.Contact`);
         None (default): the body does not touch the substrate.
     plane_friction : PlaneFrictionLaw, dict or None
         Anisotropic friction on a horizontal plane, the body's plane of motion
-        (:class:`~exu_floatbeam.model.body_forces.PlaneFrictionLaw`); None: none.
+        (:class:`~exu_floatbeam.model.loads.body_forces.PlaneFrictionLaw`); None: none.
     modal_damping : float
         Damping ratio of every elastic mode (0: undamped, the paper's model).
     initial_velocity : (float, float)
@@ -199,14 +195,8 @@ class Scenario:
 
     def _check_conforming(self) -> None:
         """The orientation target on the substrate, the feedforward gain, the springs' reaction."""
-        object.__setattr__(self, "curvature_feedforward", _validate.nonnegative("curvature_feedforward",
-                                                                                self.curvature_feedforward))
-        if not isinstance(self.spring_reaction, bool):
-            raise ParameterTypeError(f"spring_reaction must be True or False, got {self.spring_reaction!r}")
-        if (self.curvature_feedforward > 0.0 or self.spring_reaction) and not isinstance(self.shape_feedback,
-                                                                                          ModalShape):
-            raise ParameterError(f"curvature_feedforward and spring_reaction extend the modal shape feedback, got "
-                                 f"shape_feedback={self.shape_feedback.name!r}; use shape_feedback='modal'")
+        gain, _ = conforming_terms(self.curvature_feedforward, self.spring_reaction, self.shape_feedback)
+        object.__setattr__(self, "curvature_feedforward", gain)
         self.orientation_target.check(self.substrate, self.speed)
 
     def _check_environment(self) -> None:
@@ -253,8 +243,25 @@ class Scenario:
                 "basis": self.basis.to_dict(), "head_feedback": self.head_feedback.to_dict(),
                 "shape_feedback": self.shape_feedback.to_dict()}
 
-    n = deprecated_attribute("n", "Scenario.n_modes", lambda self: self.n_modes)
-    mode = deprecated_attribute("mode", "Scenario.deformation", lambda self: self.deformation.name)
+    def variant_choices(self) -> dict[str, str]:
+        """The choice this scenario makes in every field an engine may or may not support.
+
+        The keys are those of an engine's ``SUPPORTED_VARIANTS``
+        (:data:`exu_floatbeam.exudyn_model.SUPPORTED_VARIANTS`): the variant's name for ``deformation``,
+        ``head_feedback``, ``shape_feedback``, ``basis``, ``elastic`` and ``orientation_target``; ``"on"`` or
+        ``"off"`` for ``curvature_feedforward``, ``spring_reaction``, ``gravity``, ``contact``,
+        ``plane_friction``, ``modal_damping`` and ``path_following``.
+
+        Returns
+        -------
+        dict of str to str
+        """
+        on = {"curvature_feedforward": self.curvature_feedforward > 0.0, "spring_reaction": self.spring_reaction,
+              "gravity": self.gravity > 0.0, "contact": self.contact is not None,
+              "plane_friction": self.plane_friction is not None, "modal_damping": self.modal_damping > 0.0,
+              "path_following": self.path_following}
+        choices = {name: getattr(self, name).name for name in (*_VARIANT_FIELDS, "basis")}
+        return choices | {name: "on" if value else "off" for name, value in on.items()}
 
     # ------------------------------------------------------------------ timing
     def path_parameter(self, t):
@@ -309,7 +316,7 @@ class Scenario:
 
     # ------------------------------------------------------------- variants
     def replace(self, **changes) -> Scenario:
-        """A copy with some fields changed (``dataclasses.replace``; the deprecated names are accepted).
+        """A copy with some fields changed (``dataclasses.replace``).
 
         Parameters
         ----------
@@ -382,7 +389,6 @@ PAPER_CHOICES = dict(n_modes=1, deformation="quasi_static", speed=0.03, t_end=50
                      orientation_target="head_tangent", curvature_feedforward=0.0, spring_reaction=False)
 
 
-@renamed_keywords(n="n_modes", mode="deformation")
 def paper_scenario(**overrides: Any) -> Scenario:
     """The simulation of the paper's Sec. 5, fields overridable.
 
@@ -435,11 +441,3 @@ def conforming_scenario(**overrides: Any) -> Scenario:
     """
     return paper_scenario(**{**CONFORMING_CHOICES, **overrides})
 
-
-def __getattr__(name: str):
-    families = {"MODES": Deformation, "HEAD_FEEDBACKS": HeadFeedback, "SHAPE_FEEDBACKS": ShapeFeedback}
-    if name in families:   # the tuples of names these were before the variants became objects
-        warnings.warn(f"exu_floatbeam.{name} is deprecated; use {families[name].__name__}.names()",
-                      FloatBeamDeprecationWarning, stacklevel=2)
-        return families[name].names()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

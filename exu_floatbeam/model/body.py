@@ -15,7 +15,7 @@ from its fields). The cross-section integral of the kinetic energy is exact
 with two points per station at ``X2 = +-r``, ``r = sqrt(alpha2)`` (the radius
 of gyration), each with half the station's mass. Stations are Gauss-Lobatto
 points in X1 with masses equal to the quadrature weights
-(:mod:`~exu_floatbeam.model.kinematics`), so every inertia integral below is
+(:func:`~exu_floatbeam.model.quadrature.gauss_lobatto`), so every inertia integral below is
 the same finite sum the Exudyn FFRF object forms from its nodes.
 
 Generalized coordinates ``zeta = (d1, d2, theta, q)``. With ``J`` the rotation by
@@ -41,19 +41,56 @@ paper's reduced stiffness Kbar (Sec. 4), integrated with high-order Gauss-Legend
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
-from .._compat import renamed_keywords
 from .._validate import instance, integer
-from ..errors import FloatBeamDeprecationWarning, ParameterError
+from ..errors import ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout
-from .kinematics import J, axis_shape_rows, default_station_count, gauss_lobatto, reduced_stiffness, rotation  # noqa: F401 (re-exported)
 from .modes import modal_basis
+from .quadrature import gauss_lobatto
+
+J = np.array([[0.0, -1.0], [1.0, 0.0]])    # rotation by +90 degrees
+
+
+def rotation(theta: float) -> np.ndarray:
+    """Planar rotation matrix ``A(theta)``.
+
+    Parameters
+    ----------
+    theta : float
+        Angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+    """
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def axis_shape_rows(basis: Basis, x1: np.ndarray) -> np.ndarray:
+    """``S`` of axis points (X2 = 0) at ``x1``, rows (u, w).
+
+    Parameters
+    ----------
+    basis : Basis
+    x1 : ndarray, shape (k,)
+        Material coordinates.
+
+    Returns
+    -------
+    ndarray, shape (k, 2, m)
+    """
+    lay = basis.layout
+    out = np.zeros((len(x1), 2, lay.size))
+    out[:, 0, lay.u] = basis.u(x1)
+    out[:, 1, lay.w] = basis.w(x1)
+    return out
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -372,9 +409,7 @@ class FloatingBody:
 _MAX_MASS_CONDITION = 1e13
 
 
-@renamed_keywords(n="n_modes")
-def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | None = None,
-              basis: Basis | None = None) -> FloatingBody:
+def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | None = None) -> FloatingBody:
     """Build the discrete body of ``beam`` on a basis.
 
     Parameters
@@ -385,8 +420,6 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
         (any :class:`~exu_floatbeam.model.basis.Basis` built for ``beam``).
     n_stations : int, optional
         Gauss-Lobatto stations along X1 (>= 3); default the basis' ``default_station_count()``.
-    basis : Basis, optional
-        Deprecated spelling: a basis built for ``beam`` and ``n_modes``; pass it as ``n_modes`` instead.
 
     Returns
     -------
@@ -395,18 +428,29 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
     instance("beam", beam, BeamParameters)
     if isinstance(n_modes, Basis):
         basis = n_modes.check(beam)
-    elif basis is not None:
-        warnings.warn("make_body(beam, n, basis=basis) is deprecated; pass make_body(beam, basis)",
-                      FloatBeamDeprecationWarning, stacklevel=3)
-        basis = instance("basis", basis, Basis).check(beam, integer("n_modes", n_modes, 1))
     else:
         basis = modal_basis(beam, integer("n_modes", n_modes, 1))
     n_st = basis.default_station_count() if n_stations is None else integer("n_stations", n_stations, 3, 100_000)
-    return _assemble(beam, basis, n_st)
+    return assemble_body(beam, basis, n_st)
 
 
-def _assemble(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:
-    """:func:`_point_cloud`, refused when its FFRF mass matrix is singular (fields repeating a rigid motion)."""
+def assemble_body(beam: BeamParameters, basis: Basis, n_stations: int) -> FloatingBody:
+    """The body of checked arguments (:func:`make_body` checks them; so does a Scenario), refused when its FFRF
+    mass matrix is singular (fields repeating a rigid motion or each other).
+
+    Parameters
+    ----------
+    beam : BeamParameters
+    basis : Basis
+        Built for ``beam``.
+    n_stations : int
+        Gauss-Lobatto stations (>= 3).
+
+    Returns
+    -------
+    FloatingBody
+    """
+    n_st = n_stations
     body = _point_cloud(beam, basis, n_st)
     condition = np.linalg.cond(body.mass_matrix(0.0, np.zeros(body.layout.size)))
     if not condition < _MAX_MASS_CONDITION:

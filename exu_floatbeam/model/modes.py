@@ -24,7 +24,7 @@ with ``P_i = L_i + omega^2`` (never zero for omega > 0). The shear force of each
 basis pair is ``-omega^2`` times ``S`` (symmetric) or ``C`` (antisymmetric),
 which is how the determinants were obtained. This is the content of Huang (1961)
 and Han, Benaroya & Wei (1999) eqs. (77)-(81) in another form; the package's FE
-model (:mod:`exu_floatbeam.fe`) checks the roots independently.
+model (:mod:`exu_floatbeam.model.fe`) checks the roots independently.
 
 Axial: ``u_k = sqrt(2) cos(k pi X1)``, ``omega_k = k pi sqrt(alpha1)``.
 
@@ -40,10 +40,9 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from .._compat import renamed_keywords
 from .._validate import instance, integer
 from ..parameters import BeamParameters
-from .basis import Basis, FieldLayout, check_derivative, check_stations
+from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
 from .quadrature import gauss_legendre
 
 # Euler-Bernoulli free-free roots solve cos(a) cosh(a) = 1.
@@ -63,8 +62,10 @@ def euler_bernoulli_roots(n: int) -> np.ndarray:
     ndarray, shape (n,)
         ``a_k`` with bending frequencies ``omega_k = a_k^2 sqrt(EI/(rho A l^4))``.
     """
-    n = integer("n", n, 1)
+    return _euler_bernoulli_roots(integer("n", n, 1))
 
+
+def _euler_bernoulli_roots(n: int) -> np.ndarray:
     def _f(a):  # cos a cosh a - 1, scaled by 1/cosh a to stay O(1)
         return np.cos(a) - 1.0 / np.cosh(a)
 
@@ -156,7 +157,7 @@ def _bracket_roots(func, omega_grid):
 @lru_cache(maxsize=64)
 def _bending_roots(alpha1: float, alpha2: float, n: int):
     """First ``n`` elastic bending frequencies with their symmetry flags (True: symmetric); computed once."""
-    eb = euler_bernoulli_roots(n + 1) ** 2 * np.sqrt(alpha1 * alpha2)
+    eb = _euler_bernoulli_roots(n + 1) ** 2 * np.sqrt(alpha1 * alpha2)
     # Timoshenko frequencies lie below the Euler-Bernoulli ones; the lowest
     # elastic root is far above omega_lo, which stays clear of the rigid roots at 0.
     omega_lo = 1e-3 * min(eb[0], 1.0 / np.sqrt(alpha2))
@@ -348,7 +349,6 @@ class ModalBasis(Basis):
         return _eval_bending(self._modes, x, check_derivative(derivative))[1] * self._scale
 
 
-@renamed_keywords(n="n_modes")
 def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
     """The first ``n_modes`` axial and ``n_modes`` bending free-free modes of ``beam``.
 
@@ -365,7 +365,11 @@ def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
         normalized in the kinetic-energy inner product.
     """
     instance("beam", beam, BeamParameters)
-    n = integer("n_modes", n_modes, 1)
+    return _modal_basis(beam, integer("n_modes", n_modes, 1))
+
+
+def _modal_basis(beam: BeamParameters, n: int) -> ModalBasis:
+    """:func:`modal_basis` of checked arguments."""
     a1, a2 = beam.alpha1, beam.alpha2
     roots = _bending_roots(a1, a2, n)
     modes = tuple(_bending_mode(a1, a2, w, sym) for w, sym in roots)
@@ -383,3 +387,22 @@ def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
                       symmetric=np.array([m.symmetric for m in modes]),
                       _modes=modes, _scale=scale)
 
+
+class FreeFree(BasisFamily):
+    """The paper's basis: ``n_modes`` free-free axial modes and ``n_modes`` bending modes (w and psi parts)."""
+
+    name = "free_free"
+
+    def build(self, beam: BeamParameters, n_modes: int) -> Basis:
+        """The free-free modes of ``beam`` (:func:`~exu_floatbeam.model.modes.modal_basis`).
+
+        Parameters
+        ----------
+        beam : BeamParameters
+        n_modes : int
+
+        Returns
+        -------
+        ModalBasis
+        """
+        return modal_basis(beam, n_modes)

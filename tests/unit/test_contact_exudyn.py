@@ -4,7 +4,7 @@ import pytest
 
 import exu_floatbeam as fb
 from exu_floatbeam.errors import ParameterError, SolverError
-from exu_floatbeam.model.contact import Contact
+from exu_floatbeam.model.loads.contact import Contact
 
 exu = pytest.importorskip("exudyn")
 from exu_floatbeam.exudyn_model import (  # noqa: E402
@@ -15,7 +15,7 @@ from exu_floatbeam.exudyn_model import (  # noqa: E402
     integrate,
     set_modal_damping,
 )
-from exu_floatbeam.exudyn_model.contact import strip_triangles  # noqa: E402
+from exu_floatbeam.exudyn_model.environment import strip_triangles  # noqa: E402
 
 R, K = 0.05, 1e4
 LINE = fb.StraightLine(start=(0.0, 0.0), end=(5.0, 0.0))
