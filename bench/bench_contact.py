@@ -17,6 +17,7 @@ import timeit
 import numpy as np
 
 import exu_floatbeam as fb
+from exu_floatbeam.kernels.plane_friction import compiled_load
 from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.body_forces import PlaneFriction, PlaneFrictionLaw
 from exu_floatbeam.model.contact import Contact, SubstrateContact
@@ -42,9 +43,9 @@ def main() -> None:
         cost = per_call_us(lambda load=load: load.generalized_force(0.0, zeta, zeta_dot))
         print(f"contact law, {geometry:6s}: {cost:7.1f} us")
     friction = PlaneFriction(body, PlaneFrictionLaw(forward=0.1, backward=0.2, lateral=0.6))
-    print(f"plane friction, numba : {per_call_us(lambda: friction.generalized_force(0.0, zeta, zeta_dot)):7.1f} us")
-    print(f"plane friction, numpy : "
-          f"{per_call_us(lambda: friction.generalized_force_numpy(0.0, zeta, zeta_dot)):7.1f} us")
+    compiled = compiled_load(friction)
+    print(f"plane friction, numba : {per_call_us(lambda: compiled.generalized_force(0.0, zeta, zeta_dot)):7.1f} us")
+    print(f"plane friction, numpy : {per_call_us(lambda: friction.generalized_force(0.0, zeta, zeta_dot)):7.1f} us")
     base = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=20.0, gains=fb.ControlGains(shape_gain=0.0),
                              gap=(0.0, -R), initial_head_offset=(0.0, R))
     runs = {"no contact": base,

@@ -86,8 +86,8 @@ class Scenario:
         makes explicit methods take ~20x more steps); Radau for a stiff head
         feedback (``"section"``: the PD acting on the head section's small rotary
         inertia puts a pole near -1e4). On the compiled backend DOP853 and Radau
-        are the package's own compiled loops (:mod:`exu_floatbeam._integrator`,
-        :mod:`exu_floatbeam._radau`); the other methods are scipy's with the
+        are the package's own compiled loops (:mod:`exu_floatbeam.galerkin.dop853`,
+        :mod:`exu_floatbeam.galerkin.radau`); the other methods are scipy's with the
         compiled right-hand side and Jacobian.
     n_stations : int or None
         Gauss-Lobatto stations along X1 for the inertia and load quadrature

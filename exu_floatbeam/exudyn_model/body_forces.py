@@ -128,7 +128,9 @@ def add_plane_friction_load(mbs, items: FloatBeamItems, load: PlaneFriction) -> 
     -------
     BodyLoadForce
     """
+    from ..kernels.plane_friction import compiled_load  # the law compiled (numba loaded on first use)
+
     _check(mbs, items)
-    force = BodyLoadForce(instance("load", load, PlaneFriction))
+    force = BodyLoadForce(compiled_load(instance("load", load, PlaneFriction)))
     items.forces.add(load.name, force)
     return force

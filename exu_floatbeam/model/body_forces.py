@@ -32,7 +32,7 @@ from .._validate import FieldsDict, instance, nonnegative, positive, vector2
 from ..errors import ParameterError
 from .body import FloatingBody, J, rotation
 from .loads import BodyLoad
-from .stations import section_angles, station_generalized_force, station_motion, station_psi
+from .stations import section_angles, station_generalized_force, station_motion
 
 
 def gravity_vector(gravity: float, direction) -> np.ndarray:
@@ -242,26 +242,8 @@ class PlaneFriction(BodyLoad):
                                      velocities)
 
     def generalized_force(self, t, zeta, zeta_dot):
-        """See :meth:`BodyLoad.generalized_force` (compiled: :mod:`~exu_floatbeam.model.plane_friction_kernel`)."""
-        from .plane_friction_kernel import plane_friction_force
-        b, law = self.body, self.law
-        return plane_friction_force(np.ascontiguousarray(zeta, dtype=float),
-                                    np.ascontiguousarray(zeta_dot, dtype=float), b.stations, b.axis_shapes,
-                                    station_psi(b), b.weights, law.forward, law.backward, law.lateral, law.gravity,
-                                    law.regularization_velocity)
-
-    def generalized_force_numpy(self, t, zeta, zeta_dot):
-        """The same as :meth:`generalized_force` with numpy (the reference of the compiled loop).
-
-        Parameters
-        ----------
-        t : float
-        zeta, zeta_dot : ndarray, shape (3 + m,)
-
-        Returns
-        -------
-        ndarray, shape (3 + m,)
-        """
+        """See :meth:`BodyLoad.generalized_force` (the reference of the compiled law,
+        :class:`exu_floatbeam.kernels.plane_friction.CompiledPlaneFriction`, which the engines use)."""
         _, velocities, local = station_motion(self.body, zeta, zeta_dot)
         forces = plane_friction_forces(self.law, self.body.weights, section_angles(self.body, zeta[2], zeta[3:]),
                                        velocities)

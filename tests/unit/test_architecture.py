@@ -1,7 +1,8 @@
 """The layering of the package holds (an AST walk of its imports), and its modules stay readable.
 
 * the discrete model (``exu_floatbeam/model``) imports no solver (the standalone one, scipy.integrate,
-  Exudyn) and no matplotlib;
+  Exudyn), no compiled kernels and no matplotlib;
+* only the kernels (``exu_floatbeam/kernels``) and the standalone solver's step loops import numba;
 * only the Exudyn subpackage imports exudyn, and it never imports the standalone solver;
 * only the plotting module (and the command line, which picks the backend) imports matplotlib;
 * no module is longer than 450 lines, no function longer than 90.
@@ -42,7 +43,7 @@ def _role(path: Path) -> str:
 
 def test_the_walk_sees_the_layers():
     roles = {_role(p) for p in MODULES}
-    assert {"model", "exudyn_model", "substrate", "galerkin", "plotting", "scenario"} <= roles
+    assert {"model", "exudyn_model", "substrate", "galerkin", "kernels", "plotting", "scenario"} <= roles
     assert "exu_floatbeam.model.body" in _imports(PACKAGE / "model" / "system.py")
 
 
@@ -57,6 +58,9 @@ def test_imports_respect_the_layers(path):
     if role == "model":
         assert not uses("exu_floatbeam.galerkin") and not uses("scipy.integrate"), uses("exu_floatbeam.galerkin")
         assert not uses("exu_floatbeam.exudyn_model") and not uses("exudyn") and not uses("matplotlib")
+        assert not uses("exu_floatbeam.kernels"), f"{path.name} imports the kernels: {uses('exu_floatbeam.kernels')}"
+    if role not in ("kernels", "galerkin"):
+        assert not uses("numba"), f"{path.name} imports numba"
     if role != "exudyn_model":
         assert not uses("exudyn"), f"{path.name} imports exudyn: {uses('exudyn')}"
     else:

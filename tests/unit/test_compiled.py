@@ -1,8 +1,11 @@
-"""The compiled (numba) path against the numpy reference: kernels, closest points, fallbacks, errors.
+"""The compiled (numba) path against the numpy reference: kernels, closest points, plane friction, fallbacks,
+errors, and the declarations of what the engines run.
 
 Agreement is asked to 1e-12 relative to the largest entry of each compared vector: the kernels sum the
 same terms in another order, so they differ from numpy by a few ulps of the largest term.
 """
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -16,11 +19,14 @@ from exu_floatbeam import (
     SplineCurve,
     StraightLine,
 )
-from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
-from exu_floatbeam.model.compiled import compile_model, unsupported
+from exu_floatbeam.galerkin import SUPPORTED_VARIANTS, GalerkinModel, GalerkinOptions
+from exu_floatbeam.kernels import COMPILED_VARIANTS, compile_model, unsupported
+from exu_floatbeam.kernels.curves import curve_spec, project_many
+from exu_floatbeam.kernels.plane_friction import CompiledPlaneFriction, compiled_load
+from exu_floatbeam.model.body import make_body
+from exu_floatbeam.model.body_forces import PlaneFriction, PlaneFrictionLaw
 from exu_floatbeam.model.elastic import ElasticForce, ElasticLaw
 from exu_floatbeam.model.loads import BodyLoad
-from exu_floatbeam.substrate._compiled import curve_spec, project_many
 
 RTOL = 1e-12
 CURVES = {"paper": PaperPath(), "line": StraightLine((-1.0, 2.0), (14.0, -1.5)),
@@ -172,8 +178,8 @@ class _Softer(ElasticLaw):
 def test_a_users_elastic_law_falls_back_to_numpy():
     sc = fb.paper_scenario(deformation="dynamic", t_end=2.0, elastic=_Softer())
     model = GalerkinModel(sc)
-    assert model.backend == "numpy" and "elastic force _SofterForce" in unsupported(model.model)
-    with pytest.raises(ParameterError, match="does not cover the elastic force _SofterForce"):
+    assert model.backend == "numpy" and unsupported(model.model) == "the user-defined elastic _Softer"
+    with pytest.raises(ParameterError, match="does not cover the user-defined elastic _Softer"):
         GalerkinModel(sc, options=GalerkinOptions(backend="compiled"))
 
 
@@ -194,7 +200,7 @@ def test_bad_backend_is_named(value, error):
 def test_the_compiled_loop_names_the_time_a_non_finite_rate_appeared():
     sc = fb.paper_scenario(deformation="dynamic", t_end=10.0, output_step=1.0)
     model = GalerkinModel(sc)
-    model.compiled.body[15][0, 0] = np.inf          # an infinite stiffness entry: the first rate is non-finite
+    model.compiled.packed.elastic.stiffness[0, 0] = np.inf   # an infinite stiffness entry: the first rate is inf
     with pytest.raises(SolverError, match=r"DOP853 failed at t = 0 \(of 10\).*non-finite"):
         model.integrate(model.initial_state(), sc.output_times())
 
@@ -253,6 +259,99 @@ def test_the_radau_loop_names_the_time_a_non_finite_rate_appeared():
     sc = fb.paper_scenario(t_end=10.0, output_step=1.0)
     model = GalerkinModel(sc)
     assert model.integrator == "Radau"
-    model.compiled.body[0][1] = np.nan              # the rotary inertia I0: every rate is NaN
+    packed = model.compiled.packed                  # the rotary inertia I0 NaN: every rate is NaN
+    model.compiled = dataclasses.replace(model.compiled, packed=packed._replace(body=packed.body._replace(
+        inertia0=np.nan)))
     with pytest.raises(SolverError, match=r"Radau failed at t = 0 \(of 10\).*non-finite"):
         model.integrate(model.initial_state(), sc.output_times())
+
+
+def test_the_compiled_plane_friction_is_the_numpy_law():
+    beam = fb.paper_beam()
+    body = make_body(beam, fb.modal_basis(beam, 3))
+    load = PlaneFriction(body, PlaneFrictionLaw(forward=0.1, backward=0.3, lateral=0.6, gravity=0.7,
+                                                regularization_velocity=1e-2))
+    compiled = compiled_load(load)
+    assert type(compiled) is CompiledPlaneFriction
+    for seed in range(4):
+        rng = np.random.default_rng(seed)
+        zeta = np.concatenate([[0.3, -0.2, 0.4], 0.01 * rng.normal(size=body.n_elastic)])
+        zeta_dot = rng.normal(size=body.n_coordinates) * 10.0 ** (seed - 3)    # through the regularized zone too
+        np.testing.assert_allclose(compiled.generalized_force(0.0, zeta, zeta_dot),
+                                   load.generalized_force(0.0, zeta, zeta_dot), rtol=1e-12, atol=1e-15)
+
+
+def test_a_plane_friction_run_uses_the_compiled_law_except_on_the_numpy_backend():
+    sc = fb.Scenario(deformation="dynamic", n_modes=1, path_following=False, t_end=1.0, output_step=0.5,
+                     initial_velocity=(0.3, 0.1), plane_friction={"forward": 0.1, "backward": 0.2})
+    auto, reference = GalerkinModel(sc), GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))
+    assert [type(load) for load in auto.body_loads] == [CompiledPlaneFriction]
+    assert [type(load) for load in reference.body_loads] == [PlaneFriction]
+    fast, slow = fb.simulate(sc), fb.simulate(sc, backend="numpy")
+    np.testing.assert_allclose(fast.head, slow.head, rtol=0, atol=1e-9)
+
+
+def _own_names(family):
+    """The names the package itself registers in a variant family (test modules register their own)."""
+    return [name for name, cls in family._registry.items() if cls.__module__.startswith("exu_floatbeam.")]
+
+
+def test_every_variant_is_declared_and_the_compiled_ones_are_a_subset():
+    from exu_floatbeam.model.basis import BasisFamily
+    from exu_floatbeam.model.deformation import Deformation
+    from exu_floatbeam.model.elastic import ElasticLaw
+    from exu_floatbeam.model.head import HeadFeedback
+    from exu_floatbeam.model.shape import ShapeFeedback
+    from exu_floatbeam.model.target import OrientationTarget
+    from exu_floatbeam.variant_choices import ON_OFF_FIELDS, VARIANT_FIELDS
+
+    families = {"deformation": Deformation, "head_feedback": HeadFeedback, "shape_feedback": ShapeFeedback,
+                "basis": BasisFamily, "elastic": ElasticLaw, "orientation_target": OrientationTarget}
+    assert set(SUPPORTED_VARIANTS) == set(COMPILED_VARIANTS) == set(VARIANT_FIELDS) == \
+        set(families) | set(ON_OFF_FIELDS)
+    for field, family in families.items():
+        names = _own_names(family)
+        assert names, field
+        missing = set(names) - set(SUPPORTED_VARIANTS[field])
+        assert not missing, f"{field}: {sorted(missing)} are not declared in galerkin.SUPPORTED_VARIANTS"
+    for field in ON_OFF_FIELDS:
+        assert set(SUPPORTED_VARIANTS[field]) <= {"off", "on"} and set(COMPILED_VARIANTS[field]) <= {"off", "on"}
+    for field, choices in COMPILED_VARIANTS.items():
+        assert set(choices) <= set(SUPPORTED_VARIANTS[field]), field
+
+
+def test_the_declarations_are_the_engines_knowledge():
+    """The kernels' kind codes and the standalone solver's adapters are keyed by the declared names."""
+    from exu_floatbeam.galerkin.deformation_rows import DEFORMATION_ADAPTERS
+    from exu_floatbeam.kernels import packing
+
+    assert tuple(DEFORMATION_ADAPTERS) == SUPPORTED_VARIANTS["deformation"]
+    assert set(packing.DEFORMATION_KINDS) == set(COMPILED_VARIANTS["deformation"])
+    assert set(packing.HEAD_KINDS) == set(COMPILED_VARIANTS["head_feedback"])
+    assert set(packing.SHAPE_KINDS) == set(COMPILED_VARIANTS["shape_feedback"])
+    assert set(packing.EXACT_STRAIN) == set(COMPILED_VARIANTS["elastic"])
+
+
+@pytest.mark.parametrize("change,reason", [
+    (dict(orientation_target="mean_axis"), "orientation_target='mean_axis'"),
+    (dict(deformation="dynamic", gravity=0.5), "gravity='on'"),
+    (dict(deformation="dynamic", modal_damping=0.01), "modal_damping='on'"),
+    (dict(deformation="dynamic", path_following=False), "path_following='off'"),
+    (dict(curvature_feedforward=0.5), "curvature_feedforward='on'"),
+])
+def test_what_the_declaration_leaves_out_runs_on_numpy(change, reason):
+    sc = fb.paper_scenario(t_end=1.0, **change)
+    model = GalerkinModel(sc)
+    assert model.backend == "numpy" and unsupported(model.model) == reason
+    with pytest.raises(ParameterError, match=f"backend='compiled' does not cover {reason}"):
+        GalerkinModel(sc, options=GalerkinOptions(backend="compiled"))
+
+
+def test_an_undeclared_deformation_is_refused_by_name():
+    from exu_floatbeam.model.deformation import Dynamic
+
+    class _Mine(Dynamic):
+        name = "mine_compiled_test"
+
+    with pytest.raises(ParameterError, match=r"does not run the user-defined deformation _Mine"):
+        GalerkinModel(fb.paper_scenario(deformation=_Mine(), t_end=1.0))

@@ -7,8 +7,8 @@ import pytest
 from scipy.integrate import quad
 
 import exu_floatbeam as fb
+from exu_floatbeam.kernels import unsupported
 from exu_floatbeam.model.body import make_body
-from exu_floatbeam.model.compiled import unsupported
 from exu_floatbeam.model.conform import ConformingModalLoad
 from exu_floatbeam.model.curvature import SCALE, CurvatureBasis
 from exu_floatbeam.model.system import discrete_model
@@ -298,8 +298,7 @@ def test_quasi_static_deformation_balances_the_conforming_loads():
 def test_compiled_kernels_name_what_they_do_not_cover():
     assert unsupported(discrete_model(fb.paper_scenario(orientation_target="mean_axis"))) == \
         "orientation_target='mean_axis'"
-    assert unsupported(discrete_model(fb.paper_scenario(spring_reaction=True))) == \
-        "curvature_feedforward or spring_reaction"
+    assert unsupported(discrete_model(fb.paper_scenario(spring_reaction=True))) == "spring_reaction='on'"
     with pytest.raises(fb.ParameterError, match="no compiled form|compiled"):
         fb.simulate(fb.paper_scenario(spring_reaction=True, t_end=1.0), backend="compiled")
 

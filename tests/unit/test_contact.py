@@ -216,12 +216,3 @@ def test_the_command_line_runs_a_contact_scenario_from_json(tmp_path, capsys):
     assert main(["run", str(spec), "--out", str(tmp_path / "run2.npz")]) == 2
     assert "is not a JSON file of Scenario fields" in capsys.readouterr().err
 
-
-def test_the_compiled_plane_friction_is_the_numpy_law(body):
-    load = PlaneFriction(body, PlaneFrictionLaw(forward=0.1, backward=0.3, lateral=0.6, gravity=0.7,
-                                                regularization_velocity=1e-2))
-    for seed in range(4):
-        zeta, zeta_dot = _state(body, seed)
-        zeta_dot *= 10.0 ** (seed - 3)                      # through the regularized zone too
-        np.testing.assert_allclose(load.generalized_force(0.0, zeta, zeta_dot),
-                                   load.generalized_force_numpy(0.0, zeta, zeta_dot), rtol=1e-12, atol=1e-15)

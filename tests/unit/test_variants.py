@@ -2,7 +2,6 @@
 import dataclasses
 import warnings
 
-import numpy as np
 import pytest
 
 import exu_floatbeam as fb
@@ -92,10 +91,6 @@ def test_moved_modules_forward_with_a_warning():
         from exu_floatbeam.body import make_body
     with pytest.warns(FloatBeamDeprecationWarning, match="use exu_floatbeam.model.shape.FrozenModalFeedback"):
         from exu_floatbeam.loads import FrozenModalFeedback  # noqa: F401
-    with pytest.warns(FloatBeamDeprecationWarning, match=r"galerkin.output_times\(scenario\) is deprecated"):
-        from exu_floatbeam.galerkin import output_times
-    sc = fb.paper_scenario(t_end=2.0)
-    np.testing.assert_array_equal(output_times(sc), sc.output_times())
     assert make_body(fb.paper_beam(), 1).n_coordinates == 6
 
 

@@ -1,33 +1,23 @@
-"""Compiled (numba) kernels of the discrete model: the right-hand sides of both deformation variants.
+"""Compiled (numba) right-hand sides of the discrete model, both deformation variants.
 
 The same equations as the numpy reference (:class:`~exu_floatbeam.model.body.FloatingBody`,
 :class:`~exu_floatbeam.model.feedback.FeedbackLoads`, the head and shape variants of
-:mod:`~exu_floatbeam.model.head` and :mod:`~exu_floatbeam.model.shape`, the linear elastic law and the
-quasi-static solve of :mod:`~exu_floatbeam.model.quasi_static`), written as loops over the small arrays
-(no allocation of temporaries beyond a few vectors of length m). The entry points take the packed tuples
-below and unpack them once; the helpers they inline take single arrays (a tuple handed on to an inlined
-helper is copied, and numba then counts references to all of its arrays at every call).
-:mod:`exu_floatbeam.model.compiled` packs a model into the tuples these kernels take and says what it does not cover.
+:mod:`~exu_floatbeam.model.head` and :mod:`~exu_floatbeam.model.shape`, the elastic laws of
+:mod:`~exu_floatbeam.model.elastic` and the quasi-static solve of :mod:`~exu_floatbeam.model.quasi_static`),
+written as loops over the small arrays (no allocation of temporaries beyond a few vectors of length m).
 
-``body`` tuple: ``(scalars = [mass, I0], I1 (2,), Sbar (2, m), M_ff (m, m), h0 (m,), g0 (m,), G (m, m),
-M_ff^-1 (m, m), M_ff^-1 Sbar^T (m, 2), (m I - Sbar M_ff^-1 Sbar^T)^-1 (2, 2), head shape (2, m),
-head rotation row (m,), axis shapes (N, 2, m), stations (N,), weights (N,), Kbar (m, m),
-elastic = [kind, u0, nu, w0, nw, p0, np] int64, u' (K, nu), w' (K, nw), psi (K, np), psi' (K, np), quadrature
-weights (K,), [alpha1, alpha2])``: kind 0 is the linear law ``-Kbar q`` (the arrays after it are unused), kind 1
-the exact strains (:class:`~exu_floatbeam.model.elastic.ExactStrainForce`) at K quadrature points.
-
-``feedback`` tuple: ``(kinds = [head, shape, curve] int64, scalars = [kd, kbd, kt, kbt, kb, speed, g1, g2],
-curve parameters (8,), W (N, n_w), diag(l) W (N, n_w), X_i - 1 (N,), w-rows (n_w,) int64)``.
-
-``static`` tuple (quasi-static only): ``(LU (m, m), pivots (m,) int64)`` of ``Kbar + kb W^T diag(l) W``
-(scipy's ``lu_factor``).
+The entry points take the named tuples of :mod:`exu_floatbeam.kernels.packing` (a
+:class:`~exu_floatbeam.kernels.packing.PackedModel`: its ``body``, ``elastic``, ``feedback`` and quasi-static
+``static`` arrays) and read their fields once; the helpers they inline take single arrays and the all-scalar
+:class:`~exu_floatbeam.kernels.packing.FeedbackLaw` (a tuple of arrays handed on to an inlined helper is
+copied, and numba then counts references to all of its arrays at every call).
 """
 
 import math
 
 from numba import njit
 
-from ..substrate._compiled import closest, frame
+from .curves import closest, frame
 
 FRAME, SECTION = 0, 1          # head kinds
 MODAL, NODAL = 0, 1            # shape kinds
@@ -56,15 +46,16 @@ def _section_state(zeta, zeta_dot, shape, rot, cos, sin):
 
 
 @njit(**INLINE)
-def _head_loads(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, out):
+def _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, out):
     """Adds the generalized forces of (10a), (10b) to ``out``."""
-    kd, kbd, kt, kbt, speed, g1, g2 = sc[0], sc[1], sc[2], sc[3], sc[5], sc[6], sc[7]
-    x, y, dx, dy, angle, rate = frame(kinds[2], curve, speed * t)
+    kd, kbd, kt, kbt = law.position_gain, law.velocity_gain, law.angle_gain, law.angular_velocity_gain
+    speed, g1, g2 = law.speed, law.gap1, law.gap2
+    x, y, dx, dy, angle, rate = frame(law.curve_kind, curve, speed * t)
     theta, theta_dot = zeta[2], zeta_dot[2]
     cos, sin = math.cos(theta), math.sin(theta)
     gx, gy = cos * g1 - sin * g2, sin * g1 + cos * g2          # A g
     grx, gry = -theta_dot * gy, theta_dot * gx                 # theta_dot J A g
-    section = kinds[0] == SECTION
+    section = law.head == SECTION
     if section:
         px, py, vx, vy, meas, meas_rate, jlx, jly = _section_state(zeta, zeta_dot, shape, rot, cos, sin)
     else:
@@ -85,13 +76,13 @@ def _head_loads(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, out):
 
 
 @njit(**INLINE)
-def _modal_shape(zeta, kinds, sc, curve, w, ww, p_local, rows, out):
+def _modal_shape(zeta, law, curve, w, ww, p_local, rows, out):
     """Adds the modal (10c) on the w-rows to ``out``."""
-    kb, g2 = sc[4], sc[7]
+    kb, g2 = law.shape_gain, law.gap2
     cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
     for i in range(p_local.shape[0]):
         px, py = zeta[0] + p_local[i] * cos, zeta[1] + p_local[i] * sin
-        _, fx, fy, _, _ = closest(kinds[2], curve, px, py)
+        _, fx, fy, _, _ = closest(law.curve_kind, curve, px, py)
         wi = 0.0
         for j in range(rows.shape[0]):
             wi += w[i, j] * zeta[3 + rows[j]]
@@ -101,9 +92,9 @@ def _modal_shape(zeta, kinds, sc, curve, w, ww, p_local, rows, out):
 
 
 @njit(**INLINE)
-def _nodal_shape(zeta, kinds, sc, curve, axis, stations, weights, out):
+def _nodal_shape(zeta, law, curve, axis, stations, weights, out):
     """Adds the nodal springs' generalized forces to ``out``."""
-    kb = sc[4]
+    kb = law.shape_gain
     cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
     m = zeta.shape[0] - 3
     for i in range(stations.shape[0]):
@@ -112,7 +103,7 @@ def _nodal_shape(zeta, kinds, sc, curve, axis, stations, weights, out):
             ux += axis[i, 0, j] * zeta[3 + j]
             uy += axis[i, 1, j] * zeta[3 + j]
         px, py = zeta[0] + cos * ux - sin * uy, zeta[1] + sin * ux + cos * uy
-        _, fx, fy, _, _ = closest(kinds[2], curve, px, py)
+        _, fx, fy, _, _ = closest(law.curve_kind, curve, px, py)
         k = kb * weights[i]
         fx, fy = k * (fx - px), k * (fy - py)
         lx, ly = fx * cos + fy * sin, -fx * sin + fy * cos      # A^T F_i
@@ -124,15 +115,15 @@ def _nodal_shape(zeta, kinds, sc, curve, axis, stations, weights, out):
 
 
 @njit(**INLINE)
-def _feedback(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights, out):
+def _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights, out):
     """All feedback generalized forces into ``out`` (overwritten)."""
     out[:] = 0.0
-    _head_loads(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, out)
-    if sc[4] != 0.0:
-        if kinds[1] == MODAL:
-            _modal_shape(zeta, kinds, sc, curve, w, ww, p_local, rows, out)
+    _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, out)
+    if law.shape_gain != 0.0:
+        if law.shape == MODAL:
+            _modal_shape(zeta, law, curve, w, ww, p_local, rows, out)
         else:
-            _nodal_shape(zeta, kinds, sc, curve, axis, stations, weights, out)
+            _nodal_shape(zeta, law, curve, axis, stations, weights, out)
 
 
 @njit(cache=True, error_model="numpy")
@@ -143,14 +134,14 @@ def feedback_loads(t, zeta, zeta_dot, body, feedback, out):
     ----------
     t : float
     zeta, zeta_dot : ndarray, shape (3+m,)
-    body, feedback : tuple
-        See the module docstring.
+    body : BodyArrays
+    feedback : FeedbackArrays
     out : ndarray, shape (3+m,)
         Overwritten.
     """
-    kinds, sc, curve, w, ww, p_local, rows = feedback
-    _feedback(t, zeta, zeta_dot, kinds, sc, curve, body[10], body[11], w, ww, p_local, rows, body[12], body[13],
-              body[14], out)
+    _feedback(t, zeta, zeta_dot, feedback.law, feedback.curve, body.head_shape, body.head_rotation,
+              feedback.modal_w, feedback.modal_w_weighted, feedback.modal_offsets, feedback.modal_rows,
+              body.axis_shapes, body.stations, body.weights, out)
 
 
 @njit(**INLINE)
@@ -180,7 +171,7 @@ def _quadratic_velocity(theta, q, theta_dot, q_dot, fm, sbar, mff, h0, gyro, out
 
 
 @njit(**INLINE)
-def _accelerations(theta, q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out, work):
+def _accelerations(theta, q, force, inertia0, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out, work):
     """Solve ``M(theta, q) zeta_ddot = force`` into ``out`` (see :func:`accelerations`)."""
     m = q.shape[0]
     cos, sin = math.cos(theta), math.sin(theta)
@@ -198,7 +189,7 @@ def _accelerations(theta, q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt
             a_f += minv[i, j] * force[3 + j]
         k_inv[i], f_inv[i] = a_k, a_f
     cx, cy, skx, sky, sfx, sfy = fm[0], fm[1], 0.0, 0.0, 0.0, 0.0
-    m_tt, k_k, kf = bs[1], 0.0, 0.0
+    m_tt, k_k, kf = inertia0, 0.0, 0.0
     for j in range(m):
         cx += sbar[0, j] * q[j]
         cy += sbar[1, j] * q[j]
@@ -234,26 +225,27 @@ def accelerations(theta, q, force, body, out, work):
     theta : float
     q : ndarray, shape (m,)
     force : ndarray, shape (3+m,)
-    body : tuple
+    body : BodyArrays
     out : ndarray, shape (3+m,)
     work : ndarray, shape (>= 3 m,)
         Scratch space.
     """
-    bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur = body[:10]
-    _accelerations(theta, q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out, work)
+    b = body
+    _accelerations(theta, q, force, b.inertia0, b.first_moment, b.shape_sum, b.modal_mass, b.h0, b.g0, b.gyro,
+                   b.modal_mass_inv, b.shape_sum_inv_t, b.schur_translation_inv, out, work)
 
 
 @njit(**INLINE)
-def _static(rigid, kinds, sc, curve, w, ww, p_local, rows, lu, piv, q, work):
+def _static(rigid, law, curve, w, ww, p_local, rows, lu, piv, q, work):
     """The quasi-static amplitudes into ``q`` (see :func:`static_deformation`)."""
     q[:] = 0.0
-    if sc[4] != 0.0:
+    if law.shape_gain != 0.0:
         n = 3 + q.shape[0]
         zeta, out = work[:n], work[n:2 * n]
         zeta[:] = 0.0
         zeta[:3] = rigid[:3]
         out[:] = 0.0
-        _modal_shape(zeta, kinds, sc, curve, w, ww, p_local, rows, out)   # W^T diag(l) kb (gap - g2) at b = 0
+        _modal_shape(zeta, law, curve, w, ww, p_local, rows, out)   # W^T diag(l) kb (gap - g2) at b = 0
         q[:] = out[3:]
     for i in range(q.shape[0]):                   # P L U q = rest (LAPACK getrs, no transpose)
         j = piv[i]
@@ -275,21 +267,21 @@ def static_deformation(rigid, feedback, static, q, work):
     Parameters
     ----------
     rigid : ndarray, shape (>= 3,)
-    feedback, static : tuple
+    feedback : FeedbackArrays
+    static : StaticArrays
     q : ndarray, shape (m,)
         Written in place.
     work : ndarray, shape (>= 2 (3 + m),)
         Scratch space.
     """
-    kinds, sc, curve, w, ww, p_local, rows = feedback
-    _static(rigid, kinds, sc, curve, w, ww, p_local, rows, static[0], static[1], q, work)
+    f = feedback
+    _static(rigid, f.law, f.curve, f.modal_w, f.modal_w_weighted, f.modal_offsets, f.modal_rows, static.lu,
+            static.pivots, q, work)
 
 
 @njit(**INLINE)
-def _exact_strain_force(q, spec, du, dw, pp, dpp, wq, consts, force):
+def _exact_strain_force(q, u0, nu, w0, nw, p0, npsi, du, dw, pp, dpp, wq, a1, a2, force):
     """Adds ``-dU/dq`` of the exact strains to ``force`` (m,) (see ExactStrainForce)."""
-    u0, nu, w0, nw, p0, npsi = spec[1], spec[2], spec[3], spec[4], spec[5], spec[6]
-    a1, a2 = consts[0], consts[1]
     for k in range(len(wq)):
         eu, ew, ep, edp = 0.0, 0.0, 0.0, 0.0
         for j in range(nu):
@@ -315,50 +307,54 @@ def _exact_strain_force(q, spec, du, dw, pp, dpp, wq, consts, force):
 
 
 @njit(cache=True, error_model="numpy")
-def rhs(kind, t, y, body, feedback, static, out, work):
-    """The rate of either deformation variant (``kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
+def rhs(model, t, y, out, work):
+    """The rate of either deformation variant (``model.kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
 
-    ``DYNAMIC``: ``y = (zeta, zeta_dot)``, the rate ``(zeta_dot, M^-1 (Q_c + Q_v - Kbar q))``
-    (:class:`~exu_floatbeam.galerkin.DynamicRows`); ``QUASI_STATIC``: ``y = (d1, d2, theta, rates)``, the rigid
-    rows at the static deformation (:class:`~exu_floatbeam.galerkin.QuasiStaticRows`).
+    ``DYNAMIC``: ``y = (zeta, zeta_dot)``, the rate ``(zeta_dot, M^-1 (Q_c + Q_v + Q_e(q)))``
+    (:class:`~exu_floatbeam.galerkin.deformation_rows.DynamicRows`); ``QUASI_STATIC``: ``y = (d1, d2, theta,
+    rates)``, the rigid rows at the static deformation
+    (:class:`~exu_floatbeam.galerkin.deformation_rows.QuasiStaticRows`).
 
     Parameters
     ----------
-    kind : int
+    model : PackedModel
     t : float
     y, out : ndarray, shape (n_state,)
-    body, feedback, static : tuple
-        See the module docstring.
     work : ndarray, shape (>= work_size(m),)
         Scratch space (:func:`work_size`).
     """
-    bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, shape, rot, axis, stations, weights, stiffness = body[:16]
-    spec, du, dw, pp, dpp, wq, consts = body[16:]
-    kinds, sc, curve, w, ww, p_local, rows = feedback
+    b, e, f = model.body, model.elastic, model.feedback
+    fm, sbar, mff, h0 = b.first_moment, b.shape_sum, b.modal_mass, b.h0
+    shape, rot = b.head_shape, b.head_rotation
+    law, curve = f.law, f.curve
+    w, ww, p_local, rows = f.modal_w, f.modal_w_weighted, f.modal_offsets, f.modal_rows
     m = mff.shape[0]
-    if kind == DYNAMIC:
+    if model.kind == DYNAMIC:
         nc = 3 + m
         zeta, zeta_dot = y[:nc], y[nc:]
         q, q_dot = zeta[3:], zeta_dot[3:]
         force = work[:nc]
-        _feedback(t, zeta, zeta_dot, kinds, sc, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights,
-                  force)
-        _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, fm, sbar, mff, h0, gyro, force)
-        if spec[0] == 1:
-            _exact_strain_force(q, spec, du, dw, pp, dpp, wq, consts, force[3:])
+        _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, b.axis_shapes, b.stations,
+                  b.weights, force)
+        _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, fm, sbar, mff, h0, b.gyro, force)
+        if e.exact_strain:
+            _exact_strain_force(q, e.u_start, e.n_u, e.w_start, e.n_w, e.psi_start, e.n_psi, e.du, e.dw, e.psi,
+                                e.dpsi, e.weights, e.alpha1, e.alpha2, force[3:])
         else:
+            stiffness = e.stiffness
             for i in range(m):
                 acc = 0.0
                 for j in range(m):
                     acc += stiffness[i, j] * q[j]
                 force[3 + i] -= acc
         out[:nc] = zeta_dot
-        _accelerations(zeta[2], q, force, bs, fm, sbar, mff, h0, g0, gyro, minv, sinvt, schur, out[nc:], work[nc:])
+        _accelerations(zeta[2], q, force, b.inertia0, fm, sbar, mff, h0, b.g0, b.gyro, b.modal_mass_inv,
+                       b.shape_sum_inv_t, b.schur_translation_inv, out[nc:], work[nc:])
         return
     q = work[:m]
-    _static(y, kinds, sc, curve, w, ww, p_local, rows, static[0], static[1], q, work[m:])
+    _static(y, law, curve, w, ww, p_local, rows, model.static.lu, model.static.pivots, q, work[m:])
     cos, sin = math.cos(y[2]), math.sin(y[2])
-    cx, cy, inertia = fm[0], fm[1], bs[1]
+    cx, cy, inertia = fm[0], fm[1], b.inertia0
     for j in range(m):
         cx += sbar[0, j] * q[j]
         cy += sbar[1, j] * q[j]
@@ -370,9 +366,9 @@ def rhs(kind, t, y, body, feedback, static, out, work):
     w2 = y[5] * y[5]
     force = work[m:m + 3]
     force[:] = 0.0
-    _head_loads(t, y[:3], y[3:], kinds, sc, curve, shape, rot, force)
+    _head_loads(t, y[:3], y[3:], law, curve, shape, rot, force)
     f0, f1, f2 = force[0] + w2 * cgx, force[1] + w2 * cgy, force[2]
-    mass, a0, a1 = bs[0], -cgy, cgx                                 # A J c
+    mass, a0, a1 = b.mass, -cgy, cgx                                # A J c
     theta_ddot = (f2 - (a0 * f0 + a1 * f1) / mass) / (inertia - (a0 * a0 + a1 * a1) / mass)
     out[:3] = y[3:]
     out[3], out[4], out[5] = (f0 - a0 * theta_ddot) / mass, (f1 - a1 * theta_ddot) / mass, theta_ddot

@@ -5,7 +5,7 @@ collocation system ``Z = h (A x I) F(Z)`` of the stage increments is solved by s
 iterations on ``W = (T^-1 x I) Z``, where ``T^-1 A^-1 T`` is block diagonal with the real eigenvalue
 ``gamma`` of ``A^-1`` and the 2x2 block of its complex pair ``alpha +- i beta``; one real and one complex
 system of size n per iteration, with the LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``
-(``J`` a forward-difference Jacobian, :func:`exu_floatbeam._integrator.jacobian`). The local error is
+(``J`` a forward-difference Jacobian, :func:`exu_floatbeam.galerkin.loop_shared.jacobian`). The local error is
 
     err = (gamma/h I - J)^-1 (f(t, y) + (e . Z) / h),   e = (-13 - 7 sqrt 6, -13 + 7 sqrt 6, -1) / 3,
 
@@ -15,10 +15,10 @@ The step size follows Gustafsson's predictive controller with the exponent 1/4 a
 ``0.9 (2 k_max + 1) / (2 k_max + k)`` for ``k`` Newton iterations; the Jacobian is kept while the Newton
 iterations contract fast. The starting guess of the stages extrapolates the last step's collocation
 polynomial, and the same polynomial gives the states at the output times inside a step (dense output,
-of the stage order 3 in the step; scipy's Radau does the same): unlike :mod:`exu_floatbeam._integrator`, the
+of the stage order 3 in the step; scipy's Radau does the same): unlike :mod:`~exu_floatbeam.galerkin.dop853`, the
 steps are not shortened to land on every output time (a slow quasi-static motion would otherwise take one or
 more steps per output interval), only on the last one of a call, where the integration restarts. The loop
-returns a status (``OK``, ``BUDGET``, ``NON_FINITE``, ``STEP_TOO_SMALL``) instead of raising.
+returns a status of :mod:`~exu_floatbeam.galerkin.loop_shared` instead of raising.
 """
 
 from __future__ import annotations
@@ -28,8 +28,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ._integrator import BUDGET, NON_FINITE, OK, STEP_TOO_SMALL, jacobian
-from .model._compiled import rhs, work_size
+from ..kernels.rhs import rhs, work_size
+from .loop_shared import BUDGET, NON_FINITE, OK, STEP_TOO_SMALL, jacobian
 
 _S6 = math.sqrt(6.0)
 _C = np.array([(4.0 - _S6) / 10.0, (4.0 + _S6) / 10.0, 1.0])
@@ -126,7 +126,7 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
     for k in range(_NEWTON_MAX):
         for i in range(3):
             stage[:] = y + z[i]
-            rhs(model[0], t + c[i] * h, stage, model[1], model[2], model[3], f[i], work)
+            rhs(model, t + c[i] * h, stage, f[i], work)
         stats[0] += 3
         if not np.isfinite(f).all():
             return False, k + 1, rate, True
@@ -224,7 +224,7 @@ def _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rto
     _solve(lu_r, piv_r, err)
     norm = _scaled_rms(err, y, y_new, rtol, atol)
     if rejected and norm > 1.0:      # Hairer's refined estimate after a rejection
-        rhs(model[0], t, y + err, model[1], model[2], model[3], probe, work)
+        rhs(model, t, y + err, probe, work)
         stats[0] += 1
         for i in range(n):
             err[i] = probe[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
@@ -257,7 +257,7 @@ def _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_
 
 @njit(cache=True, error_model="numpy")
 def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, stats):
-    """Integrate from ``(t, y)`` through the output times ``t_out`` (as :func:`exu_floatbeam._integrator.advance`).
+    """Integrate from ``(t, y)`` through the output times ``t_out`` (as :func:`exu_floatbeam.galerkin.dop853.advance`).
 
     ``t_rate`` is the time of the start rate and Jacobian (past a breakpoint: on the integration's side of
     it); ``y`` is overwritten with the state reached, ``out`` (T, n) with the states at ``t_out``; ``budget``
@@ -267,13 +267,13 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     """
     c, e, _, _, eig = tableau
     n = y.shape[0]
-    work = np.empty(work_size(model[1][4].shape[0]))
+    work = np.empty(work_size(model.body.h0.shape[0]))
     f0, y_new, err = np.empty(n), np.empty(n), np.empty(n)
     jac = np.empty((n, n))
     lu_r, lu_c = np.empty((n, n)), np.empty((n, n), np.complex128)
     piv_r, piv_c = np.empty(n, np.int64), np.empty(n, np.int64)
     z, z_prev = np.zeros((3, n)), np.zeros((3, n))
-    rhs(model[0], t_rate, y, model[1], model[2], model[3], f0, work)
+    rhs(model, t_rate, y, f0, work)
     jacobian(model, t_rate, y, f0, jac)
     stats[0] += n + 1
     stats[3] += 1
@@ -334,7 +334,7 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
             m, spent = m + 1, 0
         t = t_new
         y[:] = y_new
-        rhs(model[0], t, y, model[1], model[2], model[3], f0, work)
+        rhs(model, t, y, f0, work)
         stats[0] += 1
         stats[1] += 1
         spent += 1

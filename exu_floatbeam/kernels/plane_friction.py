@@ -3,6 +3,9 @@
 fused, so that the law is not the run's cost in either engine (about 4 us per call against 59 us for the
 numpy form with 34 stations, bench/bench_contact.py). Compiled at the first call (about 1 s), never
 cached to disk.
+
+:class:`CompiledPlaneFriction` is the load with this loop as its generalized force; :func:`compiled_loads`
+puts it in place of the numpy :class:`~exu_floatbeam.model.body_forces.PlaneFriction` for an engine.
 """
 
 from __future__ import annotations
@@ -11,6 +14,9 @@ import math
 
 import numba
 import numpy as np
+
+from ..model.body_forces import PlaneFriction
+from ..model.stations import station_psi
 
 
 @numba.njit(cache=False, fastmath=False)
@@ -64,3 +70,61 @@ def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weight
         for k in range(m):
             out[3 + k] += axis_shapes[j, 0, k] * bx + axis_shapes[j, 1, k] * by
     return out
+
+
+class CompiledPlaneFriction(PlaneFriction):
+    """:class:`~exu_floatbeam.model.body_forces.PlaneFriction` with the compiled generalized force.
+
+    Parameters
+    ----------
+    body : FloatingBody
+    law : PlaneFrictionLaw
+    """
+
+    def generalized_force(self, t, zeta, zeta_dot):
+        """See :meth:`PlaneFriction.generalized_force` (the same law, :func:`plane_friction_force`).
+
+        Parameters
+        ----------
+        t : float
+        zeta, zeta_dot : ndarray, shape (3 + m,)
+
+        Returns
+        -------
+        ndarray, shape (3 + m,)
+        """
+        b, law = self.body, self.law
+        return plane_friction_force(np.ascontiguousarray(zeta, dtype=float),
+                                    np.ascontiguousarray(zeta_dot, dtype=float), b.stations, b.axis_shapes,
+                                    station_psi(b), b.weights, law.forward, law.backward, law.lateral, law.gravity,
+                                    law.regularization_velocity)
+
+
+def compiled_load(load):
+    """The compiled twin of a body load that has one (plane friction), else ``load`` itself.
+
+    Parameters
+    ----------
+    load : BodyLoad
+
+    Returns
+    -------
+    BodyLoad
+    """
+    if type(load) is PlaneFriction:
+        return CompiledPlaneFriction(load.body, load.law)
+    return load
+
+
+def compiled_loads(loads) -> tuple:
+    """:func:`compiled_load` of every load.
+
+    Parameters
+    ----------
+    loads : iterable of BodyLoad
+
+    Returns
+    -------
+    tuple of BodyLoad
+    """
+    return tuple(compiled_load(load) for load in loads)

@@ -1,7 +1,7 @@
 """The standalone solver's adapters of the deformation variants: their state vectors and right-hand sides.
 
 A new :class:`~exu_floatbeam.model.deformation.Deformation` gets a :class:`DeformationRows` subclass here and an
-entry in :data:`exu_floatbeam.galerkin.DEFORMATION_ADAPTERS`.
+entry in :data:`DEFORMATION_ADAPTERS` (which :data:`exu_floatbeam.galerkin.SUPPORTED_VARIANTS` reads).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from .galerkin import GalerkinModel
+    from .engine import GalerkinModel
 
 
 class DeformationRows:
@@ -82,8 +82,8 @@ class DynamicRows(DeformationRows):
         if m.scenario.path_following:
             force += m.loads.loads(t, zeta, zeta_dot)
         force[3:] += m.elastic.force(q)
-        if m.model.loads:
-            force += m.model.load_forces(t, zeta, zeta_dot)
+        if m.body_loads:
+            force += m.load_forces(t, zeta, zeta_dot)
         return np.concatenate([zeta_dot, m.body.accelerations(zeta[2], q, force)])
 
     def coordinates(self, states):
@@ -121,3 +121,7 @@ class QuasiStaticRows(DeformationRows):
         # the deformation is slaved to the rigid state and has no state velocity
         zeta_dot = np.column_stack([states[:, 3:], np.full((len(states), nc - 3), np.nan)])
         return zeta, zeta_dot
+
+
+DEFORMATION_ADAPTERS = {"quasi_static": QuasiStaticRows, "dynamic": DynamicRows}
+"""The adapter of each deformation variant the standalone solver runs, by name."""

@@ -1,35 +1,11 @@
-"""Helpers of the standalone solver (:mod:`exu_floatbeam.galerkin`): the backend choice and the evaluation budget."""
+"""The standalone solver's evaluation budget: right-hand sides allowed per output interval, and its error."""
 
 from __future__ import annotations
 
-from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
-from .model.contact import contact_step_hint
+from ..errors import SolverError
+from ..model.contact import contact_step_hint
 
 EXPLICIT = ("DOP853", "RK45")
-
-
-def compiled_for_backend(backend: str, model):
-    """The compiled twin of ``model`` for ``backend`` (None: the numpy path); numba missing falls back unless forced.
-
-    Parameters
-    ----------
-    backend : {"auto", "compiled", "numpy"}
-    model : DiscreteModel
-
-    Returns
-    -------
-    CompiledModel or None
-    """
-    if backend == "numpy":
-        return None
-    try:
-        from .model.compiled import compiled_for
-    except ImportError as err:
-        if backend == "compiled":
-            raise ParameterError(f"backend='compiled' needs numba, which cannot be imported ({err}); "
-                                 f"use backend='numpy' or 'auto'") from err
-        return None
-    return compiled_for(backend, model)
 
 
 class Budget:
@@ -92,27 +68,3 @@ class Budget:
                 f"({self.step:g}) and was stopped at t = {self.t_max:.6g} (of {m.scenario.t_end:.6g}){hint}"
                 f"{contact_step_hint(m.scenario)}; the budget is GalerkinOptions.max_evaluations_per_interval")
 
-
-def solution_from_states(model, t_eval, states, wall_time: float):
-    """Deprecated: a Solution from integrator states; use ``Solution.from_coordinates``.
-
-    Parameters
-    ----------
-    model : GalerkinModel
-    t_eval : ndarray, shape (T,)
-    states : ndarray, shape (T, n_state)
-    wall_time : float
-
-    Returns
-    -------
-    Solution
-    """
-    import warnings
-
-    from .results import RunInfo, Solution
-    warnings.warn("galerkin.solution_from_states is deprecated; use Solution.from_coordinates(scenario, t, "
-                  "*model.coordinates(states), info)", FloatBeamDeprecationWarning, stacklevel=2)
-    zeta, zeta_dot = model.coordinates(states)
-    info = RunInfo(engine="galerkin", deformation=model.scenario.deformation.name, method=model.integrator,
-                   rtol=model.scenario.rtol, atol=model.scenario.atol, wall_time=wall_time)
-    return Solution.from_coordinates(model.scenario, t_eval, zeta, zeta_dot, info)

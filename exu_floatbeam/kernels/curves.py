@@ -11,25 +11,46 @@ The same mathematics as the numpy methods of :class:`~exu_floatbeam.substrate.Pa
 * ``CircularArc``: the radial projection where the polar angle lies on the arc, else the nearer of the
   two end rays (the arc's extensions along its end tangents).
 
-A curve enters the kernels as ``(kind, parameters)``: :func:`curve_spec` packs it, or returns ``None``
-for a curve these kernels do not cover (a :class:`~exu_floatbeam.substrate.SplineCurve`, a user's Curve),
-which then keeps the numpy path. Kernels are compiled once per machine (``cache=True``); :func:`closest` and
-:func:`frame` are inlined into their callers (a call that passes the parameter array costs reference counting).
+A curve enters the kernels as a :class:`CurveSpec` ``(kind, parameters)``: :func:`curve_spec` packs it, or
+returns ``None`` for a curve these kernels do not cover (a :class:`~exu_floatbeam.substrate.SplineCurve`, a
+user's Curve), which then keeps the numpy path. Kernels are compiled once per machine (``cache=True``);
+:func:`closest` and :func:`frame` are inlined into their callers (a call that passes the parameter array costs
+reference counting).
 """
 
+from __future__ import annotations
+
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from ._analytic import CircularArc, PaperPath, StraightLine
+from ..substrate import CircularArc, PaperPath, StraightLine
 
 PAPER, LINE, ARC = 0, 1, 2
 _TWO_PI = 2.0 * math.pi
 
 
-def curve_spec(curve):
-    """``(kind, parameters)`` of a curve the compiled kernels cover, else ``None``.
+class CurveSpec(NamedTuple):
+    """A closed-form curve as the kernels take it.
+
+    Attributes
+    ----------
+    kind : int
+        :data:`PAPER`, :data:`LINE` or :data:`ARC`.
+    parameters : ndarray, shape (8,)
+        ``PAPER``: ``(s_end, kink, coefficient, 0, ...)``; ``LINE``: ``(start x, start y, unit tangent x, y,
+        tangent angle, length, 0, 0)``; ``ARC``: ``(center x, y, radius, start angle, sign of the sweep, length,
+        start tangent angle, |sweep|)``.
+    """
+
+    kind: int
+    parameters: np.ndarray
+
+
+def curve_spec(curve) -> CurveSpec | None:
+    """The :class:`CurveSpec` of a curve the compiled kernels cover, else ``None``.
 
     Parameters
     ----------
@@ -37,8 +58,7 @@ def curve_spec(curve):
 
     Returns
     -------
-    tuple (int, ndarray of shape (8,)) or None
-        ``kind`` is :data:`PAPER`, :data:`LINE` or :data:`ARC`.
+    CurveSpec or None
     """
     p = np.zeros(8)
     if type(curve) is PaperPath:
@@ -46,16 +66,16 @@ def curve_spec(curve):
         if not (a > 1e-100 and np.isfinite(1.0 / a)):   # the numpy path falls back to the general search here
             return None
         p[:3] = curve.s_end, curve.kink, curve.coefficient
-        return PAPER, p
+        return CurveSpec(PAPER, p)
     if type(curve) is StraightLine:
         length = curve.s_end
         ux, uy = ((b - a) / length for a, b in zip(curve.start, curve.end))
         p[:6] = curve.start[0], curve.start[1], ux, uy, math.atan2(uy, ux), length
-        return LINE, p
+        return CurveSpec(LINE, p)
     if type(curve) is CircularArc:
         p[:8] = (curve.center[0], curve.center[1], curve.radius, curve.start_angle, math.copysign(1.0, curve.sweep),
                  curve.s_end, curve._start_tangent_angle, abs(curve.sweep))
-        return ARC, p
+        return CurveSpec(ARC, p)
     return None
 
 

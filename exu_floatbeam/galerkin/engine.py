@@ -1,4 +1,4 @@
-"""Standalone Galerkin solver of the floating Timoshenko beam (numpy/scipy).
+"""The standalone Galerkin solver of the floating Timoshenko beam: its model of one scenario and ``simulate``.
 
 ``deformation="dynamic"``: the projected eq. (9) in the form derived from the
 Lagrangian (see :mod:`exu_floatbeam.model.body` and docs/model.md),
@@ -14,8 +14,11 @@ inertia terms, so ``q`` is the static response at every instant
 rows keep ``M_rr(theta, q)`` and the centrifugal term at that deformation and
 drop every ``q_dot``, ``q_ddot`` term.
 
-Each deformation variant has an adapter here (:data:`DEFORMATION_ADAPTERS`);
-the head and shape feedback variants need none.
+Each deformation variant has an adapter
+(:data:`~exu_floatbeam.galerkin.deformation_rows.DEFORMATION_ADAPTERS`); the head and shape feedback variants
+need none. :data:`SUPPORTED_VARIANTS` declares the choices this engine runs; those the compiled kernels also
+cover (:data:`exu_floatbeam.kernels.COMPILED_VARIANTS`) run on them with the compiled DOP853 and Radau loops
+(:mod:`~exu_floatbeam.galerkin.dop853`, :mod:`~exu_floatbeam.galerkin.radau`), the others on numpy.
 """
 
 from __future__ import annotations
@@ -28,20 +31,38 @@ from typing import Literal
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ._galerkin_support import EXPLICIT, Budget, compiled_for_backend  # noqa: F401 (EXPLICIT re-exported)
-from ._validate import choice, instance, integer
-from .errors import FloatBeamDeprecationWarning, ParameterError, SolverError
-from .galerkin_rows import DeformationRows, DynamicRows, QuasiStaticRows  # noqa: F401 (the adapters)
-from .model.body import FloatingBody
-from .model.contact import stiff_step
-from .model.deformation import Dynamic, QuasiStatic
-from .model.system import discrete_model
-from .results import RunInfo, Solution, package_versions
-from .scenario import Scenario
+from .._validate import choice, instance, integer
+from ..errors import ParameterError, SolverError
+from ..model.body import FloatingBody
+from ..model.contact import stiff_step
+from ..model.system import discrete_model
+from ..results import RunInfo, Solution, package_versions
+from ..scenario import Scenario
+from ..variant_choices import OFF_ON, USER_DEFINED, first_unsupported
+from .budget import Budget
+from .deformation_rows import DEFORMATION_ADAPTERS
 
 IMPLICIT = ("Radau", "BDF", "LSODA")
 COMPILED_LOOPS = ("DOP853", "Radau")     # methods with a compiled step loop (the others: scipy's, compiled rhs)
 BACKENDS = ("auto", "compiled", "numpy")
+
+SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
+    "deformation": tuple(DEFORMATION_ADAPTERS),
+    "head_feedback": ("frame", "section", USER_DEFINED),
+    "shape_feedback": ("modal", "nodal", USER_DEFINED),
+    "basis": ("free_free", "curvature", "attachment", "krylov", "custom", USER_DEFINED),
+    "elastic": ("linear", "exact_strain", USER_DEFINED),
+    "orientation_target": ("head_tangent", "mean_axis", USER_DEFINED),
+    "curvature_feedforward": OFF_ON,
+    "spring_reaction": OFF_ON,
+    "gravity": OFF_ON,
+    "contact": OFF_ON,
+    "plane_friction": OFF_ON,
+    "modal_damping": OFF_ON,
+    "path_following": OFF_ON,
+}
+"""The choices of each Scenario field the standalone solver runs (:mod:`exu_floatbeam.variant_choices`; the
+user-defined variants of a family through the family's interface)."""
 
 
 @dataclass(frozen=True)
@@ -59,11 +80,13 @@ class GalerkinOptions:
     backend : {"auto", "compiled", "numpy"}
         How the right-hand side is evaluated. ``"numpy"``: the reference
         implementation of :mod:`exu_floatbeam.model`; ``"compiled"``: the numba
-        kernels (:mod:`exu_floatbeam.model.compiled`) and, for DOP853, a compiled
-        step loop (:mod:`exu_floatbeam._integrator`), an error naming what they do
-        not cover if the scenario has such a part; ``"auto"``: compiled where
-        covered, else numpy. The kernels are compiled once per machine and cached
-        (the first run after installing takes several seconds more).
+        kernels (:mod:`exu_floatbeam.kernels`) and, for DOP853 and Radau, a compiled
+        step loop (:mod:`~exu_floatbeam.galerkin.dop853`, :mod:`~exu_floatbeam.galerkin.radau`),
+        an error naming what they do not cover if the scenario has such a part
+        (:data:`exu_floatbeam.kernels.COMPILED_VARIANTS`); ``"auto"``: compiled where
+        covered, else numpy (with the compiled plane friction, if any). The kernels
+        are compiled once per machine and cached (the first run after installing
+        takes several seconds more).
     """
 
     max_evaluations_per_interval: int = 50_000
@@ -97,9 +120,49 @@ def resolve_integrator(scenario: Scenario, compiled: bool = False) -> str:
     return "Radau" if compiled else "BDF"
 
 
+def compiled_for_backend(backend: str, model):
+    """The compiled twin of ``model`` for ``backend`` (None: the numpy path); numba missing falls back unless forced.
+
+    Parameters
+    ----------
+    backend : {"auto", "compiled", "numpy"}
+    model : DiscreteModel
+
+    Returns
+    -------
+    CompiledModel or None
+    """
+    if backend == "numpy":
+        return None
+    try:
+        from ..kernels import compiled_for
+    except ImportError as err:
+        if backend == "compiled":
+            raise ParameterError(f"backend='compiled' needs numba, which cannot be imported ({err}); "
+                                 f"use backend='numpy' or 'auto'") from err
+        return None
+    return compiled_for(backend, model)
 
 
-DEFORMATION_ADAPTERS = {Dynamic: DynamicRows, QuasiStatic: QuasiStaticRows}
+def loads_for_backend(backend: str, loads: tuple) -> tuple:
+    """The body loads the right-hand side evaluates: their compiled twins (plane friction) unless numpy.
+
+    Parameters
+    ----------
+    backend : {"auto", "compiled", "numpy"}
+    loads : tuple of BodyLoad
+
+    Returns
+    -------
+    tuple of BodyLoad
+    """
+    if backend == "numpy" or not loads:
+        return loads
+    try:
+        from ..kernels import compiled_loads
+    except ImportError:        # numba missing: compiled_for_backend has already refused backend="compiled"
+        return loads
+    return compiled_loads(loads)
 
 
 class GalerkinModel:
@@ -118,10 +181,10 @@ class GalerkinModel:
     def __init__(self, scenario: Scenario, body: FloatingBody | None = None, options: GalerkinOptions | None = None,
                  loads: tuple = ()):
         instance("scenario", scenario, Scenario)
-        adapter = DEFORMATION_ADAPTERS.get(type(scenario.deformation))
-        if adapter is None:
-            raise ParameterError(f"the standalone solver has no adapter for deformation={scenario.deformation!r}; "
-                                 f"it supports {', '.join(c.name for c in DEFORMATION_ADAPTERS)}")
+        reason = first_unsupported(scenario, SUPPORTED_VARIANTS)
+        if reason is not None:
+            raise ParameterError(f"the standalone solver does not run {reason} (its choices: "
+                                 f"exu_floatbeam.galerkin.SUPPORTED_VARIANTS)")
         self.scenario = scenario
         self.options = options or GalerkinOptions()
         self.model = discrete_model(scenario, body, loads)
@@ -130,8 +193,9 @@ class GalerkinModel:
         self.n_coordinates = self.body.n_coordinates
         # contact: steps that resolve a station's contact vibration (or a step from free flight tunnels the layer)
         self.max_step = stiff_step(scenario) or np.inf
-        self.rows = adapter(self)
+        self.rows = DEFORMATION_ADAPTERS[scenario.deformation.name](self)
         self.compiled = compiled_for_backend(self.options.backend, self.model)
+        self.body_loads = loads_for_backend(self.options.backend, self.model.loads)
         self.backend = "numpy" if self.compiled is None else "compiled"
         self.counts: dict = {}     # steps, rejections, Jacobians, LU factorizations of a compiled loop
         self.integrator = resolve_integrator(scenario, self.compiled is not None)
@@ -170,6 +234,23 @@ class GalerkinModel:
                               f"the motion diverged")
         return y_dot
 
+    def load_forces(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
+        """The sum of the body loads' generalized forces (:attr:`body_loads`: compiled twins where they exist).
+
+        Parameters
+        ----------
+        t : float
+        zeta, zeta_dot : ndarray, shape (3 + m,)
+
+        Returns
+        -------
+        ndarray, shape (3 + m,)
+        """
+        out = np.zeros(self.n_coordinates)
+        for load in self.body_loads:
+            out += load.generalized_force(t, zeta, zeta_dot)
+        return out
+
     def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
         """Forward-difference Jacobian of the compiled right-hand side (the implicit methods' ``jac``).
 
@@ -182,12 +263,11 @@ class GalerkinModel:
         -------
         ndarray, shape (n_state, n_state)
         """
-        from . import _integrator
+        from .loop_shared import jacobian
 
         c = self.compiled
         out = np.empty((c.n_state, c.n_state))
-        _integrator.jacobian((c.kind, c.body, c.feedback, c.static), float(t), np.asarray(y, dtype=float),
-                             c.rhs(t, y), out)
+        jacobian(c.packed, float(t), np.asarray(y, dtype=float), c.rhs(t, y), out)
         self.n_rhs += c.n_state + 1
         return out
 
@@ -213,22 +293,6 @@ class GalerkinModel:
         zeta, zeta_dot : ndarray, shape (T, 3 + m)
         """
         return self.rows.coordinates(np.atleast_2d(states))
-
-    def static_deformations(self, rigid: np.ndarray) -> np.ndarray:
-        """Deprecated: ``model.quasi_static.deformations(rigid)`` (the static solve moved to the model layer).
-
-        Parameters
-        ----------
-        rigid : ndarray, shape (T, 3)
-
-        Returns
-        -------
-        ndarray, shape (T, m)
-        """
-        import warnings
-        warnings.warn("GalerkinModel.static_deformations is deprecated; use model.quasi_static.deformations",
-                      FloatBeamDeprecationWarning, stacklevel=2)
-        return self.quasi_static.deformations(rigid)
 
     def energy(self, y: np.ndarray) -> float:
         """Kinetic plus strain energy of a dynamic state.
@@ -301,21 +365,22 @@ class GalerkinModel:
         return t
 
     def _integrate_compiled(self, y0, t_eval, cuts, progress):
-        """:meth:`integrate` with the compiled DOP853 loop."""
-        from . import _integrator
+        """:meth:`integrate` with the compiled DOP853 or Radau loop."""
+        from . import compiled_loops
+        from .loop_shared import BUDGET, NON_FINITE, OK
 
         stats = np.zeros(5, dtype=np.int64)
         atol = np.full(len(y0), self.scenario.atol)
-        states, status, reached = _integrator.integrate(
+        states, status, reached = compiled_loops.integrate(
             self.compiled, np.asarray(y0, dtype=float), t_eval, cuts, rtol=self.scenario.rtol, atol=atol,
             budget=self._budget.limit, stats=stats, progress=progress, method=self.integrator,
             rate_times=[float(t_eval[0]), *(self._past(tb) for tb in cuts)])
         self.n_rhs += int(stats[0])
         self.counts = dict(zip(("steps", "rejected", "jacobians", "factorizations"), map(int, stats[1:])))
-        if status == _integrator.BUDGET:
+        if status == BUDGET:
             raise self._budget.stopped(reached)
-        if status != _integrator.OK:
-            why = ("the state's rate became non-finite; the motion diverged" if status == _integrator.NON_FINITE
+        if status != OK:
+            why = ("the state's rate became non-finite; the motion diverged" if status == NON_FINITE
                    else "the required step size is less than the spacing between numbers")
             raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {float(t_eval[-1]):.6g}): {why}")
         return states
@@ -348,14 +413,3 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info,
                                      outputs=model.model.load_outputs(zeta, zeta_dot))
 
-
-def __getattr__(name: str):
-    if name == "solution_from_states":   # deprecated: Solution.from_coordinates
-        from ._galerkin_support import solution_from_states
-        return solution_from_states
-    if name == "output_times":   # moved to Scenario.output_times
-        import warnings
-        warnings.warn("exu_floatbeam.galerkin.output_times(scenario) is deprecated; use scenario.output_times()",
-                      FloatBeamDeprecationWarning, stacklevel=2)
-        return Scenario.output_times
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

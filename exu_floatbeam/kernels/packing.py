@@ -1,0 +1,405 @@
+"""The discrete model packed for the compiled kernels (:mod:`exu_floatbeam.kernels.rhs`), or why it cannot be.
+
+:data:`COMPILED_VARIANTS` declares, per Scenario field, the choices the kernels cover: both deformation
+variants, the frame and section head feedback, the modal and nodal shape feedback, any basis (the body is
+arrays), the linear and the exact-strain elastic laws, the paper's orientation target and nothing that the
+paper's model leaves off (no curvature feedforward, spring reaction, gravity, contact, plane friction or
+modal damping), with path following. :func:`unsupported` names what a model asks beyond that (also a
+substrate without a closed form, :func:`~exu_floatbeam.kernels.curves.curve_spec`, and extra body loads);
+the standalone solver keeps the numpy reference path for it. :func:`compile_model` packs a covered
+:class:`~exu_floatbeam.model.system.DiscreteModel` into the named tuples below (:class:`PackedModel`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..model.feedback import FeedbackLoads
+from ..model.system import DiscreteModel
+from ..variant_choices import USER_DEFINED, first_unsupported
+from . import rhs as kernels
+from .curves import curve_spec
+
+# the kernels' codes of the variants they cover, by choice name
+DEFORMATION_KINDS = {"quasi_static": kernels.QUASI_STATIC, "dynamic": kernels.DYNAMIC}
+HEAD_KINDS = {"frame": kernels.FRAME, "section": kernels.SECTION}
+SHAPE_KINDS = {"modal": kernels.MODAL, "nodal": kernels.NODAL}
+EXACT_STRAIN = {"linear": False, "exact_strain": True}
+
+COMPILED_VARIANTS: dict[str, tuple[str, ...]] = {
+    "deformation": tuple(DEFORMATION_KINDS),
+    "head_feedback": tuple(HEAD_KINDS),
+    "shape_feedback": tuple(SHAPE_KINDS),
+    "basis": ("free_free", "curvature", "attachment", "krylov", "custom", USER_DEFINED),
+    "elastic": tuple(EXACT_STRAIN),
+    "orientation_target": ("head_tangent",),
+    "curvature_feedforward": ("off",),
+    "spring_reaction": ("off",),
+    "gravity": ("off",),
+    "contact": ("off",),
+    "plane_friction": ("off",),
+    "modal_damping": ("off",),
+    "path_following": ("on",),
+}
+
+
+class BodyArrays(NamedTuple):
+    """The floating body's inertia and kinematics (:class:`~exu_floatbeam.model.body.FloatingBody`).
+
+    Attributes
+    ----------
+    mass, inertia0 : float
+        Mass and rotary inertia I0 of the undeformed body about the frame origin.
+    first_moment : ndarray, shape (2,)
+        I1.
+    shape_sum : ndarray, shape (2, m)
+        Sbar.
+    modal_mass : ndarray, shape (m, m)
+        M_ff.
+    h0, g0 : ndarray, shape (m,)
+    gyro : ndarray, shape (m, m)
+        G.
+    modal_mass_inv : ndarray, shape (m, m)
+        M_ff^-1.
+    shape_sum_inv_t : ndarray, shape (m, 2)
+        M_ff^-1 Sbar^T.
+    schur_translation_inv : ndarray, shape (2, 2)
+        (m I - Sbar M_ff^-1 Sbar^T)^-1.
+    head_shape : ndarray, shape (2, m)
+    head_rotation : ndarray, shape (m,)
+        The head section's displacement and rotation rows on q.
+    axis_shapes : ndarray, shape (N, 2, m)
+    stations, weights : ndarray, shape (N,)
+        The stations X_i and their quadrature weights.
+    """
+
+    mass: float
+    inertia0: float
+    first_moment: np.ndarray
+    shape_sum: np.ndarray
+    modal_mass: np.ndarray
+    h0: np.ndarray
+    g0: np.ndarray
+    gyro: np.ndarray
+    modal_mass_inv: np.ndarray
+    shape_sum_inv_t: np.ndarray
+    schur_translation_inv: np.ndarray
+    head_shape: np.ndarray
+    head_rotation: np.ndarray
+    axis_shapes: np.ndarray
+    stations: np.ndarray
+    weights: np.ndarray
+
+
+class ElasticArrays(NamedTuple):
+    """The elastic law: ``-Kbar q``, or the exact strains at K quadrature points
+    (:class:`~exu_floatbeam.model.elastic.ExactStrainForce`; for the linear law the arrays after ``stiffness``
+    are placeholders).
+
+    Attributes
+    ----------
+    exact_strain : bool
+    stiffness : ndarray, shape (m, m)
+        Kbar.
+    u_start, n_u, w_start, n_w, psi_start, n_psi : int
+        Where the u, w and psi amplitudes lie in q.
+    du, dw, psi, dpsi : ndarray, shape (K, n_u), (K, n_w), (K, n_psi), (K, n_psi)
+        u', w', psi and psi' of the basis at the quadrature points.
+    weights : ndarray, shape (K,)
+    alpha1, alpha2 : float
+        The beam's alpha1, alpha2.
+    """
+
+    exact_strain: bool
+    stiffness: np.ndarray
+    u_start: int
+    n_u: int
+    w_start: int
+    n_w: int
+    psi_start: int
+    n_psi: int
+    du: np.ndarray
+    dw: np.ndarray
+    psi: np.ndarray
+    dpsi: np.ndarray
+    weights: np.ndarray
+    alpha1: float
+    alpha2: float
+
+
+class FeedbackLaw(NamedTuple):
+    """The scalars of the feedback (10a)-(10c): which variants, the gains, the speed and the gap.
+
+    Attributes
+    ----------
+    head, shape, curve_kind : int
+        :data:`~exu_floatbeam.kernels.rhs.FRAME` or ``SECTION``; ``MODAL`` or ``NODAL``; the
+        :class:`~exu_floatbeam.kernels.curves.CurveSpec` kind.
+    position_gain, velocity_gain, angle_gain, angular_velocity_gain, shape_gain : float
+        kd, kbd, kt, kbt, kb.
+    speed : float
+    gap1, gap2 : float
+        The gap vector g in body-frame components.
+    """
+
+    head: int
+    shape: int
+    curve_kind: int
+    position_gain: float
+    velocity_gain: float
+    angle_gain: float
+    angular_velocity_gain: float
+    shape_gain: float
+    speed: float
+    gap1: float
+    gap2: float
+
+
+class FeedbackArrays(NamedTuple):
+    """The feedback loads (:class:`~exu_floatbeam.model.feedback.FeedbackLoads`).
+
+    Attributes
+    ----------
+    law : FeedbackLaw
+    curve : ndarray, shape (8,)
+        The substrate's :class:`~exu_floatbeam.kernels.curves.CurveSpec` parameters.
+    modal_w, modal_w_weighted : ndarray, shape (N, n_w)
+        The modal shape feedback's W and diag(l) W (placeholders for the nodal one).
+    modal_offsets : ndarray, shape (N,)
+        X_i - 1, the stations from the head.
+    modal_rows : ndarray, shape (n_w,), int64
+        The w-amplitudes' rows in q.
+    """
+
+    law: FeedbackLaw
+    curve: np.ndarray
+    modal_w: np.ndarray
+    modal_w_weighted: np.ndarray
+    modal_offsets: np.ndarray
+    modal_rows: np.ndarray
+
+
+class StaticArrays(NamedTuple):
+    """The quasi-static solve (placeholders for the dynamic deformation).
+
+    Attributes
+    ----------
+    lu : ndarray, shape (m, m)
+    pivots : ndarray, shape (m,), int64
+        scipy's ``lu_factor`` of ``Kbar + kb W^T diag(l) W``.
+    """
+
+    lu: np.ndarray
+    pivots: np.ndarray
+
+
+class PackedModel(NamedTuple):
+    """Everything a right-hand side kernel takes.
+
+    Attributes
+    ----------
+    kind : int
+        :data:`~exu_floatbeam.kernels.rhs.DYNAMIC` or ``QUASI_STATIC``.
+    body : BodyArrays
+    elastic : ElasticArrays
+    feedback : FeedbackArrays
+    static : StaticArrays
+    """
+
+    kind: int
+    body: BodyArrays
+    elastic: ElasticArrays
+    feedback: FeedbackArrays
+    static: StaticArrays
+
+
+def unsupported(model: DiscreteModel) -> str | None:
+    """What of ``model`` the compiled kernels do not cover (``None``: everything is covered).
+
+    Parameters
+    ----------
+    model : DiscreteModel
+
+    Returns
+    -------
+    str or None
+        A phrase naming the part, e.g. ``"orientation_target='mean_axis'"`` or ``"the substrate SplineCurve"``.
+    """
+    reason = first_unsupported(model.scenario, COMPILED_VARIANTS)
+    if reason is not None:
+        return reason
+    fb = model.feedback
+    if model.loads:
+        return f"the extra body loads {', '.join(load.name for load in model.loads)}"
+    if type(fb) is not FeedbackLoads:
+        return f"the feedback {type(fb).__name__}"
+    if fb.projector is not fb.substrate:
+        return f"the closest-point projector {type(fb.projector).__name__}"
+    if curve_spec(fb.substrate) is None:
+        return f"the substrate {type(fb.substrate).__name__}"
+    return None
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledModel:
+    """A discrete model as the compiled kernels take it (build with :func:`compile_model`).
+
+    Attributes
+    ----------
+    packed : PackedModel
+    n_state : int
+        Length of the state vector.
+    """
+
+    packed: PackedModel
+    n_state: int
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        """The state's rate (the compiled twin of the standalone solver's ``rows.rhs``).
+
+        Parameters
+        ----------
+        t : float
+        y : ndarray, shape (n_state,)
+
+        Returns
+        -------
+        ndarray, shape (n_state,)
+            A new array.
+        """
+        out = np.empty(self.n_state)
+        kernels.rhs(self.packed, float(t), np.ascontiguousarray(y, dtype=float), out, np.empty(self.work_size))
+        return out
+
+    @property
+    def work_size(self) -> int:
+        """Scratch values a right-hand side needs."""
+        return kernels.work_size(len(self.packed.body.h0))
+
+    def feedback_loads(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:
+        """The feedback generalized forces (the compiled twin of :meth:`FeedbackLoads.loads`).
+
+        Parameters
+        ----------
+        t : float
+        zeta, zeta_dot : ndarray, shape (3+m,)
+
+        Returns
+        -------
+        ndarray, shape (3+m,)
+        """
+        out = np.empty(len(zeta))
+        kernels.feedback_loads(float(t), np.ascontiguousarray(zeta, dtype=float),
+                               np.ascontiguousarray(zeta_dot, dtype=float), self.packed.body, self.packed.feedback,
+                               out)
+        return out
+
+
+def _c(a, dtype=float):
+    return np.ascontiguousarray(a, dtype=dtype)
+
+
+def _body_arrays(model: DiscreteModel) -> BodyArrays:
+    b = model.body
+    return BodyArrays(
+        mass=float(b.mass), inertia0=float(b.inertia0), first_moment=_c(b.first_moment), shape_sum=_c(b.shape_sum),
+        modal_mass=_c(b.modal_mass), h0=_c(b.h0), g0=_c(b.g0), gyro=_c(b.gyro), modal_mass_inv=_c(b._modal_mass_inv),
+        shape_sum_inv_t=_c(b._shape_sum_inv_t), schur_translation_inv=_c(b._schur_translation_inv),
+        head_shape=_c(b.head_shape), head_rotation=_c(b.head_rotation), axis_shapes=_c(b.axis_shapes),
+        stations=_c(b.stations), weights=_c(b.weights))
+
+
+def _elastic_arrays(model: DiscreteModel) -> ElasticArrays:
+    e, lay = model.elastic, model.body.layout
+    stiffness = _c(e.stiffness)
+    if EXACT_STRAIN[model.scenario.elastic.name]:
+        return ElasticArrays(exact_strain=True, stiffness=stiffness, u_start=int(lay.u.start), n_u=int(lay.n_u),
+                             w_start=int(lay.w.start), n_w=int(lay.n_w), psi_start=int(lay.psi.start),
+                             n_psi=int(lay.n_psi), du=_c(e.du), dw=_c(e.dw), psi=_c(e.p), dpsi=_c(e.dp),
+                             weights=_c(e.wq), alpha1=float(e.a1), alpha2=float(e.a2))
+    empty = np.zeros((1, 1))
+    return ElasticArrays(exact_strain=False, stiffness=stiffness, u_start=0, n_u=0, w_start=0, n_w=0, psi_start=0,
+                         n_psi=0, du=empty, dw=empty, psi=empty, dpsi=empty, weights=np.zeros(1), alpha1=0.0,
+                         alpha2=0.0)
+
+
+def _feedback_arrays(model: DiscreteModel) -> FeedbackArrays:
+    fb, b = model.feedback, model.body
+    g, curve, shape = fb.gains, curve_spec(fb.substrate), fb.shape.name
+    law = FeedbackLaw(head=HEAD_KINDS[fb.head.name], shape=SHAPE_KINDS[shape], curve_kind=int(curve.kind),
+                      position_gain=float(g.position_gain), velocity_gain=float(g.velocity_gain),
+                      angle_gain=float(g.angle_gain), angular_velocity_gain=float(g.angular_velocity_gain),
+                      shape_gain=float(g.shape_gain), speed=float(fb.speed), gap1=float(fb.gap[0]),
+                      gap2=float(fb.gap[1]))
+    if SHAPE_KINDS[shape] == kernels.MODAL:
+        load = fb.shape_load
+        return FeedbackArrays(law=law, curve=_c(curve.parameters), modal_w=_c(load.w_stations),
+                              modal_w_weighted=_c(load.w_weighted), modal_offsets=_c(load.p_local),
+                              modal_rows=_c(np.arange(b.n_elastic)[load.rows], np.int64))
+    return FeedbackArrays(law=law, curve=_c(curve.parameters), modal_w=np.zeros((1, 1)),
+                          modal_w_weighted=np.zeros((1, 1)), modal_offsets=np.zeros(1),
+                          modal_rows=np.zeros(1, np.int64))
+
+
+def compile_model(model: DiscreteModel) -> CompiledModel:
+    """Pack ``model`` for the kernels.
+
+    Parameters
+    ----------
+    model : DiscreteModel
+        A model :func:`unsupported` accepts.
+
+    Returns
+    -------
+    CompiledModel
+
+    Raises
+    ------
+    ValueError
+        If :func:`unsupported` names a part of ``model``.
+    """
+    reason = unsupported(model)
+    if reason is not None:
+        raise ValueError(f"the compiled kernels do not cover {reason}")
+    kind = DEFORMATION_KINDS[model.scenario.deformation.name]
+    if kind == kernels.QUASI_STATIC:
+        lu, piv = model.quasi_static._factor
+        static, n_state = StaticArrays(lu=_c(lu), pivots=_c(piv, np.int64)), 6
+    else:
+        static, n_state = StaticArrays(lu=np.zeros((1, 1)), pivots=np.zeros(1, np.int64)), 2 * model.body.n_coordinates
+    packed = PackedModel(kind=int(kind), body=_body_arrays(model), elastic=_elastic_arrays(model),
+                         feedback=_feedback_arrays(model), static=static)
+    return CompiledModel(packed=packed, n_state=n_state)
+
+
+def compiled_for(backend: str, model: DiscreteModel) -> CompiledModel | None:
+    """The compiled twin of ``model`` for a solver ``backend`` (``None``: the numpy path).
+
+    Parameters
+    ----------
+    backend : {"auto", "compiled", "numpy"}
+        ``"auto"``: compiled where :func:`unsupported` names nothing, else ``None``.
+    model : DiscreteModel
+
+    Returns
+    -------
+    CompiledModel or None
+
+    Raises
+    ------
+    ParameterError
+        For ``backend="compiled"`` and a model the kernels do not cover.
+    """
+    if backend == "numpy":
+        return None
+    reason = unsupported(model)
+    if reason is None:
+        return compile_model(model)
+    if backend == "compiled":
+        raise ParameterError(f"backend='compiled' does not cover {reason}; use backend='auto' (compiled where "
+                             f"covered, else numpy) or backend='numpy'")
+    return None
