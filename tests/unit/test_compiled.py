@@ -352,6 +352,7 @@ def test_an_undeclared_deformation_is_refused_by_name():
 
     class _Mine(Dynamic):
         name = "mine_compiled_test"
+        listed = False           # not registered: the other tests see the package's names only
 
     with pytest.raises(ParameterError, match=r"does not run the user-defined deformation _Mine"):
         GalerkinModel(fb.paper_scenario(deformation=_Mine(), t_end=1.0))
