@@ -33,7 +33,3 @@ class SolutionFileError(FloatBeamError, ValueError):
 
 class OutputError(FloatBeamError, OSError):
     """A result file or folder cannot be written (names the path and the reason)."""
-
-
-class FloatBeamDeprecationWarning(DeprecationWarning):
-    """A call that still works but has a replacement (named in the message)."""

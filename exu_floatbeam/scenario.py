@@ -30,6 +30,7 @@ from .model.shape import ShapeFeedback
 from .model.target import MeanAxis, OrientationTarget
 from .parameters import BeamParameters, ControlGains, paper_beam
 from .substrate import Curve, PaperPath, curve_from_dict
+from .variant_choices import variant_choices
 
 INTEGRATORS = ("auto", "DOP853", "RK45", "Radau", "BDF", "LSODA")
 MAX_MODES = 64
@@ -82,8 +83,8 @@ class Scenario:
         makes explicit methods take ~20x more steps); Radau for a stiff head
         feedback (``"section"``: the PD acting on the head section's small rotary
         inertia puts a pole near -1e4). On the compiled backend DOP853 and Radau
-        are the package's own compiled loops (:mod:`exu_floatbeam._integrator`,
-        :mod:`exu_floatbeam._radau`); the other methods are scipy's with the
+        are the package's own compiled loops (:mod:`exu_floatbeam.galerkin.dop853`,
+        :mod:`exu_floatbeam.galerkin.radau`); the other methods are scipy's with the
         compiled right-hand side and Jacobian.
     n_stations : int or None
         Gauss-Lobatto stations along X1 for the inertia and load quadrature
@@ -255,13 +256,9 @@ class Scenario:
         Returns
         -------
         dict of str to str
+            A variant's name, or ``"user-defined"`` for a user's own variant class; ``"off"``/``"on"``.
         """
-        on = {"curvature_feedforward": self.curvature_feedforward > 0.0, "spring_reaction": self.spring_reaction,
-              "gravity": self.gravity > 0.0, "contact": self.contact is not None,
-              "plane_friction": self.plane_friction is not None, "modal_damping": self.modal_damping > 0.0,
-              "path_following": self.path_following}
-        choices = {name: getattr(self, name).name for name in (*_VARIANT_FIELDS, "basis")}
-        return choices | {name: "on" if value else "off" for name, value in on.items()}
+        return variant_choices(self)
 
     # ------------------------------------------------------------------ timing
     def path_parameter(self, t):

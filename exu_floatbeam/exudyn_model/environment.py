@@ -175,7 +175,7 @@ def add_plane_friction(mbs, items: FloatBeamItems, *, forward: float, backward: 
     check_items(mbs, items)
     law = PlaneFrictionLaw(forward=forward, backward=backward, lateral=lateral, gravity=gravity,
                            regularization_velocity=regularization_velocity)
-    return _add_force(mbs, items, PlaneFriction(items.body, law))
+    return _add_friction(mbs, items, PlaneFriction(items.body, law))
 
 
 def add_plane_friction_load(mbs, items: FloatBeamItems, load: PlaneFriction) -> BodyLoadForce:
@@ -192,7 +192,14 @@ def add_plane_friction_load(mbs, items: FloatBeamItems, load: PlaneFriction) -> 
     BodyLoadForce
     """
     check_items(mbs, items)
-    return _add_force(mbs, items, instance("load", load, PlaneFriction))
+    return _add_friction(mbs, items, instance("load", load, PlaneFriction))
+
+
+def _add_friction(mbs, items: FloatBeamItems, load: PlaneFriction) -> BodyLoadForce:
+    """The plane friction as a forceUserFunction contribution, with the compiled law (numba loaded on first use)."""
+    from ..kernels.plane_friction import compiled_load
+
+    return _add_force(mbs, items, compiled_load(load))
 
 
 def _add_force(mbs, items: FloatBeamItems, load: BodyLoad) -> BodyLoadForce:
@@ -399,7 +406,7 @@ LOAD_ADAPTERS = {
     Gravity: lambda mbs, items, load: _add_gravity(mbs, items, load.vector),
     SubstrateContact: lambda mbs, items, load: _add_contact(mbs, items, load.substrate, load.contact),
     ModalDamping: lambda mbs, items, load: _set_damping(mbs, items, load.matrix),
-    PlaneFriction: _add_force,
+    PlaneFriction: _add_friction,
 }
 
 

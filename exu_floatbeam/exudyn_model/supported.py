@@ -17,17 +17,17 @@ an elastic force, a target's ``bind``), a user's own as well; their entries name
 from __future__ import annotations
 
 from ..errors import ParameterError
-
-ON_OFF = ("off", "on")
+from ..variant_choices import OFF_ON as ON_OFF
+from ..variant_choices import USER_DEFINED, choice_name
 
 # Scenario field -> the choices the Exudyn engine supports (names of the field's family, or "off"/"on")
 SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "deformation": ("dynamic",),          # the FFRF object carries the modal inertia: no quasi-static form
     "head_feedback": ("frame", "section"),
     "shape_feedback": ("modal", "nodal"),
-    "basis": ("free_free", "attachment", "krylov", "curvature"),
-    "elastic": ("linear", "exact_strain"),
-    "orientation_target": ("head_tangent", "mean_axis"),
+    "basis": ("free_free", "attachment", "krylov", "curvature", "custom", USER_DEFINED),
+    "elastic": ("linear", "exact_strain", USER_DEFINED),
+    "orientation_target": ("head_tangent", "mean_axis", USER_DEFINED),
     "curvature_feedforward": ON_OFF,
     "spring_reaction": ON_OFF,
     "gravity": ON_OFF,
@@ -51,15 +51,15 @@ def check_supported(field: str, choice) -> str:
     field : str
         A key of :data:`SUPPORTED_VARIANTS`.
     choice : str or Variant
-        The variant (its name) or ``"off"``/``"on"``; any for a field of :data:`BY_PROTOCOL`.
+        The variant (its declared name, :func:`~exu_floatbeam.variant_choices.choice_name`) or ``"off"``/``"on"``.
 
     Returns
     -------
     str
     """
-    name = str(choice)
+    name = choice if isinstance(choice, str) else choice_name(choice)
     supported = SUPPORTED_VARIANTS[field]
-    if name not in supported and field not in BY_PROTOCOL:
+    if name not in supported:
         why = f" ({_WHY_NOT[field]})" if field in _WHY_NOT else ""
         what = f"={supported[0]!r} only" if len(supported) == 1 else f" in {supported}"
         raise ParameterError(f"engine 'exudyn' supports {field}{what}, got {name!r}{why}")

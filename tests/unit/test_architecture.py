@@ -22,12 +22,7 @@ MODULES = sorted(PACKAGE.rglob("*.py"))
 WARN_LINES, MAX_LINES, MAX_FUNCTION_LINES = 500, 800, 120
 
 # What the discrete model may import of the package: the layers below it (and itself).
-MODEL_MAY_IMPORT = ("errors", "_validate", "_io", "substrate", "parameters", "model", "kernels")
-# The standalone engine's files that the engine branch moves into galerkin/ and kernels/ (issue 20): until they
-# have moved, their two cycles and their numba imports are expected failures (xfail), every other one fails.
-PENDING_ENGINE_MOVE = {"exu_floatbeam._integrator", "exu_floatbeam._radau", "exu_floatbeam.galerkin",
-                       "exu_floatbeam.galerkin_rows", "exu_floatbeam.model._compiled",
-                       "exu_floatbeam.model.plane_friction_kernel", "exu_floatbeam.substrate._compiled"}
+MODEL_MAY_IMPORT = ("errors", "_validate", "_io", "substrate", "parameters", "model")
 
 
 def _name(path: Path) -> str:
@@ -180,12 +175,9 @@ def test_the_graph_sees_the_package():
 def test_no_import_cycles():
     graph = import_graph()
     cycles = strongly_connected(graph)
-    pending = [c for c in cycles if set(c) <= PENDING_ENGINE_MOVE]
     report = "\n".join(f"cycle of {len(c)} modules: {', '.join(c)}\n    " + "\n    ".join(a_cycle(graph, c))
                        for c in cycles)
-    assert len(cycles) == len(pending), f"import cycles:\n{report}"
-    if pending:
-        pytest.xfail(f"the engine branch's move into galerkin/ and kernels/ ends these:\n{report}")
+    assert not cycles, f"import cycles:\n{report}"
 
 
 @pytest.mark.parametrize("path", MODULES, ids=[str(p.relative_to(PACKAGE)) for p in MODULES])
@@ -208,10 +200,8 @@ def test_imports_respect_the_layers(path):
         assert not uses("exu_floatbeam.galerkin"), "the Exudyn engine imports the standalone engine"
     if room != "cli" and not path.stem.startswith("plot"):
         assert not uses("matplotlib"), f"{path.name} imports matplotlib"
-    if room not in ("kernels", "galerkin") and uses("numba"):
-        if _name(path) in PENDING_ENGINE_MOVE:
-            pytest.xfail(f"{path.name} moves into kernels/ or galerkin/ with the engine branch")
-        pytest.fail(f"{path.name} imports numba outside kernels/ and galerkin/")
+    if room not in ("kernels", "galerkin"):
+        assert not uses("numba"), f"{path.name} imports numba outside kernels/ and galerkin/"
 
 
 @pytest.mark.parametrize("path", MODULES, ids=[str(p.relative_to(PACKAGE)) for p in MODULES])

@@ -19,6 +19,7 @@ from exu_floatbeam.model.elastic import ElasticLaw  # noqa: E402
 from exu_floatbeam.model.head import HeadFeedback  # noqa: E402
 from exu_floatbeam.model.shape import ShapeFeedback  # noqa: E402
 from exu_floatbeam.model.target import OrientationTarget  # noqa: E402
+from exu_floatbeam.variant_choices import USER_DEFINED  # noqa: E402
 
 FAMILIES = {"deformation": Deformation, "head_feedback": HeadFeedback, "shape_feedback": ShapeFeedback,
             "basis": BasisFamily, "elastic": ElasticLaw, "orientation_target": OrientationTarget}
@@ -54,9 +55,13 @@ def test_the_declaration_names_every_field_and_only_registered_choices():
     assert set(SUPPORTED_VARIANTS) == set(FAMILIES) | set(SWITCHED_ON)
     for field, names in SUPPORTED_VARIANTS.items():
         known = _package_names(FAMILIES[field]) if field in FAMILIES else ("off", "on")
-        assert names and set(names) <= set(known), (field, names)
+        if field == "basis":
+            known += ("custom",)        # a Basis object given directly (model.basis.CustomBasis' name)
+        declared = set(names) - {USER_DEFINED}
+        assert declared and declared <= set(known), (field, names)
         if field in BY_PROTOCOL:
-            assert set(names) == set(known), f"{field}: a family taken by its protocol is declared whole"
+            assert declared == set(known) and USER_DEFINED in names, \
+                f"{field}: a family taken by its protocol is declared whole, a user's member too"
     # the adapters are those of the declared variants
     assert set(HEAD_ADAPTERS) == set(SUPPORTED_VARIANTS["head_feedback"])
     assert set(SHAPE_ADAPTERS) == set(SUPPORTED_VARIANTS["shape_feedback"])
