@@ -10,11 +10,6 @@ or ``"on"``.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from .scenario import Scenario
-
 USER_DEFINED = "user-defined"
 OFF_ON = ("off", "on")
 # the fields holding a variant object (a family of named choices)
@@ -25,7 +20,7 @@ ON_OFF_FIELDS = ("curvature_feedforward", "spring_reaction", "gravity", "contact
 VARIANT_FIELDS = VARIANT_OBJECT_FIELDS + ON_OFF_FIELDS
 
 
-def _is_on(scenario: Scenario, field: str) -> bool:
+def _is_on(scenario, field: str) -> bool:
     value = getattr(scenario, field)
     if field in ("contact", "plane_friction"):
         return value is not None
@@ -50,7 +45,7 @@ def choice_name(variant) -> str:
     return variant.name if own else USER_DEFINED
 
 
-def variant_choices(scenario: Scenario) -> dict[str, str]:
+def variant_choices(scenario) -> dict[str, str]:
     """The choice ``scenario`` makes in every field of :data:`VARIANT_FIELDS`.
 
     Parameters
@@ -70,7 +65,7 @@ def variant_choices(scenario: Scenario) -> dict[str, str]:
     return choices
 
 
-def first_unsupported(scenario: Scenario, declaration: dict[str, tuple[str, ...]]) -> str | None:
+def first_unsupported(scenario, declaration: dict[str, tuple[str, ...]]) -> str | None:
     """The first choice of ``scenario`` that ``declaration`` does not list, as a phrase; None if it lists all.
 
     Parameters

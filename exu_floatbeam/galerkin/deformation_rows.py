@@ -6,12 +6,7 @@ entry in :data:`DEFORMATION_ADAPTERS` (which :data:`exu_floatbeam.galerkin.SUPPO
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
-
-if TYPE_CHECKING:
-    from .engine import GalerkinModel
 
 
 class DeformationRows:
@@ -22,7 +17,7 @@ class DeformationRows:
     model : GalerkinModel
     """
 
-    def __init__(self, model: GalerkinModel):
+    def __init__(self, model):
         self.model = model
 
     def initial_state(self, zeta: np.ndarray, zeta_dot: np.ndarray) -> np.ndarray:

@@ -56,7 +56,7 @@ def test_the_declaration_names_every_field_and_only_registered_choices():
     for field, names in SUPPORTED_VARIANTS.items():
         known = _package_names(FAMILIES[field]) if field in FAMILIES else ("off", "on")
         if field == "basis":
-            known += ("custom",)        # a Basis object given directly (model.basis.CustomBasis' name)
+            known += ("custom",)        # a Basis object given directly (model.basis.GivenBasis, named "custom")
         declared = set(names) - {USER_DEFINED}
         assert declared and declared <= set(known), (field, names)
         if field in BY_PROTOCOL:
