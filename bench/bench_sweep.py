@@ -8,8 +8,9 @@
    (paper scenario, t in [0, 20]) on each executor, twice (cold: fresh workers;
    warm: the same dask/MPI workers again, a new local pool); overhead per point =
    wall x workers / points - mean run time (rebuild of the scenario, metrics, the
-   fsynced row, dispatch, and for the local pool its start). And the cost of one
-   fsynced CSV row.
+   record file, dispatch, and for the local pool its start). And the cost of one
+   run record (a JSON file written atomically with fsync) and of rebuilding the
+   CSV export of 2000 runs.
 
     python bench/bench_sweep.py [--tasks 2000]
 """
@@ -28,8 +29,9 @@ import time
 from pathlib import Path
 
 import exu_floatbeam as fb
+from exu_floatbeam.sweeps.api import write_exports
 from exu_floatbeam.sweeps.runner import LocalPool
-from exu_floatbeam.sweeps.store import ResultFile, columns_for
+from exu_floatbeam.sweeps.store import RunStore, make_record
 
 WORKERS = 2
 GRID = {"gains.shape_gain": (5.0, 15.0, 4), "speed": [0.015, 0.02, 0.025, 0.03, 0.035, 0.04]}
@@ -77,16 +79,27 @@ def sweep_overhead(executor=None) -> list[dict]:
     return out
 
 
-def fsync_row_cost(n: int = 200) -> float:
+def record_costs(n: int = 200, rows: int = 2000) -> tuple[float, float]:
+    """Seconds per run record (atomic, fsynced JSON file) and per rebuild of the CSV export of ``rows`` runs."""
+    points = [{"speed": 0.01 + 1e-5 * i} for i in range(rows)]
+    plan = {"base": fb.paper_scenario().to_dict(), "engine": "galerkin", "engine_options": {}, "base_hash": "x",
+            "point_keys": ["speed"], "metric_columns": ["m"], "metrics": ["m"], "points": points}
     with tempfile.TemporaryDirectory() as tmp:
-        cols = columns_for(["speed"], ["m"])
-        meta = {"base": {}, "engine": "galerkin", "engine_options": {}, "base_hash": "x"}
-        with ResultFile(Path(tmp) / "a.csv", cols, meta, resume=True) as f:
+        store = RunStore(Path(tmp) / "a.csv", plan, resume=True)
+        try:
+            records = [make_record(fb.sweeps.run_id(p), "ok", p, metrics={"m": 0.1 * i}, error="", engine="galerkin",
+                                   base_hash="x", versions="v" * 80, host="h", finished="t")
+                       for i, p in enumerate(points)]
             start = time.perf_counter()
-            for i in range(n):
-                f.append({"run_id": f"{i:016x}", "status": "ok", "speed": 0.02, "m": 0.1 * i, "engine": "galerkin",
-                          "base_hash": "x", "versions": "v" * 80, "host": "h", "finished": "t", "error": ""})
-            return (time.perf_counter() - start) / n
+            for record in records[:n]:
+                store.add(record)
+            per_record = (time.perf_counter() - start) / n
+            store.records.update({r["run_id"]: r for r in records})
+            start = time.perf_counter()
+            write_exports(store, parquet=False)
+            return per_record, time.perf_counter() - start
+        finally:
+            store.close()
 
 
 def dask_figures(n: int) -> dict:
@@ -148,7 +161,8 @@ def main(argv=None) -> None:
     mpi = mpi_figures(n)
     if mpi:
         print(f"  MPIPoolExecutor          {1e3 * mpi['task']:7.3f} ms")
-    print(f"one fsynced CSV row: {1e3 * fsync_row_cost():.3f} ms")
+    per_record, export = record_costs()
+    print(f"one run record: {1e3 * per_record:.3f} ms; rebuilding the CSV export of 2000 runs: {1e3 * export:.1f} ms")
     n_pts = len(fb.grid(**GRID))
     print(f"sweep of {n_pts} points (t in [0, 20]): wall, mean run time, overhead per point "
           f"(wall x {WORKERS} / {n_pts} - run time), cold / warm")

@@ -34,7 +34,7 @@ from .results import RunInfo, Solution
 from .scenario import Scenario, conforming_scenario, paper_scenario
 from .simulation import ENGINES, simulate
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
-from .sweeps import SweepResult, grid, latin_hypercube, sweep
+from .sweeps import SweepResult, grid, halton, latin_hypercube, sobol, sweep
 
 __all__ = [
     "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario", "conforming_scenario",
@@ -44,5 +44,6 @@ __all__ = [
     "Curve", "PaperPath", "StraightLine", "CircularArc", "SplineCurve",
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
-    "OutputError", "sweep", "grid", "latin_hypercube", "SweepResult", "Contact", "PlaneFrictionLaw", "MeanAxis",
+    "OutputError", "sweep", "grid", "latin_hypercube", "sobol", "halton", "SweepResult", "Contact", "PlaneFrictionLaw",
+    "MeanAxis",
 ]

@@ -5,13 +5,14 @@ angle and shape gains 3, 4, 10). The map is one :func:`exu_floatbeam.sweep` over
 the grid of the two gains of (10a) on the local process pool.
 
 ``.venv/bin/python -m validation.gain_map [--workers N] [--resume] [--publish]`` writes
-``gain_map/gain_map.csv`` (the sweep's result file, with its ``.json`` sidecar),
+``gain_map/gain_map.csv`` (the CSV export of the sweep's run records in ``gain_map/gain_map.runs``),
 ``gain_map/gain_map.png`` and ``gain_map.md`` into ``results/validation`` (``--publish``:
 ``validation/out``).
 """
 
 from __future__ import annotations
 
+import shutil
 import tempfile
 import time
 from pathlib import Path
@@ -51,7 +52,7 @@ def compute(fast: bool = False, *, out=None, workers: int | None = None, resume:
     -------
     dict
         ``result`` (SweepResult), ``position_gains``, ``velocity_gains`` (lists), ``t_end``, ``wall_time`` [s],
-        ``csv`` and ``sidecar`` (the result file's bytes).
+        ``csv`` and ``sidecar`` (the bytes of the CSV export and of the sweep's plan ``sweep.json``).
     """
     kp = POSITION_GAINS[1:3] if fast else POSITION_GAINS
     kv = VELOCITY_GAINS[1:3] if fast else VELOCITY_GAINS
@@ -64,7 +65,7 @@ def compute(fast: bool = False, *, out=None, workers: int | None = None, resume:
                           resume=resume, progress="line")
         wall = time.perf_counter() - start
         csv_bytes = path.read_bytes()
-        sidecar = path.with_name(path.name + ".json").read_bytes()
+        sidecar = (fb.sweeps.run_folder(path) / "sweep.json").read_bytes()
     return {"result": result, "position_gains": kp, "velocity_gains": kv, "t_end": t_end, "speed": base.speed,
             "wall_time": wall,
             "csv": csv_bytes, "sidecar": sidecar}
@@ -141,7 +142,8 @@ def main(argv=None) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     out = folder / "gain_map.csv"
     if not args.resume:
-        for old in (out, out.with_name(out.name + ".json")):
+        shutil.rmtree(fb.sweeps.run_folder(out), ignore_errors=True)   # start over: the run records go
+        for old in (out, out.with_suffix(".parquet")):
             old.unlink(missing_ok=True)
     r = compute(fast=args.fast, out=out, workers=args.workers, resume=args.resume)
     png = save_figure(figure(r), folder / "gain_map.png")

@@ -11,12 +11,13 @@ position error of the tail, middle and head over t in [0, 30].
 
     .venv/bin/python -m validation.validity_map [--publish] [--workers N]   # about 10 min on 2 cores
 
-writes ``validity_map/validity_map.csv`` (the sweep's result file),
+writes ``validity_map/validity_map.csv`` (the CSV export of the sweep; its run records in ``validity_map.runs``),
 ``validity_map/validity_map.png`` (the two heat maps) and ``validity_map.md``.
 """
 
 from __future__ import annotations
 
+import shutil
 import time
 
 import numpy as np
@@ -139,7 +140,8 @@ def main(argv=None) -> None:
     folder = root / "validity_map"
     folder.mkdir(parents=True, exist_ok=True)
     out = folder / "validity_map.csv"
-    for old in (out, out.with_name(out.name + ".json")):
+    shutil.rmtree(fb.sweeps.run_folder(out), ignore_errors=True)   # start over: the run records go
+    for old in (out, out.with_suffix(".parquet")):
         old.unlink(missing_ok=True)
     r = compute(fast=args.fast, out=out, workers=args.workers)
     print(f"wrote {out}, {save_figure(figure(r), folder / 'validity_map.png')}")

@@ -7,9 +7,11 @@
     result = fb.sweep(fb.paper_scenario(), points, out="gains.csv")       # resumable: rerun to continue
     fig = result.heatmap("gains.position_gain", "gains.velocity_gain", "peak_error_after_e2")
 
-Modules: :mod:`.points` (grid, latin_hypercube, dotted overrides), :mod:`.metrics`,
-:mod:`.store` (the append-only CSV), :mod:`.runner` (local pool, executors, progress),
-:mod:`.result` (SweepResult), :mod:`.plots`, :mod:`.spec` (TOML spec of the CLI).
+Modules: :mod:`.points` (grid, dotted overrides, run ids), :mod:`.sampling` (Latin hypercube,
+Sobol and Halton samples from scipy.stats.qmc), :mod:`.metrics`, :mod:`.store` (one record
+file per finished run, the run folder), :mod:`.runner` (local pool, executors),
+:mod:`.progress`, :mod:`.result` (SweepResult, the CSV and Parquet exports),
+:mod:`.plotting`, :mod:`.spec` (the TOML spec of the CLI), :mod:`.cli`.
 """
 
 from ._errors import MissingDependencyError, SweepFileError, SweepInterrupted
@@ -18,10 +20,12 @@ from .metrics import DEFAULT as DEFAULT_METRICS
 from .metrics import NAMED as NAMED_METRICS
 from .metrics import LatePositionError, Metric, PeakError, ShapeGap
 from .plotting import save_figure
-from .points import grid, latin_hypercube, run_id
+from .points import grid, run_id
 from .result import SweepResult
 from .runner import LocalPool
+from .sampling import halton, latin_hypercube, sobol
+from .store import run_folder
 
-__all__ = ["sweep", "grid", "latin_hypercube", "run_id", "SweepResult", "Metric", "PeakError",
-           "LatePositionError", "ShapeGap", "DEFAULT_METRICS", "NAMED_METRICS", "LocalPool", "save_figure",
-           "SweepFileError", "SweepInterrupted", "MissingDependencyError"]
+__all__ = ["sweep", "grid", "latin_hypercube", "sobol", "halton", "run_id", "run_folder", "SweepResult", "Metric",
+           "PeakError", "LatePositionError", "ShapeGap", "DEFAULT_METRICS", "NAMED_METRICS", "LocalPool",
+           "save_figure", "SweepFileError", "SweepInterrupted", "MissingDependencyError"]

@@ -2,7 +2,7 @@
 
 A metric is a callable ``metric(solution) -> float`` (one column, named after the
 metric) or a :class:`Metric` whose function returns a dict with the declared
-columns. The columns must be known before the first run: they are the CSV header.
+columns. The columns must be known before the first run: they are the table's columns.
 
 Named metrics (strings accepted by :func:`~exu_floatbeam.sweeps.sweep`):
 
@@ -220,38 +220,42 @@ def resolve_metrics(metrics: Any) -> tuple[Metric, ...]:
     tuple of Metric
         With distinct columns.
     """
-    if isinstance(metrics, Mapping):
-        items: Sequence = [Metric(name, fn) for name, fn in metrics.items()]
-    elif isinstance(metrics, (str, Metric)) or callable(metrics):
-        items = [metrics]
-    else:
-        try:
-            items = list(metrics)
-        except TypeError as err:
-            raise ParameterError(f"metrics must be names, callables or a dict of them, got {metrics!r}") from err
-    out = []
-    for m in items:
-        if isinstance(m, Metric):
-            out.append(m)
-        elif isinstance(m, str):
-            if m not in NAMED:
-                raise ParameterError(f"unknown metric {m!r}; named metrics: {', '.join(NAMED)}")
-            out.append(NAMED[m])
-        elif callable(m):
-            name = getattr(m, "__name__", None)
-            if not isinstance(name, str) or not name.isidentifier() or name == "<lambda>":
-                raise ParameterError(f"metric {m!r} has no usable name; wrap it as Metric('name', function) or "
-                                     f"pass a dict {{'name': function}}")
-            out.append(Metric(name, m))
-        else:
-            raise ParameterError(f"a metric must be a name, a callable or a Metric, got {m!r}")
+    out = tuple(_as_metric(m) for m in _items(metrics))
     if not out:
         raise ParameterError("metrics must name at least one metric, got none")
     columns = [c for m in out for c in m.columns]
     dup = sorted({c for c in columns if columns.count(c) > 1})
     if dup:
         raise ParameterError(f"metrics give the columns {dup} more than once")
-    return tuple(out)
+    return out
+
+
+def _items(metrics: Any) -> list:
+    """The entries of ``metrics``: a dict's items as Metric objects, a single metric as a list of one."""
+    if isinstance(metrics, Mapping):
+        return [Metric(name, fn) for name, fn in metrics.items()]
+    if isinstance(metrics, (str, Metric)) or callable(metrics):
+        return [metrics]
+    try:
+        return list(metrics)
+    except TypeError as err:
+        raise ParameterError(f"metrics must be names, callables or a dict of them, got {metrics!r}") from err
+
+
+def _as_metric(m: Any) -> Metric:
+    if isinstance(m, Metric):
+        return m
+    if isinstance(m, str):
+        if m not in NAMED:
+            raise ParameterError(f"unknown metric {m!r}; named metrics: {', '.join(NAMED)}")
+        return NAMED[m]
+    if not callable(m):
+        raise ParameterError(f"a metric must be a name, a callable or a Metric, got {m!r}")
+    name = getattr(m, "__name__", None)
+    if not isinstance(name, str) or not name.isidentifier() or name == "<lambda>":
+        raise ParameterError(f"metric {m!r} has no usable name; wrap it as Metric('name', function) or pass a "
+                             f"dict {{'name': function}}")
+    return Metric(name, m)
 
 
 def evaluate(metrics: Sequence[Metric], solution, run_time: float) -> dict[str, float]:

@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from .._io import atomic_write_bytes
 from ..errors import ParameterError
-from .store import atomic_write_bytes
 
 LOG_SPAN = 10.0   # values whose max/min reaches this (a decade or more) use a log colour scale (log="auto")
 
@@ -115,14 +115,17 @@ def heatmap(xs: Sequence, ys: Sequence, values: np.ndarray, *, x_label: str, y_l
         ax.set_title(title, fontsize=10)
     fig.colorbar(mesh, ax=ax, label=value_label + (" (log scale)" if logscale else ""))
     if annotate if annotate is not None else max(len(xs), len(ys)) <= 12:
-        for (j, i), v in np.ndenumerate(values):
-            if math.isfinite(v):
-                shade = norm(v)
-                ax.text(i, j, _short(v), ha="center", va="center", fontsize=7,
-                        color="white" if shade < 0.5 else "black")
-            else:
-                ax.text(i, j, "-", ha="center", va="center", fontsize=7, color="0.3")
+        _annotate(ax, values, norm)
     return fig
+
+
+def _annotate(ax, values: np.ndarray, norm) -> None:
+    """Each cell's value in the cell (white on dark colours), ``-`` in the cells without one."""
+    for (j, i), v in np.ndenumerate(values):
+        if math.isfinite(v):
+            ax.text(i, j, _short(v), ha="center", va="center", fontsize=7, color="white" if norm(v) < 0.5 else "black")
+        else:
+            ax.text(i, j, "-", ha="center", va="center", fontsize=7, color="0.3")
 
 
 def scatter(x: np.ndarray, y: np.ndarray, values: np.ndarray | None, *, x_label: str, y_label: str,

@@ -1,4 +1,4 @@
-"""Sweep points: grids, Latin hypercube samples and dotted overrides of a scenario dict.
+"""Sweep points: grids, dotted overrides of a scenario dict, run ids (samples: :mod:`.sampling`).
 
 A *point* is a dict of overrides ``{dotted key: value}``. A dotted key names a
 field of ``Scenario.to_dict()``: a top-level field (``"speed"``), a field of a
@@ -63,23 +63,7 @@ def axis_values(key: str, spec: Any) -> list:
     """
     check_key(key)
     if isinstance(spec, tuple):
-        if len(spec) != 3:
-            raise ParameterError(f"grid axis {key!r} as a tuple must be (begin, end, count), got {spec!r}; "
-                                 f"give explicit values as a list")
-        begin, end, count = spec
-        for name, v in (("begin", begin), ("end", end)):
-            if not _is_real(v) or not math.isfinite(v):
-                raise ParameterError(f"grid axis {key!r}: {name} must be a finite real number, got {v!r}")
-        if isinstance(count, bool) or not isinstance(count, numbers.Integral) or count < 1:
-            raise ParameterError(f"grid axis {key!r}: count must be an integer >= 1, got {count!r}")
-        count = int(count)
-        if count == 1:
-            return [plain(begin)]
-        out = np.linspace(float(begin), float(end), count)
-        step = (end - begin) / (count - 1)
-        if all(isinstance(v, numbers.Integral) for v in (begin, end)) and float(step).is_integer():
-            return [int(begin) + i * int(step) for i in range(count)]
-        return [float(v) for v in out]
+        return _spaced_axis(key, spec)
     if isinstance(spec, (str, bytes, Mapping)) or not isinstance(spec, (Sequence, np.ndarray)):
         raise ParameterError(f"grid axis {key!r} must be a (begin, end, count) tuple or a list of values, "
                              f"got {spec!r}")
@@ -89,59 +73,27 @@ def axis_values(key: str, spec: Any) -> list:
     return vals
 
 
-def latin_hypercube(n: int, seed: int, **ranges) -> list[dict]:
-    """A Latin hypercube sample: ``n`` points, each range cut into ``n`` strata, one point per stratum.
-
-    Parameters
-    ----------
-    n : int
-        Number of points (>= 1).
-    seed : int
-        Seed of ``numpy.random.default_rng``; the same seed gives the same points.
-    **ranges : tuple
-        One range per dotted key: ``(low, high)`` samples uniformly, ``(low, high, "log")`` uniformly in
-        ``log(value)`` (``0 < low``), for gains that span decades.
-
-    Returns
-    -------
-    list of dict
-        ``n`` points with float values, ``low <= value <= high``.
-    """
-    if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
-        raise ParameterError(f"n must be an integer >= 1, got {n!r}")
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
-        raise ParameterError(f"seed must be an integer, got {seed!r}")
-    if not ranges:
-        raise ParameterError("latin_hypercube needs at least one range, got none")
-    rng = np.random.default_rng(int(seed))
-    columns = {}
-    for key, spec in ranges.items():
-        check_key(key)
-        low, high, scale = _range(key, spec)
-        u = (rng.permutation(n) + rng.random(n)) / n        # one sample in each stratum [i/n, (i+1)/n)
-        if scale == "log":
-            columns[key] = np.exp(math.log(low) + u * (math.log(high) - math.log(low)))
-        else:
-            columns[key] = low + u * (high - low)
-        columns[key] = np.clip(columns[key], low, high)
-    return [{key: float(col[i]) for key, col in columns.items()} for i in range(int(n))]
+def _spaced_axis(key: str, spec: tuple) -> list:
+    """``count`` equally spaced values from ``begin`` to ``end``: ints when all of them are whole numbers."""
+    if len(spec) != 3:
+        raise ParameterError(f"grid axis {key!r} as a tuple must be (begin, end, count), got {spec!r}; "
+                             f"give explicit values as a list")
+    begin, end, count = spec
+    _check_spacing(key, begin, end, count)
+    if count == 1:
+        return [plain(begin)]
+    step = (end - begin) / (count - 1)
+    if isinstance(begin, numbers.Integral) and isinstance(end, numbers.Integral) and float(step).is_integer():
+        return [int(begin) + i * int(step) for i in range(int(count))]
+    return [float(v) for v in np.linspace(float(begin), float(end), int(count))]
 
 
-def _range(key: str, spec: Any) -> tuple[float, float, str]:
-    if not isinstance(spec, (tuple, list)) or len(spec) not in (2, 3):
-        raise ParameterError(f"range {key!r} must be (low, high) or (low, high, 'log'), got {spec!r}")
-    low, high = spec[0], spec[1]
-    scale = spec[2] if len(spec) == 3 else "linear"
-    for name, v in (("low", low), ("high", high)):
+def _check_spacing(key: str, begin: Any, end: Any, count: Any) -> None:
+    for name, v in (("begin", begin), ("end", end)):
         if not _is_real(v) or not math.isfinite(v):
-            raise ParameterError(f"range {key!r}: {name} must be a finite real number, got {v!r}")
-    if not low < high:
-        raise ParameterError(f"range {key!r}: low must be < high, got ({low!r}, {high!r})")
-    if scale not in ("linear", "log"):
-        raise ParameterError(f"range {key!r}: the scale must be 'linear' or 'log', got {scale!r}")
-    if scale == "log" and not low > 0:
-        raise ParameterError(f"range {key!r}: a 'log' range needs low > 0, got {low!r}")
-    return float(low), float(high), scale
+            raise ParameterError(f"grid axis {key!r}: {name} must be a finite real number, got {v!r}")
+    if isinstance(count, bool) or not isinstance(count, numbers.Integral) or count < 1:
+        raise ParameterError(f"grid axis {key!r}: count must be an integer >= 1, got {count!r}")
 
 
 def _is_real(v: Any) -> bool:

@@ -17,7 +17,7 @@ class Progress:
     total : int
         Runs to do in this call.
     skipped : int
-        Runs already in the file (not rerun).
+        Runs already recorded (not rerun).
     mode : {"auto", "tqdm", "line", "off"}
         "auto": tqdm when installed and stderr is a terminal, else lines.
     interval : float
@@ -31,21 +31,10 @@ class Progress:
         self.stream = sys.stderr if stream is None else stream
         self.start = self.last = time.perf_counter()
         self.counts = {"ok": 0, "failed": 0, "crashed": 0}
-        self.bar = None
         self.mode = mode
-        if mode in ("auto", "tqdm") and total:
-            try:
-                from tqdm.auto import tqdm
-            except ImportError as err:
-                tqdm = None
-                if mode == "tqdm":
-                    raise ParameterError("progress='tqdm' needs tqdm: pip install tqdm (or "
-                                         "exu_floatbeam[progress])") from err
-            isatty = getattr(self.stream, "isatty", lambda: False)()
-            if tqdm is not None and (mode == "tqdm" or isatty):
-                self.bar = tqdm(total=total, unit="run", desc="sweep", file=self.stream, dynamic_ncols=True)
+        self.bar = _bar(total, mode, self.stream) if total else None
         if self.bar is None and mode != "off" and total:
-            self._print(f"sweep: {total} runs to do" + (f", {skipped} already in the file" if skipped else ""))
+            self._print(f"sweep: {total} runs to do" + (f", {skipped} already done" if skipped else ""))
 
     def _print(self, text: str) -> None:
         print(text, file=self.stream, flush=True)
@@ -118,6 +107,21 @@ class Progress:
             self.bar = None
         if note and self.mode != "off":
             self._print(note)
+
+
+def _bar(total: int, mode: str, stream):
+    """A tqdm bar when ``mode`` asks for one ("tqdm", or "auto" on a terminal) and tqdm is installed, else None."""
+    if mode not in ("auto", "tqdm"):
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError as err:
+        if mode == "tqdm":
+            raise ParameterError("progress='tqdm' needs tqdm: pip install tqdm (or exu_floatbeam[progress])") from err
+        return None
+    if mode == "auto" and not getattr(stream, "isatty", lambda: False)():
+        return None
+    return tqdm(total=total, unit="run", desc="sweep", file=stream, dynamic_ncols=True)
 
 
 def _duration(seconds: float) -> str:

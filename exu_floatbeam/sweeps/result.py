@@ -1,4 +1,4 @@
-"""The outcome of a sweep: :class:`SweepResult`, its table, figures and Parquet export."""
+"""The outcome of a sweep: :class:`SweepResult`, its table, figures and the CSV and Parquet exports."""
 
 from __future__ import annotations
 
@@ -13,26 +13,13 @@ from typing import Any
 
 import numpy as np
 
+from .._io import atomic_write_bytes
 from ..errors import ParameterError
 from ._errors import require
-from .store import HEAD, TAIL, atomic_write_bytes, decode, read_file, sidecar_path
+from .store import PLAN_FILE, read_plan, read_records, run_folder
+from .table import TEXT_COLUMNS, column_array, columns_for, csv_bytes, encode, read_csv, record_row
 
-_TEXT = set(HEAD) | set(TAIL)
-
-
-def _column(name: str, cells: Sequence[str], metric: bool) -> np.ndarray:
-    if name in _TEXT:
-        return np.array(list(cells), dtype=object)
-    if metric:
-        return np.array([float(c) if c != "" else math.nan for c in cells], dtype=float)
-    values = [decode(c) for c in cells]
-    if values and all(isinstance(v, numbers.Integral) and not isinstance(v, bool) for v in values):
-        return np.array(values, dtype=np.int64)
-    if values and all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in values):
-        return np.array(values, dtype=float)
-    out = np.empty(len(values), dtype=object)
-    out[:] = values
-    return out
+REDUCERS = {"min": np.nanmin, "max": np.nanmax, "mean": np.nanmean, "median": np.nanmedian}
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,9 +37,10 @@ class SweepResult:
         The swept dotted keys.
     metric_columns : tuple of str
     path : Path or None
-        The result file (None for a sweep run without ``out``).
+        The CSV export (None for a sweep run without ``out``).
     meta : dict
-        The sidecar: base scenario dict, engine, engine options, base_hash.
+        The sweep's plan without its points: base scenario dict, engine, engine options, base_hash, point keys,
+        metric columns and metric names (empty for a CSV read without its run folder).
     """
 
     columns: tuple[str, ...]
@@ -63,64 +51,77 @@ class SweepResult:
     meta: dict = field(default_factory=dict)
 
     @classmethod
-    def from_rows(cls, header: Sequence[str], rows: Sequence[Mapping[str, str]], *, point_keys: Sequence[str],
-                  metric_columns: Sequence[str], path=None, meta: Mapping | None = None,
-                  order: Sequence[str] | None = None) -> SweepResult:
-        """Build from CSV rows (text cells); the last row of a run id wins.
+    def from_rows(cls, columns: Sequence[str], rows: Sequence[Mapping[str, Any]], *, point_keys: Sequence[str],
+                  metric_columns: Sequence[str], path=None, meta: Mapping | None = None) -> SweepResult:
+        """Build from table rows (column -> value).
 
         Parameters
         ----------
-        header : sequence of str
-        rows : sequence of mapping of str to str
+        columns : sequence of str
+            See :func:`columns_for`.
+        rows : sequence of mapping
+            One per run: numbers, strings or JSON values; None or NaN for a metric without a value.
         point_keys, metric_columns : sequence of str
         path : str or Path, optional
         meta : mapping, optional
-        order : sequence of str, optional
-            Run ids to keep, in this order (default: every run, in the order of first appearance).
 
         Returns
         -------
         SweepResult
         """
-        last = {}
-        for row in rows:
-            last.pop(row["run_id"], None)
-            last[row["run_id"]] = row
-        if order is not None:
-            chosen = [last[rid] for rid in order if rid in last]
-        else:
-            chosen = list(last.values())
         metric = set(metric_columns)
-        data = {c: _column(c, [r[c] for r in chosen], c in metric) for c in header}
-        return cls(columns=tuple(header), data=data, point_keys=tuple(point_keys),
+        data = {c: column_array(c, [r.get(c) for r in rows], c in metric) for c in columns}
+        return cls(columns=tuple(columns), data=data, point_keys=tuple(point_keys),
                    metric_columns=tuple(metric_columns), path=None if path is None else Path(path),
                    meta=dict(meta or {}))
 
     @classmethod
-    def load(cls, path) -> SweepResult:
-        """Read a result file (and its ``<out>.json`` sidecar when present).
+    def from_records(cls, records: Mapping[str, Mapping], plan: Mapping, *, path=None) -> SweepResult:
+        """The runs of a sweep plan's points that have a record, in point order.
 
         Parameters
         ----------
-        path : str or Path
-            The CSV written by :func:`~exu_floatbeam.sweeps.sweep`.
+        records : mapping of str to mapping
+            Run records by run id (see :mod:`~exu_floatbeam.sweeps.store`).
+        plan : mapping
+            The sweep's plan: ``base``, ``points``, ``point_keys``, ``metric_columns``, ...
+        path : str or Path, optional
+            The CSV export.
 
         Returns
         -------
         SweepResult
         """
-        header, rows = read_file(path)
-        try:
-            meta = json.loads(sidecar_path(path).read_text())
-        except (OSError, ValueError):
-            meta = {}
-        middle = [c for c in header if c not in _TEXT]
-        point_keys = meta.get("point_keys", [])
-        metric_columns = meta.get("metric_columns")
-        if metric_columns is None:  # no sidecar: every numeric column not a point key counts as a metric
-            metric_columns = [c for c in middle if c not in point_keys]
-        return cls.from_rows(header, rows, point_keys=[k for k in point_keys if k in header],
-                             metric_columns=[c for c in metric_columns if c in header], path=path, meta=meta)
+        from .points import run_id
+
+        keys, metrics = plan["point_keys"], plan["metric_columns"]
+        chosen = [records[rid] for rid in (run_id(p) for p in plan["points"]) if rid in records]
+        rows = [record_row(r, plan["base"], keys, metrics) for r in chosen]
+        meta = {k: v for k, v in plan.items() if k != "points"}
+        return cls.from_rows(columns_for(keys, metrics), rows, point_keys=keys, metric_columns=metrics, path=path,
+                             meta=meta)
+
+    @classmethod
+    def load(cls, path) -> SweepResult:
+        """Read a sweep: from its run folder when there is one, else from the CSV export alone.
+
+        Parameters
+        ----------
+        path : str or Path
+            The ``out`` of :func:`~exu_floatbeam.sweeps.sweep` (``gains.csv``, whose runs are in
+            ``gains.runs``), or a CSV export without its folder (then every column between ``status`` and
+            ``engine`` counts as a metric column).
+
+        Returns
+        -------
+        SweepResult
+        """
+        folder = run_folder(path)
+        if (folder / PLAN_FILE).is_file():
+            return cls.from_records(read_records(folder), read_plan(folder), path=path)
+        header, rows = read_csv(path)
+        middle = [c for c in header if c not in TEXT_COLUMNS]
+        return cls.from_rows(header, rows, point_keys=(), metric_columns=middle, path=path)
 
     def __len__(self) -> int:
         return len(self.data["run_id"]) if "run_id" in self.data else 0
@@ -184,8 +185,7 @@ class SweepResult:
         -------
         list of dict
         """
-        return [{c: self.data[c][i].item() if hasattr(self.data[c][i], "item") else self.data[c][i]
-                 for c in self.columns} for i in range(len(self))]
+        return [{c: _item(self.data[c][i]) for c in self.columns} for i in range(len(self))]
 
     def select(self, where: Mapping[str, Any] | None = None, *, ok_only: bool = False) -> np.ndarray:
         """Mask of the runs whose columns equal the given values.
@@ -235,28 +235,20 @@ class SweepResult:
         values : ndarray, shape (n_y, n_x)
             NaN where no run (or only failed runs) fell.
         """
-        reducers = {"min": np.nanmin, "max": np.nanmax, "mean": np.nanmean, "median": np.nanmedian}
-        if reduce is not None and reduce not in reducers:
-            raise ParameterError(f"reduce must be one of {', '.join(reducers)} or None, got {reduce!r}")
+        if reduce is not None and reduce not in REDUCERS:
+            raise ParameterError(f"reduce must be one of {', '.join(REDUCERS)} or None, got {reduce!r}")
         mask = self.select(where)
-        cx, cy = self.column(x)[mask], self.column(y)[mask]
-        cv = self.column(value)[mask].astype(float)
-        xs, ys = sorted(set(cx.tolist()), key=_sort_key), sorted(set(cy.tolist()), key=_sort_key)
-        ix, iy = {v: i for i, v in enumerate(xs)}, {v: i for i, v in enumerate(ys)}
-        cells: dict[tuple[int, int], list[float]] = {}
-        for a, b, v in zip(cx.tolist(), cy.tolist(), cv.tolist()):
-            cells.setdefault((iy[b], ix[a]), []).append(v)
-        out = np.full((len(ys), len(xs)), np.nan)
-        for (j, i), vals in cells.items():
-            if len(vals) > 1 and reduce is None:
-                others = [k for k in self.point_keys if k not in (x, y)
-                          and len(set(self.column(k)[mask].tolist())) > 1]
-                raise ParameterError(f"{len(vals)} runs share the cell {x} = {xs[i]!r}, {y} = {ys[j]!r} (other "
-                                     f"swept keys vary: {', '.join(others) or 'none'}); pass where={{...}} to "
-                                     f"fix them or reduce='min'|'max'|'mean'|'median'")
-            finite = [v for v in vals if math.isfinite(v)]
-            out[j, i] = reducers[reduce or "mean"](finite) if finite else math.nan
-        return xs, ys, out
+        cells = _cells(self.column(x)[mask], self.column(y)[mask], self.column(value)[mask].astype(float))
+        shared = [cell for cell, vals in cells.items() if len(vals) > 1]
+        if shared and reduce is None:
+            raise self._shared_cell_error(x, y, shared[0], len(cells[shared[0]]), mask)
+        return _grid(cells, REDUCERS[reduce or "mean"])
+
+    def _shared_cell_error(self, x: str, y: str, cell: tuple, count: int, mask: np.ndarray) -> ParameterError:
+        others = [k for k in self.point_keys if k not in (x, y) and len(set(self.column(k)[mask].tolist())) > 1]
+        return ParameterError(f"{count} runs share the cell {x} = {cell[0]!r}, {y} = {cell[1]!r} (other swept keys "
+                              f"vary: {', '.join(others) or 'none'}); pass where={{...}} to fix them or "
+                              f"reduce='min'|'max'|'mean'|'median'")
 
     def heatmap(self, x: str, y: str, value: str, *, where: Mapping[str, Any] | None = None,
                 reduce: str | None = None, log: bool | str = "auto", ax=None, cmap: str = "viridis",
@@ -335,6 +327,27 @@ class SweepResult:
         bad = ", ".join(f"{v} {k}" for k, v in c.items() if k != "ok" and v)
         return f"{engine} engine, {len(self)} runs" + (f" ({bad})" if bad else "")
 
+    def to_csv(self, path) -> Path:
+        """Write the table as a CSV file (atomically): a header line, then one line per run.
+
+        Numbers are written with ``repr`` (they read back bit for bit), a metric without a value as an empty
+        cell, lists as JSON in a quoted cell, line breaks of error texts as `` | ``.
+
+        Parameters
+        ----------
+        path : str or Path
+            Must end in ``.csv``.
+
+        Returns
+        -------
+        Path
+        """
+        path = Path(path)
+        if path.suffix.lower() != ".csv":
+            raise ParameterError(f"path must end in .csv, got {str(path)!r}")
+        cells = ([encode(_item(self.data[c][i])) for c in self.columns] for i in range(len(self)))
+        return atomic_write_bytes(path, csv_bytes(self.columns, cells))
+
     def to_parquet(self, path) -> Path:
         """Write the table as a Parquet file (atomically). Needs pandas and pyarrow.
 
@@ -359,6 +372,29 @@ class SweepResult:
         buf = io.BytesIO()
         frame.to_parquet(buf, engine="pyarrow", index=False)
         return atomic_write_bytes(path, buf.getvalue())
+
+
+def _cells(x: np.ndarray, y: np.ndarray, values: np.ndarray) -> dict[tuple[Any, Any], list[float]]:
+    """The values of the runs by their (x, y) cell."""
+    cells: dict[tuple[Any, Any], list[float]] = {}
+    for a, b, v in zip(x.tolist(), y.tolist(), values.tolist()):
+        cells.setdefault((a, b), []).append(v)
+    return cells
+
+
+def _grid(cells: dict[tuple[Any, Any], list[float]], reducer) -> tuple[list, list, np.ndarray]:
+    """Sorted x and y values and the matrix of ``reducer`` over each cell's finite values (NaN if none)."""
+    xs, ys = sorted({a for a, _ in cells}, key=_sort_key), sorted({b for _, b in cells}, key=_sort_key)
+    ix, iy = {v: i for i, v in enumerate(xs)}, {v: i for i, v in enumerate(ys)}
+    out = np.full((len(ys), len(xs)), np.nan)
+    for (a, b), vals in cells.items():
+        finite = [v for v in vals if math.isfinite(v)]
+        out[iy[b], ix[a]] = reducer(finite) if finite else math.nan
+    return xs, ys, out
+
+
+def _item(v: Any) -> Any:
+    return v.item() if isinstance(v, np.generic) else v
 
 
 def _sort_key(v: Any):

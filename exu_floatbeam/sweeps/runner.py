@@ -176,6 +176,16 @@ def _worker_main(conn, parent_pid: int, function, blas_threads: int | None) -> N
         conn.send(function(task))
 
 
+def _receive(conn) -> tuple[bool, Any]:
+    """(True, the message) if one is waiting on ``conn``, else (False, None), also when the pipe broke."""
+    try:
+        if conn.poll():
+            return True, conn.recv()
+    except (EOFError, OSError):
+        pass
+    return False, None
+
+
 class _Worker:
     def __init__(self, ctx, function, blas_threads):
         parent, child = ctx.Pipe(duplex=True)
@@ -288,24 +298,24 @@ class LocalPool:
         busy = [w for w in self.workers if w.key is not None]
         if not busy:
             return []
-        ready = set(mp.connection.wait([w.conn for w in busy] + [w.process.sentinel for w in busy], timeout))
-        out = []
-        for w in busy:
-            if w.conn in ready or w.process.sentinel in ready:
-                try:
-                    if w.conn.poll():
-                        out.append(Outcome(w.key, "result", w.conn.recv()))
-                        w.key = None
-                        continue
-                except (EOFError, OSError):
-                    pass
-                if w.process.sentinel in ready or not w.process.is_alive():
-                    w.process.join(1.0)
-                    out.append(Outcome(w.key, "crashed", error=_signal_text(w.process.exitcode)))
-                    w.key = None
-                    w.stop(abort=True)
-                    self.workers.remove(w)
-        return out
+        ready = set(mp.connection.wait([x for w in busy for x in (w.conn, w.process.sentinel)], timeout))
+        woken = (self._collect(w, ready) for w in busy if not ready.isdisjoint((w.conn, w.process.sentinel)))
+        return [outcome for outcome in woken if outcome is not None]
+
+    def _collect(self, w: _Worker, ready: set) -> Outcome | None:
+        """What a busy worker that woke up has for us: its result, its death (it is then removed), or nothing yet."""
+        received, result = _receive(w.conn)
+        key = w.key
+        if received:
+            w.key = None
+            return Outcome(key, "result", result)
+        if w.process.sentinel not in ready and w.process.is_alive():
+            return None
+        w.process.join(1.0)
+        w.key = None
+        w.stop(abort=True)
+        self.workers.remove(w)
+        return Outcome(key, "crashed", error=_signal_text(w.process.exitcode))
 
     def close(self, *, abort: bool = False) -> None:
         """Stop the workers.

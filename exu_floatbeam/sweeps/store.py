@@ -1,357 +1,233 @@
-"""The result file of a sweep: an append-only CSV, one line per finished run, with resume and repair.
+"""The store of a sweep: one atomically written JSON record per finished run, in a run folder beside the output.
 
-Layout: a header line, then one row per run in the order the runs finished. The
-columns are ``run_id, status``, the point keys (the values each run used; the
-base value where a point does not override the key), the metric columns, then
-``engine, base_hash, versions, host, finished, error``. Every row is one
-physical line (line breaks in error texts are replaced), written with a single
-``write`` and followed by ``fsync``, so a killed sweep leaves at most an
-incomplete last line, which the next open removes.
+For ``out="results/gains.csv"``::
 
-Beside it, ``<out>.json`` (written atomically) records the base scenario, the
-engine and its options; ``base_hash`` in every row is their fingerprint, and a
-resume against another base or engine is refused. If a run id occurs more than
-once (a retried failure), the last row wins.
+    results/gains.runs/sweep.json       the plan: base scenario, engine and options, point keys, metrics, points
+    results/gains.runs/<run_id>.json    one record per finished run (ok, failed or crashed)
+    results/gains.runs/.lock            locked while a sweep writes into the folder
+    results/gains.csv                   export: one row per run, in point order, rebuilt from the records
+    results/gains.parquet               the same table, when pandas and pyarrow are installed
+
+Every file is written with :func:`exu_floatbeam._io.atomic_write_bytes` (the records
+durably, with fsync), so a killed sweep leaves each record complete or absent:
+resuming is listing the records, and there is nothing to repair. A record is
+replaced only when its failed run is retried. The exports are rebuilt from the
+records (:func:`exu_floatbeam.sweeps.api.write_exports`) while the sweep runs, at
+most every few seconds, and when it ends or stops.
 """
 
 from __future__ import annotations
 
-import csv
 import errno
-import hashlib
-import io
 import json
+import math
 import os
-import tempfile
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from .._io import atomic_write_bytes, check_output_folder
 from ..errors import ParameterError
 from ._errors import SweepFileError
-from .points import leaf_keys, resolve
+from .points import leaf_keys, resolve, run_id
 
-FORMAT = "exu_floatbeam.sweep"
-FORMAT_VERSION = 1
-HEAD = ("run_id", "status")
-TAIL = ("engine", "base_hash", "versions", "host", "finished", "error")
+PLAN_FORMAT = "exu_floatbeam.sweep"
+RECORD_FORMAT = "exu_floatbeam.sweep.run"
+FORMAT_VERSION = 2
+PLAN_FILE = "sweep.json"
+LOCK_FILE = ".lock"
+RUN_FOLDER_SUFFIX = ".runs"
 STATUSES = ("ok", "failed", "crashed")
 
 
-def fingerprint(base: dict, engine: str, engine_options: Mapping) -> str:
-    """Hash of the base scenario dict, the engine and its options (16 hexadecimal digits).
+def run_folder(out) -> Path:
+    """The run folder of the output ``out``: ``gains.csv`` -> ``gains.runs``.
 
     Parameters
     ----------
-    base : dict
-        ``Scenario.to_dict()``.
-    engine : str
-    engine_options : mapping
+    out : str or Path
+        The CSV export.
 
     Returns
     -------
-    str
+    Path
     """
-    text = json.dumps({"base": base, "engine": engine, "engine_options": dict(engine_options)},
-                      sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    return Path(out).with_suffix(RUN_FOLDER_SUFFIX)
 
 
-def columns_for(point_keys: Sequence[str], metric_columns: Sequence[str]) -> tuple[str, ...]:
-    """The CSV columns of a sweep.
+def check_out(out) -> Path:
+    """``out`` as a Path if it names a ``.csv`` file in a folder that is (or can be made) writable.
 
     Parameters
     ----------
-    point_keys : sequence of str
-    metric_columns : sequence of str
+    out : str or os.PathLike
 
     Returns
     -------
-    tuple of str
+    Path
+
+    Raises
+    ------
+    ParameterError
+        For a value that is not a ``.csv`` file path, or an existing folder.
+    OutputError
+        When its folder cannot be created or written (naming it and why).
     """
-    cols = (*HEAD, *point_keys, *metric_columns, *TAIL)
-    dup = sorted({c for c in cols if cols.count(c) > 1})
-    if dup:
-        raise ParameterError(f"the columns {dup} occur twice (a point key named like a metric or a fixed column "
-                             f"{HEAD + TAIL})")
-    return cols
+    if not isinstance(out, (str, os.PathLike)) or not str(out):
+        raise ParameterError(f"out must be a file path or None, got {out!r}")
+    path = Path(out)
+    if path.suffix.lower() != ".csv":
+        raise ParameterError(f"out must name the CSV export (a path ending in .csv; the runs go into the folder "
+                             f"beside it with the suffix .runs), got {str(out)!r}")
+    if path.is_dir():
+        raise ParameterError(f"out must be a file path, got the folder {str(path)!r}")
+    check_output_folder(path.parent)
+    return path
 
 
-def encode(value: Any) -> str:
-    """A cell's text: numbers as ``repr`` (exact round trip), strings on one line, lists/dicts as JSON.
+def jsonable(value: Any) -> Any:
+    """``value`` with non-finite floats as None, so that a record is standard JSON.
 
     Parameters
     ----------
     value : object
-
-    Returns
-    -------
-    str
-        ``""`` for None.
-    """
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, str):
-        return " | ".join(value.replace("\r\n", "\n").replace("\r", "\n").split("\n"))
-    return json.dumps(value, separators=(",", ":"))
-
-
-def decode(text: str) -> Any:
-    """Inverse of :func:`encode` for point values.
-
-    Parameters
-    ----------
-    text : str
+        Plain JSON data (numbers, strings, lists, dicts).
 
     Returns
     -------
     object
-        None for ``""``; bool, int, float, list or dict where the text reads as one; else the text.
     """
-    if text == "":
+    if isinstance(value, float) and not math.isfinite(value):
         return None
-    if text in ("true", "false", "null") or text[0] in "[{":
-        try:
-            return json.loads(text)
-        except ValueError:
-            return text
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text)
-    except ValueError:
-        return text
+    if isinstance(value, dict):
+        return {k: jsonable(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [jsonable(v) for v in value]
+    return value
 
 
-def point_cells(base: dict, point: Mapping, keys: Iterable[str]) -> dict[str, Any]:
-    """The point-key columns of a row: the point's value, else the base scenario's.
+def _dump(data: dict) -> bytes:
+    return (json.dumps(jsonable(data), indent=1, allow_nan=False) + "\n").encode()
+
+
+def _read_json(path: Path, what: str) -> dict:
+    try:
+        data = json.loads(path.read_bytes())
+    except (OSError, ValueError) as err:
+        raise SweepFileError(f"cannot read the {what} {str(path)!r} ({err}); delete it to run that part again, or "
+                             f"use another out file") from err
+    if not isinstance(data, dict):
+        raise SweepFileError(f"the {what} {str(path)!r} is not a JSON object; use another out file")
+    return data
+
+
+def read_plan(folder) -> dict:
+    """The plan (``sweep.json``) of a run folder.
 
     Parameters
     ----------
-    base : dict
-    point : mapping
-    keys : iterable of str
+    folder : str or Path
 
     Returns
     -------
     dict
     """
-    return {k: point[k] if k in point else resolve(base, k) for k in keys}
+    plan = _read_json(Path(folder) / PLAN_FILE, "sweep plan")
+    if plan.get("format") != PLAN_FORMAT or plan.get("format_version") != FORMAT_VERSION:
+        raise SweepFileError(f"{str(folder)!r} holds no sweep of this version (format {plan.get('format')!r} "
+                             f"version {plan.get('format_version')!r}, expected {PLAN_FORMAT!r} version "
+                             f"{FORMAT_VERSION}); use another out file")
+    return plan
 
 
-def atomic_write_bytes(path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (a reader sees the old file or the whole new one).
-
-    Parameters
-    ----------
-    path : str or Path
-    data : bytes
-
-    Returns
-    -------
-    Path
-    """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
-
-
-def sidecar_path(path) -> Path:
-    """The sidecar ``<out>.json`` beside the CSV.
+def read_records(folder) -> dict[str, dict]:
+    """The run records of a run folder, by run id.
 
     Parameters
     ----------
-    path : str or Path
-        The CSV.
+    folder : str or Path
 
     Returns
     -------
-    Path
+    dict of str to dict
     """
-    path = Path(path)
-    return path.with_name(path.name + ".json")
-
-
-def _split_lines(data: bytes) -> list[tuple[int, list[str]]]:
-    """(line number, cells) of the complete lines of ``data`` (an incomplete last line is left out)."""
-    end = data.rfind(b"\n") + 1
-    text = data[:end].decode("utf-8", errors="replace")
-    return [(number, next(csv.reader([line]), [])) for number, line in enumerate(text.split("\n")[:-1], start=1)]
-
-
-def read_file(path) -> tuple[tuple[str, ...], list[dict[str, str]]]:
-    """Header and rows of a result file, without changing it.
-
-    An incomplete last line is ignored; a line with the wrong number of cells is
-    skipped with a warning.
-
-    Parameters
-    ----------
-    path : str or Path
-
-    Returns
-    -------
-    header : tuple of str
-    rows : list of dict of str to str
-        In file order (duplicates of a run id included).
-    """
-    path = Path(path)
-    try:
-        data = path.read_bytes()
-    except OSError as err:
-        raise SweepFileError(f"cannot read the sweep file {str(path)!r}: {err}") from err
-    return _parse(data, path)
-
-
-def _parse(data: bytes, path) -> tuple[tuple[str, ...], list[dict[str, str]]]:
-    lines = _split_lines(data)
-    if not lines:
-        return (), []
-    header = tuple(lines[0][1])
-    if not header or header[:2] != HEAD:
-        raise SweepFileError(f"{str(path)!r} is not a sweep result file (its first line is {lines[0][1]!r}, "
-                             f"expected columns starting with {list(HEAD)})")
-    rows = []
-    for number, cells in lines[1:]:
-        if len(cells) != len(header):
-            warnings.warn(f"{path}: line {number} has {len(cells)} cells, expected {len(header)}; skipped "
-                          f"(its run is rerun on resume)", stacklevel=3)
+    records = {}
+    for path in sorted(Path(folder).glob("*.json")):
+        if path.name == PLAN_FILE:
             continue
-        rows.append(dict(zip(header, cells)))
-    return header, rows
+        record = _read_json(path, "run record")
+        if record.get("format") != RECORD_FORMAT or record.get("run_id") != path.stem:
+            raise SweepFileError(f"{str(path)!r} is not the record of run {path.stem!r}; delete it to rerun that "
+                                 f"point, or use another out file")
+        records[path.stem] = record
+    return records
 
 
-class ResultFile:
-    """An open result file: existing rows on resume, appends with fsync, an exclusive lock while open.
+class RunStore:
+    """The run folder of one sweep, locked while open: the records found on resume, and new ones as runs finish.
 
     Parameters
     ----------
-    path : str or Path
-        The CSV file; its folder is created if missing.
-    columns : sequence of str
-        The columns this sweep writes (see :func:`columns_for`).
-    meta : dict
-        The sidecar content (``base``, ``engine``, ``engine_options``, ``base_hash``, ...).
+    out : Path
+        The CSV export (checked by :func:`check_out`); the run folder is :func:`run_folder` of it.
+    plan : dict
+        The plan of this sweep (``base``, ``engine``, ``engine_options``, ``base_hash``, ``point_keys``,
+        ``metric_columns``, ``metrics``, ``points``).
     resume : bool
-        Continue an existing file (True) or refuse one that already holds rows (False).
+        Continue a folder that holds runs of the same plan (True) or refuse one that holds runs (False).
     """
 
-    def __init__(self, path, columns: Sequence[str], meta: dict, *, resume: bool):
-        self.path = Path(path)
-        self.meta = dict(meta)
-        self.fd: int | None = None
-        self.repaired = 0
-        if self.path.exists() and self.path.is_dir():
-            raise ParameterError(f"out must be a file path, got the folder {str(self.path)!r}")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o666)
+    def __init__(self, out: Path, plan: dict, *, resume: bool):
+        self.out, self.folder, self.plan = Path(out), run_folder(out), dict(plan)
+        self._check_folder()
+        self.folder.mkdir(exist_ok=True)
+        self._lock_fd: int | None = _lock(self.folder / LOCK_FILE)
         try:
-            self._lock(fd)
-            data = _read_all(fd)
-            complete = data.rfind(b"\n") + 1
-            if data and not complete and not _line(columns).startswith(data):
-                raise SweepFileError(f"{str(self.path)!r} is not a sweep result file (it starts with "
-                                     f"{data[:40]!r}); choose another out file")
-            header, rows = _parse(data[:complete], self.path)    # refuses a file that is not a sweep's
-            if rows and not resume:
-                raise SweepFileError(f"out {str(self.path)!r} already holds {len(rows)} runs; pass resume=True "
-                                     f"(--resume) to continue that sweep, or choose another file")
-            if header:
-                if set(header) != set(columns):
-                    missing, extra = sorted(set(columns) - set(header)), sorted(set(header) - set(columns))
-                    raise SweepFileError(
-                        f"out {str(self.path)!r} has other columns than this sweep writes (this sweep adds "
-                        f"{missing or 'none'}, the file has {extra or 'none'} in addition): other point keys or "
-                        f"metrics; use another out file")
-                self.columns = header
-            self._check_base(rows)
-            if complete < len(data):
-                os.ftruncate(fd, complete)     # the incomplete last line of a killed sweep
-                self.repaired = len(data) - complete
-                warnings.warn(f"{self.path}: removed an incomplete last line ({self.repaired} bytes) left by an "
-                              f"interrupted sweep; its run is rerun", stacklevel=3)
-            if not header:
-                self.columns = tuple(columns)
-                _write_all(fd, _line(self.columns))
-                os.fsync(fd)
-                _fsync_dir(self.path.parent)
-            self.rows = rows
-            self.fd = fd
+            self.records = self._open(resume)
         except BaseException:
-            os.close(fd)
+            self.close()
             raise
-        self._write_sidecar()
 
-    @staticmethod
-    def _lock(fd: int) -> None:
-        try:
-            import fcntl
-        except ImportError:  # pragma: no cover - not POSIX
-            return
-        try:
-            fcntl.lockf(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as err:
-            if err.errno in (errno.EACCES, errno.EAGAIN):
-                raise SweepFileError("another sweep is writing to this out file; wait for it or use another "
-                                     "file") from err
-            warnings.warn(f"cannot lock the sweep file ({err}); do not run two sweeps into it at once",
-                          stacklevel=3)
+    def _check_folder(self) -> None:
+        if self.folder.exists() and not self.folder.is_dir():
+            raise SweepFileError(f"the run folder {str(self.folder)!r} of out {str(self.out)!r} is a file; move it "
+                                 f"or choose another out file")
+        if self.folder.is_dir() and not (self.folder / PLAN_FILE).exists():
+            foreign = [p.name for p in self.folder.iterdir() if p.name != LOCK_FILE and not _is_temporary(p)]
+            if foreign:
+                raise SweepFileError(f"{str(self.folder)!r} is not a sweep's run folder (it holds {foreign[:3]} and "
+                                     f"no {PLAN_FILE}); choose another out file")
 
-    def _check_base(self, rows: list[dict[str, str]]) -> None:
-        want_hash, want_engine = self.meta["base_hash"], self.meta["engine"]
-        for row in rows:
-            if row["engine"] != want_engine:
-                raise SweepFileError(f"out {str(self.path)!r} holds runs of engine {row['engine']!r}; this sweep "
-                                     f"uses engine {want_engine!r}; use another out file")
-            if row["base_hash"] != want_hash:
-                raise SweepFileError(f"out {str(self.path)!r} holds runs of another base scenario or other engine "
-                                     f"options (base_hash {row['base_hash']} vs {want_hash}{self._differences()}); "
-                                     f"use another out file")
+    def _open(self, resume: bool) -> dict[str, dict]:
+        for tmp in filter(_is_temporary, self.folder.iterdir()):  # left by a write that was killed midway
+            tmp.unlink(missing_ok=True)
+        records = read_records(self.folder)
+        if records:
+            _check_plan(read_plan(self.folder), self.plan, self.folder, len(records))
+            if not resume:
+                raise SweepFileError(f"out {str(self.out)!r} already holds {len(records)} runs (in "
+                                     f"{str(self.folder)!r}); pass resume=True (--resume) to continue that sweep, "
+                                     f"or choose another out file")
+        atomic_write_bytes(self.folder / PLAN_FILE, _dump({"format": PLAN_FORMAT, "format_version": FORMAT_VERSION,
+                                                            **self.plan}), durable=True)
+        return records
 
-    def _differences(self) -> str:
-        try:
-            old = json.loads(sidecar_path(self.path).read_text())
-        except (OSError, ValueError):
-            return ""
-        if old.get("engine_options") != self.meta.get("engine_options"):
-            return f"; engine options {old.get('engine_options')} vs {self.meta.get('engine_options')}"
-        a, b = old.get("base", {}), self.meta.get("base", {})
-        diff = []
-        for key in sorted(set(leaf_keys(a)) | set(leaf_keys(b))):
-            va, vb = _get(a, key), _get(b, key)
-            if va != vb and not isinstance(va, (dict, list)) and not isinstance(vb, (dict, list)):
-                diff.append(f"{key} {va!r} -> {vb!r}")
-        return "; differing fields: " + ", ".join(diff[:8]) if diff else ""
+    def add(self, record: dict) -> None:
+        """Write one run's record (atomically and durably).
 
-    def _write_sidecar(self) -> None:
-        path = sidecar_path(self.path)
-        if self.rows and path.exists():
-            return
-        data = {"format": FORMAT, "format_version": FORMAT_VERSION, "columns": list(self.columns), **self.meta}
-        atomic_write_bytes(path, (json.dumps(data, indent=1) + "\n").encode())
+        Parameters
+        ----------
+        record : dict
+            From :func:`make_record`.
+        """
+        if self._lock_fd is None:
+            raise SweepFileError(f"the run folder {str(self.folder)!r} is closed")
+        atomic_write_bytes(self.folder / f"{record['run_id']}.json", _dump(record), durable=True)
+        self.records[record["run_id"]] = record
 
     def done_ids(self, statuses: Iterable[str] = STATUSES) -> set[str]:
-        """Run ids whose last row has one of ``statuses``.
+        """Run ids whose record has one of ``statuses``.
 
         Parameters
         ----------
@@ -361,37 +237,139 @@ class ResultFile:
         -------
         set of str
         """
-        last = {row["run_id"]: row["status"] for row in self.rows}
         wanted = set(statuses)
-        return {rid for rid, status in last.items() if status in wanted}
+        return {rid for rid, record in self.records.items() if record["status"] in wanted}
 
-    def append(self, row: Mapping[str, Any]) -> None:
-        """Append one row and fsync it.
+    def close(self) -> None:
+        """Release the lock (idempotent)."""
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)
+            self._lock_fd = None
+
+
+class MemoryStore:
+    """Records kept in memory (``out=None``): no files, no resume.
+
+    Parameters
+    ----------
+    plan : dict
+        As for :class:`RunStore`.
+    """
+
+    def __init__(self, plan: dict):
+        self.plan, self.records, self.out = dict(plan), {}, None
+
+    def add(self, record: dict) -> None:
+        """Keep one run's record.
 
         Parameters
         ----------
-        row : mapping
-            Cell values by column; missing columns are left empty.
+        record : dict
         """
-        if self.fd is None:
-            raise SweepFileError(f"{str(self.path)!r} is closed")
-        unknown = set(row) - set(self.columns)
-        if unknown:
-            raise ParameterError(f"row has columns {sorted(unknown)} that {str(self.path)!r} does not have")
-        _write_all(self.fd, _line([encode(row.get(c)) for c in self.columns]))
-        os.fsync(self.fd)
+        self.records[record["run_id"]] = record
+
+    def done_ids(self, statuses: Iterable[str] = STATUSES) -> set[str]:
+        """None: nothing is kept between calls.
+
+        Parameters
+        ----------
+        statuses : iterable of str
+
+        Returns
+        -------
+        set
+        """
+        return set()
 
     def close(self) -> None:
-        """Release the lock and close the file (idempotent)."""
-        if self.fd is not None:
-            os.close(self.fd)
-            self.fd = None
+        """Nothing to release."""
 
-    def __enter__(self) -> ResultFile:
-        return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+def make_record(run: str, status: str, point: Mapping, *, metrics: Mapping[str, float], error: str, engine: str,
+                base_hash: str, versions: str, host: str, finished: str) -> dict:
+    """One run's record.
+
+    Parameters
+    ----------
+    run : str
+        Its run id.
+    status : {"ok", "failed", "crashed"}
+    point : mapping
+        The point's overrides.
+    metrics : mapping of str to float
+        Metric columns (empty unless ``ok``).
+    error : str
+        ``Type: message`` of a failed run, how a crashed one died; "" if ok.
+    engine, base_hash, versions, host, finished : str
+        Provenance: engine, fingerprint of base and engine options, package versions and host of the worker,
+        UTC time stamp.
+
+    Returns
+    -------
+    dict
+    """
+    return {"format": RECORD_FORMAT, "format_version": FORMAT_VERSION, "run_id": run, "status": status,
+            "point": dict(point), "metrics": dict(metrics), "error": error, "engine": engine, "base_hash": base_hash,
+            "versions": versions, "host": host, "finished": finished}
+
+
+def _is_temporary(path: Path) -> bool:
+    return path.name.startswith(".") and path.name.endswith(".tmp")
+
+
+def _lock(path: Path) -> int:
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        return fd
+    try:
+        fcntl.lockf(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as err:
+        if err.errno in (errno.EACCES, errno.EAGAIN):
+            os.close(fd)
+            raise SweepFileError(f"another sweep is writing into {str(path.parent)!r}; wait for it or use another "
+                                 f"out file") from err
+        warnings.warn(f"cannot lock the run folder {str(path.parent)!r} ({err}); do not run two sweeps into it at "
+                      f"once", stacklevel=4)
+    return fd
+
+
+def _check_plan(old: dict, new: dict, folder: Path, n_records: int) -> None:
+    """Raise SweepFileError unless the runs recorded under ``old`` belong to the sweep ``new``."""
+    where = f"{str(folder)!r} holds {n_records} runs"
+    if old.get("engine") != new["engine"]:
+        raise SweepFileError(f"{where} of engine {old.get('engine')!r}; this sweep uses engine {new['engine']!r}; "
+                             f"use another out file")
+    if old.get("base_hash") != new["base_hash"]:
+        raise SweepFileError(f"{where} of another base scenario or other engine options (base_hash "
+                             f"{old.get('base_hash')} vs {new['base_hash']}{_differences(old, new)}); use another "
+                             f"out file")
+    for name, what in (("point_keys", "point keys"), ("metric_columns", "metric columns")):
+        if list(old.get(name, [])) != list(new[name]):
+            raise SweepFileError(f"{where} with other columns: its {what} are {old.get(name)}, this sweep's "
+                                 f"{new[name]} (other point keys or metrics); use another out file")
+    dropped = _dropped_points(old.get("points", []), new["points"])
+    if dropped:
+        raise SweepFileError(f"{where} of another point set: {len(dropped)} of its {len(old.get('points', []))} "
+                             f"points are not points of this sweep (e.g. {dropped[0]}); pass the same points (or "
+                             f"more: a longer Sobol or Halton sample of the same seed extends it), or use another "
+                             f"out file")
+
+
+def _dropped_points(old_points: Sequence[Mapping], new_points: Sequence[Mapping]) -> list:
+    new_ids = {run_id(p) for p in new_points}
+    return [p for p in old_points if run_id(p) not in new_ids]
+
+
+def _differences(old: dict, new: dict) -> str:
+    if old.get("engine_options") != new.get("engine_options"):
+        return f"; engine options {old.get('engine_options')} vs {new.get('engine_options')}"
+    a, b = old.get("base", {}), new.get("base", {})
+    diff = [f"{key} {_get(a, key)!r} -> {_get(b, key)!r}" for key in sorted(set(leaf_keys(a)) | set(leaf_keys(b)))
+            if _get(a, key) != _get(b, key) and not isinstance(_get(a, key), (dict, list))
+            and not isinstance(_get(b, key), (dict, list))]
+    return "; differing fields: " + ", ".join(diff[:8]) if diff else ""
 
 
 def _get(data, key):
@@ -399,38 +377,3 @@ def _get(data, key):
         return resolve(data, key)
     except ParameterError:
         return None
-
-
-def _line(cells: Sequence[str]) -> bytes:
-    buf = io.StringIO()
-    csv.writer(buf, lineterminator="\n").writerow(cells)
-    return buf.getvalue().encode()
-
-
-def _read_all(fd: int) -> bytes:
-    os.lseek(fd, 0, os.SEEK_SET)
-    chunks = []
-    while True:
-        chunk = os.read(fd, 1 << 20)
-        if not chunk:
-            return b"".join(chunks)
-        chunks.append(chunk)
-
-
-def _write_all(fd: int, data: bytes) -> None:
-    view = memoryview(data)
-    while view:
-        view = view[os.write(fd, view):]
-
-
-def _fsync_dir(folder: Path) -> None:
-    try:
-        dfd = os.open(folder, os.O_RDONLY)
-    except OSError:  # pragma: no cover - platforms without directory fds
-        return
-    try:
-        os.fsync(dfd)
-    except OSError:  # pragma: no cover
-        pass
-    finally:
-        os.close(dfd)

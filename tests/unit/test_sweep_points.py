@@ -1,4 +1,4 @@
-"""Sweep points: grid and Latin hypercube construction, dotted overrides, run ids."""
+"""Sweep points: grid construction, dotted overrides, run ids (samples: test_sweep_sampling.py)."""
 import numpy as np
 import pytest
 
@@ -34,35 +34,6 @@ def test_grid_follows_parameter_variation_axes_and_product_order():
 def test_grid_rejects_bad_axes(axes, match):
     with pytest.raises(ParameterError, match=match):
         fb.grid(**axes)
-
-
-def test_latin_hypercube_puts_one_point_in_each_stratum():
-    n = 17
-    pts = fb.latin_hypercube(n, 3, **{"gains.position_gain": (0.5, 4.0), "gains.velocity_gain": (0.1, 10.0, "log")})
-    assert len(pts) == n and pts == fb.latin_hypercube(n, 3, **{"gains.position_gain": (0.5, 4.0),
-                                                                 "gains.velocity_gain": (0.1, 10.0, "log")})
-    assert pts != fb.latin_hypercube(n, 4, **{"gains.position_gain": (0.5, 4.0),
-                                              "gains.velocity_gain": (0.1, 10.0, "log")})
-    kp = np.array([p["gains.position_gain"] for p in pts])
-    kv = np.array([p["gains.velocity_gain"] for p in pts])
-    assert np.all((0.5 <= kp) & (kp <= 4.0)) and np.all((0.1 <= kv) & (kv <= 10.0))
-    strata_lin = np.floor((kp - 0.5) / 3.5 * n).astype(int)
-    strata_log = np.floor(np.log(kv / 0.1) / np.log(100.0) * n).astype(int)
-    assert sorted(strata_lin) == list(range(n)) and sorted(strata_log) == list(range(n))
-
-
-@pytest.mark.parametrize("args, ranges, match", [
-    ((0, 1), {"speed": (0.01, 0.02)}, "n must be an integer >= 1, got 0"),
-    ((5, 1.5), {"speed": (0.01, 0.02)}, "seed must be an integer, got 1.5"),
-    ((5, 1), {}, "at least one range"),
-    ((5, 1), {"speed": (0.02, 0.01)}, r"low must be < high, got \(0.02, 0.01\)"),
-    ((5, 1), {"speed": (0.0, 0.01, "log")}, "'log' range needs low > 0, got 0.0"),
-    ((5, 1), {"speed": (0.01, 0.02, "exp")}, "scale must be 'linear' or 'log', got 'exp'"),
-    ((5, 1), {"speed": 0.01}, r"must be \(low, high\)"),
-])
-def test_latin_hypercube_rejects_bad_input(args, ranges, match):
-    with pytest.raises(ParameterError, match=match):
-        fb.latin_hypercube(*args, **ranges)
 
 
 def test_dotted_overrides_reach_nested_fields_and_list_entries():

@@ -1,4 +1,4 @@
-"""SweepResult: table with and without pandas, heat maps and scatter plots as PNG, Parquet export; metrics."""
+"""SweepResult: table with and without pandas, heat maps and scatter plots as PNG, CSV and Parquet exports."""
 import sys
 
 import numpy as np
@@ -9,7 +9,7 @@ from exu_floatbeam import ParameterError
 from exu_floatbeam.sweeps import Metric, MissingDependencyError, SweepResult, save_figure
 from exu_floatbeam.sweeps.metrics import evaluate, resolve_metrics
 from exu_floatbeam.sweeps.plotting import use_log
-from exu_floatbeam.sweeps.store import HEAD, TAIL
+from exu_floatbeam.sweeps.table import HEAD, TAIL, columns_for, decode, encode
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -22,26 +22,46 @@ def fake_result(values=None):
     rows = []
     for i, (p, v) in enumerate((p, v) for p in kp for v in kv):
         status = "failed" if i == 4 else "ok"
-        rows.append({"run_id": f"{i:016x}", "status": status, "gains.position_gain": repr(p),
-                     "gains.velocity_gain": repr(v), "m": "" if status == "failed" else repr(values[i]),
-                     "engine": "galerkin", "base_hash": "h", "versions": "v", "host": "h",
-                     "finished": "t", "error": "ParameterError: x" if status == "failed" else ""})
+        rows.append({"run_id": f"{i:016x}", "status": status, "gains.position_gain": p, "gains.velocity_gain": v,
+                     "m": None if status == "failed" else values[i], "engine": "galerkin", "base_hash": "h",
+                     "versions": "v", "host": "h", "finished": "t",
+                     "error": "ParameterError: x\nsecond line" if status == "failed" else ""})
     return SweepResult.from_rows(header, rows, point_keys=["gains.position_gain", "gains.velocity_gain"],
                                  metric_columns=["m"], meta={"engine": "galerkin"})
 
 
-def test_columns_parse_to_numbers_and_the_last_row_of_a_run_wins():
+def test_columns_are_typed_arrays():
     r = fake_result()
     assert len(r) == 6 and r.column("gains.position_gain").dtype == float and np.isnan(r.column("m")[4])
     assert r.counts() == {"ok": 5, "failed": 1, "crashed": 0}
-    header = r.columns
-    rows = [dict(zip(header, ["a", "failed", "1", "2", "", "galerkin", "h", "v", "x", "t", "E"])),
-            dict(zip(header, ["a", "ok", "1", "2", "0.5", "galerkin", "h", "v", "x", "t", ""]))]
-    again = SweepResult.from_rows(header, rows, point_keys=r.point_keys, metric_columns=["m"])
-    assert len(again) == 1 and again.column("status")[0] == "ok" and again.column("m")[0] == 0.5
-    assert again.column("gains.position_gain").dtype == np.int64
+    ints = SweepResult.from_rows(r.columns, [dict(r.records()[0], **{"gains.position_gain": 1})],
+                                 point_keys=r.point_keys, metric_columns=["m"])
+    assert ints.column("gains.position_gain").dtype == np.int64
+    mixed = SweepResult.from_rows(r.columns, [dict(r.records()[0], **{"gains.position_gain": [1, 2]})],
+                                  point_keys=r.point_keys, metric_columns=["m"])
+    assert mixed.column("gains.position_gain").dtype == object
     with pytest.raises(ParameterError, match="no column 'x'; columns: run_id"):
         r.column("x")
+    with pytest.raises(ParameterError, match=r"the columns \['status'\] occur twice"):
+        columns_for(["status"], ["m"])
+
+
+def test_csv_export_reads_back_bit_for_bit(tmp_path):
+    r = fake_result([1 / 3, 2e-17, 1e300, 0.1 + 0.2, 5.0, 7.0])
+    path = r.to_csv(tmp_path / "a.csv")
+    text = path.read_text()
+    assert text.splitlines()[0] == ",".join(r.columns) and "ParameterError: x | second line" in text
+    back = SweepResult.load(path)                                # no run folder: every middle column a metric
+    assert back.metric_columns == ("gains.position_gain", "gains.velocity_gain", "m") and len(back) == 6
+    for c in ("gains.position_gain", "gains.velocity_gain", "m"):
+        np.testing.assert_array_equal(back.column(c), r.column(c))   # repr round trip: the same numbers
+    assert list(back.column("run_id")) == list(r.column("run_id"))  # hex ids stay text (not 1e...)
+    assert [decode(encode(v)) for v in (3, 0.1, "a", [1, 2.5], True, None)] == [3, 0.1, "a", [1, 2.5], True, None]
+    with pytest.raises(ParameterError, match="path must end in .csv"):
+        r.to_csv(tmp_path / "a.txt")
+    (tmp_path / "b.csv").write_text("a,b\n1,2\n")
+    with pytest.raises(fb.sweeps.SweepFileError, match="is not a sweep's CSV export"):
+        SweepResult.load(tmp_path / "b.csv")
 
 
 def test_table_is_pandas_if_installed_else_a_structured_array(monkeypatch):

@@ -1,4 +1,4 @@
-"""sweep() on the local pool: rows as runs finish, resume after Ctrl-C, repair, failures, crashes, refusals."""
+"""sweep() on the local pool: a record per finished run, resume after Ctrl-C or a kill, failures, crashes, refusals."""
 import csv
 import os
 import signal
@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 import exu_floatbeam as fb
-from exu_floatbeam import ParameterError
-from exu_floatbeam.sweeps import Metric, SweepFileError, run_id
+from exu_floatbeam import OutputError, ParameterError
+from exu_floatbeam.sweeps import Metric, SweepFileError, run_folder, run_id
 from exu_floatbeam.sweeps.metrics import evaluate, resolve_metrics
-from exu_floatbeam.sweeps.store import read_file
+from exu_floatbeam.sweeps.store import read_records
 
 HERE = Path(__file__).resolve().parent
 METRICS = ("peak_error_before", "late_position_error")
@@ -44,22 +44,35 @@ def rows(path):
         return list(csv.DictReader(fh))
 
 
-def test_rows_hold_point_values_metrics_and_provenance(tmp_path, base):
+def record_files(out):
+    """{run id: bytes} of the records beside ``out``."""
+    return {p.stem: p.read_bytes() for p in run_folder(out).glob("*.json") if p.name != "sweep.json"}
+
+
+def test_records_and_export_hold_point_values_metrics_and_provenance(tmp_path, base):
     pts = fb.grid(**{"gains.shape_gain": [5.0, 15.0], "initial_head_offset.1": [0.0, 0.01]})
     result = fb.sweep(base, pts, METRICS, out=tmp_path / "a.csv", workers=2, progress=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "a.parquet", "a.runs"]
+    records = read_records(tmp_path / "a.runs")
+    assert set(records) == {run_id(p) for p in pts} and all(r["status"] == "ok" for r in records.values())
     table = rows(tmp_path / "a.csv")
     assert len(table) == 4 and [r["status"] for r in table] == ["ok"] * 4
     assert list(table[0])[:4] == ["run_id", "status", "gains.shape_gain", "initial_head_offset.1"]
-    assert {r["run_id"] for r in table} == {run_id(p) for p in pts}
+    assert [r["run_id"] for r in table] == [run_id(p) for p in pts]          # the export is in point order
     for r in table:
         assert r["engine"] == "galerkin" and "exudyn " in r["versions"] and r["error"] == ""
         assert float(r["peak_error_before_e1"]) > 0.0 and float(r["late_position_error"]) > 0.0
-    # the result is in point order and equals a plain loop (floats round-trip exactly through the file)
+    # the result is in point order and equals a plain loop; floats round-trip exactly through record and export
     assert list(result.column("gains.shape_gain")) == [5.0, 5.0, 15.0, 15.0]
+    assert float(table[3]["late_position_error"]) == records[run_id(pts[3])]["metrics"]["late_position_error"]
+    assert fb.SweepResult.load(tmp_path / "a.csv").records() == result.records()
     sol = fb.simulate(base.replace(initial_head_offset=(0.0, 0.01), gains=fb.ControlGains(shape_gain=15.0)))
     values = evaluate(resolve_metrics(METRICS), sol, 0.0)
-    assert result.column("late_position_error")[3] == values["late_position_error"]
-    assert result.column("peak_error_before_angle")[3] == values["peak_error_before_angle"]
+    for column in ("late_position_error", "peak_error_before_angle"):
+        np.testing.assert_allclose(result.column(column)[3], values[column], rtol=1e-9)
+    pd = pytest.importorskip("pandas")
+    pytest.importorskip("pyarrow")
+    assert pd.read_parquet(tmp_path / "a.parquet")["run_id"].tolist() == [r["run_id"] for r in table]
 
 
 def test_memory_sweep_without_out_writes_nothing(tmp_path, base, monkeypatch):
@@ -81,20 +94,24 @@ fb.sweep(fb.paper_scenario(t_end=20.0), pts, ["late_position_error", helpers.slo
 """
 
 
-def test_interrupted_sweep_resumes_without_losing_or_duplicating_runs(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "kill"])
+def test_a_stopped_sweep_resumes_without_losing_or_duplicating_runs(tmp_path, sig):
     out = tmp_path / "a.csv"
     code = INTERRUPTED.format(helpers=str(HERE), out=str(out))
     proc = subprocess.Popen([sys.executable, "-c", code], start_new_session=True, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60.0
-    while time.monotonic() < deadline and (not out.exists() or out.read_text().count("\n") < 3):
-        time.sleep(0.05)                              # header + two finished runs
-    os.killpg(proc.pid, signal.SIGINT)               # Ctrl-C: the driver and its workers
+    while time.monotonic() < deadline and len(record_files(out)) < 2:
+        time.sleep(0.05)                              # two finished runs
+    os.killpg(proc.pid, sig)                          # Ctrl-C (or a kill) of the driver and its workers
     _, err = proc.communicate(timeout=30)
-    assert proc.returncode != 0 and "KeyboardInterrupt" in err and "run the same sweep again to resume" in err
-    before = out.read_bytes()
-    assert before.endswith(b"\n")
-    _, kept = read_file(out)
-    assert 2 <= len(kept) < 8 and len({r["run_id"] for r in kept}) == len(kept)
+    assert proc.returncode != 0
+    if sig == signal.SIGINT:
+        assert "KeyboardInterrupt" in err and "run the same sweep again to resume" in err
+    kept = record_files(out)
+    assert 2 <= len(kept) < 8
+    assert {rid: r["status"] for rid, r in read_records(run_folder(out)).items()} == dict.fromkeys(kept, "ok")
+    if sig == signal.SIGINT:                          # the export was rebuilt at the stop
+        assert {r["run_id"] for r in rows(out)} == set(kept)
     time.sleep(0.3)
     assert group_members(proc.pid) == []              # no worker left behind
 
@@ -102,37 +119,40 @@ def test_interrupted_sweep_resumes_without_losing_or_duplicating_runs(tmp_path):
     pts = fb.grid(**{"gains.shape_gain": (4.0, 18.0, 8)})
     result = fb.sweep(fb.paper_scenario(t_end=20.0), pts, ["late_position_error", helpers.slow], out=out,
                       workers=2, progress=False)
-    after = out.read_bytes()
-    assert after.startswith(before)                   # append-only: the kept rows are untouched
+    after = record_files(out)
+    assert len(after) == 8 and all(after[rid] == data for rid, data in kept.items())   # kept records untouched
+    assert not [p for p in run_folder(out).iterdir() if p.name.endswith(".tmp")]
     table = rows(out)
-    assert len(table) == 8 and len({r["run_id"] for r in table}) == 8
+    assert [r["run_id"] for r in table] == [run_id(p) for p in pts]
     assert result.counts() == {"ok": 8, "failed": 0, "crashed": 0}
 
 
-def test_truncated_last_line_is_repaired_and_its_run_rerun(tmp_path, base):
+def test_files_that_are_not_a_sweeps_are_refused_untouched(tmp_path, base):
+    folder = tmp_path / "notes.runs"
+    folder.mkdir()
+    (folder / "todo.txt").write_text("mine")
+    with pytest.raises(SweepFileError, match="is not a sweep's run folder"):
+        fb.sweep(base, [{"speed": 0.02}], METRICS, out=tmp_path / "notes.csv", progress=False)
+    assert [p.name for p in folder.iterdir()] == ["todo.txt"] and not (tmp_path / "notes.csv").exists()
+    (tmp_path / "file.runs").write_text("x")
+    with pytest.raises(SweepFileError, match="the run folder .*file.runs.* is a file"):
+        fb.sweep(base, [{"speed": 0.02}], METRICS, out=tmp_path / "file.csv", progress=False)
+    (tmp_path / "f").write_text("a file, not a folder")
+    with pytest.raises(OutputError, match="cannot write into .*/f': it exists and is not a folder"):
+        fb.sweep(base, [{"speed": 0.02}], METRICS, out=tmp_path / "f" / "s.csv", progress=False)
+
+
+def test_a_damaged_record_is_named_and_not_repaired(tmp_path, base):
     out = tmp_path / "a.csv"
-    pts = fb.grid(speed=[0.02, 0.025, 0.03])
-    fb.sweep(base, pts, METRICS, out=out, workers=2, progress=False)
-    data = out.read_bytes()
-    out.write_bytes(data[:-25])                       # a kill in the middle of the last write
-    complete = data[:data.rfind(b"\n", 0, len(data) - 25) + 1]
-    assert len(read_file(out)[1]) == 2
-    with pytest.warns(UserWarning, match="removed an incomplete last line"):
-        result = fb.sweep(base, pts, METRICS, out=out, workers=2, progress=False)
-    table = rows(out)
-    assert len(table) == 3 and len({r["run_id"] for r in table}) == 3 and result.counts()["ok"] == 3
-    assert out.read_bytes().startswith(complete)
-
-
-def test_a_file_that_is_not_a_sweeps_is_refused_untouched(tmp_path, base):
-    notes = tmp_path / "notes.csv"
-    notes.write_bytes(b"a,b\n1,2\nno newline at the end")
-    with pytest.raises(SweepFileError, match="is not a sweep result file"):
-        fb.sweep(base, [{"speed": 0.02}], METRICS, out=notes, progress=False)
-    notes.write_bytes(b"no line at all")
-    with pytest.raises(SweepFileError, match="is not a sweep result file"):
-        fb.sweep(base, [{"speed": 0.02}], METRICS, out=notes, progress=False)
-    assert notes.read_bytes() == b"no line at all"
+    fb.sweep(base, [{"speed": 0.02}, {"speed": 0.03}], ["late_position_error"], out=out, workers=1, progress=False)
+    record = run_folder(out) / f"{run_id({'speed': 0.03})}.json"
+    record.write_text('{"format": "exu_floatbeam.sweep.run", "run_id": ')       # edited by hand, say
+    with pytest.raises(SweepFileError, match=f"cannot read the run record .*{record.name}.*delete it to run"):
+        fb.sweep(base, [{"speed": 0.02}, {"speed": 0.03}], ["late_position_error"], out=out, progress=False)
+    record.unlink()
+    again = fb.sweep(base, [{"speed": 0.02}, {"speed": 0.03}], ["late_position_error"], out=out, workers=1,
+                     progress=False)
+    assert again.counts()["ok"] == 2 and len(record_files(out)) == 2
 
 
 def test_failures_are_rows_and_the_sweep_goes_on(tmp_path, base):
@@ -147,11 +167,15 @@ def test_failures_are_rows_and_the_sweep_goes_on(tmp_path, base):
     assert failing.column("status")[0] == "failed"
     assert failing.column("error")[0] == "RuntimeError: this metric always fails"
     # failed runs are not rerun on resume ...
+    before = record_files(out)
     again = fb.sweep(base, pts, ["late_position_error"], out=out, workers=2, progress=False)
-    assert len(rows(out)) == 3 and list(again.column("status")) == ["ok", "failed", "ok"]
-    # ... unless asked; the new row supersedes the old one
+    assert record_files(out) == before and list(again.column("status")) == ["ok", "failed", "ok"]
+    # ... unless asked; the new record replaces the old one
     retried = fb.sweep(base, pts, ["late_position_error"], out=out, workers=2, progress=False, retry_failed=True)
-    assert len(rows(out)) == 4 and len(retried) == 3 and retried.counts()["failed"] == 1
+    after = record_files(out)
+    assert len(rows(out)) == 3 and len(retried) == 3 and retried.counts()["failed"] == 1
+    failed_id = run_id(pts[1])
+    assert after[failed_id] != before[failed_id] and all(after[k] == before[k] for k in before if k != failed_id)
 
 
 def test_a_worker_that_dies_takes_only_its_point(tmp_path, base):
@@ -163,35 +187,56 @@ def test_a_worker_that_dies_takes_only_its_point(tmp_path, base):
     assert list(result.column("crash_on_gain")[[0, 2, 3]]) == [1.0, 1.0, 1.0]
 
 
-def test_resume_against_another_base_engine_or_metrics_is_refused(tmp_path, base):
+def test_resume_against_another_base_engine_metrics_or_point_set_is_refused(tmp_path, base):
     out = tmp_path / "a.csv"
     pts = [{"speed": 0.02}]
     fb.sweep(base, pts, METRICS, out=out, workers=1, progress=False)
+    before = record_files(out)
     with pytest.raises(SweepFileError, match=r"another base scenario.*differing fields: t_end 20.0 -> 21.0"):
         fb.sweep(base.replace(t_end=21.0), pts, METRICS, out=out, workers=1, progress=False)
-    with pytest.raises(SweepFileError, match="holds runs of engine 'galerkin'; this sweep uses engine 'exudyn'"):
+    with pytest.raises(SweepFileError, match="holds 1 runs of engine 'galerkin'; this sweep uses engine 'exudyn'"):
         fb.sweep(base, pts, METRICS, out=out, engine="exudyn", workers=1, progress=False)
-    with pytest.raises(SweepFileError, match="other columns"):
+    with pytest.raises(SweepFileError, match=r"other columns: its metric columns are \['peak_error_before_e1'"):
         fb.sweep(base, pts, ["late_position_error"], out=out, workers=1, progress=False)
-    with pytest.raises(SweepFileError, match="already holds 1 runs; pass resume=True"):
+    with pytest.raises(SweepFileError, match=r"other columns: its point keys are \['speed'\]"):
+        fb.sweep(base, [{"t_end": 15.0}], METRICS, out=out, workers=1, progress=False)
+    with pytest.raises(SweepFileError, match=r"another point set: 1 of its 1 points are not points of this sweep "
+                                             r"\(e.g. \{'speed': 0.02\}\)"):
+        fb.sweep(base, [{"speed": 0.03}], METRICS, out=out, workers=1, progress=False)
+    with pytest.raises(SweepFileError, match="already holds 1 runs .*; pass resume=True"):
         fb.sweep(base, pts, METRICS, out=out, workers=1, progress=False, resume=False)
-    assert len(rows(out)) == 1
+    assert record_files(out) == before and len(rows(out)) == 1
 
 
-def test_a_second_sweep_into_the_same_file_is_refused(tmp_path, base):
-    from exu_floatbeam.sweeps.store import ResultFile, columns_for
+def test_a_longer_sobol_sample_extends_the_sweep_and_reuses_its_runs(tmp_path, base):
     out = tmp_path / "a.csv"
-    meta = {"base": {}, "engine": "galerkin", "engine_options": {}, "base_hash": "x"}
+    ranges = {"gains.shape_gain": (5.0, 15.0), "speed": (0.02, 0.03)}
+    fb.sweep(base, fb.sobol(2, 1, **ranges), ["late_position_error"], out=out, workers=2, progress=False)
+    first = record_files(out)
+    result = fb.sweep(base, fb.sobol(4, 1, **ranges), ["late_position_error"], out=out, workers=2, progress=False)
+    after = record_files(out)
+    assert len(result) == 4 and result.counts()["ok"] == 4 and len(rows(out)) == 4
+    assert all(after[rid] == data for rid, data in first.items())       # the two first runs were not rerun
+
+
+def test_a_second_sweep_into_the_same_folder_is_refused(tmp_path, base):
+    from exu_floatbeam.sweeps.store import RunStore
+    out = tmp_path / "a.csv"
+    run_folder(out).mkdir()
+    plan = {"base": {}, "engine": "galerkin", "engine_options": {}, "base_hash": "x", "point_keys": ["speed"],
+            "metric_columns": ["m"], "metrics": ["m"], "points": [{"speed": 0.02}]}
     code = ("import fcntl, os, sys, time\nfd = os.open(sys.argv[1], os.O_RDWR | os.O_CREAT)\n"
             "fcntl.lockf(fd, fcntl.LOCK_EX)\nprint('locked', flush=True)\ntime.sleep(30)")
-    proc = subprocess.Popen([sys.executable, "-c", code, str(out)], stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([sys.executable, "-c", code, str(run_folder(out) / ".lock")], stdout=subprocess.PIPE,
+                            text=True)
     try:
         assert proc.stdout.readline().strip() == "locked"
-        with pytest.raises(SweepFileError, match="another sweep is writing"):
-            ResultFile(out, columns_for(["speed"], ["m"]), meta, resume=True)
+        with pytest.raises(SweepFileError, match="another sweep is writing into"):
+            RunStore(out, plan, resume=True)
     finally:
         proc.kill()
         proc.wait()
+    RunStore(out, plan, resume=True).close()          # free again
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -209,12 +254,17 @@ def test_a_second_sweep_into_the_same_file_is_refused(tmp_path, base):
     ({"workers": 0}, "workers must be >= 1, got 0"),
     ({"progress": "bar"}, "progress must be True, False or one of"),
     ({"engine_options": ["tolerance"]}, "engine_options must be a dict"),
+    ({"engine_options": {"tolerance": 1e-8}}, "engine 'galerkin' has no option tolerance; expected some of backend"),
+    ({"engine": "exudyn", "engine_options": {"tolerances": 1e-8}}, "engine 'exudyn' has no option tolerances"),
     ({"start_method": "thread"}, "start_method must be"),
     ({"out": 3}, "out must be a file path or None, got 3"),
+    ({"out": "OUT/a.txt"}, "out must name the CSV export .*ending in .csv.*got '.*a.txt'"),
 ])
 def test_bad_arguments_name_the_argument_and_the_value(kwargs, match, base, tmp_path):
     args = {"base": base, "points": [{"speed": 0.02}], "metrics": ["late_position_error"], "progress": False}
     args.update(kwargs)
+    if args.get("out") == "OUT/a.txt":
+        args["out"] = tmp_path / "a.txt"
     with pytest.raises(ParameterError, match=match):
         fb.sweep(args.pop("base"), args.pop("points"), args.pop("metrics"), **args)
     assert list(tmp_path.iterdir()) == []
@@ -233,6 +283,9 @@ def test_progress_line_reports_counts_and_time_left(tmp_path, base, capsys):
              progress="line")
     err = capsys.readouterr().err
     assert "sweep: 2 runs to do" in err and "sweep: 2/2 runs" in err
+    fb.sweep(base, fb.grid(speed=[0.02, 0.03, 0.04]), ["late_position_error"], out=tmp_path / "a.csv", workers=2,
+             progress="line")
+    assert "sweep: 1 runs to do, 2 already done" in capsys.readouterr().err
     import io
 
     from exu_floatbeam.sweeps.runner import Progress
