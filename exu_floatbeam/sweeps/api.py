@@ -224,6 +224,8 @@ def _check_running(executor, workers, max_pending, progress, start_method) -> st
     mode = {True: "auto", False: "off"}[progress] if isinstance(progress, bool) else progress
     if mode not in PROGRESS_MODES:
         raise ParameterError(f"progress must be True, False or one of {', '.join(PROGRESS_MODES)}, got {progress!r}")
+    if mode == "tqdm" and importlib.util.find_spec("tqdm") is None:
+        raise ParameterError("progress='tqdm' needs tqdm: pip install tqdm (or exu_floatbeam[progress])")
     return mode
 
 
@@ -393,6 +395,6 @@ def _run(plan: Plan, todo: list[int], runner, store, progress: Progress) -> None
     finally:
         runner.close(abort=not finished)
         if not finished:
-            where = f" in {store.folder}" if getattr(store, "folder", None) is not None else ""
+            where = f" in {store.folder}" if store.folder is not None else ""
             progress.close(f"sweep stopped: {progress.done} of {len(todo)} runs finished and kept{where}; "
                            f"run the same sweep again to resume")

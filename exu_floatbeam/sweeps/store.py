@@ -257,7 +257,7 @@ class MemoryStore:
     """
 
     def __init__(self, plan: dict):
-        self.plan, self.records, self.out = dict(plan), {}, None
+        self.plan, self.records, self.out, self.folder = dict(plan), {}, None, None
 
     def add(self, record: dict) -> None:
         """Keep one run's record.

@@ -253,6 +253,7 @@ def test_a_second_sweep_into_the_same_folder_is_refused(tmp_path, base):
     ({"executor": "dask"}, "executor must be a concurrent.futures.Executor"),
     ({"workers": 0}, "workers must be >= 1, got 0"),
     ({"progress": "bar"}, "progress must be True, False or one of"),
+    ({"progress": "tqdm", "out": "OUT/a.csv"}, "progress='tqdm' needs tqdm"),
     ({"engine_options": ["tolerance"]}, "engine_options must be a dict"),
     ({"engine_options": {"tolerance": 1e-8}}, "engine 'galerkin' has no option tolerance; expected some of backend"),
     ({"engine": "exudyn", "engine_options": {"tolerances": 1e-8}}, "engine 'exudyn' has no option tolerances"),
@@ -260,11 +261,13 @@ def test_a_second_sweep_into_the_same_folder_is_refused(tmp_path, base):
     ({"out": 3}, "out must be a file path or None, got 3"),
     ({"out": "OUT/a.txt"}, "out must name the CSV export .*ending in .csv.*got '.*a.txt'"),
 ])
-def test_bad_arguments_name_the_argument_and_the_value(kwargs, match, base, tmp_path):
+def test_bad_arguments_name_the_argument_and_the_value(kwargs, match, base, tmp_path, monkeypatch):
     args = {"base": base, "points": [{"speed": 0.02}], "metrics": ["late_position_error"], "progress": False}
     args.update(kwargs)
-    if args.get("out") == "OUT/a.txt":
-        args["out"] = tmp_path / "a.txt"
+    if str(args.get("out", "")).startswith("OUT/"):
+        args["out"] = tmp_path / args["out"][4:]
+    if args.get("progress") == "tqdm":
+        monkeypatch.setitem(sys.modules, "tqdm", None)
     with pytest.raises(ParameterError, match=match):
         fb.sweep(args.pop("base"), args.pop("points"), args.pop("metrics"), **args)
     assert list(tmp_path.iterdir()) == []
