@@ -12,8 +12,9 @@ from .errors import OutputError
 def atomic_write_bytes(path, data: bytes, *, durable: bool = False) -> Path:
     """Write ``data`` to ``path`` atomically (temporary file in the target folder, then ``os.replace``).
 
-    A killed process leaves the old file or the whole new one, never a part. That
-    holds after a power loss or a crash of the machine too when ``durable`` is set.
+    A killed process leaves the old file or the whole new one, never a part. With
+    ``durable``, a power loss or a crash of the machine does not leave a part
+    either (the rename itself may then be lost: the old file or none).
 
     Parameters
     ----------
@@ -22,8 +23,7 @@ def atomic_write_bytes(path, data: bytes, *, durable: bool = False) -> Path:
     data : bytes
         The whole content.
     durable : bool
-        Also flush the content to the disk (``fsync``) before the rename, and the folder's entry after it
-        (the sweep's run records; about 0.3 ms per file on a local disk).
+        Flush the content to the disk (``fsync``) before the rename (the sweep's run records).
 
     Returns
     -------
@@ -52,8 +52,6 @@ def atomic_write_bytes(path, data: bytes, *, durable: bool = False) -> Path:
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the file the usual permissions
         os.replace(tmp, path)
-        if durable:
-            _fsync_folder(path.parent)
     except OSError as err:
         _remove(tmp)
         raise OutputError(f"cannot write {str(path)!r}: {err.strerror or err}") from err
@@ -107,20 +105,6 @@ def check_output_folder(folder) -> Path:
     os.close(fd)
     _remove(probe)
     return out
-
-
-def _fsync_folder(folder: Path) -> None:
-    """Flush a folder's entries (a rename into it) to the disk, where the platform allows it."""
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:  # pragma: no cover - platforms without folder descriptors
-        return
-    try:
-        os.fsync(fd)
-    except OSError:  # pragma: no cover - file systems that refuse it
-        pass
-    finally:
-        os.close(fd)
 
 
 def _remove(path) -> None:

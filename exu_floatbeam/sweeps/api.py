@@ -36,7 +36,7 @@ def sweep(base, points: Iterable[Mapping], metrics=DEFAULT, *, out=None, executo
     Each finished run is one small JSON record, written atomically into the run folder beside ``out``
     (``gains.csv`` -> ``gains.runs/``), so an interrupted or crashed sweep keeps every finished run and
     calling ``sweep`` again with the same arguments runs only what is missing. ``out`` itself (and
-    ``gains.parquet`` when pandas and pyarrow are installed) is an export of the records, rebuilt while the
+    ``gains.parquet`` when pyarrow is installed) is an export of the records, rebuilt while the
     sweep runs and when it ends. A run that raises is a ``failed`` record with the error text; a worker that
     dies on a point is a ``crashed`` one (with the default local pool, always isolated to that point).
 
@@ -138,7 +138,7 @@ def _close(store, finished: bool) -> None:
 
 
 def write_exports(store, *, parquet: bool = True) -> list:
-    """Rebuild the exports of a store from its records: the CSV, and Parquet if pandas and pyarrow are installed.
+    """Rebuild the exports of a store from its records: the CSV, and the Parquet file if pyarrow is installed.
 
     Parameters
     ----------
@@ -156,7 +156,7 @@ def write_exports(store, *, parquet: bool = True) -> list:
         return []
     result = SweepResult.from_records(store.records, store.plan, path=store.out)
     written = [result.to_csv(store.out)]
-    if parquet and all(importlib.util.find_spec(m) is not None for m in ("pandas", "pyarrow")):
+    if parquet and importlib.util.find_spec("pyarrow") is not None:
         written.append(result.to_parquet(store.out.with_suffix(".parquet")))
     return written
 

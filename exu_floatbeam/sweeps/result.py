@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import json
 import math
 import numbers
@@ -349,7 +348,10 @@ class SweepResult:
         return atomic_write_bytes(path, csv_bytes(self.columns, cells))
 
     def to_parquet(self, path) -> Path:
-        """Write the table as a Parquet file (atomically). Needs pandas and pyarrow.
+        """Write the table as a Parquet file (atomically). Needs pyarrow.
+
+        Text columns and point values that are not all numbers (lists, strings) are written as strings
+        (lists and dicts as their JSON text).
 
         Parameters
         ----------
@@ -363,15 +365,12 @@ class SweepResult:
         path = Path(path)
         if path.suffix != ".parquet":
             raise ParameterError(f"path must end in .parquet, got {str(path)!r}")
-        pd = require("pandas", "SweepResult.to_parquet", "pip install pandas pyarrow")
-        require("pyarrow", "SweepResult.to_parquet", "pip install pyarrow")
-        frame = pd.DataFrame({c: self.data[c] for c in self.columns})
-        for c in self.columns:                      # mixed point values (lists, strings) as their JSON text
-            if frame[c].dtype == object:
-                frame[c] = [v if isinstance(v, str) else json.dumps(v) for v in frame[c]]
-        buf = io.BytesIO()
-        frame.to_parquet(buf, engine="pyarrow", index=False)
-        return atomic_write_bytes(path, buf.getvalue())
+        pa = require("pyarrow", "SweepResult.to_parquet", "pip install pyarrow")
+        parquet = require("pyarrow.parquet", "SweepResult.to_parquet", "pip install pyarrow")
+        table = pa.table({c: _arrow_values(self.data[c]) for c in self.columns})
+        sink = pa.BufferOutputStream()
+        parquet.write_table(table, sink)
+        return atomic_write_bytes(path, sink.getvalue().to_pybytes())
 
 
 def _cells(x: np.ndarray, y: np.ndarray, values: np.ndarray) -> dict[tuple[Any, Any], list[float]]:
@@ -391,6 +390,13 @@ def _grid(cells: dict[tuple[Any, Any], list[float]], reducer) -> tuple[list, lis
         finite = [v for v in vals if math.isfinite(v)]
         out[iy[b], ix[a]] = reducer(finite) if finite else math.nan
     return xs, ys, out
+
+
+def _arrow_values(column: np.ndarray):
+    """A column as pyarrow takes it: numbers as they are, objects as strings (JSON text unless a string)."""
+    if column.dtype != object:
+        return column
+    return [v if isinstance(v, str) else json.dumps(v) for v in column]
 
 
 def _item(v: Any) -> Any:

@@ -6,7 +6,7 @@ For ``out="results/gains.csv"``::
     results/gains.runs/<run_id>.json    one record per finished run (ok, failed or crashed)
     results/gains.runs/.lock            locked while a sweep writes into the folder
     results/gains.csv                   export: one row per run, in point order, rebuilt from the records
-    results/gains.parquet               the same table, when pandas and pyarrow are installed
+    results/gains.parquet               the same table, when pyarrow is installed
 
 Every file is written with :func:`exu_floatbeam._io.atomic_write_bytes` (the records
 durably, with fsync), so a killed sweep leaves each record complete or absent:
