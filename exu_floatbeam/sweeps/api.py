@@ -221,6 +221,10 @@ def _check_running(executor, workers, max_pending, progress, start_method) -> st
         integer("max_pending", max_pending, 1)
     if start_method is not None and start_method not in START_METHODS:
         raise ParameterError(f"start_method must be 'fork', 'spawn', 'forkserver' or None, got {start_method!r}")
+    return _progress_mode(progress)
+
+
+def _progress_mode(progress) -> str:
     mode = {True: "auto", False: "off"}[progress] if isinstance(progress, bool) else progress
     if mode not in PROGRESS_MODES:
         raise ParameterError(f"progress must be True, False or one of {', '.join(PROGRESS_MODES)}, got {progress!r}")
