@@ -168,6 +168,7 @@ def test_failures_are_rows_and_the_sweep_goes_on(tmp_path, base):
     assert failing.column("error")[0] == "RuntimeError: this metric always fails"
     # failed runs are not rerun on resume ...
     before = record_files(out)
+    inodes = {p.stem: p.stat().st_ino for p in run_folder(out).glob("*.json")}
     again = fb.sweep(base, pts, ["late_position_error"], out=out, workers=2, progress=False)
     assert record_files(out) == before and list(again.column("status")) == ["ok", "failed", "ok"]
     # ... unless asked; the new record replaces the old one
@@ -175,7 +176,9 @@ def test_failures_are_rows_and_the_sweep_goes_on(tmp_path, base):
     after = record_files(out)
     assert len(rows(out)) == 3 and len(retried) == 3 and retried.counts()["failed"] == 1
     failed_id = run_id(pts[1])
-    assert after[failed_id] != before[failed_id] and all(after[k] == before[k] for k in before if k != failed_id)
+    replaced = {p.stem for p in run_folder(out).glob("*.json") if p.stat().st_ino != inodes[p.stem]}
+    assert replaced == {failed_id, "sweep"}              # a new file for the retried run (and the plan), no other
+    assert all(after[k] == before[k] for k in before if k != failed_id)
 
 
 def test_a_worker_that_dies_takes_only_its_point(tmp_path, base):
