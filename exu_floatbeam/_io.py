@@ -9,8 +9,12 @@ from pathlib import Path
 from .errors import OutputError
 
 
-def atomic_write_bytes(path, data: bytes) -> Path:
+def atomic_write_bytes(path, data: bytes, *, durable: bool = False) -> Path:
     """Write ``data`` to ``path`` atomically (temporary file in the target folder, then ``os.replace``).
+
+    A killed process leaves the old file or the whole new one, never a part. With
+    ``durable``, a power loss or a crash of the machine does not leave a part
+    either (the rename itself may then be lost: the old file or none).
 
     Parameters
     ----------
@@ -18,6 +22,8 @@ def atomic_write_bytes(path, data: bytes) -> Path:
         Target file; its folder must exist.
     data : bytes
         The whole content.
+    durable : bool
+        Flush the content to the disk (``fsync``) before the rename (the sweep's run records).
 
     Returns
     -------
@@ -39,6 +45,9 @@ def atomic_write_bytes(path, data: bytes) -> Path:
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
+            if durable:
+                fh.flush()
+                os.fsync(fh.fileno())
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the file the usual permissions
