@@ -34,9 +34,11 @@ beam than the Simo-Reissner beam of the reference and the package), and the Simo
 ``enable_block_supports``.
 
 The package: ``fb.simulate(scenario)`` with ``basis="krylov"``, ``elastic="exact_strain"``, n = 2, 4, 8 at its
-default tolerances and at rtol 1e-3 and 1e-4 (atol at its default), and the paper's model (free_free/linear)
-n = 8 at rtol 1e-3 for scale. Wall times are warm (each code runs the case once first, to compile) and the
-minimum of ``--repeat`` runs, measured around the whole call (set-up included). The table prints code, model,
+default tolerances, at rtol 1e-3 and 1e-4 (atol at its default 1e-10) and at rtol 1e-3 with atol 1e-5 (the
+tolerance the model error needs: the integration error is then about a tenth of the model error for n <= 4,
+half of it for n = 8), and the paper's model (free_free/linear) n = 8 at rtol 1e-3 for scale. Wall times are
+warm (each code runs the case once first, to compile) and the minimum of ``--repeat`` runs, measured around
+the whole call (set-up included). The table prints code, model,
 wall and error; then the speed ratio at equal accuracy: the package's fastest run with error <= 3e-4 against
 PyElastica's fastest, and at other error levels from the log-log interpolated Pareto fronts (cheapest wall
 for a given error) of both codes.
@@ -89,8 +91,8 @@ class Settings:
         Elements of the reference mesh and of the coarser mesh whose distance to it is printed.
     rod_elements : tuple of int
         PyElastica resolutions.
-    package_runs : tuple of (str, str, int, float or None)
-        (basis, elastic, n, rtol) of the package runs; rtol None: the package's default.
+    package_runs : tuple of (str, str, int, float or None, float or None)
+        (basis, elastic, n, rtol, atol) of the package runs; None: the package's default.
     confirm_step : bool
         Also run PyElastica at half the largest stable step (shows the step does not set the error).
     """
@@ -103,11 +105,12 @@ class Settings:
     confirm_step: bool
 
 
-_ACCURATE = tuple(("krylov", "exact_strain", n, rtol) for n in (2, 4, 8) for rtol in (None, 1e-3, 1e-4))
+_TOLERANCES = ((None, None), (1e-3, None), (1e-4, None), (1e-3, 1e-5))
+_ACCURATE = tuple(("krylov", "exact_strain", n, *tol) for n in (2, 4, 8) for tol in _TOLERANCES)
 FULL = Settings(t_end=30.0, reference_elements=128, reference_check_elements=64, rod_elements=(16, 32, 64, 128),
-                package_runs=_ACCURATE + (("free_free", "linear", 8, 1e-3),), confirm_step=True)
+                package_runs=_ACCURATE + (("free_free", "linear", 8, 1e-3, None),), confirm_step=True)
 FAST = Settings(t_end=5.0, reference_elements=32, reference_check_elements=16, rod_elements=(8, 16, 32),
-                package_runs=(("krylov", "exact_strain", 2, None), ("krylov", "exact_strain", 2, 1e-3)),
+                package_runs=(("krylov", "exact_strain", 2, None, None), ("krylov", "exact_strain", 2, 1e-3, 1e-5)),
                 confirm_step=False)
 
 
@@ -229,7 +232,8 @@ class Run:
     details: dict = field(default_factory=dict)
 
 
-def package_run(settings: Settings, ref: Reference, basis: str, elastic: str, n: int, rtol, repeat: int) -> Run:
+def package_run(settings: Settings, ref: Reference, basis: str, elastic: str, n: int, rtol, atol,
+                repeat: int) -> Run:
     """``fb.simulate`` of the case, warm (the first run compiles), the fastest of ``repeat`` runs.
 
     Parameters
@@ -238,7 +242,7 @@ def package_run(settings: Settings, ref: Reference, basis: str, elastic: str, n:
     ref : Reference
     basis, elastic : str
     n : int
-    rtol : float or None
+    rtol, atol : float or None
         None: the package's default.
     repeat : int
 
@@ -246,7 +250,7 @@ def package_run(settings: Settings, ref: Reference, basis: str, elastic: str, n:
     -------
     Run
     """
-    tolerances = {} if rtol is None else {"rtol": rtol}
+    tolerances = {name: value for name, value in (("rtol", rtol), ("atol", atol)) if value is not None}
     sc = case(settings.t_end, basis=basis, elastic=elastic, n_modes=n, **tolerances)
     fb.simulate(sc.replace(t_end=1.0))          # compile or load the kernels of this variant
     walls = []
@@ -255,7 +259,8 @@ def package_run(settings: Settings, ref: Reference, basis: str, elastic: str, n:
         sol = fb.simulate(sc)
         walls.append(time.perf_counter() - start)
     points = np.stack([sol.centerline(t, POINTS) for t in ref.t])
-    label = f"default tolerances (rtol {sc.rtol:g})" if rtol is None else f"rtol {rtol:g}"
+    label = (f"default tolerances (rtol {sc.rtol:g}, atol {sc.atol:g})" if not tolerances else
+             f"rtol {sc.rtol:g}" + ("" if atol is None else f", atol {sc.atol:g}"))
     details = {"coordinates": sol.body.n_coordinates, "rtol": sc.rtol, "atol": sc.atol, "n": n,
                "integration_wall": sol.wall_time, **{k: v for k, v in sol.info.details.items()
                                                      if isinstance(v, (int, float, str))}}
@@ -613,7 +618,7 @@ def pyelastica_run(scenario: fb.Scenario, n_elements: int, dt: float, law: str, 
 
 
 def largest_stable_step(scenario, ref, n_elements, law, first=FIRST_STEP, smallest=1e-5):
-    """Halve the step from ``first`` until the run is stable; the step, its points and wall time.
+    """Halve the step from ``first`` until the run is stable: the step, the run's points, the unstable steps.
 
     Parameters
     ----------
@@ -667,6 +672,9 @@ def pyelastica_runs(settings: Settings, ref: Reference, repeat: int) -> list:
                 walls = []
                 for _ in range(repeat):
                     points, wall = pyelastica_run(sc, n_elements, step, law)
+                    if points is None:
+                        raise RuntimeError(f"PyElastica {law}, {n_elements} elements, dt {step:g}: the run "
+                                           f"became non-finite (it was stable at dt {dt:g})")
                     walls.append(wall)
                 runs.append(Run(f"PyElastica {version}", LAW_NAMES[law], f"{n_elements} elements, dt {step:g}",
                                 min(walls), max_error(points, ref),
