@@ -162,13 +162,13 @@ def write_exports(store, *, parquet: bool = True) -> list:
 
 
 def _base_dict(base: Any) -> dict:
-    import exu_floatbeam as fb
+    from ..scenario import Scenario
 
-    if isinstance(base, fb.Scenario):
+    if isinstance(base, Scenario):
         return base.to_dict()
     if isinstance(base, Mapping):
         try:
-            return fb.Scenario.from_dict(plain(base)).to_dict()
+            return Scenario.from_dict(plain(base)).to_dict()
         except (TypeError, ValueError) as err:
             raise ParameterError(f"base must be a Scenario or a Scenario.to_dict() dict; the dict given does not "
                                  f"build one: {err}") from err
@@ -195,11 +195,11 @@ def check_engine_options(engine: Any, engine_options: Any) -> dict:
     ParameterError
         For an unknown engine, an option the engine does not have (naming the allowed ones) or a bad value.
     """
-    import exu_floatbeam as fb
-    from exu_floatbeam.simulation import engine_options as build_options
+    from ..simulation import ENGINES
+    from ..simulation import engine_options as build_options
 
-    if engine not in fb.ENGINES:
-        raise ParameterError(f"engine must be one of {', '.join(map(repr, fb.ENGINES))}, got {engine!r}")
+    if engine not in ENGINES:
+        raise ParameterError(f"engine must be one of {', '.join(map(repr, ENGINES))}, got {engine!r}")
     if engine_options is None:
         return {}
     if not isinstance(engine_options, Mapping) or not all(isinstance(k, str) for k in engine_options):

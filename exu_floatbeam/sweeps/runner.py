@@ -82,7 +82,8 @@ def run_point(task: dict) -> dict:
         ``status`` ("ok" or "failed"), ``metrics`` (column -> float), ``error`` (one line, "" if ok),
         ``versions``, ``host``.
     """
-    import exu_floatbeam as fb
+    from ..scenario import Scenario
+    from ..simulation import simulate
 
     result = {"status": "ok", "metrics": {}, "error": "", "versions": "", "host": socket.gethostname()}
     try:
@@ -91,9 +92,9 @@ def run_point(task: dict) -> dict:
         if text not in _BASES:
             _BASES.clear()
             _BASES[text] = json.loads(text)
-        scenario = fb.Scenario.from_dict(apply_point(_BASES[text], task["point"]))
+        scenario = Scenario.from_dict(apply_point(_BASES[text], task["point"]))
         start = time.perf_counter()
-        solution = fb.simulate(scenario, task["engine"], **task["options"])
+        solution = simulate(scenario, task["engine"], **task["options"])
         elapsed = time.perf_counter() - start
         result["metrics"] = evaluate(task["metrics"], solution, elapsed)
     except Exception as err:  # a failed run is a row, not the end of the sweep

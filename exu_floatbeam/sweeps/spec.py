@@ -194,11 +194,11 @@ def _workers(data: dict) -> int | None:
 
 def _base(data: dict, folder: Path, overrides: Mapping[str, Any]):
     """The spec's base scenario with its overrides, then ``overrides``."""
-    import exu_floatbeam as fb
+    from ..scenario import Scenario, paper_scenario
 
     base_name = data.get("base", "paper")
     if base_name == "paper":
-        base_dict = fb.paper_scenario().to_dict()
+        base_dict = paper_scenario().to_dict()
     else:
         base_file = _path(folder, "base", base_name)
         try:
@@ -212,7 +212,7 @@ def _base(data: dict, folder: Path, overrides: Mapping[str, Any]):
     over = normalize_points([{**_flatten(table), **overrides}])[0]
     check_point_keys(base_dict, [over])
     try:
-        return fb.Scenario.from_dict(apply_point(base_dict, over))
+        return Scenario.from_dict(apply_point(base_dict, over))
     except (TypeError, ValueError) as err:
         raise ParameterError(f"the base scenario with the overrides is invalid: {err}") from err
 
