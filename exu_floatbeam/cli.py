@@ -168,7 +168,7 @@ def _paper_runs(args, scenario, label: str, out, current: dict) -> list:
 
     engines = ("galerkin", "exudyn") if args.engine == "both" else (args.engine,)
     if args.engine == "both":  # a cross-check needs both sides well below its bounds
-        scenario = scenario.replace(rtol=min(scenario.rtol, 1e-10), atol=min(scenario.atol, 1e-12))
+        scenario = scenario.replace(rtol=min(scenario.rtol or 1e-10, 1e-10), atol=min(scenario.atol or 1e-12, 1e-12))
     runs = []
     for engine in engines:
         print(f"running the paper scenario ({label} controller) with engine {engine} ...", file=sys.stderr,
@@ -176,8 +176,8 @@ def _paper_runs(args, scenario, label: str, out, current: dict) -> list:
         # the cross-check compares the same model: exact closest points at every stage on the Exudyn side, and
         # the same tight tolerance (the Exudyn engine's default does not follow the scenario's)
         # (Exudyn's tolerance is absolute: the conforming run's smallest modal peaks, ~1e-7, need 1e-12)
-        tolerance = scenario.rtol if label == "paper" else min(scenario.rtol, 1e-12)
-        options = {"closest_points": "stage", "tolerance": tolerance} \
+        options = {"closest_points": "stage",
+                   "tolerance": scenario.rtol if label == "paper" else min(scenario.rtol, 1e-12)} \
             if args.engine == "both" and engine == "exudyn" else {}
         current["progress"] = ProgressPrinter(scenario.t_end)
         runs.append(run_paper(scenario, engine=engine, progress=current["progress"], **options))

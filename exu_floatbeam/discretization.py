@@ -13,6 +13,7 @@ Scenario, only the checked values it carries, so its constructors trust them.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +28,7 @@ from .model.loads.contact import SubstrateContact
 from .model.loads.feedback import FeedbackLoads
 from .model.quasi_static import QuasiStaticDeformation
 from .scenario import Scenario
+from .variant_choices import USER_DEFINED, choice_name
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,10 +133,84 @@ def build_body(scenario: Scenario) -> FloatingBody:
     return _body(instance("scenario", scenario, Scenario))
 
 
+class _BuiltCache:
+    """The bodies (and their bound elastic laws) built for the package's own bases, most recent first.
+
+    Building the body of a Krylov or free-free basis evaluates its fields on the stations and on the
+    quadrature points (0.1-0.2 s); a run built it twice (the engine's model, the Solution's assembly) and a third
+    time for :attr:`~exu_floatbeam.results.Solution.body`, and every further run of the same beam and basis again.
+    The key is what the body depends on, all immutable: the beam, the basis family (a frozen variant, compared by
+    its parameters), ``n_modes`` and the station count. A user's basis family or :class:`~exu_floatbeam.model.basis.
+    Basis` object is built anew each time (the package cannot know that it stays unchanged). The cached bodies'
+    arrays are read-only, so that no caller can change another run's body.
+    """
+
+    def __init__(self, size: int):
+        self.size = size
+        self.entries: OrderedDict = OrderedDict()
+
+    def get(self, key, build):
+        if key in self.entries:
+            self.entries.move_to_end(key)
+            return self.entries[key]
+        value = build()
+        self.entries[key] = value
+        while len(self.entries) > self.size:
+            self.entries.popitem(last=False)
+        return value
+
+    def clear(self) -> None:
+        self.entries.clear()
+
+
+_BODIES = _BuiltCache(16)
+_ELASTIC = _BuiltCache(16)
+
+
+def clear_caches() -> None:
+    """Forget the bodies and bound elastic laws built so far (they are rebuilt on the next use)."""
+    _BODIES.clear()
+    _ELASTIC.clear()
+
+
+def _freeze(body: FloatingBody) -> FloatingBody:
+    for value in vars(body).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return body
+
+
 def _body(scenario: Scenario) -> FloatingBody:
+    family = scenario.basis
+    if choice_name(family) == USER_DEFINED or family.name == "custom":
+        return _build_body(scenario)
+    key = (scenario.beam, family, scenario.n_modes, scenario.n_stations)
+    return _BODIES.get(key, lambda: _freeze(_build_body(scenario)))
+
+
+def _build_body(scenario: Scenario) -> FloatingBody:
     basis = scenario.basis.build(scenario.beam, scenario.n_modes)
     n_stations = basis.default_station_count() if scenario.n_stations is None else scenario.n_stations
     return assemble_body(scenario.beam, basis, n_stations)
+
+
+def bound_elastic(scenario: Scenario, body: FloatingBody) -> ElasticForce:
+    """The elastic forces of ``scenario.elastic`` for ``body`` (reused for a body of the cache; trusts them).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    body : FloatingBody
+        Built for ``scenario`` (:func:`build_body`).
+
+    Returns
+    -------
+    ElasticForce
+    """
+    law = scenario.elastic
+    if choice_name(law) == USER_DEFINED or not any(b is body for b in _BODIES.entries.values()):
+        return law.bind(body)
+    return _ELASTIC.get((law, body), lambda: law.bind(body))   # the body by identity (eq=False)
 
 
 def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ...]:
@@ -202,7 +278,7 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
     """
     instance("scenario", scenario, Scenario)
     body = _body(scenario) if body is None else instance("body", body, FloatingBody)
-    elastic = scenario.elastic.bind(body)
+    elastic = bound_elastic(scenario, body)
     feedback = feedback_loads(scenario, body)
     quasi = None if scenario.deformation.inertia else QuasiStaticDeformation(feedback, elastic)
     all_loads = scenario_loads(scenario, body) + tuple(instance("loads", load, BodyLoad) for load in loads)

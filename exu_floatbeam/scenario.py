@@ -68,13 +68,13 @@ class Scenario:
         End time (nondimensional, units of t_bar).
     output_step : float
         Spacing of the stored output times (:meth:`output_times`).
-    rtol, atol : float
-        Tolerances of the time integrator (for the standalone solver relative and
-        absolute per state component). The defaults were checked by accuracy on
-        the paper scenario (docs/performance.md): against rtol 1e-12 runs the
-        tracking errors stay within 1e-10 and the modal coordinates within 1e-6 of
-        their peak at n = 1 and 4; an atol looser than ~3e-10 lets the rates of the
-        psi-dominated modes of n = 4 drift by more than 1e-6 of the peak.
+    rtol, atol : float or None
+        Tolerances of the standalone solver's time integrator (relative, and absolute per state component),
+        honoured exactly when given. None (the default): the engine's own choice by the accuracy the run
+        needs (:func:`exu_floatbeam.galerkin.tolerances.default_tolerances`: rtol 1e-3 and atol
+        ``1e-5 min(1, (4/n)^2)`` for the implicit dynamic runs, rtol 1e-6 and atol 1e-8 otherwise;
+        docs/performance.md), recorded in ``Solution.info.rtol`` and ``atol``. The Exudyn engine takes its
+        tolerances from :class:`~exu_floatbeam.exudyn_model.ExudynOptions`.
     integrator : str
         ``scipy.integrate.solve_ivp`` method of the standalone solver, or
         ``"auto"``: DOP853 for ``dynamic`` (undamped elastic modes); for
@@ -143,8 +143,8 @@ class Scenario:
     speed: float = 0.03
     t_end: float = 500.0
     output_step: float = 0.5
-    rtol: float = 1e-8
-    atol: float = 1e-10
+    rtol: float | None = None
+    atol: float | None = None
     integrator: Literal["auto", "DOP853", "RK45", "Radau", "BDF", "LSODA"] = "auto"
     n_stations: int | None = None
     gap: tuple[float, float] = (0.0, 0.0)
@@ -176,9 +176,17 @@ class Scenario:
         self.deformation.check(self.head_feedback, self.shape_feedback, self.elastic)
         self._check_conforming()
         _validate.choice("integrator", self.integrator, INTEGRATORS)
-        for name in ("speed", "t_end", "output_step", "rtol", "atol"):
+        for name in ("speed", "t_end", "output_step"):
             object.__setattr__(self, name, positive(name, getattr(self, name)))
-        if self.rtol < MIN_RTOL:
+        for name in ("rtol", "atol"):        # None: the engine's default (its choice by accuracy)
+            value = getattr(self, name)
+            if value is not None:
+                if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
+                        or not (np.isfinite(value) and value > 0.0):
+                    raise ParameterError(f"{name} must be None (the engine's default) or a finite number > 0, "
+                                         f"got {value!r}")
+                object.__setattr__(self, name, float(value))
+        if self.rtol is not None and self.rtol < MIN_RTOL:
             raise ParameterError(f"rtol must be >= {MIN_RTOL:.3g} (100 machine epsilons; below it no integrator "
                                  f"can deliver the tolerance), got {self.rtol!r}")
         if self.output_step > self.t_end:

@@ -40,6 +40,7 @@ from ..scenario import Scenario
 from ..variant_choices import OFF_ON, USER_DEFINED, first_unsupported
 from .budget import Budget
 from .deformation_rows import DEFORMATION_ADAPTERS
+from .tolerances import resolved_tolerances
 
 IMPLICIT = ("Radau", "BDF", "LSODA")
 COMPILED_LOOPS = ("DOP853", "Radau")     # methods with a compiled step loop (the others: scipy's, compiled rhs)
@@ -198,6 +199,7 @@ class GalerkinModel:
         self.backend = "numpy" if self.compiled is None else "compiled"
         self.counts: dict = {}     # steps, rejections, Jacobians, LU factorizations of a compiled loop
         self.integrator = resolve_integrator(scenario, self.compiled is not None)
+        self.rtol, self.atol, self.tolerance_choice = resolved_tolerances(scenario, self.integrator)
         self.n_rhs = 0
         self._progress: Callable[[float], None] | None = None
         self._budget = Budget(self)
@@ -344,7 +346,7 @@ class GalerkinModel:
                 if seg_t.size == 0 or seg_t[-1] < hi:
                     seg_t = np.append(seg_t, hi)  # the next segment restarts from the exact end state
                 sol = solve_ivp(self.rhs, (lo, hi), y, method=self.integrator, t_eval=seg_t,
-                                rtol=sc.rtol, atol=sc.atol, max_step=self.max_step, **jac)
+                                rtol=self.rtol, atol=self.atol, max_step=self.max_step, **jac)
                 if sol.status != 0:
                     reached = sol.t[-1] if len(sol.t) else lo     # solve_ivp's t is a list when it fails
                     raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
@@ -369,9 +371,9 @@ class GalerkinModel:
         from .loop_shared import BUDGET, NON_FINITE, OK
 
         stats = np.zeros(5, dtype=np.int64)
-        atol = np.full(len(y0), self.scenario.atol)
+        atol = np.full(len(y0), self.atol)
         states, status, reached = compiled_loops.integrate(
-            self.compiled, np.asarray(y0, dtype=float), t_eval, cuts, rtol=self.scenario.rtol, atol=atol,
+            self.compiled, np.asarray(y0, dtype=float), t_eval, cuts, rtol=self.rtol, atol=atol,
             budget=self._budget.limit, stats=stats, progress=progress, method=self.integrator,
             rate_times=[float(t_eval[0]), *(self._past(tb) for tb in cuts)])
         self.n_rhs += int(stats[0])
@@ -407,8 +409,9 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     wall = time.perf_counter() - start
     zeta, zeta_dot = model.coordinates(states)
     info = RunInfo(engine="galerkin", deformation=scenario.deformation.name, method=model.integrator,
-                   rtol=scenario.rtol, atol=scenario.atol, wall_time=wall, versions=package_versions(),
-                   details={"n_rhs": model.n_rhs, "backend": model.backend, **model.counts})
+                   rtol=model.rtol, atol=model.atol, wall_time=wall, versions=package_versions(),
+                   details={"n_rhs": model.n_rhs, "backend": model.backend, "tolerances": model.tolerance_choice,
+                            **model.counts})
     return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info,
                                      outputs=model.model.load_outputs(zeta, zeta_dot))
 

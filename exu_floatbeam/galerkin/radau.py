@@ -98,6 +98,35 @@ def _solve(lu, piv, b):
 
 
 @njit(cache=True, error_model="numpy")
+def _reduced_factor(jac, shift, lu, piv):
+    """LU factors of ``shift^2 I - shift B - A``, the half-size matrix of ``shift I - J`` (module docstring)."""
+    half = lu.shape[0]
+    for i in range(half):
+        for j in range(half):
+            lu[i, j] = -shift * jac[half + i, half + j] - jac[half + i, j]
+        lu[i, i] += shift * shift
+    _factor(lu, piv)
+
+
+@njit(cache=True, error_model="numpy")
+def _reduced_solve(lu, piv, jac, shift, r):
+    """Solve ``(shift I - J) x = r`` in place from the factors of :func:`_reduced_factor`.
+
+    With ``r = (r1, r2)``: ``(shift^2 I - shift B - A) x1 = r2 + (shift I - B) r1``, ``x2 = shift x1 - r1``.
+    """
+    half = lu.shape[0]
+    top = r[:half].copy()
+    for i in range(half):
+        acc = r[half + i] + shift * top[i]
+        for j in range(half):
+            acc -= jac[half + i, half + j] * top[j]
+        r[i] = acc
+    _solve(lu, piv, r[:half])
+    for i in range(half):
+        r[half + i] = shift * r[i] - top[i]
+
+
+@njit(cache=True, error_model="numpy")
 def _scaled_rms(x, y, y_new, rtol, atol):
     acc = 0.0
     for i in range(x.shape[0]):
@@ -136,8 +165,8 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
             g2 = t_inv[2, 0] * f[0, m] + t_inv[2, 1] * f[1, m] + t_inv[2, 2] * f[2, m]
             real[m] = g0 - gamma * w[0, m]
             cplx[m] = complex(g1 - alpha * w[1, m] - beta * w[2, m], g2 + beta * w[1, m] - alpha * w[2, m])
-        _solve(lu_r, piv_r, real)
-        _solve(lu_c, piv_c, cplx)
+        _reduced_solve(lu_r, piv_r, jac, gamma, real)
+        _reduced_solve(lu_c, piv_c, jac, complex(alpha, -beta), cplx)
         norm = 0.0
         for m in range(n):
             scale = atol[m] + abs(y[m]) * rtol
@@ -162,17 +191,9 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
 
 @njit(cache=True, error_model="numpy")
 def _factors(jac, h, eig, lu_r, piv_r, lu_c, piv_c):
-    """The LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``."""
-    n = jac.shape[0]
-    shift = complex(eig[1] / h, -eig[2] / h)
-    for i in range(n):
-        for j in range(n):
-            lu_r[i, j] = -jac[i, j]
-            lu_c[i, j] = -jac[i, j]
-        lu_r[i, i] += eig[0] / h
-        lu_c[i, i] += shift
-    _factor(lu_r, piv_r)
-    _factor(lu_c, piv_c)
+    """The (half-size) LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``."""
+    _reduced_factor(jac, eig[0] / h, lu_r, piv_r)
+    _reduced_factor(jac, complex(eig[1] / h, -eig[2] / h), lu_c, piv_c)
 
 
 @njit(cache=True, error_model="numpy")
@@ -214,21 +235,22 @@ def _predicted(step, h_old, err, err_old):
 
 
 @njit(cache=True, error_model="numpy")
-def _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e, work, stats):
+def _error_norm(model, t, y, step, z, f0, y_new, err, jac, gamma, lu_r, piv_r, rejected, rtol, atol, e, work,
+                stats):
     """``y_new`` and the scaled local error of a converged step (refined once after a rejection)."""
     n = y.shape[0]
     probe = np.empty(n)
     for i in range(n):
         y_new[i] = y[i] + z[2, i]
         err[i] = f0[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
-    _solve(lu_r, piv_r, err)
+    _reduced_solve(lu_r, piv_r, jac, gamma, err)
     norm = _scaled_rms(err, y, y_new, rtol, atol)
     if rejected and norm > 1.0:      # Hairer's refined estimate after a rejection
         rhs(model, t, y + err, probe, work)
         stats[0] += 1
         for i in range(n):
             err[i] = probe[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
-        _solve(lu_r, piv_r, err)
+        _reduced_solve(lu_r, piv_r, jac, gamma, err)
         norm = _scaled_rms(err, y, y_new, rtol, atol)
     return norm
 
@@ -270,8 +292,9 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     work = np.empty(work_size(model.body.h0.shape[0]))
     f0, y_new, err = np.empty(n), np.empty(n), np.empty(n)
     jac = np.empty((n, n))
-    lu_r, lu_c = np.empty((n, n)), np.empty((n, n), np.complex128)
-    piv_r, piv_c = np.empty(n, np.int64), np.empty(n, np.int64)
+    half = n // 2
+    lu_r, lu_c = np.empty((half, half)), np.empty((half, half), np.complex128)
+    piv_r, piv_c = np.empty(half, np.int64), np.empty(half, np.int64)
     z, z_prev = np.zeros((3, n)), np.zeros((3, n))
     rhs(model, t_rate, y, f0, work)
     jacobian(model, t_rate, y, f0, jac)
@@ -307,8 +330,8 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
                     h, h_lu, rejected = 0.5 * step, -1.0, True
                     stats[2] += 1
                 continue
-            norm = _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e,
-                               work, stats)
+            norm = _error_norm(model, t, y, step, z, f0, y_new, err, jac, eig[0] / step, lu_r, piv_r, rejected,
+                               rtol, atol, e, work, stats)
             safety = 0.9 * (2 * _NEWTON_MAX + 1) / (2 * _NEWTON_MAX + iterations)
             if not math.isfinite(norm):
                 return NON_FINITE, t, h

@@ -24,7 +24,8 @@ MODAL, NODAL = 0, 1            # shape kinds
 DYNAMIC, QUASI_STATIC = 0, 1   # deformation kinds
 
 
-INLINE = dict(cache=True, error_model="numpy", inline="always")
+FAST = {"reassoc", "contract", "nsz", "arcp"}   # see the module docstring
+INLINE = dict(cache=True, error_model="numpy", inline="always", fastmath=FAST)
 
 
 @njit(**INLINE)
@@ -126,7 +127,7 @@ def _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, a
             _nodal_shape(zeta, law, curve, axis, stations, weights, out)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def feedback_loads(t, zeta, zeta_dot, body, feedback, out):
     """All feedback generalized forces (:meth:`FeedbackLoads.loads`), written into ``out``.
 
@@ -216,7 +217,7 @@ def _accelerations(theta, q, force, inertia0, fm, sbar, mff, h0, g0, gyro, minv,
         out[3 + i] = f_inv[i] - (sinvt[i, 0] * ax + sinvt[i, 1] * ay) - theta_ddot * k_inv[i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def accelerations(theta, q, force, body, out, work):
     """Solve ``M(theta, q) zeta_ddot = force`` (:meth:`FloatingBody.accelerations`) into ``out``.
 
@@ -260,7 +261,7 @@ def _static(rigid, law, curve, w, ww, p_local, rows, lu, piv, q, work):
         q[i] /= lu[i, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def static_deformation(rigid, feedback, static, q, work):
     """The quasi-static amplitudes at the frame pose ``rigid`` (:meth:`QuasiStaticDeformation.deformation`).
 
@@ -306,7 +307,7 @@ def _exact_strain_force(q, u0, nu, w0, nw, p0, npsi, du, dw, pp, dpp, wq, a1, a2
             force[p0 + j] -= fp * pp[k, j] + fdp * dpp[k, j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def rhs(model, t, y, out, work):
     """The rate of either deformation variant (``model.kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
 
@@ -374,7 +375,7 @@ def rhs(model, t, y, out, work):
     out[3], out[4], out[5] = (f0 - a0 * theta_ddot) / mass, (f1 - a1 * theta_ddot) / mass, theta_ddot
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def work_size(m):
     """Scratch values :func:`rhs` needs for ``m`` elastic coordinates.
 

@@ -360,13 +360,18 @@ class AttachmentBasis(Basis):
         return tuple(p for p in self.points if 0.0 < p < 1.0)
 
     def default_station_count(self) -> int:
-        """``10 + 6 (n_modes + 2 order)``: the polynomials need more stations than the modes alone.
+        """``4 (n_modes + order) + 4`` for load points at the ends: the fewest stations that integrate the
+        products of the fields to the round-off of their evaluation (Krylov, order 2: 6e-10 of the modal mass at
+        n = 4, 1e-7 at n = 8, against 300 stations; attachment, order 1: below 1e-11; bench/bench_levers.py
+        ``--quadrature``). With an interior load point the fields have a kink there, across which the station sums
+        converge only like ``h^2``: then ``10 + 6 (n_modes + 2 order)``.
 
         Returns
         -------
         int
         """
-        return 10 + 6 * (self.n_modes + 2 + 2 * (self.order - 1))
+        smooth = 4 * (self.n_modes + self.order) + 4
+        return max(smooth, 10 + 6 * (self.n_modes + 2 * self.order)) if self.kinks() else smooth
 
     def _fields(self, modal, extra, x, derivative):
         x = check_stations(x)

@@ -178,6 +178,25 @@ class LinearElasticity(ElasticLaw):
         return LinearElasticForce(body.stiffness)
 
 
+def strain_points(n_modes: int) -> int:
+    """Gauss-Legendre points of the exact-strain energy per piece: ``16 + 4 n_modes``.
+
+    The fewest that integrate the elastic forces of the free-free, attachment and Krylov bases (n = 1-12) at 3 %
+    strains to the round-off of the fields' evaluation (1e-10 of the largest force or better, against 400
+    points; bench/bench_levers.py ``--quadrature``); the former ``64 + 16 n_modes`` cost four times the work of
+    the right-hand side's quadrature for no change in the forces.
+
+    Parameters
+    ----------
+    n_modes : int
+
+    Returns
+    -------
+    int
+    """
+    return 16 + 4 * n_modes
+
+
 class ExactStrainForce(ElasticForce):
     """Elastic forces from the exact (Reissner) strains of the body-frame fields.
 
@@ -192,12 +211,12 @@ class ExactStrainForce(ElasticForce):
     ----------
     body : FloatingBody
     n_quadrature : int, optional
-        Gauss-Legendre points (default ``64 + 16 n_modes``) on each piece between the basis' kinks.
+        Gauss-Legendre points on each piece between the basis' kinks; default :func:`strain_points`.
     """
 
     def __init__(self, body: FloatingBody, n_quadrature: int | None = None):
         b = body.basis
-        x, self.wq = piecewise_gauss_legendre(n_quadrature or 64 + 16 * b.n_modes, b.kinks())
+        x, self.wq = piecewise_gauss_legendre(n_quadrature or strain_points(b.n_modes), b.kinks())
         self.du, self.dw, self.p, self.dp = b.u(x, 1), b.w(x, 1), b.psi(x), b.psi(x, 1)
         self.layout, self.a1, self.a2 = body.layout, body.beam.alpha1, body.beam.alpha2
         self.stiffness = body.stiffness

@@ -200,7 +200,11 @@ def test_bad_backend_is_named(value, error):
 def test_the_compiled_loop_names_the_time_a_non_finite_rate_appeared():
     sc = fb.paper_scenario(deformation="dynamic", t_end=10.0, output_step=1.0)
     model = GalerkinModel(sc)
-    model.compiled.packed.elastic.stiffness[0, 0] = np.inf   # an infinite stiffness entry: the first rate is inf
+    packed = model.compiled.packed
+    stiffness = packed.elastic.stiffness.copy()      # the body's arrays are shared by later runs: read-only
+    stiffness[0, 0] = np.inf                         # an infinite stiffness entry: the first rate is inf
+    model.compiled = type(model.compiled)(packed._replace(elastic=packed.elastic._replace(stiffness=stiffness)),
+                                          model.compiled.n_state)
     with pytest.raises(SolverError, match=r"DOP853 failed at t = 0 \(of 10\).*non-finite"):
         model.integrate(model.initial_state(), sc.output_times())
 
@@ -235,7 +239,7 @@ def test_the_compiled_radau_loop_agrees_with_scipy_on_numpy(kw):
 def test_the_radau_loop_interpolates_the_output_times_inside_its_steps():
     """Dense output: the slow quasi-static run takes steps longer than the output interval and agrees with the
     run that lands on every output time (with a progress callback the loop stops at each)."""
-    sc = fb.paper_scenario(n_modes=2, t_end=60.0, output_step=0.5)
+    sc = fb.paper_scenario(n_modes=2, t_end=60.0, output_step=0.5, rtol=1e-8, atol=1e-10)
     dense, landing = fb.simulate(sc), fb.simulate(sc, progress=lambda t: None)
     assert dense.info.method == "Radau"
     assert dense.info.details["n_rhs"] < 0.7 * landing.info.details["n_rhs"]
