@@ -11,6 +11,7 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e ".[test]"
+	MPLBACKEND=Agg $(PY) -m exu_floatbeam.cli warm-up
 	touch $(STAMP)
 
 paper: $(STAMP)

@@ -15,6 +15,7 @@ DESCRIPTION = """Floating Timoshenko beam (slender snake robot) for the Exudyn m
                       [--engine galerkin|exudyn|both] [--controller paper|conforming] [--out DIR]
   exu-floatbeam sweep SPEC.toml [--executor local|dask|mpi] [--workers N] [--resume]
   exu-floatbeam run SCENARIO.json [--engine galerkin|exudyn] --out RUN.npz
+  exu-floatbeam warm-up
 """
 
 
@@ -94,6 +95,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", help="JSON file of Scenario fields (missing fields take their defaults)")
     run.add_argument("--engine", choices=("galerkin", "exudyn"), default="galerkin")
     run.add_argument("--out", required=True, help="the Solution file to write (.npz)")
+    sub.add_parser("warm-up", help="compile the standalone solver's numba kernels once (make runs it after "
+                                   "installing; later runs load them in about a second)")
     return parser
 
 
@@ -114,6 +117,10 @@ def main(argv=None) -> int:
     if args.command == "sweep":
         from .sweeps.cli import run as run_sweep
         return run_sweep(args)
+    if args.command == "warm-up":
+        from .galerkin.warm_up import warm_up
+        warm_up()
+        return 0
     if args.command == "run":
         try:
             return _run(args)
@@ -171,6 +178,9 @@ def _paper_runs(args, scenario, label: str, out, current: dict) -> list:
         scenario = scenario.replace(rtol=min(scenario.rtol or 1e-10, 1e-10), atol=min(scenario.atol or 1e-12, 1e-12))
     runs = []
     for engine in engines:
+        if engine == "galerkin":            # compile (once per install) before the run and its progress lines
+            from .galerkin.warm_up import warm_up
+            warm_up([scenario.replace(t_end=min(scenario.t_end, 1.0))])
         print(f"running the paper scenario ({label} controller) with engine {engine} ...", file=sys.stderr,
               flush=True)
         # the cross-check compares the same model: exact closest points at every stage on the Exudyn side, and

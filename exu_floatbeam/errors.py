@@ -33,3 +33,7 @@ class SolutionFileError(FloatBeamError, ValueError):
 
 class OutputError(FloatBeamError, OSError):
     """A result file or folder cannot be written (names the path and the reason)."""
+
+
+class PerformanceWarning(UserWarning):
+    """A run takes a slower path than it could (e.g. the numpy path for a part the compiled kernels lack)."""

@@ -49,22 +49,25 @@ def _attempt(model, t, y, h, k, y_new, rtol, atol, tableau, work):
     stage, s5, s3 = work[:n], work[n:2 * n], work[2 * n:3 * n]
     rhs_work = work[3 * n:]
     for s in range(1, N_STAGES):          # the sums as vector updates (contiguous, no dependency chain)
-        stage[:] = y
+        for i in range(n):
+            stage[i] = y[i]
         for j in range(s):
             f = h * a[s, j]
             if f != 0.0:
                 for i in range(n):
                     stage[i] += f * k[j, i]
         rhs(model, t + c[s] * h, stage, k[s], rhs_work)
-    y_new[:] = y
+    for i in range(n):
+        y_new[i] = y[i]
     for j in range(N_STAGES):
         f = h * b[j]
         if f != 0.0:
             for i in range(n):
                 y_new[i] += f * k[j, i]
     rhs(model, t + h, y_new, k[N_STAGES], rhs_work)
-    s5[:] = 0.0
-    s3[:] = 0.0
+    for i in range(n):
+        s5[i] = 0.0
+        s3[i] = 0.0
     for j in range(N_STAGES + 1):
         f5, f3 = e5[j], e3[j]
         for i in range(n):
@@ -163,7 +166,9 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
                 stats[2] += 1
             stats[1] += 1
             t = target if shortened else t + step
-            y[:] = y_new
-            k[0, :] = k[N_STAGES]
-        out[m, :] = y
+            for i in range(n):
+                y[i] = y_new[i]
+                k[0, i] = k[N_STAGES, i]
+        for i in range(n):
+            out[m, i] = y[i]
     return OK, t, h

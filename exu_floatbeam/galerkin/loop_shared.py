@@ -51,15 +51,21 @@ def initial_step(model, t0, y0, f0, t_bound, rtol, atol, stats, order=7):
     float
     """
     n = y0.shape[0]
-    scale = atol + np.abs(y0) * rtol
+    scale, shifted, diff = np.empty(n), np.empty(n), np.empty(n)
+    for i in range(n):
+        scale[i] = atol[i] + abs(y0[i]) * rtol
     d0, d1 = _rms(y0, scale), _rms(f0, scale)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound - t0)
     f1 = np.empty(n)
     work = np.empty(work_size(model.body.h0.shape[0]))
-    rhs(model, t0 + h0, y0 + h0 * f0, f1, work)
+    for i in range(n):
+        shifted[i] = y0[i] + h0 * f0[i]
+    rhs(model, t0 + h0, shifted, f1, work)
+    for i in range(n):
+        diff[i] = f1[i] - f0[i]
     stats[0] += 1
-    d2 = _rms(f1 - f0, scale) / h0
+    d2 = _rms(diff, scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
@@ -82,7 +88,9 @@ def jacobian(model, t, y, f0, out):
     """
     n = y.shape[0]
     work = np.empty(work_size(model.body.h0.shape[0]))
-    shifted, rate = y.copy(), np.empty(n)
+    shifted, rate = np.empty(n), np.empty(n)
+    for i in range(n):
+        shifted[i] = y[i]
     for j in range(n):
         step = 1.4901161193847656e-08 * max(1.0, abs(y[j]))
         shifted[j] = y[j] + step

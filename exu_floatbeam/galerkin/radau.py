@@ -115,7 +115,9 @@ def _reduced_solve(lu, piv, jac, shift, r):
     With ``r = (r1, r2)``: ``(shift^2 I - shift B - A) x1 = r2 + (shift I - B) r1``, ``x2 = shift x1 - r1``.
     """
     half = lu.shape[0]
-    top = r[:half].copy()
+    top = np.empty(half, r.dtype)
+    for i in range(half):
+        top[i] = r[i]
     for i in range(half):
         acc = r[half + i] + shift * top[i]
         for j in range(half):
@@ -146,7 +148,8 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
     w = np.zeros((3, n))
     for i in range(3):
         for j in range(3):
-            w[i] += t_inv[i, j] * z[j]
+            for m in range(n):
+                w[i, m] += t_inv[i, j] * z[j, m]
     f = np.empty((3, n))
     stage = np.empty(n)
     real, cplx = np.empty(n), np.empty(n, np.complex128)
@@ -154,10 +157,15 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
     old, rate = -1.0, -1.0
     for k in range(_NEWTON_MAX):
         for i in range(3):
-            stage[:] = y + z[i]
+            for m in range(n):
+                stage[m] = y[m] + z[i, m]
             rhs(model, t + c[i] * h, stage, f[i], work)
         stats[0] += 3
-        if not np.isfinite(f).all():
+        finite = True
+        for i in range(3):
+            for m in range(n):
+                finite = finite and math.isfinite(f[i, m])
+        if not finite:
             return False, k + 1, rate, True
         for m in range(n):       # the transformed residuals: G = T^-1 F - Lambda W / h
             g0 = t_inv[0, 0] * f[0, m] + t_inv[0, 1] * f[1, m] + t_inv[0, 2] * f[2, m]
@@ -215,7 +223,8 @@ def _guess(z, z_prev, ratio, c):
 @njit(cache=True, error_model="numpy")
 def _dense(y, z, c, x, out):
     """``out = y + P(x)``: the step's collocation polynomial (nodes 0, c1, c2, 1; ``P(c_i) = z_i``) at ``x``."""
-    out[:] = y
+    for m in range(y.shape[0]):
+        out[m] = y[m]
     for i in range(3):
         basis = x / c[i]
         for k in range(3):
@@ -246,7 +255,11 @@ def _error_norm(model, t, y, step, z, f0, y_new, err, jac, gamma, lu_r, piv_r, r
     _reduced_solve(lu_r, piv_r, jac, gamma, err)
     norm = _scaled_rms(err, y, y_new, rtol, atol)
     if rejected and norm > 1.0:      # Hairer's refined estimate after a rejection
-        rhs(model, t, y + err, probe, work)
+        for i in range(n):
+            y_new[i] += err[i]           # y + err, borrowed from y_new for the probe
+        rhs(model, t, y_new, probe, work)
+        for i in range(n):
+            y_new[i] = y[i] + z[2, i]
         stats[0] += 1
         for i in range(n):
             err[i] = probe[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
@@ -273,7 +286,9 @@ def _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_
     if h_prev > 0.0:
         _guess(z, z_prev, step / h_prev, c)
     else:
-        z[:] = 0.0
+        for j in range(3):
+            for m in range(z.shape[1]):
+                z[j, m] = 0.0
     return step
 
 
@@ -347,16 +362,20 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
         if not shortened or factor < 1.0:
             h = step * factor
         h_old, err_old, h_prev = step, norm, step
-        z_prev[:] = z
+        for j in range(3):
+            for i in range(n):
+                z_prev[j, i] = z[j, i]
         t_new = target if shortened else t + step
         while m < n_out and t_out[m] <= t_new:     # the output times this step passed
             if t_out[m] == t_new:
-                out[m, :] = y_new
+                for i in range(n):
+                    out[m, i] = y_new[i]
             else:
                 _dense(y, z, c, (t_out[m] - t) / step, out[m])
             m, spent = m + 1, 0
         t = t_new
-        y[:] = y_new
+        for i in range(n):
+            y[i] = y_new[i]
         rhs(model, t, y, f0, work)
         stats[0] += 1
         stats[1] += 1

@@ -12,15 +12,17 @@ the standalone solver keeps the numpy reference path for it. :func:`compile_mode
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, PerformanceWarning
 from ..model.loads.feedback import FeedbackLoads
-from ..variant_choices import USER_DEFINED, first_unsupported
+from ..variant_choices import USER_DEFINED, choice_name, first_unsupported
 from . import rhs as kernels
+from .body_loads import COMPILED_LOADS, LoadArrays, load_arrays
 from .curves import curve_spec
 
 if TYPE_CHECKING:
@@ -41,11 +43,11 @@ COMPILED_VARIANTS: dict[str, tuple[str, ...]] = {
     "orientation_target": ("head_tangent",),
     "curvature_feedforward": ("off",),
     "spring_reaction": ("off",),
-    "gravity": ("off",),
+    "gravity": ("off", "on"),
     "contact": ("off",),
-    "plane_friction": ("off",),
-    "modal_damping": ("off",),
-    "path_following": ("on",),
+    "plane_friction": ("off", "on"),
+    "modal_damping": ("off", "on"),
+    "path_following": ("on", "off"),
 }
 
 
@@ -146,6 +148,8 @@ class FeedbackLaw(NamedTuple):
     speed : float
     gap1, gap2 : float
         The gap vector g in body-frame components.
+    path_following : bool
+        False: no feedback loads on the dynamic deformation (``Scenario.path_following``).
     """
 
     head: int
@@ -159,6 +163,7 @@ class FeedbackLaw(NamedTuple):
     speed: float
     gap1: float
     gap2: float
+    path_following: bool
 
 
 class FeedbackArrays(NamedTuple):
@@ -210,6 +215,8 @@ class PackedModel(NamedTuple):
     elastic : ElasticArrays
     feedback : FeedbackArrays
     static : StaticArrays
+    loads : LoadArrays
+        The body loads beyond the feedback (:mod:`exu_floatbeam.kernels.body_loads`).
     """
 
     kind: int
@@ -217,6 +224,7 @@ class PackedModel(NamedTuple):
     elastic: ElasticArrays
     feedback: FeedbackArrays
     static: StaticArrays
+    loads: LoadArrays
 
 
 def unsupported(model: DiscreteModel) -> str | None:
@@ -235,8 +243,10 @@ def unsupported(model: DiscreteModel) -> str | None:
     if reason is not None:
         return reason
     fb = model.feedback
-    if model.loads:
-        return f"the extra body loads {', '.join(load.name for load in model.loads)}"
+    for load in model.loads:
+        if type(load) not in COMPILED_LOADS:
+            owner = "the user-defined body load" if choice_name(load) == USER_DEFINED else "the body load"
+            return f"{owner} {type(load).__name__} ({load.name!r})"
     if type(fb) is not FeedbackLoads:
         return f"the feedback {type(fb).__name__}"
     if fb.projector is not fb.substrate:
@@ -336,7 +346,7 @@ def _feedback_arrays(model: DiscreteModel) -> FeedbackArrays:
                       position_gain=float(g.position_gain), velocity_gain=float(g.velocity_gain),
                       angle_gain=float(g.angle_gain), angular_velocity_gain=float(g.angular_velocity_gain),
                       shape_gain=float(g.shape_gain), speed=float(fb.speed), gap1=float(fb.gap[0]),
-                      gap2=float(fb.gap[1]))
+                      gap2=float(fb.gap[1]), path_following=bool(model.scenario.path_following))
     if SHAPE_KINDS[shape] == kernels.MODAL:
         load = fb.shape_load
         return FeedbackArrays(law=law, curve=_c(curve.parameters), modal_w=_c(load.w_stations),
@@ -374,7 +384,7 @@ def compile_model(model: DiscreteModel) -> CompiledModel:
     else:
         static, n_state = StaticArrays(lu=np.zeros((1, 1)), pivots=np.zeros(1, np.int64)), 2 * model.body.n_coordinates
     packed = PackedModel(kind=int(kind), body=_body_arrays(model), elastic=_elastic_arrays(model),
-                         feedback=_feedback_arrays(model), static=static)
+                         feedback=_feedback_arrays(model), static=static, loads=load_arrays(model.loads, model.body))
     return CompiledModel(packed=packed, n_state=n_state)
 
 
@@ -404,4 +414,12 @@ def compiled_for(backend: str, model: DiscreteModel) -> CompiledModel | None:
     if backend == "compiled":
         raise ParameterError(f"backend='compiled' does not cover {reason}; use backend='auto' (compiled where "
                              f"covered, else numpy) or backend='numpy'")
+    if reason not in _WARNED:
+        _WARNED.add(reason)
+        warnings.warn(f"the standalone solver runs this scenario on the numpy path (several times slower): the "
+                      f"compiled kernels do not cover {reason} (exu_floatbeam.kernels.COMPILED_VARIANTS); "
+                      f"backend='numpy' chooses that path without this warning", PerformanceWarning, stacklevel=4)
     return None
+
+
+_WARNED: set = set()      # the reasons warned about in this process (each once)

@@ -1,8 +1,9 @@
 """The anisotropic plane friction's generalized force as one compiled loop (numba): the law of
 :mod:`exu_floatbeam.model.loads.body_forces` and the station kinematics of :mod:`exu_floatbeam.model.stations`,
 fused, so that the law is not the run's cost in either engine (about 4 us per call against 59 us for the
-numpy form with 34 stations, bench/bench_contact.py). Compiled at the first call (about 1 s), never
-cached to disk.
+numpy form with 34 stations, bench/bench_contact.py). Compiled at the first call and cached to disk;
+:func:`add_plane_friction` is the same loop inlined into the standalone solver's right-hand side
+(:mod:`exu_floatbeam.kernels.body_loads`).
 
 :class:`CompiledPlaneFriction` is the load with this loop as its generalized force; :func:`compiled_loads`
 puts it in place of the numpy :class:`~exu_floatbeam.model.loads.body_forces.PlaneFriction` for an engine.
@@ -19,28 +20,11 @@ from ..model.loads.body_forces import PlaneFriction
 from ..model.stations import station_psi
 
 
-@numba.njit(cache=False, fastmath=False)
-def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral,
-                         gravity, v_reg):  # pragma: no cover (compiled)
-    """Generalized force of the plane friction (``PlaneFriction.generalized_force``), compiled.
-
-    Parameters
-    ----------
-    zeta, zeta_dot : ndarray, shape (3 + m,)
-    stations : ndarray, shape (N,)
-    axis_shapes : ndarray, shape (N, 2, m)
-    psi_rows : ndarray, shape (N, m)
-        ``psi(x_j)`` as rows on q.
-    weights : ndarray, shape (N,)
-    forward, backward, lateral, gravity, v_reg : float
-        The law's coefficients, g and the regularization velocity.
-
-    Returns
-    -------
-    ndarray, shape (3 + m,)
-    """
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def add_plane_friction(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral, gravity,
+                       v_reg, out):  # pragma: no cover (compiled)
+    """Adds the plane friction's generalized force to ``out`` (shape (3 + m,)); see :func:`plane_friction_force`."""
     m = zeta.shape[0] - 3
-    out = np.zeros(zeta.shape[0])
     c, s = math.cos(zeta[2]), math.sin(zeta[2])
     omega = zeta_dot[2]
     for j in range(stations.shape[0]):
@@ -69,6 +53,31 @@ def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weight
         out[2] += ux * by - uy * bx
         for k in range(m):
             out[3 + k] += axis_shapes[j, 0, k] * bx + axis_shapes[j, 1, k] * by
+
+
+@numba.njit(cache=True, error_model="numpy")
+def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral,
+                         gravity, v_reg):  # pragma: no cover (compiled)
+    """Generalized force of the plane friction (``PlaneFriction.generalized_force``), compiled.
+
+    Parameters
+    ----------
+    zeta, zeta_dot : ndarray, shape (3 + m,)
+    stations : ndarray, shape (N,)
+    axis_shapes : ndarray, shape (N, 2, m)
+    psi_rows : ndarray, shape (N, m)
+        ``psi(x_j)`` as rows on q.
+    weights : ndarray, shape (N,)
+    forward, backward, lateral, gravity, v_reg : float
+        The law's coefficients, g and the regularization velocity.
+
+    Returns
+    -------
+    ndarray, shape (3 + m,)
+    """
+    out = np.zeros(zeta.shape[0])
+    add_plane_friction(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral, gravity,
+                       v_reg, out)
     return out
 
 

@@ -11,12 +11,18 @@ The entry points take the named tuples of :mod:`exu_floatbeam.kernels.packing` (
 ``static`` arrays) and read their fields once; the helpers they inline take single arrays and the all-scalar
 :class:`~exu_floatbeam.kernels.packing.FeedbackLaw` (a tuple of arrays handed on to an inlined helper is
 copied, and numba then counts references to all of its arrays at every call).
+
+The kernels compile with the fast-math flags :data:`FAST` (reassociation, contraction to fused multiply-adds,
+no signed zeros, reciprocals): the many short dot products then vectorize. Not the flags that assume finite
+values: the loops must see a NaN or an infinity to stop a diverging run. The results agree with the numpy path
+to round-off (tests/unit/test_compiled.py, tests/unit/test_compiled_variants.py).
 """
 
 import math
 
 from numba import njit
 
+from .body_loads import add_body_loads
 from .curves import closest, frame
 
 FRAME, SECTION = 0, 1          # head kinds
@@ -118,7 +124,8 @@ def _nodal_shape(zeta, law, curve, axis, stations, weights, out):
 @njit(**INLINE)
 def _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights, out):
     """All feedback generalized forces into ``out`` (overwritten)."""
-    out[:] = 0.0
+    for i in range(out.shape[0]):
+        out[i] = 0.0
     _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, out)
     if law.shape_gain != 0.0:
         if law.shape == MODAL:
@@ -239,15 +246,17 @@ def accelerations(theta, q, force, body, out, work):
 @njit(**INLINE)
 def _static(rigid, law, curve, w, ww, p_local, rows, lu, piv, q, work):
     """The quasi-static amplitudes into ``q`` (see :func:`static_deformation`)."""
-    q[:] = 0.0
+    for i in range(q.shape[0]):
+        q[i] = 0.0
     if law.shape_gain != 0.0:
         n = 3 + q.shape[0]
         zeta, out = work[:n], work[n:2 * n]
-        zeta[:] = 0.0
-        zeta[:3] = rigid[:3]
-        out[:] = 0.0
+        for i in range(n):
+            zeta[i] = rigid[i] if i < 3 else 0.0
+            out[i] = 0.0
         _modal_shape(zeta, law, curve, w, ww, p_local, rows, out)   # W^T diag(l) kb (gap - g2) at b = 0
-        q[:] = out[3:]
+        for i in range(q.shape[0]):
+            q[i] = out[3 + i]
     for i in range(q.shape[0]):                   # P L U q = rest (LAPACK getrs, no transpose)
         j = piv[i]
         if j != i:
@@ -311,7 +320,8 @@ def _exact_strain_force(q, u0, nu, w0, nw, p0, npsi, du, dw, pp, dpp, wq, a1, a2
 def rhs(model, t, y, out, work):
     """The rate of either deformation variant (``model.kind`` :data:`DYNAMIC` or :data:`QUASI_STATIC`).
 
-    ``DYNAMIC``: ``y = (zeta, zeta_dot)``, the rate ``(zeta_dot, M^-1 (Q_c + Q_v + Q_e(q)))``
+    ``DYNAMIC``: ``y = (zeta, zeta_dot)``, the rate ``(zeta_dot, M^-1 (Q_c + Q_v + Q_e(q) + Q_loads))`` (the
+    body loads of :mod:`~exu_floatbeam.kernels.body_loads`)
     (:class:`~exu_floatbeam.galerkin.deformation_rows.DynamicRows`); ``QUASI_STATIC``: ``y = (d1, d2, theta,
     rates)``, the rigid rows at the static deformation
     (:class:`~exu_floatbeam.galerkin.deformation_rows.QuasiStaticRows`).
@@ -335,8 +345,15 @@ def rhs(model, t, y, out, work):
         zeta, zeta_dot = y[:nc], y[nc:]
         q, q_dot = zeta[3:], zeta_dot[3:]
         force = work[:nc]
-        _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, b.axis_shapes, b.stations,
-                  b.weights, force)
+        if law.path_following:
+            _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, b.axis_shapes, b.stations,
+                      b.weights, force)
+        else:
+            for i in range(nc):
+                force[i] = 0.0
+        ld = model.loads
+        add_body_loads(zeta, zeta_dot, ld.gravity_on, ld.gravity, ld.damping_on, ld.damping, ld.friction_on,
+                       ld.friction, ld.friction_psi, b.mass, fm, sbar, b.axis_shapes, b.stations, b.weights, force)
         _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, fm, sbar, mff, h0, b.gyro, force)
         if e.exact_strain:
             _exact_strain_force(q, e.u_start, e.n_u, e.w_start, e.n_w, e.psi_start, e.n_psi, e.du, e.dw, e.psi,
@@ -348,7 +365,8 @@ def rhs(model, t, y, out, work):
                 for j in range(m):
                     acc += stiffness[i, j] * q[j]
                 force[3 + i] -= acc
-        out[:nc] = zeta_dot
+        for i in range(nc):
+            out[i] = zeta_dot[i]
         _accelerations(zeta[2], q, force, b.inertia0, fm, sbar, mff, h0, b.g0, b.gyro, b.modal_mass_inv,
                        b.shape_sum_inv_t, b.schur_translation_inv, out[nc:], work[nc:])
         return
@@ -366,12 +384,14 @@ def rhs(model, t, y, out, work):
     cgx, cgy = cos * cx - sin * cy, sin * cx + cos * cy            # A c
     w2 = y[5] * y[5]
     force = work[m:m + 3]
-    force[:] = 0.0
+    for i in range(3):
+        force[i] = 0.0
     _head_loads(t, y[:3], y[3:], law, curve, shape, rot, force)
     f0, f1, f2 = force[0] + w2 * cgx, force[1] + w2 * cgy, force[2]
     mass, a0, a1 = b.mass, -cgy, cgx                                # A J c
     theta_ddot = (f2 - (a0 * f0 + a1 * f1) / mass) / (inertia - (a0 * a0 + a1 * a1) / mass)
-    out[:3] = y[3:]
+    for i in range(3):
+        out[i] = y[3 + i]
     out[3], out[4], out[5] = (f0 - a0 * theta_ddot) / mass, (f1 - a1 * theta_ddot) / mass, theta_ddot
 
 

@@ -186,8 +186,8 @@ def test_a_users_elastic_law_falls_back_to_numpy():
 def test_extra_loads_fall_back_to_numpy():
     sc = fb.paper_scenario(deformation="dynamic", t_end=2.0)
     model = GalerkinModel(sc, loads=(_Drag(),))
-    assert model.backend == "numpy" and "extra body loads drag" in unsupported(model.model)
-    with pytest.raises(ParameterError, match="does not cover the extra body loads drag"):
+    assert model.backend == "numpy" and "the user-defined body load _Drag ('drag')" in unsupported(model.model)
+    with pytest.raises(ParameterError, match="does not cover the user-defined body load _Drag"):
         GalerkinModel(sc, loads=(_Drag(),), options=GalerkinOptions(backend="compiled"))
 
 
@@ -338,9 +338,7 @@ def test_the_declarations_are_the_engines_knowledge():
 
 @pytest.mark.parametrize("change,reason", [
     (dict(orientation_target="mean_axis"), "orientation_target='mean_axis'"),
-    (dict(deformation="dynamic", gravity=0.5), "gravity='on'"),
-    (dict(deformation="dynamic", modal_damping=0.01), "modal_damping='on'"),
-    (dict(deformation="dynamic", path_following=False), "path_following='off'"),
+    (dict(deformation="dynamic", spring_reaction=True), "spring_reaction='on'"),
     (dict(curvature_feedforward=0.5), "curvature_feedforward='on'"),
 ])
 def test_what_the_declaration_leaves_out_runs_on_numpy(change, reason):

@@ -1,0 +1,150 @@
+"""The body loads beyond the feedback in the compiled right-hand side: gravity, modal damping, plane friction.
+
+The same laws as :mod:`exu_floatbeam.model.loads.body_forces` (the tested reference), added to the generalized
+force of :func:`exu_floatbeam.kernels.rhs.rhs` for the dynamic deformation. They enter the kernels as one named
+tuple, :class:`LoadArrays`, a slot of :class:`~exu_floatbeam.kernels.packing.PackedModel`; a load the scenario
+does not ask for is off (its flag False, its arrays placeholders of shape (1,) or (1, 1)).
+
+Adding a compiled load (the pattern every load here follows):
+
+1. its arrays and scalars as fields of :class:`LoadArrays` (a flag ``<name>_on`` first);
+2. an inlined kernel ``_<name>(...)`` below that adds its generalized force to ``force`` (shape (3 + m,)),
+   taking single arrays and scalars (a tuple of arrays handed to an inlined helper is copied, and numba then
+   counts references to all its arrays at every call), and its call in :func:`add_body_loads`;
+3. the packing of the :class:`~exu_floatbeam.model.loads.base.BodyLoad` into those fields in
+   :func:`load_arrays` (keyed by the load's type in :data:`COMPILED_LOADS`);
+4. the Scenario field's ``"on"`` in :data:`exu_floatbeam.kernels.COMPILED_VARIANTS`, and the load in
+   tests/unit/test_compiled_variants.py, which checks every declared variant against the numpy path.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from ..model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
+from ..model.stations import station_psi
+from .plane_friction import add_plane_friction
+
+FAST = {"reassoc", "contract", "nsz", "arcp"}
+INLINE = dict(cache=True, error_model="numpy", inline="always", fastmath=FAST)
+
+
+class LoadArrays(NamedTuple):
+    """The compiled body loads of one model (placeholders where a load is off).
+
+    Attributes
+    ----------
+    gravity_on : bool
+    gravity : ndarray, shape (2,)
+        ``g e_g``.
+    damping_on : bool
+    damping : ndarray, shape (m, m)
+        The modal damping matrix D (:func:`~exu_floatbeam.model.loads.body_forces.modal_damping_matrix`).
+    friction_on : bool
+    friction : ndarray, shape (5,)
+        The plane friction's forward, backward and lateral coefficients, g and the regularization velocity.
+    friction_psi : ndarray, shape (N, m)
+        ``psi(x_j)`` of the stations as rows on q (the sections' angles).
+    """
+
+    gravity_on: bool
+    gravity: np.ndarray
+    damping_on: bool
+    damping: np.ndarray
+    friction_on: bool
+    friction: np.ndarray
+    friction_psi: np.ndarray
+
+
+COMPILED_LOADS = (Gravity, ModalDamping, PlaneFriction)
+"""The :class:`~exu_floatbeam.model.loads.base.BodyLoad` types the kernels evaluate (exact types: a user's
+subclass keeps its own ``generalized_force`` on the numpy path)."""
+
+
+def load_arrays(loads, body) -> LoadArrays:
+    """Pack the body loads of :data:`COMPILED_LOADS` (each at most once).
+
+    Parameters
+    ----------
+    loads : tuple of BodyLoad
+        Of the types in :data:`COMPILED_LOADS` only.
+    body : FloatingBody
+
+    Returns
+    -------
+    LoadArrays
+    """
+    by_type = {type(load): load for load in loads}
+    gravity, damping, friction = (by_type.get(cls) for cls in COMPILED_LOADS)
+    none2, none1 = np.zeros((1, 1)), np.zeros(1)
+    law = None if friction is None else friction.law
+    return LoadArrays(
+        gravity_on=gravity is not None,
+        gravity=np.zeros(2) if gravity is None else np.ascontiguousarray(gravity.vector, dtype=float),
+        damping_on=damping is not None,
+        damping=none2 if damping is None else np.ascontiguousarray(damping.matrix, dtype=float),
+        friction_on=friction is not None,
+        friction=none1 if law is None else np.array([law.forward, law.backward, law.lateral, law.gravity,
+                                                     law.regularization_velocity]),
+        friction_psi=none2 if friction is None else np.ascontiguousarray(station_psi(body), dtype=float))
+
+
+@njit(**INLINE)
+def _gravity(zeta, g, mass, first_moment, shape_sum, force):
+    """Adds the gravity of :class:`~exu_floatbeam.model.loads.body_forces.Gravity` to ``force``."""
+    m = zeta.shape[0] - 3
+    cx, cy = first_moment[0], first_moment[1]
+    for j in range(m):
+        cx += shape_sum[0, j] * zeta[3 + j]
+        cy += shape_sum[1, j] * zeta[3 + j]
+    cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+    gx, gy = g[0], g[1]
+    force[0] += mass * gx
+    force[1] += mass * gy
+    force[2] += (-sin * cx - cos * cy) * gx + (cos * cx - sin * cy) * gy        # (A J c) . g
+    lx, ly = cos * gx + sin * gy, -sin * gx + cos * gy                         # A^T g
+    for j in range(m):
+        force[3 + j] += shape_sum[0, j] * lx + shape_sum[1, j] * ly
+
+
+@njit(**INLINE)
+def _modal_damping(zeta_dot, damping, force):
+    """Adds ``-D q_dot`` of :class:`~exu_floatbeam.model.loads.body_forces.ModalDamping` to ``force``."""
+    m = zeta_dot.shape[0] - 3
+    for i in range(m):
+        acc = 0.0
+        for j in range(m):
+            acc += damping[i, j] * zeta_dot[3 + j]
+        force[3 + i] -= acc
+
+
+@njit(**INLINE)
+def add_body_loads(zeta, zeta_dot, gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi,
+                   mass, first_moment, shape_sum, axis_shapes, stations, weights, force):
+    """Adds the generalized forces of the loads that are on to ``force`` (shape (3 + m,)).
+
+    Parameters
+    ----------
+    zeta, zeta_dot : ndarray, shape (3 + m,)
+    gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi
+        The fields of :class:`LoadArrays`.
+    mass : float
+    first_moment : ndarray, shape (2,)
+    shape_sum : ndarray, shape (2, m)
+    axis_shapes : ndarray, shape (N, 2, m)
+    stations, weights : ndarray, shape (N,)
+        The body's arrays (:class:`~exu_floatbeam.kernels.packing.BodyArrays`).
+    force : ndarray, shape (3 + m,)
+        Added to.
+    """
+    if gravity_on:
+        _gravity(zeta, gravity, mass, first_moment, shape_sum, force)
+    if damping_on:
+        _modal_damping(zeta_dot, damping, force)
+    if friction_on:
+        add_plane_friction(zeta, zeta_dot, stations, axis_shapes, friction_psi, weights, friction[0], friction[1],
+                           friction[2], friction[3], friction[4], force)
