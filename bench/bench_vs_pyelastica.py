@@ -34,9 +34,10 @@ beam than the Simo-Reissner beam of the reference and the package), and the Simo
 ``enable_block_supports``.
 
 The package: ``fb.simulate(scenario)`` with ``basis="krylov"``, ``elastic="exact_strain"``, n = 2, 4, 8 at its
-default tolerances, at rtol 1e-3 and 1e-4 (atol at its default 1e-10) and at rtol 1e-3 with atol 1e-5 (the
-tolerance the model error needs: the integration error is then about a tenth of the model error for n <= 4,
-half of it for n = 8), and the paper's model (free_free/linear) n = 8 at rtol 1e-3 for scale. Wall times are
+default tolerances (the standalone engine's choice by accuracy, ``exu_floatbeam.galerkin.tolerances``: here
+rtol 1e-3 and atol 1e-5 for n <= 4, 2.5e-6 for n = 8), at rtol 1e-8 and atol 1e-10 (tight: the former
+defaults) and at rtol 1e-3 with atol 1e-5 for every n, and the paper's model (free_free/linear) n = 8 at its
+default for scale. Wall times are
 warm (each code runs the case once first, to compile) and the minimum of ``--repeat`` runs, measured around
 the whole call (set-up included). The table prints code, model,
 wall and error; then the speed ratio at equal accuracy: the package's fastest run with error <= 3e-4 against
@@ -105,10 +106,10 @@ class Settings:
     confirm_step: bool
 
 
-_TOLERANCES = ((None, None), (1e-3, None), (1e-4, None), (1e-3, 1e-5))
+_TOLERANCES = ((None, None), (1e-8, 1e-10), (1e-3, 1e-5))
 _ACCURATE = tuple(("krylov", "exact_strain", n, *tol) for n in (2, 4, 8) for tol in _TOLERANCES)
 FULL = Settings(t_end=30.0, reference_elements=128, reference_check_elements=64, rod_elements=(16, 32, 64, 128),
-                package_runs=_ACCURATE + (("free_free", "linear", 8, 1e-3, None),), confirm_step=True)
+                package_runs=_ACCURATE + (("free_free", "linear", 8, None, None),), confirm_step=True)
 FAST = Settings(t_end=5.0, reference_elements=32, reference_check_elements=16, rod_elements=(8, 16, 32),
                 package_runs=(("krylov", "exact_strain", 2, None, None), ("krylov", "exact_strain", 2, 1e-3, 1e-5)),
                 confirm_step=False)
@@ -259,9 +260,9 @@ def package_run(settings: Settings, ref: Reference, basis: str, elastic: str, n:
         sol = fb.simulate(sc)
         walls.append(time.perf_counter() - start)
     points = np.stack([sol.centerline(t, POINTS) for t in ref.t])
-    label = (f"default tolerances (rtol {sc.rtol:g}, atol {sc.atol:g})" if not tolerances else
-             f"rtol {sc.rtol:g}" + ("" if atol is None else f", atol {sc.atol:g}"))
-    details = {"coordinates": sol.body.n_coordinates, "rtol": sc.rtol, "atol": sc.atol, "n": n,
+    used = f"rtol {sol.info.rtol:g}, atol {sol.info.atol:g}"       # what ran (None: the engine's default)
+    label = f"default tolerances ({used})" if not tolerances else used
+    details = {"coordinates": sol.body.n_coordinates, "rtol": sol.info.rtol, "atol": sol.info.atol, "n": n,
                "integration_wall": sol.wall_time, **{k: v for k, v in sol.info.details.items()
                                                      if isinstance(v, (int, float, str))}}
     return Run("exu_floatbeam", f"{basis}/{elastic} n = {n}", label, min(walls), max_error(points, ref), details)

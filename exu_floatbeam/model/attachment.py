@@ -362,7 +362,7 @@ class AttachmentBasis(Basis):
     def default_station_count(self) -> int:
         """``4 (n_modes + order) + 4`` for load points at the ends: the fewest stations that integrate the
         products of the fields to the round-off of their evaluation (Krylov, order 2: 6e-10 of the modal mass at
-        n = 4, 1e-7 at n = 8, against 300 stations; attachment, order 1: below 1e-11; bench/bench_levers.py
+        n = 4, 1e-7 at n = 8, against 300 stations; attachment, order 1: below 1e-11; bench/bench_accuracy.py
         ``--quadrature``). With an interior load point the fields have a kink there, across which the station sums
         converge only like ``h^2``: then ``10 + 6 (n_modes + 2 order)``.
 

@@ -183,7 +183,7 @@ def strain_points(n_modes: int) -> int:
 
     The fewest that integrate the elastic forces of the free-free, attachment and Krylov bases (n = 1-12) at 3 %
     strains to the round-off of the fields' evaluation (1e-10 of the largest force or better, against 400
-    points; bench/bench_levers.py ``--quadrature``); the former ``64 + 16 n_modes`` cost four times the work of
+    points; bench/bench_accuracy.py ``--quadrature``); the former ``64 + 16 n_modes`` cost four times the work of
     the right-hand side's quadrature for no change in the forces.
 
     Parameters
