@@ -38,6 +38,7 @@ _A = np.array([[(88.0 - 7.0 * _S6) / 360.0, (296.0 - 169.0 * _S6) / 1800.0, (-2.
                [(16.0 - _S6) / 36.0, (16.0 + _S6) / 36.0, 1.0 / 9.0]])
 _E = np.array([-13.0 - 7.0 * _S6, -13.0 + 7.0 * _S6, -1.0]) / 3.0
 _NEWTON_MAX = 6
+FAST = {"reassoc", "contract", "nsz", "arcp"}     # the linear algebra's sums (no flags assuming finite values)
 
 
 def _transformation():
@@ -59,28 +60,35 @@ _T, _T_INV, _EIGEN = _transformation()
 TABLEAU = (_C, _E, _T, _T_INV, _EIGEN)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _factor(a, piv):
-    """LU factorization with partial pivoting, in place (real or complex ``a`` of shape (n, n))."""
+    """LU factorization with partial pivoting, in place (real or complex ``a`` of shape (n, n)).
+
+    The pivot is the entry of the largest ``|re| + |im|`` (LAPACK's choice for complex matrices); the rows are
+    scaled by the pivot's reciprocal, computed once.
+    """
     n = a.shape[0]
     for k in range(n):
-        p, best = k, abs(a[k, k])
+        p, best = k, abs(a[k, k].real) + abs(a[k, k].imag)
         for i in range(k + 1, n):
-            if abs(a[i, k]) > best:
-                p, best = i, abs(a[i, k])
+            size = abs(a[i, k].real) + abs(a[i, k].imag)
+            if size > best:
+                p, best = i, size
         piv[k] = p
         if p != k:
             for j in range(n):
                 a[k, j], a[p, j] = a[p, j], a[k, j]
-        if a[k, k] != 0.0:
+        pivot = a[k, k]
+        if pivot != 0.0:
+            inverse = 1.0 / pivot
             for i in range(k + 1, n):
-                a[i, k] /= a[k, k]
-                f = a[i, k]
+                f = a[i, k] * inverse
+                a[i, k] = f
                 for j in range(k + 1, n):
                     a[i, j] -= f * a[k, j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _solve(lu, piv, b):
     """Solve ``A x = b`` in place with the factors of :func:`_factor`."""
     n = lu.shape[0]
@@ -97,7 +105,7 @@ def _solve(lu, piv, b):
         b[i] /= lu[i, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _reduced_factor(jac, shift, lu, piv):
     """LU factors of ``shift^2 I - shift B - A``, the half-size matrix of ``shift I - J`` (module docstring)."""
     half = lu.shape[0]
@@ -108,7 +116,7 @@ def _reduced_factor(jac, shift, lu, piv):
     _factor(lu, piv)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _reduced_solve(lu, piv, jac, shift, r):
     """Solve ``(shift I - J) x = r`` in place from the factors of :func:`_reduced_factor`.
 
@@ -128,7 +136,7 @@ def _reduced_solve(lu, piv, jac, shift, r):
         r[half + i] = shift * r[i] - top[i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _scaled_rms(x, y, y_new, rtol, atol):
     acc = 0.0
     for i in range(x.shape[0]):
@@ -136,7 +144,7 @@ def _scaled_rms(x, y, y_new, rtol, atol):
     return math.sqrt(acc / x.shape[0])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tableau, work, stats):
     """Simplified Newton on the collocation system from the guess ``z`` (3, n), in place.
 
@@ -197,14 +205,14 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
     return False, _NEWTON_MAX, rate, False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _factors(jac, h, eig, lu_r, piv_r, lu_c, piv_c):
     """The (half-size) LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``."""
     _reduced_factor(jac, eig[0] / h, lu_r, piv_r)
     _reduced_factor(jac, complex(eig[1] / h, -eig[2] / h), lu_c, piv_c)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _guess(z, z_prev, ratio, c):
     """Stage guesses from the last step's collocation polynomial (nodes 0, c1, c2, 1), ``ratio = h / h_prev``."""
     for j in range(3):
@@ -220,7 +228,7 @@ def _guess(z, z_prev, ratio, c):
                 z[j, m] += basis * z_prev[i, m]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _dense(y, z, c, x, out):
     """``out = y + P(x)``: the step's collocation polynomial (nodes 0, c1, c2, 1; ``P(c_i) = z_i``) at ``x``."""
     for m in range(y.shape[0]):
@@ -234,7 +242,7 @@ def _dense(y, z, c, x, out):
             out[m] += basis * z[i, m]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _predicted(step, h_old, err, err_old):
     """Gustafsson's predictive step factor (before the safety factor)."""
     if err == 0.0:
@@ -243,7 +251,7 @@ def _predicted(step, h_old, err, err_old):
     return min(1.0, multiplier) * err ** -0.25
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _error_norm(model, t, y, step, z, f0, y_new, err, jac, gamma, lu_r, piv_r, rejected, rtol, atol, e, work,
                 stats):
     """``y_new`` and the scaled local error of a converged step (refined once after a rejection)."""
@@ -268,7 +276,7 @@ def _error_norm(model, t, y, step, z, f0, y_new, err, jac, gamma, lu_r, piv_r, r
     return norm
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _fresh_jacobian(model, t, y, f0, jac, stats):
     """The Jacobian at ``(t, y)`` into ``jac``; returns the right-hand sides it took."""
     jacobian(model, t, y, f0, jac)
@@ -277,7 +285,7 @@ def _fresh_jacobian(model, t, y, f0, jac, stats):
     return y.shape[0]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_c, stats):
     """Factors for ``step`` (unless those of ``h_lu`` are), the stage guess; returns the factors' step size."""
     if step != h_lu:
@@ -292,7 +300,7 @@ def _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_
     return step
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, stats):
     """Integrate from ``(t, y)`` through the output times ``t_out`` (as :func:`exu_floatbeam.galerkin.dop853.advance`).
 
