@@ -8,7 +8,9 @@ variant), :mod:`~exu_floatbeam.galerkin.budget` (right-hand sides allowed per ou
 step loops :mod:`~exu_floatbeam.galerkin.dop853` (with its tableau,
 :mod:`~exu_floatbeam.galerkin.dop853_tableau`) and :mod:`~exu_floatbeam.galerkin.radau`, what they share
 (:mod:`~exu_floatbeam.galerkin.loop_shared`: status codes, the finite-difference Jacobian) and their run
-through an output grid (:mod:`~exu_floatbeam.galerkin.compiled_loops`). The compiled right-hand sides are
+through an output grid (:mod:`~exu_floatbeam.galerkin.compiled_loops`), the default tolerances chosen by
+accuracy (:mod:`~exu_floatbeam.galerkin.tolerances`) and the kernels' compilation before a run
+(:mod:`~exu_floatbeam.galerkin.warm_up`). The compiled right-hand sides are
 those of :mod:`exu_floatbeam.kernels`; the loops are the only numba code here.
 """
 

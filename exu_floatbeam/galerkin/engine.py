@@ -84,9 +84,10 @@ class GalerkinOptions:
         step loop (:mod:`~exu_floatbeam.galerkin.dop853`, :mod:`~exu_floatbeam.galerkin.radau`),
         an error naming what they do not cover if the scenario has such a part
         (:data:`exu_floatbeam.kernels.COMPILED_VARIANTS`); ``"auto"``: compiled where
-        covered, else numpy (with the compiled plane friction, if any). The kernels
-        are compiled once per machine and cached (the first run after installing
-        takes several seconds more).
+        covered, else numpy (with a :class:`~exu_floatbeam.errors.PerformanceWarning`
+        naming what is not covered, once per process). The kernels are compiled once
+        per machine and cached (``exu-floatbeam warm-up``; the first run after
+        installing otherwise takes about a minute more: docs/performance.md).
     """
 
     max_evaluations_per_interval: int = 50_000
@@ -176,6 +177,14 @@ class GalerkinModel:
     options : GalerkinOptions, optional
     loads : tuple of BodyLoad
         Loads beyond the feedback and the scenario's (:mod:`exu_floatbeam.model.loads`).
+
+    Attributes
+    ----------
+    integrator : str
+        The method that runs (``scenario.integrator`` with ``"auto"`` resolved).
+    rtol, atol : float
+        The tolerances it runs with: the scenario's, or the engine's default where the scenario has None
+        (:mod:`~exu_floatbeam.galerkin.tolerances`); ``tolerance_choice`` says which.
     """
 
     def __init__(self, scenario: Scenario, body: FloatingBody | None = None, options: GalerkinOptions | None = None,

@@ -5,7 +5,10 @@ collocation system ``Z = h (A x I) F(Z)`` of the stage increments is solved by s
 iterations on ``W = (T^-1 x I) Z``, where ``T^-1 A^-1 T`` is block diagonal with the real eigenvalue
 ``gamma`` of ``A^-1`` and the 2x2 block of its complex pair ``alpha +- i beta``; one real and one complex
 system of size n per iteration, with the LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``
-(``J`` a forward-difference Jacobian, :func:`exu_floatbeam.galerkin.loop_shared.jacobian`). The local error is
+(``J`` a forward-difference Jacobian, :func:`exu_floatbeam.galerkin.loop_shared.jacobian`). Both deformations'
+states are ``y = (x, x_dot)`` with the rate ``(x_dot, a(x, x_dot))``, so ``J = [[0, I], [A, B]]`` and each system
+``(s I - J) z = r`` reduces to one of half the size, ``(s^2 I - s B - A) z1 = r2 + (s I - B) r1``,
+``z2 = s z1 - r1`` (:func:`_reduced_factor`, :func:`_reduced_solve`): an eighth of the LU work. The local error is
 
     err = (gamma/h I - J)^-1 (f(t, y) + (e . Z) / h),   e = (-13 - 7 sqrt 6, -13 + 7 sqrt 6, -1) / 3,
 
