@@ -180,7 +180,7 @@ def integrators(t_end=50.0) -> None:
 
     from exu_floatbeam.galerkin import GalerkinModel, GalerkinOptions
 
-    sc = fb.paper_scenario(deformation="dynamic", n_modes=4, t_end=t_end)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=4, t_end=t_end, rtol=1e-8, atol=1e-10)
     model = GalerkinModel(sc, options=GalerkinOptions(backend="numpy"))   # the levers of the numpy implementation
     y0, t_eval, nc = model.initial_state(), sc.output_times(), model.n_coordinates
     ref = solve_ivp(model.rhs, (0.0, t_end), y0, method="DOP853", t_eval=t_eval, rtol=1e-12, atol=1e-14).y.T
@@ -201,7 +201,7 @@ def integrators(t_end=50.0) -> None:
 def dominant_error(model, y0, t_eval) -> None:
     """Which state component sets DOP853's step: the largest scaled 5th-order error estimate of each attempt."""
     from scipy.integrate import solve_ivp
-    from scipy.integrate._ivp.rk import DOP853
+    from scipy.integrate import DOP853
 
     counts = np.zeros(len(y0), dtype=int)
 
