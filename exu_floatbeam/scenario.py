@@ -72,7 +72,8 @@ class Scenario:
         Tolerances of the standalone solver's time integrator (relative, and absolute per state component),
         honoured exactly when given. None (the default): the engine's own choice by the accuracy the run
         needs (:func:`exu_floatbeam.galerkin.tolerances.default_tolerances`: rtol 1e-3 and atol
-        ``1e-5 min(1, (4/n)^2)`` for the implicit dynamic runs, rtol 1e-6 and atol 1e-8 otherwise;
+        ``1e-5 min(1, (4/n)^2)`` for the implicit dynamic runs, rtol 1e-6 and atol 1e-8 for the explicit ones,
+        rtol 1e-8 and atol 1e-10 for the quasi-static deformation;
         docs/performance.md), recorded in ``Solution.info.rtol`` and ``atol``. The Exudyn engine takes its
         tolerances from :class:`~exu_floatbeam.exudyn_model.ExudynOptions`.
     integrator : str

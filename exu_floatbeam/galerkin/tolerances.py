@@ -10,9 +10,12 @@ honoured exactly. The standalone solver chooses by the integrator that runs and 
   integration error is then about a tenth of the reduced model's own error against a converged
   geometrically exact beam (n = 2, 4: 2.6e-5, 2.7e-5 against 5.1e-4, 2.4e-4; the model error falls about like
   ``n^-2`` up to n = 8, hence the scaling; n = 8: 1e-5 against 6.0e-5);
-* an **explicit** method (DOP853 on the frame head, stability-bound at about ten steps per time unit for the
-  paper's gains) and the **quasi-static** deformation: ``rtol = 1e-6``, ``atol = 1e-8``: the paper's tracking
-  errors (about 1e-4) stay within 1e-7 of a rtol 1e-12 run (dynamic n = 4: 5.2e-9; quasi-static n = 1: 4.8e-8).
+* an **explicit** method on the dynamic deformation (DOP853 on the frame head, stability-bound at about ten
+  steps per time unit for the paper's gains): ``rtol = 1e-6``, ``atol = 1e-8``: the paper's tracking errors
+  (about 1e-4) stay within 1e-7 of a rtol 1e-12 run (n = 4: 5.2e-9);
+* the **quasi-static** deformation (the paper's figures): ``rtol = 1e-8``, ``atol = 1e-10``, within 1.4e-10 of
+  the tight run: its runs are cheap (the paper's, 4.6k right-hand sides) and the published summary's six
+  significant digits stay those of a converged run (rtol 1e-6 would move its smallest peaks in the fourth).
 
 :func:`resolved_tolerances` returns the pair a run uses and whether it is the default; the engine records the
 pair in ``Solution.info.rtol`` / ``atol`` and the choice in ``info.details["tolerances"]``.
@@ -21,7 +24,8 @@ pair in ``Solution.info.rtol`` / ``atol`` and the choice in ``info.details["tole
 from __future__ import annotations
 
 IMPLICIT_DYNAMIC = (1e-3, 1e-5)     # rtol, atol at n <= 4
-EXPLICIT_OR_STATIC = (1e-6, 1e-8)
+EXPLICIT_DYNAMIC = (1e-6, 1e-8)
+QUASI_STATIC = (1e-8, 1e-10)
 IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
 
 
@@ -38,10 +42,12 @@ def default_tolerances(scenario, integrator: str) -> tuple[float, float]:
     -------
     rtol, atol : float
     """
-    if integrator in IMPLICIT_METHODS and scenario.deformation.inertia:
+    if not scenario.deformation.inertia:
+        return QUASI_STATIC
+    if integrator in IMPLICIT_METHODS:
         rtol, atol = IMPLICIT_DYNAMIC
         return rtol, atol * min(1.0, (4.0 / scenario.n_modes) ** 2)
-    return EXPLICIT_OR_STATIC
+    return EXPLICIT_DYNAMIC
 
 
 def resolved_tolerances(scenario, integrator: str) -> tuple[float, float, str]:

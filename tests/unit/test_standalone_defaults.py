@@ -19,7 +19,7 @@ SECTION = dict(deformation="dynamic", head_feedback="section", shape_feedback="n
     (dict(SECTION, n_modes=4), "Radau", (1e-3, 1e-5)),
     (dict(SECTION, n_modes=8), "Radau", (1e-3, 2.5e-6)),
     (dict(deformation="dynamic", n_modes=4), "DOP853", (1e-6, 1e-8)),
-    (dict(n_modes=1), "Radau", (1e-6, 1e-8)),                    # quasi-static: the paper's figures
+    (dict(n_modes=1), "Radau", (1e-8, 1e-10)),                   # quasi-static: the paper's figures
 ])
 def test_the_default_tolerances_follow_the_integrator_and_n(kw, method, expected):
     sc = fb.paper_scenario(t_end=1.0, **kw)
@@ -38,7 +38,7 @@ def test_given_tolerances_are_honoured_exactly_and_each_alone():
     assert (sol.info.rtol, sol.info.atol, sol.info.details["tolerances"]) == (1e-9, 1e-11, "given")
     only = fb.paper_scenario(t_end=1.0, atol=3e-7, **SECTION)
     assert resolved_tolerances(only, "Radau") == (1e-3, 3e-7, "default rtol")
-    assert resolved_tolerances(fb.paper_scenario(rtol=1e-5), "Radau") == (1e-5, 1e-8, "default atol")
+    assert resolved_tolerances(fb.paper_scenario(rtol=1e-5), "Radau") == (1e-5, 1e-10, "default atol")
 
 
 def test_tight_tolerances_cost_more_and_agree_with_the_default_within_its_accuracy():

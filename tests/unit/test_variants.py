@@ -82,7 +82,7 @@ def test_the_solutions_info_is_typed():
     assert sol.info.details["backend"] == "compiled"
     assert fb.simulate(fb.paper_scenario(t_end=1.0), backend="numpy").info.method == "BDF"
     # the quasi-static run's default tolerances (galerkin/tolerances.py), recorded as the ones that ran
-    assert (sol.info.rtol, sol.info.atol, sol.info.details["tolerances"]) == (1e-6, 1e-8, "default")
+    assert (sol.info.rtol, sol.info.atol, sol.info.details["tolerances"]) == (1e-8, 1e-10, "default")
     assert sol.info.wall_time > 0.0 and "numpy" in sol.info.versions
     assert sol.info.details["n_rhs"] > 0
     with pytest.raises(TypeError, match="not subscriptable"):
