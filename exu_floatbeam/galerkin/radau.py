@@ -5,7 +5,10 @@ collocation system ``Z = h (A x I) F(Z)`` of the stage increments is solved by s
 iterations on ``W = (T^-1 x I) Z``, where ``T^-1 A^-1 T`` is block diagonal with the real eigenvalue
 ``gamma`` of ``A^-1`` and the 2x2 block of its complex pair ``alpha +- i beta``; one real and one complex
 system of size n per iteration, with the LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``
-(``J`` a forward-difference Jacobian, :func:`exu_floatbeam.galerkin.loop_shared.jacobian`). The local error is
+(``J`` a forward-difference Jacobian, :func:`exu_floatbeam.galerkin.loop_shared.jacobian`). Both deformations'
+states are ``y = (x, x_dot)`` with the rate ``(x_dot, a(x, x_dot))``, so ``J = [[0, I], [A, B]]`` and each system
+``(s I - J) z = r`` reduces to one of half the size, ``(s^2 I - s B - A) z1 = r2 + (s I - B) r1``,
+``z2 = s z1 - r1`` (:func:`_reduced_factor`, :func:`_reduced_solve`): an eighth of the LU work. The local error is
 
     err = (gamma/h I - J)^-1 (f(t, y) + (e . Z) / h),   e = (-13 - 7 sqrt 6, -13 + 7 sqrt 6, -1) / 3,
 
@@ -38,6 +41,7 @@ _A = np.array([[(88.0 - 7.0 * _S6) / 360.0, (296.0 - 169.0 * _S6) / 1800.0, (-2.
                [(16.0 - _S6) / 36.0, (16.0 + _S6) / 36.0, 1.0 / 9.0]])
 _E = np.array([-13.0 - 7.0 * _S6, -13.0 + 7.0 * _S6, -1.0]) / 3.0
 _NEWTON_MAX = 6
+FAST = {"reassoc", "contract", "nsz", "arcp"}     # the linear algebra's sums (no flags assuming finite values)
 
 
 def _transformation():
@@ -59,28 +63,35 @@ _T, _T_INV, _EIGEN = _transformation()
 TABLEAU = (_C, _E, _T, _T_INV, _EIGEN)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _factor(a, piv):
-    """LU factorization with partial pivoting, in place (real or complex ``a`` of shape (n, n))."""
+    """LU factorization with partial pivoting, in place (real or complex ``a`` of shape (n, n)).
+
+    The pivot is the entry of the largest ``|re| + |im|`` (LAPACK's choice for complex matrices); the rows are
+    scaled by the pivot's reciprocal, computed once.
+    """
     n = a.shape[0]
     for k in range(n):
-        p, best = k, abs(a[k, k])
+        p, best = k, abs(a[k, k].real) + abs(a[k, k].imag)
         for i in range(k + 1, n):
-            if abs(a[i, k]) > best:
-                p, best = i, abs(a[i, k])
+            size = abs(a[i, k].real) + abs(a[i, k].imag)
+            if size > best:
+                p, best = i, size
         piv[k] = p
         if p != k:
             for j in range(n):
                 a[k, j], a[p, j] = a[p, j], a[k, j]
-        if a[k, k] != 0.0:
+        pivot = a[k, k]
+        if pivot != 0.0:
+            inverse = 1.0 / pivot
             for i in range(k + 1, n):
-                a[i, k] /= a[k, k]
-                f = a[i, k]
+                f = a[i, k] * inverse
+                a[i, k] = f
                 for j in range(k + 1, n):
                     a[i, j] -= f * a[k, j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _solve(lu, piv, b):
     """Solve ``A x = b`` in place with the factors of :func:`_factor`."""
     n = lu.shape[0]
@@ -97,7 +108,38 @@ def _solve(lu, piv, b):
         b[i] /= lu[i, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
+def _reduced_factor(jac, shift, lu, piv):
+    """LU factors of ``shift^2 I - shift B - A``, the half-size matrix of ``shift I - J`` (module docstring)."""
+    half = lu.shape[0]
+    for i in range(half):
+        for j in range(half):
+            lu[i, j] = -shift * jac[half + i, half + j] - jac[half + i, j]
+        lu[i, i] += shift * shift
+    _factor(lu, piv)
+
+
+@njit(cache=True, error_model="numpy", fastmath=FAST)
+def _reduced_solve(lu, piv, jac, shift, r):
+    """Solve ``(shift I - J) x = r`` in place from the factors of :func:`_reduced_factor`.
+
+    With ``r = (r1, r2)``: ``(shift^2 I - shift B - A) x1 = r2 + (shift I - B) r1``, ``x2 = shift x1 - r1``.
+    """
+    half = lu.shape[0]
+    top = np.empty(half, r.dtype)
+    for i in range(half):
+        top[i] = r[i]
+    for i in range(half):
+        acc = r[half + i] + shift * top[i]
+        for j in range(half):
+            acc -= jac[half + i, half + j] * top[j]
+        r[i] = acc
+    _solve(lu, piv, r[:half])
+    for i in range(half):
+        r[half + i] = shift * r[i] - top[i]
+
+
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _scaled_rms(x, y, y_new, rtol, atol):
     acc = 0.0
     for i in range(x.shape[0]):
@@ -105,7 +147,7 @@ def _scaled_rms(x, y, y_new, rtol, atol):
     return math.sqrt(acc / x.shape[0])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tableau, work, stats):
     """Simplified Newton on the collocation system from the guess ``z`` (3, n), in place.
 
@@ -117,7 +159,8 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
     w = np.zeros((3, n))
     for i in range(3):
         for j in range(3):
-            w[i] += t_inv[i, j] * z[j]
+            for m in range(n):
+                w[i, m] += t_inv[i, j] * z[j, m]
     f = np.empty((3, n))
     stage = np.empty(n)
     real, cplx = np.empty(n), np.empty(n, np.complex128)
@@ -125,10 +168,15 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
     old, rate = -1.0, -1.0
     for k in range(_NEWTON_MAX):
         for i in range(3):
-            stage[:] = y + z[i]
+            for m in range(n):
+                stage[m] = y[m] + z[i, m]
             rhs(model, t + c[i] * h, stage, f[i], work)
         stats[0] += 3
-        if not np.isfinite(f).all():
+        finite = True
+        for i in range(3):
+            for m in range(n):
+                finite = finite and math.isfinite(f[i, m])
+        if not finite:
             return False, k + 1, rate, True
         for m in range(n):       # the transformed residuals: G = T^-1 F - Lambda W / h
             g0 = t_inv[0, 0] * f[0, m] + t_inv[0, 1] * f[1, m] + t_inv[0, 2] * f[2, m]
@@ -136,8 +184,8 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
             g2 = t_inv[2, 0] * f[0, m] + t_inv[2, 1] * f[1, m] + t_inv[2, 2] * f[2, m]
             real[m] = g0 - gamma * w[0, m]
             cplx[m] = complex(g1 - alpha * w[1, m] - beta * w[2, m], g2 + beta * w[1, m] - alpha * w[2, m])
-        _solve(lu_r, piv_r, real)
-        _solve(lu_c, piv_c, cplx)
+        _reduced_solve(lu_r, piv_r, jac, gamma, real)
+        _reduced_solve(lu_c, piv_c, jac, complex(alpha, -beta), cplx)
         norm = 0.0
         for m in range(n):
             scale = atol[m] + abs(y[m]) * rtol
@@ -160,22 +208,14 @@ def _newton(model, t, y, h, z, jac, lu_r, piv_r, lu_c, piv_c, rtol, atol, tablea
     return False, _NEWTON_MAX, rate, False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _factors(jac, h, eig, lu_r, piv_r, lu_c, piv_c):
-    """The LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``."""
-    n = jac.shape[0]
-    shift = complex(eig[1] / h, -eig[2] / h)
-    for i in range(n):
-        for j in range(n):
-            lu_r[i, j] = -jac[i, j]
-            lu_c[i, j] = -jac[i, j]
-        lu_r[i, i] += eig[0] / h
-        lu_c[i, i] += shift
-    _factor(lu_r, piv_r)
-    _factor(lu_c, piv_c)
+    """The (half-size) LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``."""
+    _reduced_factor(jac, eig[0] / h, lu_r, piv_r)
+    _reduced_factor(jac, complex(eig[1] / h, -eig[2] / h), lu_c, piv_c)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _guess(z, z_prev, ratio, c):
     """Stage guesses from the last step's collocation polynomial (nodes 0, c1, c2, 1), ``ratio = h / h_prev``."""
     for j in range(3):
@@ -191,10 +231,11 @@ def _guess(z, z_prev, ratio, c):
                 z[j, m] += basis * z_prev[i, m]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _dense(y, z, c, x, out):
     """``out = y + P(x)``: the step's collocation polynomial (nodes 0, c1, c2, 1; ``P(c_i) = z_i``) at ``x``."""
-    out[:] = y
+    for m in range(y.shape[0]):
+        out[m] = y[m]
     for i in range(3):
         basis = x / c[i]
         for k in range(3):
@@ -204,7 +245,7 @@ def _dense(y, z, c, x, out):
             out[m] += basis * z[i, m]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _predicted(step, h_old, err, err_old):
     """Gustafsson's predictive step factor (before the safety factor)."""
     if err == 0.0:
@@ -213,27 +254,32 @@ def _predicted(step, h_old, err, err_old):
     return min(1.0, multiplier) * err ** -0.25
 
 
-@njit(cache=True, error_model="numpy")
-def _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e, work, stats):
+@njit(cache=True, error_model="numpy", fastmath=FAST)
+def _error_norm(model, t, y, step, z, f0, y_new, err, jac, gamma, lu_r, piv_r, rejected, rtol, atol, e, work,
+                stats):
     """``y_new`` and the scaled local error of a converged step (refined once after a rejection)."""
     n = y.shape[0]
     probe = np.empty(n)
     for i in range(n):
         y_new[i] = y[i] + z[2, i]
         err[i] = f0[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
-    _solve(lu_r, piv_r, err)
+    _reduced_solve(lu_r, piv_r, jac, gamma, err)
     norm = _scaled_rms(err, y, y_new, rtol, atol)
     if rejected and norm > 1.0:      # Hairer's refined estimate after a rejection
-        rhs(model, t, y + err, probe, work)
+        for i in range(n):
+            y_new[i] += err[i]           # y + err, borrowed from y_new for the probe
+        rhs(model, t, y_new, probe, work)
+        for i in range(n):
+            y_new[i] = y[i] + z[2, i]
         stats[0] += 1
         for i in range(n):
             err[i] = probe[i] + (e[0] * z[0, i] + e[1] * z[1, i] + e[2] * z[2, i]) / step
-        _solve(lu_r, piv_r, err)
+        _reduced_solve(lu_r, piv_r, jac, gamma, err)
         norm = _scaled_rms(err, y, y_new, rtol, atol)
     return norm
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _fresh_jacobian(model, t, y, f0, jac, stats):
     """The Jacobian at ``(t, y)`` into ``jac``; returns the right-hand sides it took."""
     jacobian(model, t, y, f0, jac)
@@ -242,7 +288,7 @@ def _fresh_jacobian(model, t, y, f0, jac, stats):
     return y.shape[0]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_c, stats):
     """Factors for ``step`` (unless those of ``h_lu`` are), the stage guess; returns the factors' step size."""
     if step != h_lu:
@@ -251,11 +297,13 @@ def _prepare(jac, step, h_lu, h_prev, z, z_prev, c, eig, lu_r, piv_r, lu_c, piv_
     if h_prev > 0.0:
         _guess(z, z_prev, step / h_prev, c)
     else:
-        z[:] = 0.0
+        for j in range(3):
+            for m in range(z.shape[1]):
+                z[j, m] = 0.0
     return step
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, stats):
     """Integrate from ``(t, y)`` through the output times ``t_out`` (as :func:`exu_floatbeam.galerkin.dop853.advance`).
 
@@ -270,8 +318,9 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     work = np.empty(work_size(model.body.h0.shape[0]))
     f0, y_new, err = np.empty(n), np.empty(n), np.empty(n)
     jac = np.empty((n, n))
-    lu_r, lu_c = np.empty((n, n)), np.empty((n, n), np.complex128)
-    piv_r, piv_c = np.empty(n, np.int64), np.empty(n, np.int64)
+    half = n // 2
+    lu_r, lu_c = np.empty((half, half)), np.empty((half, half), np.complex128)
+    piv_r, piv_c = np.empty(half, np.int64), np.empty(half, np.int64)
     z, z_prev = np.zeros((3, n)), np.zeros((3, n))
     rhs(model, t_rate, y, f0, work)
     jacobian(model, t_rate, y, f0, jac)
@@ -307,8 +356,8 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
                     h, h_lu, rejected = 0.5 * step, -1.0, True
                     stats[2] += 1
                 continue
-            norm = _error_norm(model, t, y, step, z, f0, y_new, err, lu_r, piv_r, rejected, rtol, atol, e,
-                               work, stats)
+            norm = _error_norm(model, t, y, step, z, f0, y_new, err, jac, eig[0] / step, lu_r, piv_r, rejected,
+                               rtol, atol, e, work, stats)
             safety = 0.9 * (2 * _NEWTON_MAX + 1) / (2 * _NEWTON_MAX + iterations)
             if not math.isfinite(norm):
                 return NON_FINITE, t, h
@@ -324,16 +373,20 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
         if not shortened or factor < 1.0:
             h = step * factor
         h_old, err_old, h_prev = step, norm, step
-        z_prev[:] = z
+        for j in range(3):
+            for i in range(n):
+                z_prev[j, i] = z[j, i]
         t_new = target if shortened else t + step
         while m < n_out and t_out[m] <= t_new:     # the output times this step passed
             if t_out[m] == t_new:
-                out[m, :] = y_new
+                for i in range(n):
+                    out[m, i] = y_new[i]
             else:
                 _dense(y, z, c, (t_out[m] - t) / step, out[m])
             m, spent = m + 1, 0
         t = t_new
-        y[:] = y_new
+        for i in range(n):
+            y[i] = y_new[i]
         rhs(model, t, y, f0, work)
         stats[0] += 1
         stats[1] += 1

@@ -186,8 +186,8 @@ def test_a_users_elastic_law_falls_back_to_numpy():
 def test_extra_loads_fall_back_to_numpy():
     sc = fb.paper_scenario(deformation="dynamic", t_end=2.0)
     model = GalerkinModel(sc, loads=(_Drag(),))
-    assert model.backend == "numpy" and "extra body loads drag" in unsupported(model.model)
-    with pytest.raises(ParameterError, match="does not cover the extra body loads drag"):
+    assert model.backend == "numpy" and "the user-defined body load _Drag ('drag')" in unsupported(model.model)
+    with pytest.raises(ParameterError, match="does not cover the user-defined body load _Drag"):
         GalerkinModel(sc, loads=(_Drag(),), options=GalerkinOptions(backend="compiled"))
 
 
@@ -200,7 +200,11 @@ def test_bad_backend_is_named(value, error):
 def test_the_compiled_loop_names_the_time_a_non_finite_rate_appeared():
     sc = fb.paper_scenario(deformation="dynamic", t_end=10.0, output_step=1.0)
     model = GalerkinModel(sc)
-    model.compiled.packed.elastic.stiffness[0, 0] = np.inf   # an infinite stiffness entry: the first rate is inf
+    packed = model.compiled.packed
+    stiffness = packed.elastic.stiffness.copy()      # the body's arrays are shared by later runs: read-only
+    stiffness[0, 0] = np.inf                         # an infinite stiffness entry: the first rate is inf
+    model.compiled = type(model.compiled)(packed._replace(elastic=packed.elastic._replace(stiffness=stiffness)),
+                                          model.compiled.n_state)
     with pytest.raises(SolverError, match=r"DOP853 failed at t = 0 \(of 10\).*non-finite"):
         model.integrate(model.initial_state(), sc.output_times())
 
@@ -235,7 +239,7 @@ def test_the_compiled_radau_loop_agrees_with_scipy_on_numpy(kw):
 def test_the_radau_loop_interpolates_the_output_times_inside_its_steps():
     """Dense output: the slow quasi-static run takes steps longer than the output interval and agrees with the
     run that lands on every output time (with a progress callback the loop stops at each)."""
-    sc = fb.paper_scenario(n_modes=2, t_end=60.0, output_step=0.5)
+    sc = fb.paper_scenario(n_modes=2, t_end=60.0, output_step=0.5, rtol=1e-8, atol=1e-10)
     dense, landing = fb.simulate(sc), fb.simulate(sc, progress=lambda t: None)
     assert dense.info.method == "Radau"
     assert dense.info.details["n_rhs"] < 0.7 * landing.info.details["n_rhs"]
@@ -334,9 +338,7 @@ def test_the_declarations_are_the_engines_knowledge():
 
 @pytest.mark.parametrize("change,reason", [
     (dict(orientation_target="mean_axis"), "orientation_target='mean_axis'"),
-    (dict(deformation="dynamic", gravity=0.5), "gravity='on'"),
-    (dict(deformation="dynamic", modal_damping=0.01), "modal_damping='on'"),
-    (dict(deformation="dynamic", path_following=False), "path_following='off'"),
+    (dict(deformation="dynamic", spring_reaction=True), "spring_reaction='on'"),
     (dict(curvature_feedforward=0.5), "curvature_feedforward='on'"),
 ])
 def test_what_the_declaration_leaves_out_runs_on_numpy(change, reason):
