@@ -1,19 +1,19 @@
 """The floating Timoshenko beam as an Exudyn ``ObjectFFRFreducedOrder``: :func:`add_float_beam`.
 
-The body: Gauss-Lobatto stations along X1, two mesh nodes per station at
-X2 = -r and +r (``r = sqrt(alpha2)``, the radius of gyration) with half the
-station mass each (and a massless one on the axis, where the station markers sit),
-the basis' fields as mode vectors with separate u, w, psi
-amplitudes (the same :class:`~exu_floatbeam.model.body.FloatingBody` as the
-standalone solver), reduced stiffness overwritten with the elastic law's
-linear part (the paper's Kbar), a ``RotationRxyz`` rigid node whose z, rotX and
-rotY are constrained to keep the motion planar. The rigid node's position is
-the frame origin, the head X1 = 1; its rotZ is theta. Exudyn forms the FFRF
-inertia terms itself from the nodal masses and modes.
+The body (the same :class:`~exu_floatbeam.model.body.FloatingBody` as the standalone solver): its inertia
+invariants handed to Exudyn directly (:func:`ffrf_invariants`, those of the body's point cloud, two points per
+Gauss-Lobatto station at X2 = -r and +r, ``r = sqrt(alpha2)``, with half the station mass each), the basis'
+fields as mode vectors with separate u, w, psi amplitudes, reduced stiffness the elastic law's linear part (the
+paper's Kbar), a ``RotationRxyz`` rigid node whose z, rotX and rotY are constrained to keep the motion planar. The
+rigid node's position is the frame origin, the head X1 = 1; its rotZ is theta. The object's mesh
+(:func:`mesh_nodes`) is massless: one node per station on the axis (where the station markers, contact and a
+user's markers sit), then the head section's two nodes at X2 = -r, +r. Exudyn's FFRF object forms its mass
+matrix and quadratic velocity terms from the invariants only, so the mesh costs nothing at run time.
 
-Distributed loads (the shape feedback, a nonlinear elastic law, later contact)
-all go through the object's one ``forceUserFunction``: :class:`ForceComposer`
-sums the contributions registered on it.
+Distributed loads evaluated in Python at every solver stage (a nonlinear elastic law, the per-iteration shape
+feedback, a user's load) go through the object's one ``forceUserFunction``: :class:`ForceComposer` sums the
+contributions registered on it; the held loads of the implicit solver (:mod:`~exu_floatbeam.exudyn_model.held_loads`)
+take the package's own laws out of it.
 """
 
 from __future__ import annotations
@@ -24,8 +24,7 @@ from dataclasses import dataclass
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
-import scipy.sparse as sp
-from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+from exudyn.FEM import ComputeSkewMatrix
 
 from .._validate import finite_float, instance, nonnegative, real_vector, vector2
 from ..errors import ParameterError
@@ -62,6 +61,7 @@ class ForceComposer:
         self.mbs, self.object_number, self.size = mbs, object_number, size
         self.contributions: list[tuple[str, Callable]] = []
         self.claims: set[str] = set()
+        self.held = None          # the body's HeldLoads (exudyn_model.held_loads), where its loads are held
         self._out = np.zeros(size)
 
     def claim(self, what: str) -> None:
@@ -90,6 +90,17 @@ class ForceComposer:
                                  f"a second one would add the same loads twice")
         self.contributions.append((name, contribution))
         self.mbs.SetObjectParameter(self.object_number, "forceUserFunction", recording_errors(self._force))
+
+    def remove(self, name: str) -> None:
+        """Drop the contribution ``name`` (the user function goes when the last one does).
+
+        Parameters
+        ----------
+        name : str
+        """
+        self.contributions = [(n, c) for n, c in self.contributions if n != name]
+        if not self.contributions:
+            self.mbs.SetObjectParameter(self.object_number, "forceUserFunction", 0)
 
     def names(self) -> tuple[str, ...]:
         """Names of the registered contributions.
@@ -348,14 +359,12 @@ def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, posit
         for i in (2, 3, 4))
     n_st = len(body.stations)
 
-    def _axis_marker(j):  # the massless mesh node of station j on the axis (X2 = 0)
-        return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[2 * n_st + j],
+    def _node_marker(k):  # the mesh node k (mesh_nodes: the stations' axis points, then the head's two)
+        return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[k],
                                                             weightingFactors=[1.0]))
 
-    stations = tuple(_axis_marker(j) for j in range(n_st))
-    head_nodes = tuple(mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[k],
-                                                                    weightingFactors=[1.0]))
-                       for k in (n_st - 1, 2 * n_st - 1))
+    stations = tuple(_node_marker(j) for j in range(n_st))
+    head_nodes = tuple(_node_marker(k) for k in (n_st, n_st + 1))
     forces = ForceComposer(mbs, obj, 6 + m)
     if damping is not None:
         forces.claim("modal damping")
@@ -372,31 +381,93 @@ def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, posit
         modal_velocity_sensor=_sensor(mbs, modal, OVT.Coordinates_t))
 
 
-def _add_object(mbs, body: FloatingBody, elastic: ElasticForce, velocity, angular_velocity):
-    """The FEM interface of the point cloud and the ObjectFFRFreducedOrder built from it.
+def ffrf_invariants(body: FloatingBody) -> dict:
+    """Exudyn's inertia invariants of the body (the ``ObjectFFRFreducedOrder`` parameters of that name).
 
-    Mesh nodes: the point cloud (row X2 = -r, then +r), then one massless node per station on the axis: the
-    markers of the axis points read one node (cheaper for the solver than the mean of two, same point).
+    The formulas of Exudyn's ``ObjectFFRFreducedOrderInterface`` (``exudyn.FEM``) over the body's point cloud with
+    its lumped masses (two points per station at X2 = -r, +r): ``W(A, B) = A^T M B`` with ``M`` the diagonal mass,
+    ``Phi_t`` the nodes' translations, ``Psi`` the mode vectors, tildes their skew matrices. The object forms its
+    mass matrix and quadratic velocity vector from these alone (not from its mesh), so its mesh carries only the
+    nodes markers need.
+
+    Parameters
+    ----------
+    body : FloatingBody
+
+    Returns
+    -------
+    dict
+        ``mass``, ``inertia`` (3, 3), ``centerOfMass`` (3,), ``massMatrixReduced`` (m, m), ``mPsiTildePsi``
+        (3m, m), ``mPsiTildePsiTilde`` (3m, 3m), ``mPhitTPsi`` (3, m), ``mPhitTPsiTilde`` (3, 3m),
+        ``mXRefTildePsi`` (3, m), ``mXRefTildePsiTilde`` (3, 3m).
     """
-    n_st, m = len(body.stations), body.n_elastic
-    axis = np.column_stack([body.stations - 1.0, np.zeros(n_st)])
-    positions = np.vstack([body.local_positions, axis])
-    n_points = len(positions)
-    fem = FEMinterface()
-    fem.nodes = {"Position": np.column_stack([positions, np.zeros(n_points)])}
-    fem.massMatrix = sp.csr_matrix(sp.diags(np.repeat(np.concatenate([body.point_mass, np.zeros(n_st)]), 3)))
-    fem.stiffnessMatrix = sp.csr_matrix((3 * n_points, 3 * n_points))  # unused: the reduced one is set below
-    shapes = np.concatenate([body.shapes, body.axis_shapes])
-    modes = np.zeros((3 * n_points, m))
+    n_points = len(body.point_mass)
+    positions = np.zeros((n_points, 3))
+    positions[:, :2] = body.local_positions
+    modes = _mode_vectors(body.shapes)
+    mass = np.repeat(body.point_mass, 3)
+    phit = np.kron(np.ones(n_points), np.eye(3)).T
+    xref = positions.ravel()
+    xref_tilde, modes_tilde = ComputeSkewMatrix(xref), ComputeSkewMatrix(modes)
+
+    def weighted(a, b):
+        return (a.T * mass) @ b
+
+    total = float(body.point_mass.sum())
+    return {"mass": total, "inertia": weighted(xref_tilde, xref_tilde), "centerOfMass": weighted(phit, xref) / total,
+            "massMatrixReduced": np.array(body.modal_mass, dtype=float), "mPsiTildePsi": weighted(modes_tilde, modes),
+            "mPsiTildePsiTilde": weighted(modes_tilde, modes_tilde), "mPhitTPsi": weighted(phit, modes),
+            "mPhitTPsiTilde": weighted(phit, modes_tilde), "mXRefTildePsi": weighted(xref_tilde, modes),
+            "mXRefTildePsiTilde": weighted(xref_tilde, modes_tilde)}
+
+
+def _mode_vectors(shapes: np.ndarray) -> np.ndarray:
+    """Mode vectors (3 P, m) of points with shape rows (P, 2, m) (z zero)."""
+    modes = np.zeros((3 * shapes.shape[0], shapes.shape[2]))
     modes[0::3] = shapes[:, 0, :]
     modes[1::3] = shapes[:, 1, :]
-    fem.modeBasis = {"matrix": modes, "type": "NormalModes"}
-    cms = ObjectFFRFreducedOrderInterface(fem, rigidBodyNodeType=exu.NodeType.RotationRxyz)
-    cms.stiffnessMatrixReduced = elastic.stiffness
-    handles = cms.AddObjectFFRFreducedOrder(mbs, positionRef=[0.0, 0.0, 0.0],
-                                            initialVelocity=[velocity[0], velocity[1], 0.0],
-                                            initialAngularVelocity=[0.0, 0.0, angular_velocity])
-    return handles["nRigidBody"], handles["nGenericODE2"], handles["oFFRFreducedOrder"]
+    return modes
+
+
+def mesh_nodes(body: FloatingBody):
+    """The object's mesh: one node per station on the axis (tail first), then the head's two at X2 = -r, +r.
+
+    Parameters
+    ----------
+    body : FloatingBody
+
+    Returns
+    -------
+    positions : ndarray, shape (N + 2, 2)
+        Reference positions in the frame (X1 - 1, X2).
+    shapes : ndarray, shape (N + 2, 2, m)
+    """
+    n_st = len(body.stations)
+    axis = np.column_stack([body.stations - 1.0, np.zeros(n_st)])
+    head = np.array([[0.0, -body.radius], [0.0, body.radius]])
+    head_shapes = np.stack([body.shapes[n_st - 1], body.shapes[2 * n_st - 1]])    # the cloud's head points
+    return np.vstack([axis, head]), np.concatenate([body.axis_shapes, head_shapes])
+
+
+def _add_object(mbs, body: FloatingBody, elastic: ElasticForce, velocity, angular_velocity):
+    """The rigid and modal nodes and the ObjectFFRFreducedOrder with the body's invariants (:func:`ffrf_invariants`)
+    on the mesh of :func:`mesh_nodes` (massless: the invariants carry the inertia)."""
+    m = body.n_elastic
+    rigid = mbs.AddNode(eii.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6, initialVelocities=[
+        float(velocity[0]), float(velocity[1]), 0.0, 0.0, 0.0, float(angular_velocity)]))
+    modal = mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=m, referenceCoordinates=[0.0] * m,
+                                            initialCoordinates=[0.0] * m, initialCoordinates_t=[0.0] * m))
+    positions, shapes = mesh_nodes(body)
+    reference = np.zeros((len(positions), 3))
+    reference[:, :2] = positions
+    inv = ffrf_invariants(body)
+    stiffness, mass = exu.MatrixContainer(), exu.MatrixContainer()
+    stiffness.SetWithDenseMatrix(np.asarray(elastic.stiffness, dtype=float), useDenseMatrix=False)
+    mass.SetWithDenseMatrix(inv.pop("massMatrixReduced"), useDenseMatrix=False)
+    obj = mbs.AddObject(eii.ObjectFFRFreducedOrder(
+        nodeNumbers=[rigid, modal], stiffnessMatrixReduced=stiffness, massMatrixReduced=mass,
+        modeBasis=_mode_vectors(shapes), referencePositions=reference.ravel(), computeFFRFterms=True, **inv))
+    return rigid, modal, obj
 
 
 def _add_nonlinear_elasticity(forces: ForceComposer, elastic: ElasticForce) -> None:

@@ -5,8 +5,9 @@
   the FFRF object (Exudyn forms it from the nodal masses, in C++);
 * :func:`set_modal_damping`: the object's ``dampingMatrixReduced`` (also
   ``add_float_beam(..., modal_damping=zeta)``);
-* :func:`add_plane_friction`: the anisotropic law as one vectorized
-  contribution to the object's ``forceUserFunction``;
+* :func:`add_plane_friction`: the anisotropic law as one compiled
+  contribution to the object's ``forceUserFunction``, or held with the body's other loads where they are
+  (:mod:`~exu_floatbeam.exudyn_model.held_loads`);
 * :func:`add_substrate_contact`, :func:`add_contact`: GeneralContact spheres on the stations, the substrate
   as triangles (below);
 * :func:`add_body_load`: a :class:`~exu_floatbeam.model.loads.BodyLoad` through the adapter of its type
@@ -168,9 +169,9 @@ def add_plane_friction(mbs, items: FloatBeamItems, *, forward: float, backward: 
 
     Returns
     -------
-    BodyLoadForce
-        The contribution to the object's ``forceUserFunction``; ``.load.station_forces(*items.coordinates(mbs))``
-        gives the forces per station.
+    BodyLoadForce or HeldFriction
+        The contribution to the object's ``forceUserFunction`` (or the held load, where the body's loads are
+        held); ``.load.station_forces(*items.coordinates(mbs))`` gives the forces per station.
     """
     check_items(mbs, items)
     law = PlaneFrictionLaw(forward=forward, backward=backward, lateral=lateral, gravity=gravity,
@@ -195,8 +196,24 @@ def add_plane_friction_load(mbs, items: FloatBeamItems, load: PlaneFriction) -> 
     return _add_friction(mbs, items, instance("load", load, PlaneFriction))
 
 
-def _add_friction(mbs, items: FloatBeamItems, load: PlaneFriction) -> BodyLoadForce:
-    """The plane friction as a forceUserFunction contribution, with the compiled law (numba loaded on first use)."""
+@dataclass(frozen=True)
+class HeldFriction:
+    """A plane friction held with the body's other loads (:mod:`~exu_floatbeam.exudyn_model.held_loads`).
+
+    Attributes
+    ----------
+    load : PlaneFriction
+    """
+
+    load: PlaneFriction
+
+
+def _add_friction(mbs, items: FloatBeamItems, load: PlaneFriction) -> BodyLoadForce | HeldFriction:
+    """The plane friction: into the body's held loads where it has them, else a forceUserFunction contribution with
+    the compiled law (numba loaded on first use)."""
+    if items.forces.held is not None:
+        items.forces.held.add_friction(load)
+        return HeldFriction(load)
     from ..kernels.plane_friction import compiled_load
 
     return _add_force(mbs, items, compiled_load(load))

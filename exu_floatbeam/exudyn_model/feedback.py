@@ -33,7 +33,8 @@ from ..model.target import OrientationTarget
 from ..parameters import ControlGains
 from ..substrate import Curve
 from .body import OVT, PLANE, FloatBeamItems, check_items
-from .options import CLOSEST_POINTS, HEAD_LOADS, HOLD_TOLERANCE
+from .held_loads import held_loads_of
+from .options import CHECK_TOLERANCE, CLOSEST_POINTS, HEAD_LOADS, HOLD_TOLERANCE, LOADS
 from .shape_hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
 from .supported import check_supported
 from .symbolic_head import add_symbolic_head, has_closed_form
@@ -283,9 +284,9 @@ class PathFollowingItems:
     ----------
     feedback : FeedbackLoads
         The shared feedback implementation (measurement, force and torque laws).
-    head_loads : {"python", "symbolic"}
-        How the head force and torque were added.
-    closest_points : {"hold", "stage", "step"}
+    head_loads : {"python", "symbolic", "held"}
+        How the head force and torque were added ("held": :mod:`~exu_floatbeam.exudyn_model.held_loads`).
+    closest_points : {"hold", "stage", "step", "held"}
         How the shape feedback finds its closest substrate points.
     loads : tuple of int
         "python": the head's ``LoadForceVector``/``LoadTorqueVector`` items; "symbolic" at the head section: the
@@ -368,10 +369,15 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
                        head_feedback="frame", shape_feedback="modal", gap=(0.0, 0.0), closest_points: str = "auto",
                        head_loads: str = "auto", hold_tolerance: float = HOLD_TOLERANCE,
                        orientation_target="head_tangent", curvature_feedforward: float = 0.0,
-                       spring_reaction: bool = False) -> PathFollowingItems:
+                       spring_reaction: bool = False, loads: str = "auto",
+                       check_tolerance: float = CHECK_TOLERANCE) -> PathFollowingItems:
     """Add the paper's feedback (10a)-(10c) as Exudyn loads.
 
-    Every argument is checked before anything is added; a body takes path following once.
+    Every argument is checked before anything is added; a body takes path following once. For the implicit
+    solver (generalized-alpha) ``loads="held"`` is the fast form: the feedback, the body's exact-strain law and
+    a plane friction added later (:func:`~exu_floatbeam.exudyn_model.add_plane_friction`) are held to first order
+    per step in one C++ item, refreshed by one Python call per step (:mod:`~exu_floatbeam.exudyn_model.held_loads`;
+    solve with ``simulation_settings(..., solver="GeneralizedAlpha", held=True)`` or :func:`integrate`).
 
     Parameters
     ----------
@@ -419,7 +425,13 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         The pose (10a), (10b) track (:mod:`~exu_floatbeam.model.target`); "mean_axis": Python head loads.
     curvature_feedforward, spring_reaction : float, bool
         The conforming terms (:mod:`~exu_floatbeam.model.conform`); with either, the shape feedback is the
-        exact Python contribution (``closest_points="stage"``; "hold" and "step" are refused).
+        exact Python contribution (``closest_points="stage"``; "hold" and "step" are refused), or held.
+    loads : {"auto", "held", "per_iteration"}
+        "auto": the forms of ``closest_points`` and ``head_loads``; "held": held (above; those two stay "auto");
+        "per_iteration": the exact laws in Python at every stage (``closest_points="stage"``,
+        ``head_loads="python"``).
+    check_tolerance : float
+        ``loads="held"``: the hold's post-Newton check (:class:`~exu_floatbeam.exudyn_model.held_loads.HeldLoads`).
 
     Returns
     -------
@@ -435,12 +447,43 @@ def add_path_following(mbs, items: FloatBeamItems, substrate: Curve, gains: Cont
         check_supported(field, variant)
     choice("closest_points", closest_points, CLOSEST_POINTS)
     choice("head_loads", head_loads, HEAD_LOADS)
+    choice("loads", loads, LOADS)
     hold_tolerance = positive("hold_tolerance", hold_tolerance)
+    check_tolerance = positive("check_tolerance", check_tolerance)
+    exact = closest_points in ("auto", "stage") and head_loads in ("auto", "python")
+    if (loads == "held" and (closest_points, head_loads) != ("auto", "auto")) or \
+            (loads == "per_iteration" and not exact):
+        raise ParameterError(f"loads={loads!r} sets the form of the feedback itself; it takes no closest_points="
+                             f"{closest_points!r} or head_loads={head_loads!r}")
     gain, reaction = conforming_terms(curvature_feedforward, spring_reaction, shape)
     feedback = FeedbackLoads(items.body, substrate, gains, positive("speed", speed), head_feedback=head,
                              shape_feedback=shape, gap=vector2("gap", gap), orientation_target=orientation,
                              curvature_feedforward=gain, spring_reaction=reaction)
+    if loads == "held":
+        return add_held_feedback(mbs, items, feedback, check_tolerance)
+    if loads == "per_iteration":
+        closest_points, head_loads = "stage", "python"
     return add_feedback_trusted(mbs, items, feedback, closest_points, head_loads, hold_tolerance)
+
+
+def add_held_feedback(mbs, items: FloatBeamItems, feedback: FeedbackLoads, check_tolerance: float):
+    """The feedback held with the body's other loads (:func:`add_path_following` with ``loads="held"``), trusting
+    its arguments.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    feedback : FeedbackLoads
+    check_tolerance : float
+
+    Returns
+    -------
+    PathFollowingItems
+    """
+    items.forces.claim("path following")
+    held_loads_of(mbs, items, check_tolerance).set_feedback(feedback)
+    return PathFollowingItems(feedback=feedback, head_loads="held", closest_points="held")
 
 
 def add_feedback_trusted(mbs, items: FloatBeamItems, feedback: FeedbackLoads, closest_points: str, head_loads: str,

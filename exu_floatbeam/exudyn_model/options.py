@@ -1,7 +1,19 @@
-"""The Exudyn engine's settings beyond the scenario: :class:`ExudynOptions` and the defaults it starts from.
+"""The Exudyn engine's settings beyond the scenario: :class:`ExudynOptions`, its defaults, and how the scenario's
+tolerances become this engine's.
 
-The defaults were chosen by the accuracy they deliver against a tight
-standalone reference (``bench/bench_exudyn.py`` prints both; docs/performance.md).
+The scenario's ``rtol``/``atol`` are honoured in this engine's own terms (``None``: this engine's default):
+
+* the explicit solvers (DOPRI5, ODE23) control an absolute error only (their relative control is broken for
+  signed values, :mod:`~exu_floatbeam.exudyn_model.solver`): their tolerance is ``min(rtol, atol)``, default
+  :data:`DEFAULT_TOLERANCE` (the tolerance that keeps the paper run's tracking within 1e-7 and its modal
+  coordinates within 1e-5 of their largest peak, docs/performance.md);
+* the implicit generalized-alpha solver runs at a fixed step; a scenario tolerance asks it for a global accuracy
+  ``ACCURACY_PER_RTOL * rtol`` in the coordinates (nondimensional, the largest difference over the outputs),
+  delivered by Richardson extrapolation with the step halved until its estimate meets it
+  (:mod:`~exu_floatbeam.exudyn_model.accuracy`); ``ExudynOptions.accuracy`` asks for one directly,
+  ``ExudynOptions.implicit_step`` fixes the step instead (one run, no estimate). With no tolerance at all the
+  engine runs :data:`DEFAULT_IMPLICIT_STEP`, the largest step whose error against the exact beam stays at the
+  standalone engine's level (docs/performance.md).
 """
 
 from __future__ import annotations
@@ -14,14 +26,24 @@ ADAPTIVE_SOLVERS = ("DOPRI5", "ODE23")
 IMPLICIT_SOLVERS = ("GeneralizedAlpha",)
 FIXED_STEP_SOLVERS = ("RK67",)
 SOLVERS = ("auto",) + ADAPTIVE_SOLVERS + IMPLICIT_SOLVERS
-# The engine's defaults, chosen by the accuracy they deliver against a tight standalone reference
-# (bench/bench_exudyn.py prints both): DOPRI5's absolute tolerance, the implicit solver's fixed step,
-# and the C++-side shape feedback's window tolerance (exudyn_model.shape_hold)
+# The engine's defaults, chosen by the accuracy they deliver (bench/bench_exudyn.py, docs/performance.md):
+# DOPRI5's absolute tolerance; the implicit solver's step without a tolerance, its Newton tolerances (the step's
+# error dominates at these, looser ones dominate the step's: 1e-5 was 7e-4 off at h = 0.01); the C++-side shape
+# feedback's window tolerance (exudyn_model.shape_hold); the held loads' post-Newton check (exudyn_model.held_loads)
 DEFAULT_TOLERANCE = 1e-10
 DEFAULT_IMPLICIT_STEP = 0.01
+NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE = 1e-8, 1e-11
+# Newton for an accuracy asked: its relative tolerance NEWTON_PER_ACCURACY times the accuracy (its error must stay
+# below the step's, which Richardson extrapolation removes and Newton's does not), not below NEWTON_FLOOR (round-off)
+NEWTON_PER_ACCURACY, NEWTON_FLOOR = 1e-3, 1e-11
 HOLD_TOLERANCE = 1e-7
-# How the head loads (10a), (10b) and the shape feedback's closest points are implemented
+CHECK_TOLERANCE = 1e-3
+# the implicit solver's global accuracy per unit of the scenario's rtol: rtol = 1e-10 asks 1e-6 (the cross-check
+# bound), the standalone's default 1e-8 asks 1e-4 (about the default step's own error)
+ACCURACY_PER_RTOL = 1e4
+# How the loads, the head loads (10a), (10b) and the shape feedback's closest points are implemented
 # (add_path_following documents each)
+LOADS = ("auto", "held", "per_iteration")
 HEAD_LOADS = ("auto", "python", "symbolic")
 CLOSEST_POINTS = ("auto", "hold", "stage", "step")
 
@@ -30,14 +52,10 @@ CLOSEST_POINTS = ("auto", "hold", "stage", "step")
 class ExudynOptions:
     """Settings of the Exudyn engine beyond the scenario (``simulate(..., engine="exudyn", **options)``).
 
-    The defaults do not follow the scenario's ``rtol``/``atol`` (those are the
-    standalone solver's); they were chosen by the accuracy they deliver against
-    a tight standalone reference (``bench/bench_exudyn.py``, README).
-
     Parameters
     ----------
     tolerance : float or None
-        Absolute tolerance of the explicit solvers' step-size control (None: the default, 1e-10).
+        Absolute tolerance of the explicit solvers' step-size control (None: from the scenario, module docstring).
     max_step : float
         Largest step of the explicit solvers.
     closest_points : {"auto", "hold", "stage", "step"}
@@ -47,31 +65,50 @@ class ExudynOptions:
     solver : {"auto", "DOPRI5", "ODE23", "GeneralizedAlpha"}
         See :func:`integrate`. "auto": "GeneralizedAlpha" for a stiff head feedback
         (``HeadFeedback.stiff``, the section PD with its pole near -1e4), "DOPRI5" otherwise.
-    implicit_step : float
-        The implicit solver's step (it is second order: its error falls as the step squared).
+    loads : {"auto", "held", "per_iteration"}
+        "held": the package's loads held to first order per step in one C++ item, one Python call per step
+        (:mod:`~exu_floatbeam.exudyn_model.held_loads`; the implicit solver only). "per_iteration": every load's
+        exact law in Python at every solver stage or Newton iteration (``closest_points="stage"``,
+        ``head_loads="python"``). "auto": "held" for the implicit solver unless ``closest_points`` or
+        ``head_loads`` ask for another form; for the explicit solvers the C++-side forms where they apply.
+    implicit_step : float or None
+        The implicit solver's fixed step, one run (None: chosen by the accuracy, module docstring).
+    accuracy : float or None
+        The implicit solver's global accuracy (nondimensional; None: from the scenario's rtol).
+    newton_tolerance : float or None
+        The implicit solver's relative Newton tolerance (the absolute one 1e-3 times it); None: 1e-8, or
+        ``NEWTON_PER_ACCURACY`` times the accuracy asked where that is smaller (not below 1e-11).
     hold_tolerance : float
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
+    check_tolerance : float
+        The held loads' post-Newton check (generalized forces, nondimensional).
     max_steps_per_interval : int
         See :func:`integrate`.
     """
 
-    tolerance: float | None = DEFAULT_TOLERANCE
+    tolerance: float | None = None
     max_step: float = 0.05
     closest_points: str = "auto"
     head_loads: str = "auto"
     solver: str = "auto"
-    implicit_step: float = DEFAULT_IMPLICIT_STEP
+    loads: str = "auto"
+    implicit_step: float | None = None
+    accuracy: float | None = None
+    newton_tolerance: float | None = None
     hold_tolerance: float = HOLD_TOLERANCE
+    check_tolerance: float = CHECK_TOLERANCE
     max_steps_per_interval: int = 20_000
 
     def __post_init__(self):
-        tolerance = DEFAULT_TOLERANCE if self.tolerance is None else self.tolerance
-        object.__setattr__(self, "tolerance", positive("tolerance", tolerance))
-        for name in ("max_step", "implicit_step", "hold_tolerance"):
+        for name in ("tolerance", "implicit_step", "accuracy", "newton_tolerance"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, positive(name, getattr(self, name)))
+        for name in ("max_step", "hold_tolerance", "check_tolerance"):
             object.__setattr__(self, name, positive(name, getattr(self, name)))
         choice("closest_points", self.closest_points, CLOSEST_POINTS)
         choice("head_loads", self.head_loads, HEAD_LOADS)
         choice("solver", self.solver, SOLVERS)
+        choice("loads", self.loads, LOADS)
         integer("max_steps_per_interval", self.max_steps_per_interval, 1)
 
     def solver_for(self, head_feedback) -> str:
@@ -88,3 +125,89 @@ class ExudynOptions:
         if self.solver != "auto":
             return self.solver
         return IMPLICIT_SOLVERS[0] if head_feedback.stiff else "DOPRI5"
+
+    def explicit_tolerance(self, scenario) -> float:
+        """The explicit solvers' absolute tolerance for ``scenario`` (module docstring).
+
+        Parameters
+        ----------
+        scenario : Scenario
+
+        Returns
+        -------
+        float
+        """
+        if self.tolerance is not None:
+            return self.tolerance
+        given = [v for v in (getattr(scenario, "rtol", None), getattr(scenario, "atol", None)) if v is not None]
+        return min(given) if given else DEFAULT_TOLERANCE
+
+    def implicit_accuracy(self, scenario) -> float | None:
+        """The global accuracy the implicit solver is asked for, or None for one run at a fixed step.
+
+        Parameters
+        ----------
+        scenario : Scenario
+
+        Returns
+        -------
+        float or None
+        """
+        if self.implicit_step is not None:
+            return None
+        if self.accuracy is not None:
+            return self.accuracy
+        rtol = getattr(scenario, "rtol", None)
+        return None if rtol is None else ACCURACY_PER_RTOL * float(rtol)
+
+    def newton_tolerances(self, accuracy: float | None) -> tuple[float, float]:
+        """The implicit solver's relative and absolute Newton tolerances for ``accuracy`` (None: a fixed step).
+
+        Parameters
+        ----------
+        accuracy : float or None
+
+        Returns
+        -------
+        tuple of float
+        """
+        if self.newton_tolerance is not None:
+            relative = self.newton_tolerance
+        elif accuracy is None:
+            relative = NEWTON_RELATIVE_TOLERANCE
+        else:
+            relative = max(NEWTON_FLOOR, min(NEWTON_RELATIVE_TOLERANCE, NEWTON_PER_ACCURACY * accuracy))
+        return relative, relative * (NEWTON_ABSOLUTE_TOLERANCE / NEWTON_RELATIVE_TOLERANCE)
+
+    def loads_for(self, method: str) -> str:
+        """How the loads are implemented for ``method`` ("auto" resolved): "held", "per_iteration" or "forms".
+
+        "forms": the C++-side forms of ``closest_points`` and ``head_loads`` where they apply, Python elsewhere.
+
+        Parameters
+        ----------
+        method : str
+
+        Returns
+        -------
+        str
+        """
+        from ..errors import ParameterError
+
+        implicit = method in IMPLICIT_SOLVERS
+        chosen = self.closest_points != "auto" or self.head_loads != "auto"
+        if self.loads == "held":
+            if not implicit:
+                raise ParameterError(f"loads='held' needs the implicit solver (solver='GeneralizedAlpha'; its "
+                                     f"post-Newton step refreshes the hold), got solver={method!r}")
+            if chosen:
+                raise ParameterError(f"loads='held' holds the head and shape feedback itself; it takes no "
+                                     f"closest_points={self.closest_points!r} or head_loads={self.head_loads!r}")
+            return "held"
+        if self.loads == "per_iteration":
+            if self.closest_points not in ("auto", "stage") or self.head_loads not in ("auto", "python"):
+                raise ParameterError(f"loads='per_iteration' evaluates every law exactly in Python "
+                                     f"(closest_points='stage', head_loads='python'), got closest_points="
+                                     f"{self.closest_points!r}, head_loads={self.head_loads!r}")
+            return "per_iteration"
+        return "held" if implicit and not chosen else "forms"

@@ -3,11 +3,14 @@
 The engine never imports the standalone solver: the output grid and the
 target timing come from the Scenario, the body and the feedback from the
 model layer, the result assembly from :meth:`Solution.from_coordinates`.
+With the implicit solver the loads are held (:mod:`~exu_floatbeam.exudyn_model.held_loads`) and the step follows
+the accuracy asked (:mod:`~exu_floatbeam.exudyn_model.accuracy`, :class:`ExudynOptions`).
 """
 
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -19,10 +22,12 @@ from ..discretization import build_body, contact_step_hint, feedback_loads, load
 from ..errors import ParameterError, SolverError
 from ..results import RunInfo, Solution, package_versions
 from ..scenario import Scenario
+from .accuracy import fitted_step, richardson
 from .body import FloatBeamItems, add_body_trusted
 from .environment import add_load_trusted
-from .feedback import PathFollowingItems, add_feedback_trusted
-from .options import IMPLICIT_SOLVERS, ExudynOptions
+from .feedback import PathFollowingItems, add_feedback_trusted, add_held_feedback
+from .held_loads import HeldLoads, held_loads_of
+from .options import DEFAULT_IMPLICIT_STEP, IMPLICIT_SOLVERS, ExudynOptions
 from .solver import integrate_trusted
 from .supported import check_scenario
 
@@ -44,6 +49,10 @@ class ExudynSystem:
     loads : tuple
         What :func:`~exu_floatbeam.exudyn_model.add_body_load` returned for each of the scenario's loads
         (gravity, contact, plane friction, modal damping).
+    method : str
+        The solver the system is built for.
+    held : HeldLoads or None
+        The held loads (``loads="held"``, the implicit solver's default).
     """
 
     container: object
@@ -53,6 +62,8 @@ class ExudynSystem:
     scenario: Scenario
     options: ExudynOptions
     loads: tuple = ()
+    method: str = "DOPRI5"
+    held: HeldLoads | None = None
 
     def load_outputs(self, zeta, zeta_dot) -> dict:
         """The loads' outputs (contact forces on the facets Exudyn sees, friction) at output states.
@@ -90,6 +101,8 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
     instance("scenario", scenario, Scenario)
     options = _options(options, kwargs)
     check_scenario(scenario)
+    method = options.solver_for(scenario.head_feedback)
+    mode = options.loads_for(method)
     body = build_body(scenario)
     container = exu.SystemContainer()
     mbs = container.AddSystem()
@@ -97,14 +110,23 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
     q0 = np.zeros(body.n_elastic)
     items = add_body_trusted(mbs, body, scenario.elastic.bind(body), head, angle, scenario.initial_velocity, 0.0, q0,
                              q0, None)
+    held = held_loads_of(mbs, items, options.check_tolerance) if mode == "held" else None
     following = None
     if path_following and scenario.path_following:
-        following = add_feedback_trusted(mbs, items, feedback_loads(scenario, body), options.closest_points,
-                                         options.head_loads, options.hold_tolerance)
+        feedback = feedback_loads(scenario, body)
+        if held is not None:
+            following = add_held_feedback(mbs, items, feedback, options.check_tolerance)
+        else:
+            closest, how = ("stage", "python") if mode == "per_iteration" else (options.closest_points,
+                                                                                 options.head_loads)
+            following = add_feedback_trusted(mbs, items, feedback, closest, how, options.hold_tolerance)
     added = tuple(add_load_trusted(mbs, items, load) for load in scenario_loads(scenario, body))
+    if held is not None and held.per_iteration:
+        warnings.warn(f"Exudyn engine: {', '.join(held.per_iteration)} stay Python at every Newton iteration (no "
+                      f"compiled Jacobian to hold them with); the package's own loads are held", stacklevel=3)
     mbs.Assemble()
     return ExudynSystem(container=container, mbs=mbs, items=items, following=following, scenario=scenario,
-                        options=options, loads=added)
+                        options=options, loads=added, method=method, held=held)
 
 
 def _options(options: ExudynOptions | None, kwargs: dict) -> ExudynOptions:
@@ -120,6 +142,34 @@ def _options(options: ExudynOptions | None, kwargs: dict) -> ExudynOptions:
     return ExudynOptions(**kwargs)
 
 
+@dataclass
+class _Run:
+    system: ExudynSystem
+    states: np.ndarray
+    wall: float
+
+
+def _run_once(scenario: Scenario, options: ExudynOptions, step: float, progress, newton=None) -> _Run:
+    """Build the scenario's system and integrate it once (``step``: the explicit solvers' largest, the implicit
+    solver's fixed step; ``newton``: its Newton tolerances)."""
+    system = build_system(scenario, options)
+    following, method = system.following, system.method
+    hold = following.hold if following is not None else None
+    tolerance = 0.0 if method in IMPLICIT_SOLVERS else options.explicit_tolerance(scenario)
+    start = time.perf_counter()
+    try:
+        states = integrate_trusted(system.mbs, system.items, scenario.output_times(), tolerance, step, method,
+                                   options.max_steps_per_interval, progress=progress,
+                                   breakpoints=scenario.breakpoint_times(), watch=() if hold is None else (hold,),
+                                   held=system.held, newton=newton)
+    except SolverError as err:
+        hint = contact_step_hint(scenario)
+        if not hint:
+            raise
+        raise SolverError(f"{err}{hint}") from err
+    return _Run(system=system, states=states, wall=time.perf_counter() - start)
+
+
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
              options: ExudynOptions | None = None, **kwargs) -> Solution:
     """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
@@ -128,51 +178,74 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     target passes a curvature jump, ``Scenario.breakpoint_times``), so the
     outputs sit exactly on the scenario's time grid. The solver: adaptive
     explicit DOPRI5, or the implicit generalized-alpha for a stiff head
-    feedback (``ExudynOptions.solver="auto"``).
+    feedback (``ExudynOptions.solver="auto"``), with the loads held and the step chosen by the accuracy asked
+    (:class:`ExudynOptions`): the run's ``info.details`` reports the steps, the estimated error and the hold.
 
     Parameters
     ----------
     scenario : Scenario
         ``deformation="dynamic"``.
     progress : callable, optional
-        Called as ``progress(t)`` at every output time.
+        Called as ``progress(t)`` at every output time (of every run, when the step is halved).
     options : ExudynOptions, optional
     **kwargs
         Fields of :class:`ExudynOptions` (``tolerance``, ``max_step``, ``closest_points``, ``head_loads``,
-        ``solver``, ``implicit_step``, ``hold_tolerance``, ``max_steps_per_interval``) instead of ``options``.
+        ``solver``, ``loads``, ``implicit_step``, ``accuracy``, ``hold_tolerance``, ``check_tolerance``,
+        ``max_steps_per_interval``) instead of ``options``.
 
     Returns
     -------
     Solution
     """
-    system = build_system(scenario, options, **kwargs)
-    opts, following = system.options, system.following
+    instance("scenario", scenario, Scenario)
+    opts = _options(options, kwargs)
     method = opts.solver_for(scenario.head_feedback)
     t_eval = scenario.output_times()
+    details: dict = {}
+    if method not in IMPLICIT_SOLVERS:
+        last = _run_once(scenario, opts, opts.max_step, progress)
+        states, wall = last.states, last.wall
+        details["max_step"] = opts.max_step
+    else:
+        accuracy = opts.implicit_accuracy(scenario)
+        newton = opts.newton_tolerances(accuracy)
+        output_step = float(t_eval[1] - t_eval[0])
+        runs: list = []
+
+        def run(step):
+            runs.append(_run_once(scenario, opts, step, progress, newton))
+            return runs[-1].states
+
+        if accuracy is None:
+            step = opts.implicit_step or fitted_step(DEFAULT_IMPLICIT_STEP, output_step)
+            states = run(step)
+            details.update(implicit_step=step, accuracy_estimate=None)
+        else:
+            extrapolation = richardson(run, accuracy, output_step)
+            states = extrapolation.states
+            details.update(extrapolation.details())
+        last, wall = runs[-1], sum(r.wall for r in runs)
+        details.update(newton_tolerances=list(newton))
+    return _solution(scenario, last.system, method, states, wall, details)
+
+
+def _solution(scenario: Scenario, system: ExudynSystem, method: str, states: np.ndarray, wall: float,
+              details: dict) -> Solution:
+    following, opts = system.following, system.options
+    details.update(loads="held" if system.held is not None else opts.loads_for(method),
+                   head_loads=following.head_loads if following else None,
+                   closest_points=following.closest_points if following else None)
     hold = following.hold if following is not None else None
-    start = time.perf_counter()
-    try:
-        step = opts.implicit_step if method in IMPLICIT_SOLVERS else opts.max_step
-        states = integrate_trusted(system.mbs, system.items, t_eval, opts.tolerance, step, method,
-                                   opts.max_steps_per_interval, progress=progress,
-                                   breakpoints=scenario.breakpoint_times(), watch=() if hold is None else (hold,))
-    except SolverError as err:
-        hint = contact_step_hint(scenario)
-        if not hint:
-            raise
-        raise SolverError(f"{err}{hint}") from err
-    wall = time.perf_counter() - start
-    nc = system.items.body.n_coordinates
-    details = {"max_step": opts.max_step, "head_loads": following.head_loads if following else None,
-               "closest_points": following.closest_points if following else None}
-    if method in IMPLICIT_SOLVERS:
-        details["implicit_step"] = opts.implicit_step
     if hold is not None:
         details.update(hold_tolerance=opts.hold_tolerance, hold_refreshes=hold.refreshes,
                        hold_max_error=hold.max_error)
+    if system.held is not None:
+        details.update(system.held.details())
+    implicit = method in IMPLICIT_SOLVERS
     info = RunInfo(engine="exudyn", deformation=scenario.deformation.name, method=method, rtol=0.0,
-                   atol=0.0 if method in IMPLICIT_SOLVERS else opts.tolerance, wall_time=wall,
+                   atol=0.0 if implicit else opts.explicit_tolerance(scenario), wall_time=wall,
                    versions=package_versions(), details=details)
+    nc = system.items.body.n_coordinates
     zeta, zeta_dot = states[:, :nc], states[:, nc:]
-    return Solution.from_coordinates(scenario, t_eval, zeta, zeta_dot, info,
+    return Solution.from_coordinates(scenario, scenario.output_times(), zeta, zeta_dot, info,
                                      outputs=system.load_outputs(zeta, zeta_dot))

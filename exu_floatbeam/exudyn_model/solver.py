@@ -19,12 +19,21 @@ import numpy as np
 from .._validate import choice, instance, integer, positive
 from ..errors import FloatBeamError, ParameterError, SolverError
 from .body import FloatBeamItems, check_mbs
-from .options import ADAPTIVE_SOLVERS, DEFAULT_IMPLICIT_STEP, DEFAULT_TOLERANCE, FIXED_STEP_SOLVERS, IMPLICIT_SOLVERS
-from .user_functions import USER_FUNCTION_ERRORS, chain_pre_step
+from .held_loads import MAX_REPEATS
+from .options import (
+    ADAPTIVE_SOLVERS,
+    DEFAULT_IMPLICIT_STEP,
+    DEFAULT_TOLERANCE,
+    FIXED_STEP_SOLVERS,
+    IMPLICIT_SOLVERS,
+    NEWTON_ABSOLUTE_TOLERANCE,
+    NEWTON_RELATIVE_TOLERANCE,
+)
+from .user_functions import USER_FUNCTION_ERRORS, chain_post_newton, chain_pre_step, recording_errors
 
 
 def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: float = 0.05,
-                        solver: str = "DOPRI5"):
+                        solver: str = "DOPRI5", held: bool = False):
     """Exudyn settings that write nothing to disk, for an explicit or the implicit solver.
 
     Parameters
@@ -35,11 +44,12 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     max_step : float
         Largest step; for "RK67" and "GeneralizedAlpha" the (fixed) step.
     solver : {"DOPRI5", "ODE23", "RK67", "GeneralizedAlpha"}
-        "GeneralizedAlpha": spectral radius 0.9, modified Newton to a relative tolerance of 1e-5 (absolute 1e-7)
-        at the step 0.01, scaled with the step squared as the method's error is (tighter ones change the solution
-        by less than that error and cost more iterations: 1e-6 takes 20% longer for a 3% smaller difference to a
-        tight reference), the loads' Jacobian by numerical differentiation (positions and velocities), the step
-        halved where Newton fails, down to a thousandth of it.
+        "GeneralizedAlpha": spectral radius 0.9, modified Newton to a relative tolerance of 1e-8 (absolute 1e-11;
+        at the 1e-5 used before, the Newton error was most of the error at the step 0.01), the step halved where
+        Newton fails, down to a thousandth of it, and the discontinuous iteration the held loads' check uses.
+    held : bool
+        The loads are held (:mod:`~exu_floatbeam.exudyn_model.held_loads`): no Python load whose Jacobian Exudyn
+        must differentiate (else the loads' Jacobian by numerical differentiation, positions and velocities).
 
     Returns
     -------
@@ -48,10 +58,11 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     choice("solver", solver, ADAPTIVE_SOLVERS + FIXED_STEP_SOLVERS + IMPLICIT_SOLVERS)
     end_time, max_step = positive("end_time", end_time), positive("max_step", max_step)
     tolerance = positive("tolerance", tolerance) if solver in ADAPTIVE_SOLVERS else tolerance
-    return _settings(end_time, tolerance, max_step, solver)
+    return _settings(end_time, tolerance, max_step, solver, bool(held))
 
 
-def _settings(end_time: float, tolerance: float, max_step: float, solver: str):
+def _settings(end_time: float, tolerance: float, max_step: float, solver: str, held: bool = False,
+              newton: tuple[float, float] = (NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE)):
     """:func:`simulation_settings` of checked arguments."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
@@ -71,10 +82,11 @@ def _settings(end_time: float, tolerance: float, max_step: float, solver: str):
         ti.generalizedAlpha.spectralRadius = 0.9
         ti.adaptiveStep = True
         ti.minimumStepSize = 1e-3 * max_step
-        ti.computeLoadsJacobian = 2         # Python loads that read the state: their Jacobian, numerically
-        scale = min(1.0, (max_step / DEFAULT_IMPLICIT_STEP) ** 2)
-        ti.newton.relativeTolerance = max(1e-5 * scale, 1e-10)
-        ti.newton.absoluteTolerance = max(1e-7 * scale, 1e-12)
+        ti.computeLoadsJacobian = 0 if held else 2     # Python loads that read the state: numerically
+        ti.newton.relativeTolerance, ti.newton.absoluteTolerance = newton
+        ti.discontinuous.maxIterations = MAX_REPEATS + 1
+        ti.discontinuous.iterationTolerance = 1.0
+        ti.discontinuous.ignoreMaxIterations = True
     return s
 
 
@@ -97,14 +109,25 @@ class StepBudget:
     method : str
         Its name, for messages.
     t_end : float
+    post_newton : bool
+        Count in the post-Newton user function instead (the held loads' one Python call per step: the
+        count joins it instead of adding a pre-step call).
     """
 
-    def __init__(self, mbs, budget: int, solver, method: str, t_end: float):
+    def __init__(self, mbs, budget: int, solver, method: str, t_end: float, post_newton: bool = False):
         self.mbs, self.budget, self.solver, self.method, self.t_end = mbs, budget, solver, method, t_end
         self.steps, self.interval_end, self.message = 0, t_end, None
         self.step_size = None        # the last step not shortened to end an interval
         self.implicit = method in IMPLICIT_SOLVERS
-        self.previous = chain_pre_step(mbs, self._count)
+        self.post_newton = post_newton
+        if post_newton:
+            self.previous = chain_post_newton(mbs, self._count_post_newton)
+        else:
+            self.previous = chain_pre_step(mbs, self._count)
+
+    def _count_post_newton(self, mbs, t) -> list:
+        self._count(mbs, t)
+        return [0.0, -1.0]
 
     def _count(self, mbs, t) -> bool:
         self.steps += 1
@@ -127,8 +150,13 @@ class StepBudget:
         return True
 
     def remove(self) -> None:
-        """Put back the pre-step function that was set before."""
-        self.mbs.SetPreStepUserFunction(self.previous if callable(self.previous) else 0)
+        """Put back the pre-step (post-Newton) function that was set before."""
+        if self.post_newton:
+            previous = recording_errors(self.previous, "post-Newton") if callable(self.previous) else 0
+            self.mbs.SetPostNewtonUserFunction(previous)
+        else:
+            previous = recording_errors(self.previous, "pre-step") if callable(self.previous) else 0
+            self.mbs.SetPreStepUserFunction(previous)
 
 
 def _stop_times(t_eval: np.ndarray, breakpoints) -> np.ndarray:
@@ -185,6 +213,11 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_
     -------
     ndarray, shape (N, 2 (3 + m))
         ``(zeta, zeta_dot)`` of the body at every output time.
+
+    Notes
+    -----
+    A body whose loads are held (``add_path_following(..., loads="held")``) needs ``solver="GeneralizedAlpha"``:
+    the hold is refreshed in its post-Newton step.
     """
     check_mbs(mbs)
     instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
@@ -196,13 +229,16 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_
     implicit = method in IMPLICIT_SOLVERS
     step = positive("implicit_step", implicit_step) if implicit else positive("max_step", max_step)
     tolerance = tolerance if implicit else positive("tolerance", tolerance)
+    if items.forces.held is not None and not implicit:
+        raise ParameterError(f"the body's loads are held (loads='held'): they need solver='GeneralizedAlpha', whose "
+                             f"post-Newton step refreshes them, got solver={method!r}")
     return integrate_trusted(mbs, items, t_eval, tolerance, step, method, budget, progress=progress,
-                             breakpoints=breakpoints, watch=watch)
+                             breakpoints=breakpoints, watch=watch, held=items.forces.held)
 
 
 def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance: float, step: float, method: str,
                       budget: int, *, progress: Callable[[float], None] | None = None, breakpoints=(),
-                      watch=()) -> np.ndarray:
+                      watch=(), held=None, newton: tuple[float, float] | None = None) -> np.ndarray:
     """:func:`integrate` that trusts its arguments (the engine's own path, from a Scenario and its checked options).
 
     Parameters
@@ -219,16 +255,21 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
         ``max_steps_per_interval``.
     progress, breakpoints, watch
         As for :func:`integrate`.
+    held : HeldLoads, optional
+        The body's held loads (the implicit solver): the hold of each interval's first step is set before it.
+    newton : (float, float), optional
+        The implicit solver's relative and absolute Newton tolerances (default 1e-8, 1e-11).
 
     Returns
     -------
     ndarray, shape (N, 2 (3 + m))
     """
     implicit = method in IMPLICIT_SOLVERS
-    settings = _settings(float(t_eval[-1]), tolerance, step, method)
+    newton = (NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE) if newton is None else newton
+    settings = _settings(float(t_eval[-1]), tolerance, step, method, held is not None, newton)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
-    guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]))
+    guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]), post_newton=held is not None)
     outputs = {float(t): k for k, t in enumerate(t_eval)}
     try:
         engine.InitializeSolver(mbs, settings)
@@ -236,6 +277,8 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
         guard.steps = 0
         for t_next in _stop_times(t_eval, breakpoints):
             t_next = float(t_next)
+            if held is not None:
+                held.start_interval(engine, step, t_next)
             _solve_interval(mbs, engine, settings, guard, t_next)
             for watcher in watch:
                 watcher.check(t_next)

@@ -11,6 +11,7 @@ of the one already set (a user's own keeps running).
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable
 
 import numpy as np
@@ -19,26 +20,40 @@ from ..errors import SolverError
 
 # The last exception raised inside one of the package's user functions (module docstring).
 USER_FUNCTION_ERRORS: list = []
+# Calls of the package's Python user functions, by name (what Exudyn calls through recording_errors)
+USER_FUNCTION_CALLS: Counter = Counter()
 
 
-def recording_errors(function: Callable) -> Callable:
-    """``function`` as an Exudyn user function whose exceptions are also kept in :data:`USER_FUNCTION_ERRORS`.
+def recording_errors(function: Callable, name: str | None = None) -> Callable:
+    """``function`` as an Exudyn user function whose exceptions are also kept in :data:`USER_FUNCTION_ERRORS` and
+    whose calls are counted in :data:`USER_FUNCTION_CALLS`.
 
     Parameters
     ----------
     function : callable
+    name : str, optional
+        The key of its count (default the function's qualified name).
 
     Returns
     -------
     callable
     """
+    key = name or getattr(function, "__qualname__", repr(function))
+
     def wrapper(*args):
+        USER_FUNCTION_CALLS[key] += 1
         try:
             return function(*args)
         except BaseException as err:
             USER_FUNCTION_ERRORS[:] = [err]
             raise
+    wrapper.unwrapped = function
     return wrapper
+
+
+def _unwrapped(function):
+    """The function a :func:`recording_errors` wrapper calls (chained functions call it directly: one count)."""
+    return getattr(function, "unwrapped", function)
 
 
 def check_finite_state(state, t: float) -> None:
@@ -57,14 +72,48 @@ def check_finite_state(state, t: float) -> None:
 def _chain(mbs, first: Callable, stage: str) -> Callable | None:
     """Set the ``stage`` ("Pre" or "Post") step user function to ``first`` then the one set before."""
     previous = getattr(mbs, f"Get{stage}StepUserFunction")(asDict=True)  # 0 when none is set
-    previous = previous.get("function") if isinstance(previous, dict) else None
+    previous = _unwrapped(previous.get("function")) if isinstance(previous, dict) else None
 
     def _chained(mbs_, t):
         if not first(mbs_, t):
             return False
         return previous(mbs_, t) if callable(previous) else True
 
-    getattr(mbs, f"Set{stage}StepUserFunction")(recording_errors(_chained))
+    getattr(mbs, f"Set{stage}StepUserFunction")(recording_errors(_chained, f"{stage.lower()}-step"))
+    return previous
+
+
+def chain_post_newton(mbs, first: Callable) -> Callable | None:
+    """Set a post-Newton user function that runs ``first(mbs, t)`` and then the one set before.
+
+    Exudyn calls it after each Newton solve of its implicit solver, with the converged state; each function
+    returns ``[error, step]``: the chain returns the largest error (above the discontinuous iteration's tolerance
+    Exudyn repeats the step's Newton) and the smallest positive recommended step (-1: none).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    first : callable
+        ``first(mbs, t) -> [error, step]``.
+
+    Returns
+    -------
+    callable or None
+        The previous function (None when there was none).
+    """
+    previous = mbs.GetPostNewtonUserFunction(asDict=True)
+    previous = _unwrapped(previous.get("function")) if isinstance(previous, dict) else None
+
+    def _chained(mbs_, t):
+        error, step = first(mbs_, t)
+        if callable(previous):
+            other_error, other_step = previous(mbs_, t)
+            error = max(error, other_error)
+            if other_step > 0.0:
+                step = other_step if step <= 0.0 else min(step, other_step)
+        return [error, step]
+
+    mbs.SetPostNewtonUserFunction(recording_errors(_chained, "post-Newton"))
     return previous
 
 

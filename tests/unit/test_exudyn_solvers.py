@@ -20,10 +20,15 @@ def test_the_solver_follows_the_head_feedback_unless_chosen():
     options = ExudynOptions()
     assert options.solver_for(SectionHead()) == "GeneralizedAlpha" and options.solver_for(FrameHead()) == "DOPRI5"
     assert ExudynOptions(solver="DOPRI5").solver_for(SectionHead()) == "DOPRI5"
-    assert ExudynOptions(tolerance=None).tolerance == ExudynOptions().tolerance == 1e-10
     sc = fb.paper_scenario(deformation="dynamic", t_end=1.0, head_feedback="section", **OFFSET)
-    sol = exudyn_simulate(sc)
+    # the scenario's tolerances in this engine's terms: the explicit solvers' absolute one, the implicit accuracy
+    assert ExudynOptions().explicit_tolerance(sc) == min(sc.rtol, sc.atol)
+    assert ExudynOptions(tolerance=1e-9).explicit_tolerance(sc) == 1e-9
+    assert ExudynOptions().implicit_accuracy(sc) == pytest.approx(1e4 * sc.rtol)
+    assert ExudynOptions(implicit_step=0.01).implicit_accuracy(sc) is None
+    sol = exudyn_simulate(sc, implicit_step=0.01)
     assert sol.info.method == "GeneralizedAlpha" and sol.info.details["implicit_step"] == 0.01
+    assert sol.info.details["accuracy_estimate"] is None and sol.info.details["loads"] == "held"
     assert np.all(np.isfinite(sol.modal)) and sol.t[-1] == 1.0
     for kwargs, match in [(dict(implicit_step=0.0), "implicit_step must be finite and > 0, got 0.0"),
                           (dict(hold_tolerance=-1.0), "hold_tolerance must be finite and > 0, got -1.0"),

@@ -1,0 +1,303 @@
+"""The package's loads held to first order over each time step in one ``ObjectGenericODE2`` (``loads="held"``).
+
+For the implicit solver (generalized-alpha): every load the package computes itself -- the exact-strain law's
+part beyond the reduced stiffness, the head feedback (10a), (10b), the shape feedback (10c) with its conforming
+terms, the plane friction -- goes into one ``ObjectGenericODE2`` on the body's rigid and modal nodes as
+
+    forceVector = f0 - Jq zeta0 - Jv zeta_dot0,   stiffnessMatrix = -Jq,   dampingMatrix = -Jv,
+
+the loads' first-order expansion about ``(t_{n+1}, zeta0, zeta_dot0)``, with ``f0``, ``Jq = df/dzeta``,
+``Jv = df/dzeta_dot`` from one compiled call (:mod:`exu_floatbeam.kernels.linearized_loads`, analytic Jacobians).
+Newton then sees the loads as linear C++ terms: no Python at its iterations. One Python call per step, Exudyn's
+post-Newton user function, at the converged state of step n+1 (:meth:`HeldLoads.post_newton`):
+
+* evaluates the loads and their Jacobians and compares the loads with the hold there; above ``tolerance``
+  (largest difference of a generalized force, nondimensional) -- or if the step ended at another time than the
+  hold was prepared for -- it re-expands the hold about the converged state and asks Exudyn to repeat the step's
+  Newton (its discontinuous iteration, at most ``MAX_REPEATS`` times);
+* otherwise expands the hold about the converged state for the next step, at ``t_{n+1} + h`` (only the head
+  feedback depends on t: its part is re-evaluated there), plus the expansion's defect at the end of this step
+  (the loads minus their first-order expansion there, ``f'' dzeta^2 / 2`` and smooth in time) as the estimate of
+  the next one's (``extrapolate``): measured on the large-deformation start (n = 2, h = 0.01) the difference to
+  the per-iteration laws fell from 5.0e-5 to 1.9e-5 without the check, the corrections at tolerance 1e-3 from
+  192 to 22 in 300 steps; with the plane friction from 1.6e-5 to 1.0e-6.
+
+Gravity stays Exudyn's ``LoadMassProportional``, modal damping the object's damping matrix, contact its
+GeneralContact (C++ already). A user's elastic law or :class:`~exu_floatbeam.model.loads.BodyLoad` has no
+compiled Jacobian: it stays an exact per-iteration contribution to the object's ``forceUserFunction``
+(:attr:`HeldLoads.per_iteration` names them): a hold with finite-difference Jacobians would call the law 2n + 1
+times per step (n = 3 + m), more than the 4-8 calls per step of the per-iteration form.
+"""
+
+from __future__ import annotations
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+
+from ..errors import ParameterError
+from ..kernels.held_inputs import HeldEvaluator
+from ..kernels.linearized_loads import hold_error, scatter
+from ..model.elastic import ExactStrainForce, LinearElasticForce
+from ..model.loads.body_forces import PlaneFriction
+from .body import PLANE, FloatBeamItems
+from .user_functions import chain_post_newton, check_finite_state
+
+MAX_REPEATS = 2          # re-expansions of one step's hold (Exudyn's discontinuous iterations: MAX_REPEATS + 1)
+HELD_ELASTIC = (LinearElasticForce, ExactStrainForce)
+
+
+def _initial_state(mbs, items: FloatBeamItems):
+    """The object's coordinates and velocities (6 + m) from its nodes' initial values (before Assemble)."""
+    rigid = np.asarray(mbs.GetNodeParameter(items.rigid_node, "initialCoordinates"), dtype=float)
+    rigid_t = np.asarray(mbs.GetNodeParameter(items.rigid_node, "initialVelocities"), dtype=float)
+    modal = np.asarray(mbs.GetNodeParameter(items.modal_node, "initialCoordinates"), dtype=float)
+    modal_t = np.asarray(mbs.GetNodeParameter(items.modal_node, "initialCoordinates_t"), dtype=float)
+    return np.concatenate([rigid, modal]), np.concatenate([rigid_t, modal_t])
+
+
+class HeldLoads:
+    """The held loads of one body (module docstring): its ``ObjectGenericODE2`` and the post-Newton refresh.
+
+    Built by :func:`add_held_loads` (or the engine); parts are added before ``Assemble``
+    (:meth:`set_feedback`, :meth:`add_friction`).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    tolerance : float
+        Largest accepted difference between the loads and their hold at a step's end (module docstring).
+
+    Attributes
+    ----------
+    generic : int
+        The ``ObjectGenericODE2``.
+    step : float or None
+        The solver's step (None: the first step's size, read from the solver).
+    solver : exudyn solver or None
+        The solver running (None: ``mbs.sys['dynamicSolver']``, which ``SolveDynamic`` sets).
+    calls, steps, corrections : int
+        Post-Newton calls, accepted steps, repeated Newton solves.
+    max_error : float
+        Largest accepted difference between the loads and their hold.
+    extrapolate : bool
+        Add the last step's expansion defect to the next step's hold (module docstring; default True).
+    per_iteration : tuple of str
+        The body's loads that stay per-iteration Python (a user's law or load).
+    """
+
+    def __init__(self, mbs, items: FloatBeamItems, tolerance: float):
+        self.mbs, self.items, self.tolerance = mbs, items, float(tolerance)
+        body = items.body
+        self.size = 6 + body.n_elastic
+        self.index = np.concatenate([PLANE, 6 + np.arange(body.n_elastic)]).astype(np.int64)
+        self.force = np.zeros(self.size)
+        self.stiffness = np.zeros((self.size, self.size))
+        self.damping = np.zeros((self.size, self.size))
+        self.elastic = items.elastic if type(items.elastic) in HELD_ELASTIC else None
+        if self.elastic is not None and "elastic law" in items.forces.names():
+            items.forces.remove("elastic law")                 # now held
+        self.feedback, self.friction = None, None
+        self.generic = mbs.AddObject(eii.ObjectGenericODE2(
+            nodeNumbers=[items.rigid_node, items.modal_node], massMatrix=exu.MatrixContainer(),
+            stiffnessMatrix=exu.MatrixContainer(self.stiffness), dampingMatrix=exu.MatrixContainer(self.damping),
+            forceVector=self.force.tolist()))
+        self.step, self.solver, self.interval_end = None, None, None
+        self.calls = self.steps = self.corrections = 0
+        self.max_error = 0.0
+        self._t_hold, self._t_last, self._repeats = 0.0, None, 0
+        self._ltg = None
+        self._last_jv = np.full((body.n_coordinates,) * 2, np.nan)
+        self.extrapolate = True
+        n = body.n_coordinates
+        self._defect, self._added, self._expansion_defect = np.zeros(n), np.zeros(n), np.full(n, np.nan)
+        self._repack()
+        chain_post_newton(mbs, self.post_newton)
+
+    @property
+    def per_iteration(self) -> tuple[str, ...]:
+        """Names of the body's loads that stay per-iteration Python contributions."""
+        return self.items.forces.names()
+
+    def set_feedback(self, feedback) -> None:
+        """Hold the path following ``feedback`` (a :class:`~exu_floatbeam.model.loads.feedback.FeedbackLoads`).
+
+        Parameters
+        ----------
+        feedback : FeedbackLoads
+        """
+        self.feedback = feedback
+        self._repack()
+
+    def add_friction(self, load: PlaneFriction) -> None:
+        """Hold the plane friction ``load``.
+
+        Parameters
+        ----------
+        load : PlaneFriction
+        """
+        if self.friction is not None:
+            raise ParameterError("this body already holds a plane friction; adding a second would sum the loads")
+        self.friction = load
+        self._repack()
+
+    def _repack(self) -> None:
+        self._last_jv[:] = np.nan
+        self.evaluator = HeldEvaluator(self.items.body, self.elastic if self.elastic is not None else
+                                       LinearElasticForce(self.items.elastic.stiffness), self.feedback, self.friction)
+        self.prepare(0.0, *_initial_state(self.mbs, self.items))
+
+    def prepare(self, t: float, coordinates: np.ndarray, velocities: np.ndarray) -> None:
+        """Expand the loads about a state for a step ending at ``t`` and hand the expansion to Exudyn.
+
+        Parameters
+        ----------
+        t : float
+        coordinates, velocities : ndarray, shape (6 + m,)
+            The object's coordinates (rigid node, then modal) and their rates.
+        """
+        zeta = np.ascontiguousarray(coordinates[self.index])
+        zeta_dot = np.ascontiguousarray(velocities[self.index])
+        self.evaluator.evaluate(t, zeta, zeta_dot, jacobian=True)
+        self._added[:] = 0.0
+        self._hand_over(t, zeta, zeta_dot)
+
+    def _hand_over(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> None:
+        """The evaluator's last forces and Jacobians (at ``zeta``, ``zeta_dot``, time ``t``) to the GenericODE2."""
+        ev = self.evaluator
+        changed_damping = not np.array_equal(ev.jv, self._last_jv)
+        scatter(self.index, zeta, zeta_dot, ev.force, ev.jq, ev.jv, self.force, self.stiffness, self.damping)
+        mbs = self.mbs
+        mbs.SetObjectParameter(self.generic, "stiffnessMatrix", self.stiffness)
+        if changed_damping:
+            mbs.SetObjectParameter(self.generic, "dampingMatrix", self.damping)
+            self._last_jv[:] = ev.jv
+        mbs.SetObjectParameter(self.generic, "forceVector", self.force)
+        self._t_hold = t
+
+    def _state(self, mbs):
+        if self._ltg is None:
+            self._ltg = np.asarray(mbs.systemData.GetObjectLTGODE2(self.items.object), dtype=np.int64)
+        data = mbs.systemData
+        return data.GetODE2Coordinates()[self._ltg], data.GetODE2Coordinates_t()[self._ltg]
+
+    def _solver_times(self, t: float):
+        solver = self.solver if self.solver is not None else self.mbs.sys.get("dynamicSolver")
+        it = solver.it if solver is not None else None
+        if self.step is None and it is not None:
+            self.step = float(it.currentStepSize)
+        end = self.interval_end if self.interval_end is not None else (float(it.endTime) if it is not None else None)
+        return self.step, end
+
+    def next_time(self, t: float) -> float:
+        """When the step after one ending at ``t`` ends (the step, cut at the interval's end).
+
+        Parameters
+        ----------
+        t : float
+
+        Returns
+        -------
+        float
+        """
+        step, end = self._solver_times(t)
+        step = step if step else 0.0
+        if end is not None and t < end - 1e-12 * (1.0 + abs(end)):
+            return min(t + step, end)
+        return t + step
+
+    def post_newton(self, mbs, t) -> list:
+        """Exudyn's post-Newton user function (module docstring).
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+        t : float
+            The end of the step (the converged state).
+
+        Returns
+        -------
+        list of float
+            ``[error, -1]``: an error above 1 repeats the step's Newton.
+        """
+        self.calls += 1
+        if t != self._t_last:
+            self._t_last, self._repeats = t, 0
+        coordinates, velocities = self._state(mbs)
+        zeta = np.ascontiguousarray(coordinates[self.index])
+        zeta_dot = np.ascontiguousarray(velocities[self.index])
+        check_finite_state(zeta, t)
+        # one evaluation with the Jacobians: the check here, and the expansion of the repeated or the next step
+        f = self.evaluator.evaluate(t, zeta, zeta_dot, jacobian=True)
+        stale = abs(t - self._t_hold) > 1e-12 * (1.0 + abs(t))
+        error = hold_error(self.index, coordinates, velocities, self.force, self.stiffness, self.damping, f,
+                           self._defect)
+        if self._repeats == 0:
+            if stale:
+                self._expansion_defect[:] = np.nan
+            else:             # the first-order expansion's own defect at this step's end (the extrapolation added)
+                np.add(self._defect, self._added, out=self._expansion_defect)
+        if (stale or error > self.tolerance) and self._repeats < MAX_REPEATS:
+            self._repeats += 1
+            self.corrections += 1
+            self._added[:] = 0.0
+            self._hand_over(t, zeta, zeta_dot)
+            return [2.0, -1.0]
+        self.steps += 1
+        if not stale:
+            self.max_error = max(self.max_error, error)
+        t_next = self.next_time(t)
+        self.evaluator.shift_time(t, t_next, zeta, zeta_dot)
+        self._added[:] = 0.0
+        if self.extrapolate and np.isfinite(self._expansion_defect[0]):
+            self._added[:] = self._expansion_defect
+            self.evaluator.force += self._added
+        self._hand_over(t_next, zeta, zeta_dot)
+        return [0.0, -1.0]
+
+    def start_interval(self, solver, step: float, end: float) -> None:
+        """Before a ``SolveSteps`` call: the hold of its first step from the system's current state.
+
+        Parameters
+        ----------
+        solver : exudyn.MainSolverImplicitSecondOrder
+        step : float
+            The solver's step.
+        end : float
+            The interval's end.
+        """
+        self.solver, self.step, self.interval_end = solver, float(step), float(end)
+        t = self.mbs.systemData.GetTime()
+        coordinates, velocities = self._state(self.mbs)
+        self.prepare(min(t + self.step, end), coordinates, velocities)
+
+    def details(self) -> dict:
+        """What the run's ``RunInfo.details`` reports of the hold.
+
+        Returns
+        -------
+        dict
+        """
+        return {"hold_check_tolerance": self.tolerance, "hold_steps": self.steps, "hold_corrections":
+                self.corrections, "hold_max_error": self.max_error, "per_iteration_loads": list(self.per_iteration)}
+
+
+def held_loads_of(mbs, items: FloatBeamItems, tolerance: float) -> HeldLoads:
+    """The body's :class:`HeldLoads`, added at the first call (its tolerance is the first call's).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    tolerance : float
+
+    Returns
+    -------
+    HeldLoads
+    """
+    held = items.forces.held
+    if held is None:
+        held = HeldLoads(mbs, items, tolerance)
+        items.forces.held = held
+    return held

@@ -1,0 +1,106 @@
+"""The held loads' kernel (exu_floatbeam/kernels/linearized_loads.py): its forces are the numpy reference laws', its
+Jacobians the central differences of its forces, for every variant it covers (closed-form curves in the kernel, the
+others and the mean-axis target through the Python inputs)."""
+import numpy as np
+import pytest
+
+import exu_floatbeam as fb
+from exu_floatbeam.discretization import discrete_model
+from exu_floatbeam.kernels.held_inputs import HeldEvaluator, curvature_slope
+from exu_floatbeam.model.loads.body_forces import PlaneFriction
+
+SPLINE = fb.SplineCurve([(0.0, 0.0), (1.5, 0.4), (3.0, 0.2), (4.5, 0.9), (6.0, 0.5)])
+CASES = {
+    "section-nodal-exact": dict(head_feedback="section", shape_feedback="nodal", elastic="exact_strain",
+                                basis="krylov", n_modes=2),
+    "frame-modal-gap": dict(gap=(0.01, -0.02), n_modes=2),
+    "section-modal-gap-exact": dict(head_feedback="section", gap=(0.02, 0.01), elastic="exact_strain", n_modes=1),
+    "conforming": dict(orientation_target="mean_axis", curvature_feedforward=1.0, spring_reaction=True,
+                       basis="curvature", n_modes=2),
+    "feedforward": dict(orientation_target=fb.MeanAxis(acceleration_feedforward=1.0), n_modes=1),
+    "spline-nodal-friction": dict(substrate=SPLINE, shape_feedback="nodal", n_modes=1, speed=0.3,
+                                  plane_friction=fb.PlaneFrictionLaw(forward=0.1, backward=0.3, lateral=0.5)),
+    "spline-conforming": dict(substrate=SPLINE, orientation_target="mean_axis", curvature_feedforward=1.0,
+                              spring_reaction=True, n_modes=1, speed=0.3),
+    "arc-section-nodal": dict(substrate=fb.CircularArc((0.0, -3.0), 3.0, 1.2, 1.5), head_feedback="section",
+                              shape_feedback="nodal", n_modes=1),
+}
+
+
+def _model(case):
+    kw = dict(CASES[case])
+    sc = fb.paper_scenario(deformation="dynamic", **{k: v for k, v in kw.items() if k in ("n_modes", "speed",
+                                                                                           "substrate")})
+    sc = sc.replace(**{k: v for k, v in kw.items() if k not in ("n_modes", "speed", "substrate")})
+    model = discrete_model(sc)
+    friction = next((load for load in model.loads if isinstance(load, PlaneFriction)), None)
+    return model, HeldEvaluator(model.body, model.elastic, model.feedback, friction), friction
+
+
+def _state(model, seed, t):
+    rng = np.random.default_rng(seed)
+    sc, body = model.scenario, model.body
+    target = sc.substrate.frame(sc.speed * t)
+    zeta = np.concatenate([target.position + [0.02, -0.03], [target.angle + 0.05],
+                           0.01 * rng.standard_normal(body.n_elastic)])
+    return zeta, 0.2 * rng.standard_normal(body.n_coordinates)
+
+
+def _reference(model, friction, t, zeta, zeta_dot):
+    out = model.feedback.loads(t, zeta, zeta_dot) + np.concatenate([[0.0] * 3, model.elastic.nonlinear_part(zeta[3:])])
+    if friction is not None:
+        out = out + friction.generalized_force(t, zeta, zeta_dot)
+    return out
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_forces_are_the_reference_laws_and_jacobians_their_derivatives(case):
+    model, held, friction = _model(case)
+    t = 1.7
+    for seed in (0, 1):
+        zeta, zeta_dot = _state(model, seed, t)
+        f = held.evaluate(t, zeta, zeta_dot, jacobian=True).copy()
+        jq, jv = held.jq.copy(), held.jv.copy()
+        ref = _reference(model, friction, t, zeta, zeta_dot)
+        assert np.abs(f - ref).max() <= 1e-11 * max(1.0, np.abs(ref).max()), case
+        assert np.abs(held.evaluate(t, zeta, zeta_dot, jacobian=False) - f).max() <= 1e-14 * np.abs(f).max()
+        n, h = len(zeta), 1e-6
+        nq, nv = np.empty((n, n)), np.empty((n, n))
+
+        def force(z, v):
+            return held.evaluate(t, z, v, False).copy()
+
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = h
+            nq[:, j] = (force(zeta + e, zeta_dot) - force(zeta - e, zeta_dot)) / (2 * h)
+            nv[:, j] = (force(zeta, zeta_dot + e) - force(zeta, zeta_dot - e)) / (2 * h)
+        scale = max(np.abs(nq).max(), 1.0)
+        assert np.abs(jq - nq).max() <= 1e-6 * scale, (case, np.unravel_index(np.abs(jq - nq).argmax(), jq.shape))
+        assert np.abs(jv - nv).max() <= 1e-6 * max(np.abs(nv).max(), 1.0), case
+
+
+def test_the_curvature_slope_does_not_straddle_a_jump():
+    path = fb.PaperPath()
+    s = np.array([path.kink - 1e-9, path.kink + 1e-9, 0.3 * path.kink])
+    slope = curvature_slope(path, s)
+    h = 1e-5
+    exact = (path.curvature(s + h) - path.curvature(s - h)) / (2 * h)
+    assert abs(slope[1]) < 1e-6                  # beyond the kink the curvature is zero
+    assert abs(slope[2] - exact[2]) < 1e-6 * abs(exact[2])
+    assert abs(slope[0]) < 10.0                  # not the jump over 2e-6
+
+
+@pytest.mark.parametrize("case", ["section-nodal-exact", "feedforward", "frame-modal-gap"])
+def test_moving_an_evaluation_in_time_is_evaluating_at_the_other_time(case):
+    """Only the head feedback depends on t: shift_time gives the forces and Jacobians of an evaluation there."""
+    model, held, _ = _model(case)
+    zeta, zeta_dot = _state(model, 2, 1.0)
+    held.evaluate(2.31, zeta, zeta_dot, jacobian=True)
+    direct = [a.copy() for a in (held.force, held.jq, held.jv)]
+    held.evaluate(2.3, zeta, zeta_dot, jacobian=True)
+    moved_from = held.force.copy()
+    held.shift_time(2.3, 2.31, zeta, zeta_dot)
+    assert np.abs(held.force - moved_from).max() > 1e-6          # the target moved
+    for shifted, expected in zip((held.force, held.jq, held.jv), direct):
+        np.testing.assert_allclose(shifted, expected, rtol=0, atol=1e-12 * max(1.0, np.abs(expected).max()))
