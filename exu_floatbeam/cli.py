@@ -108,7 +108,8 @@ def main(argv=None) -> int:
     Returns
     -------
     int
-        0 on success, 2 for bad input or a failed run or write, 130 when interrupted.
+        0 on success, 1 when ``paper --engine both`` finds the engines' cross-check outside its bounds, 2 for bad
+        input or a failed run or write, 130 when interrupted.
     """
     args = build_parser().parse_args(argv)
     if args.command == "sweep":
@@ -159,26 +160,38 @@ def _paper(args, current: dict) -> int:
                                          [f"paper's controller, n = {scenario.n_modes}",
                                           f"conforming, n = {conforming.n_modes}+1"], t)
         print(f"wrote {atomic_write_bytes(out / 'fig3_conforming.png', figure_bytes(fig))}")
+    if current.get("cross_check_failed"):
+        print("exu-floatbeam: the cross-check is NOT within its bounds (above)", file=sys.stderr)
+        return CROSS_CHECK_FAILED
     return 0
+
+
+# --engine both: the C++-side shape feedback's window tolerance of the cross-check (the default's 1e-7 in the
+# generalized forces moves the modal coordinates by ~3e-8; 1e-9 keeps the hold as exact as per-stage closest
+# points at a tenth of their cost, docs/performance.md)
+CROSS_CHECK_HOLD_TOLERANCE = 1e-9
+CROSS_CHECK_FAILED = 1
 
 
 def _paper_runs(args, scenario, label: str, out, current: dict) -> list:
     """Run ``scenario`` with the engine(s) of ``args``, write its outputs to ``out`` and print its summary."""
-    from .paper import cross_check_text, run_paper, write_paper_outputs
+    from .paper import cross_check_text, cross_check_within, run_paper, write_paper_outputs
 
     engines = ("galerkin", "exudyn") if args.engine == "both" else (args.engine,)
     if args.engine == "both":  # a cross-check needs both sides well below its bounds
-        scenario = scenario.replace(rtol=min(scenario.rtol, 1e-10), atol=min(scenario.atol, 1e-12))
+        scenario = scenario.replace(rtol=min(scenario.rtol or 1e-8, 1e-10), atol=min(scenario.atol or 1e-10, 1e-12))
+        print(f"cross-check: both engines at tight tolerances (standalone rtol {scenario.rtol:g}, atol "
+              f"{scenario.atol:g}; Exudyn's absolute tolerance {min(scenario.rtol, scenario.atol):g}, its C++-side "
+              f"shape feedback held to {CROSS_CHECK_HOLD_TOLERANCE:g}), so that their differences lie far below "
+              f"the bounds: each run costs more than at its engine's defaults", file=sys.stderr, flush=True)
     runs = []
     for engine in engines:
         print(f"running the paper scenario ({label} controller) with engine {engine} ...", file=sys.stderr,
               flush=True)
-        # the cross-check compares the same model: exact closest points at every stage on the Exudyn side, and
-        # the same tight tolerance (the Exudyn engine's default does not follow the scenario's)
-        # (Exudyn's tolerance is absolute: the conforming run's smallest modal peaks, ~1e-7, need 1e-12)
-        tolerance = scenario.rtol if label == "paper" else min(scenario.rtol, 1e-12)
-        options = {"closest_points": "stage", "tolerance": tolerance} \
-            if args.engine == "both" and engine == "exudyn" else {}
+        # the cross-check compares the same model at tight tolerances: Exudyn's tolerance follows the scenario's
+        # (absolute: the conforming run's smallest modal peaks, ~1e-7, need its 1e-12)
+        options = {"hold_tolerance": CROSS_CHECK_HOLD_TOLERANCE} if args.engine == "both" and engine == "exudyn" \
+            else {}
         current["progress"] = ProgressPrinter(scenario.t_end)
         runs.append(run_paper(scenario, engine=engine, progress=current["progress"], **options))
     paths = write_paper_outputs(runs[0], out, cross_check=runs[1] if len(runs) == 2 else None)
@@ -186,6 +199,10 @@ def _paper_runs(args, scenario, label: str, out, current: dict) -> list:
         print(run.summary_text())
     if len(runs) == 2:
         print(cross_check_text(runs[0].solution, runs[1].solution))
+        print(f"run times: {runs[0].solution.engine} {runs[0].wall_time:.2f} s, {runs[1].solution.engine} "
+              f"{runs[1].wall_time:.2f} s")
+        current["cross_check_failed"] = current.get("cross_check_failed", False) or \
+            not cross_check_within(runs[0].solution, runs[1].solution)
     print("wrote " + ", ".join(str(p) for p in paths))
     return runs
 

@@ -111,6 +111,23 @@ def run_paper(scenario: Scenario | None = None, *, engine: str = "galerkin",
 
 
 
+CROSS_CHECK_BOUNDS = dict(head=1e-6, theta=1e-6, modal=1e-5)   # each modal coordinate's difference over its peak
+
+
+def cross_check_within(a: Solution, b: Solution) -> bool:
+    """True when two engines' solutions of one scenario agree within :data:`CROSS_CHECK_BOUNDS`.
+
+    Parameters
+    ----------
+    a, b : Solution
+
+    Returns
+    -------
+    bool
+    """
+    return agreement(a, b).within(**CROSS_CHECK_BOUNDS)
+
+
 def cross_check_text(a: Solution, b: Solution) -> str:
     """Maximum differences between two engines' solutions of one scenario.
 
@@ -123,9 +140,10 @@ def cross_check_text(a: Solution, b: Solution) -> str:
     str
     """
     agree = agreement(a, b)
+    bounds = ", ".join(f"{v:.0e}".replace("e-0", "e-") for v in CROSS_CHECK_BOUNDS.values())
     return (f"cross-check {a.engine} vs {b.engine}: max |d head| {agree.head:.3e}, max |d theta| {agree.theta:.3e}, "
-            f"max |d q| / peak {agree.modal:.3e} (bounds 1e-6, 1e-6, 1e-5: "
-            f"{'within' if agree.within() else 'NOT within'})")
+            f"max |d q| / peak {agree.modal:.3e} (bounds {bounds}: "
+            f"{'within' if agree.within(**CROSS_CHECK_BOUNDS) else 'NOT within'})")
 
 
 def write_paper_outputs(run: PaperRun, out_dir, cross_check: PaperRun | None = None) -> list[Path]:

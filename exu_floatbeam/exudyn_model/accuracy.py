@@ -1,11 +1,17 @@
-"""The implicit solver's accuracy: fixed steps, Richardson extrapolation, the step halved until the estimate meets
-the accuracy asked (:func:`richardson`).
+"""The implicit solver's accuracy: fixed steps, Richardson extrapolation, the step halved until a verified estimate
+meets the accuracy asked (:func:`richardson`).
 
-Generalized-alpha is second order: at steps ``h`` and ``h / 2`` on the same output grid the finer run's error is
-about ``|y_{h/2} - y_h| / 3`` (the estimate), and ``y_{h/2} + (y_{h/2} - y_h) / 3`` cancels the ``h^2`` term (the
-result). The estimate is trusted where the runs are in the method's asymptotic range, seen from the ratio of two
-successive differences (about 4); a first pair without a ratio must beat the accuracy by :data:`SAFETY`. The
-steps divide the output step, so the outputs lie on every run's step grid.
+Generalized-alpha is second order and its error expands in even powers of the step (measured: the extrapolated
+runs below converge at fourth order). Runs at ``h, h/2, h/4, ...`` on the same output grid give
+
+* the extrapolations ``R_k = y_k + (y_k - y_{k-1}) / 3``, which cancel the ``h^2`` term;
+* the estimate of ``R_k``'s error ``|R_k - R_{k-1}| / 15`` where two successive differences of the ``R`` fall by
+  the fourth-order factor (:data:`QUARTIC`, about 16), else ``|R_k - R_{k-1}|`` (they fall at least by half);
+  with one pair only the finer run's own estimate ``|y_1 - y_0| / 3`` (the extrapolation is better still).
+
+The first accepted ``R_k`` is the result (the n = 1 section/nodal run from the large start, t in [0, 100]: the
+extrapolations' errors 6.2e-5, 3.9e-6, 2.5e-7, 1.7e-8 at h = 0.01 ... 0.00125, the estimates 3.9e-6, 2.4e-7,
+1.6e-8). The steps divide the output step, so the outputs lie on every run's step grid.
 """
 
 from __future__ import annotations
@@ -19,8 +25,7 @@ import numpy as np
 
 START_STEP = 0.02            # the first (coarsest) step of an error-controlled run
 MAX_HALVINGS = 5             # down to START_STEP / 32
-SAFETY = 4.0                 # a pair without a ratio check must meet accuracy / SAFETY
-ASYMPTOTIC = (2.5, 6.5)      # successive differences falling by this factor: second order seen
+QUARTIC = (8.0, 32.0)        # successive differences of the extrapolations falling by this factor: fourth order seen
 
 
 def fitted_step(step: float, output_step: float) -> float:
@@ -48,10 +53,10 @@ class Extrapolation:
     steps : list of float
         The steps run, coarsest first.
     estimate : float
-        The estimated error of the finest run's coordinates (largest over the outputs; the extrapolated result's
-        is smaller where the runs are asymptotic).
+        The estimated error of the result's coordinates (largest over the outputs, nondimensional).
     ratio : float or None
-        The last ratio of successive differences (about 4 in the asymptotic range; None with one pair).
+        The last ratio of successive differences of the extrapolations (about 16 in the asymptotic range; None
+        with fewer than three runs).
     accuracy : float
         What was asked.
     walls : list of float
@@ -82,10 +87,15 @@ class Extrapolation:
                 "accuracy_estimate": self.estimate, "accuracy_met": self.met, "convergence_ratio": self.ratio}
 
 
+def _largest(a: np.ndarray, b: np.ndarray) -> float:
+    n = a.shape[1] // 2                         # the coordinates (the rates follow)
+    return float(np.abs(a[:, :n] - b[:, :n]).max())
+
+
 def richardson(run: Callable[[float], np.ndarray], accuracy: float, output_step: float, *,
                start_step: float = START_STEP, max_halvings: int = MAX_HALVINGS,
                clock: Callable[[], float] | None = None) -> Extrapolation:
-    """Runs at halving steps until the Richardson estimate meets ``accuracy`` (module docstring).
+    """Runs at halving steps until the estimate of the extrapolated result meets ``accuracy`` (module docstring).
 
     Parameters
     ----------
@@ -98,6 +108,7 @@ def richardson(run: Callable[[float], np.ndarray], accuracy: float, output_step:
         The steps divide it.
     start_step : float
     max_halvings : int
+        At least 1.
     clock : callable, optional
         ``time.perf_counter`` or the like, for :attr:`Extrapolation.walls`.
 
@@ -105,34 +116,35 @@ def richardson(run: Callable[[float], np.ndarray], accuracy: float, output_step:
     -------
     Extrapolation
     """
+    walls: list = []
+
     def timed(step):
         start = clock() if clock else 0.0
         states = run(step)
         walls.append((clock() - start) if clock else float("nan"))
         return states
 
-    walls: list = []
     step = fitted_step(start_step, output_step)
-    steps = [step]
-    coarse = timed(step)
-    difference, ratio = None, None
-    for _ in range(max_halvings):
+    steps, runs, extrapolated, differences = [step], [timed(step)], [], []
+    ratio = None
+    for _ in range(max(1, max_halvings)):
         step *= 0.5
         steps.append(step)
-        fine = timed(step)
-        n = fine.shape[1] // 2                          # the coordinates (the rates follow)
-        previous, difference = difference, float(np.abs(fine[:, :n] - coarse[:, :n]).max())
-        ratio = previous / difference if previous is not None and difference > 0.0 else None
-        estimate = difference / 3.0
-        asymptotic = ratio is not None and ASYMPTOTIC[0] <= ratio <= ASYMPTOTIC[1]
-        if estimate <= accuracy and (asymptotic or estimate <= accuracy / SAFETY):
+        runs.append(timed(step))
+        coarse, fine = runs[-2], runs[-1]
+        extrapolated.append(fine + (fine - coarse) / 3.0)
+        if len(extrapolated) == 1:
+            estimate = _largest(fine, coarse) / 3.0                 # of the finer run; the extrapolation is better
+        else:
+            differences.append(_largest(extrapolated[-1], extrapolated[-2]))
+            ratio = differences[-2] / differences[-1] if len(differences) > 1 and differences[-1] > 0.0 else None
+            quartic = ratio is not None and QUARTIC[0] <= ratio <= QUARTIC[1]
+            estimate = min(differences[-1] / (15.0 if quartic else 1.0), _largest(fine, coarse) / 3.0)
+        if estimate <= accuracy:
             break
-        coarse_last, coarse = coarse, fine
     else:
-        coarse = coarse_last
         warnings.warn(f"the implicit solver's estimated error {estimate:.2g} at the step {step:.3g} is above the "
-                      f"accuracy asked, {accuracy:.2g}, after {max_halvings} halvings of the step (the runs "
-                      f"{'are' if ratio is not None and ASYMPTOTIC[0] <= ratio <= ASYMPTOTIC[1] else 'are not'} "
-                      f"in the method's asymptotic range); the solution's info reports the estimate", stacklevel=3)
-    states = fine + (fine - coarse) / 3.0
-    return Extrapolation(states=states, steps=steps, estimate=estimate, ratio=ratio, accuracy=accuracy, walls=walls)
+                      f"accuracy asked, {accuracy:.2g}, after {max(1, max_halvings)} halvings of the step; the "
+                      f"solution's info reports the estimate", stacklevel=3)
+    return Extrapolation(states=extrapolated[-1], steps=steps, estimate=estimate, ratio=ratio, accuracy=accuracy,
+                         walls=walls)

@@ -31,13 +31,15 @@ times per step (n = 3 + m), more than the 4-8 calls per step of the per-iteratio
 
 from __future__ import annotations
 
+import time
+
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
 from ..errors import ParameterError
 from ..kernels.held_inputs import HeldEvaluator
-from ..kernels.linearized_loads import hold_error, scatter
+from ..kernels.linearized_loads import gather_state, hand_over, hold_error
 from ..model.elastic import ExactStrainForce, LinearElasticForce
 from ..model.loads.body_forces import PlaneFriction
 from .body import PLANE, FloatBeamItems
@@ -81,6 +83,8 @@ class HeldLoads:
         Post-Newton calls, accepted steps, repeated Newton solves.
     max_error : float
         Largest accepted difference between the loads and their hold.
+    python_time : float
+        Seconds spent in :meth:`post_newton` (the run's Python).
     extrapolate : bool
         Add the last step's expansion defect to the next step's hold (module docstring; default True).
     per_iteration : tuple of str
@@ -105,13 +109,15 @@ class HeldLoads:
             forceVector=self.force.tolist()))
         self.step, self.solver, self.interval_end = None, None, None
         self.calls = self.steps = self.corrections = 0
-        self.max_error = 0.0
+        self.max_error, self.python_time = 0.0, 0.0
         self._t_hold, self._t_last, self._repeats = 0.0, None, 0
         self._ltg = None
         self._last_jv = np.full((body.n_coordinates,) * 2, np.nan)
         self.extrapolate = True
         n = body.n_coordinates
         self._defect, self._added, self._expansion_defect = np.zeros(n), np.zeros(n), np.full(n, np.nan)
+        self._zeta, self._zeta_dot = np.zeros(n), np.zeros(n)
+        self._where_zeta = None
         self._repack()
         chain_post_newton(mbs, self.post_newton)
 
@@ -157,28 +163,33 @@ class HeldLoads:
         coordinates, velocities : ndarray, shape (6 + m,)
             The object's coordinates (rigid node, then modal) and their rates.
         """
-        zeta = np.ascontiguousarray(coordinates[self.index])
-        zeta_dot = np.ascontiguousarray(velocities[self.index])
+        zeta, zeta_dot = self._zeta, self._zeta_dot
+        gather_state(coordinates, velocities, self.index, zeta, zeta_dot)
         self.evaluator.evaluate(t, zeta, zeta_dot, jacobian=True)
         self._added[:] = 0.0
-        self._hand_over(t, zeta, zeta_dot)
+        self._hand_over(t)
 
-    def _hand_over(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> None:
-        """The evaluator's last forces and Jacobians (at ``zeta``, ``zeta_dot``, time ``t``) to the GenericODE2."""
+    def _hand_over(self, t: float) -> None:
+        """The evaluator's last forces and Jacobians (at :attr:`_zeta`, time ``t``) to the GenericODE2."""
         ev = self.evaluator
-        changed_damping = not np.array_equal(ev.jv, self._last_jv)
-        scatter(self.index, zeta, zeta_dot, ev.force, ev.jq, ev.jv, self.force, self.stiffness, self.damping)
         mbs = self.mbs
+        changed = hand_over(self._zeta, self._zeta_dot, ev.force, ev.jq, ev.jv, self._added, self.index, self.force,
+                            self.stiffness, self.damping, self._last_jv)
         mbs.SetObjectParameter(self.generic, "stiffnessMatrix", self.stiffness)
-        if changed_damping:
+        if changed:
             mbs.SetObjectParameter(self.generic, "dampingMatrix", self.damping)
-            self._last_jv[:] = ev.jv
         mbs.SetObjectParameter(self.generic, "forceVector", self.force)
         self._t_hold = t
 
-    def _state(self, mbs):
+    def _where(self, mbs) -> np.ndarray:
         if self._ltg is None:
-            self._ltg = np.asarray(mbs.systemData.GetObjectLTGODE2(self.items.object), dtype=np.int64)
+            ltg = np.asarray(mbs.systemData.GetObjectLTGODE2(self.items.object), dtype=np.int64)
+            self._ltg, self._where_zeta = ltg, np.ascontiguousarray(ltg[self.index])
+        return self._where_zeta
+
+    def _state(self, mbs):
+        """The object's coordinates and velocities (6 + m) in the system."""
+        self._where(mbs)
         data = mbs.systemData
         return data.GetODE2Coordinates()[self._ltg], data.GetODE2Coordinates_t()[self._ltg]
 
@@ -221,39 +232,47 @@ class HeldLoads:
         list of float
             ``[error, -1]``: an error above 1 repeats the step's Newton.
         """
+        start = time.perf_counter()
+        try:
+            return self._post_newton(mbs, t)
+        finally:
+            self.python_time += time.perf_counter() - start
+
+    def _post_newton(self, mbs, t) -> list:
         self.calls += 1
         if t != self._t_last:
             self._t_last, self._repeats = t, 0
-        coordinates, velocities = self._state(mbs)
-        zeta = np.ascontiguousarray(coordinates[self.index])
-        zeta_dot = np.ascontiguousarray(velocities[self.index])
-        check_finite_state(zeta, t)
+        data, zeta, zeta_dot = mbs.systemData, self._zeta, self._zeta_dot
+        coordinates, velocities = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
+        if not gather_state(coordinates, velocities, self._where(mbs), zeta, zeta_dot):
+            check_finite_state(zeta + zeta_dot, t)
         # one evaluation with the Jacobians: the check here, and the expansion of the repeated or the next step
-        f = self.evaluator.evaluate(t, zeta, zeta_dot, jacobian=True)
+        ev = self.evaluator
+        f = ev.evaluate(t, zeta, zeta_dot, jacobian=True)
         stale = abs(t - self._t_hold) > 1e-12 * (1.0 + abs(t))
-        error = hold_error(self.index, coordinates, velocities, self.force, self.stiffness, self.damping, f,
-                           self._defect)
+        error = hold_error(self.index, self._ltg, coordinates, velocities, self.force, self.stiffness, self.damping,
+                           f, self._defect)
         if self._repeats == 0:
             if stale:
-                self._expansion_defect[:] = np.nan
+                self._expansion_defect[0] = np.nan
             else:             # the first-order expansion's own defect at this step's end (the extrapolation added)
                 np.add(self._defect, self._added, out=self._expansion_defect)
         if (stale or error > self.tolerance) and self._repeats < MAX_REPEATS:
             self._repeats += 1
             self.corrections += 1
             self._added[:] = 0.0
-            self._hand_over(t, zeta, zeta_dot)
+            self._hand_over(t)
             return [2.0, -1.0]
         self.steps += 1
         if not stale:
             self.max_error = max(self.max_error, error)
         t_next = self.next_time(t)
-        self.evaluator.shift_time(t, t_next, zeta, zeta_dot)
-        self._added[:] = 0.0
-        if self.extrapolate and np.isfinite(self._expansion_defect[0]):
+        ev.shift_time(t, t_next, zeta, zeta_dot)
+        if self.extrapolate and self._expansion_defect[0] == self._expansion_defect[0]:     # not NaN
             self._added[:] = self._expansion_defect
-            self.evaluator.force += self._added
-        self._hand_over(t_next, zeta, zeta_dot)
+        else:
+            self._added[:] = 0.0
+        self._hand_over(t_next)
         return [0.0, -1.0]
 
     def start_interval(self, solver, step: float, end: float) -> None:
@@ -280,7 +299,8 @@ class HeldLoads:
         dict
         """
         return {"hold_check_tolerance": self.tolerance, "hold_steps": self.steps, "hold_corrections":
-                self.corrections, "hold_max_error": self.max_error, "per_iteration_loads": list(self.per_iteration)}
+                self.corrections, "hold_max_error": self.max_error, "hold_python_seconds": self.python_time,
+                "per_iteration_loads": list(self.per_iteration)}
 
 
 def held_loads_of(mbs, items: FloatBeamItems, tolerance: float) -> HeldLoads:

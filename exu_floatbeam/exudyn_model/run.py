@@ -170,6 +170,11 @@ def _run_once(scenario: Scenario, options: ExudynOptions, step: float, progress,
     return _Run(system=system, states=states, wall=time.perf_counter() - start)
 
 
+def _newton_counts(system: ExudynSystem) -> dict:
+    it = system.mbs.sys["dynamicSolver"].it
+    return {"newton_iterations": int(it.newtonStepsCount), "newton_jacobians": int(it.newtonJacobiCount)}
+
+
 def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None,
              options: ExudynOptions | None = None, **kwargs) -> Solution:
     """Run ``scenario`` with Exudyn (``engine="exudyn"`` of :func:`exu_floatbeam.simulate`).
@@ -225,7 +230,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
             states = extrapolation.states
             details.update(extrapolation.details())
         last, wall = runs[-1], sum(r.wall for r in runs)
-        details.update(newton_tolerances=list(newton))
+        details.update(newton_tolerances=list(newton), **_newton_counts(last.system))
     return _solution(scenario, last.system, method, states, wall, details)
 
 

@@ -129,19 +129,27 @@ class StepBudget:
         self._count(mbs, t)
         return [0.0, -1.0]
 
+    def begin_interval(self) -> None:
+        """Before a ``SolveSteps`` call: what stays constant during it (read once, not at every step)."""
+        it = self.solver.it
+        self._it = it
+        self._end = it.endTime
+        self._min_step = it.minStepSize * (1 + 1e-9)
+        self._adaptive = it.automaticStepSize or (self.implicit and it.adaptiveStep)
+
     def _count(self, mbs, t) -> bool:
         self.steps += 1
-        it = self.solver.it
-        if it.currentTime < it.endTime - 1e-12 * (1.0 + it.endTime):
-            self.step_size = it.currentStepSize
+        it = self._it
+        step = it.currentStepSize
+        if t < self._end - 1e-12 * (1.0 + self._end):
+            self.step_size = step
         if self.steps > self.budget:
             self.message = (f"Exudyn {self.method} took more than {self.budget} steps in the output interval ending "
                             f"at t = {self.interval_end:.6g} and was stopped at t = {it.currentTime:.6g} (of "
-                            f"{self.t_end:.6g}): the step size collapsed to {it.currentStepSize:.3g} (the motion is "
+                            f"{self.t_end:.6g}): the step size collapsed to {step:.3g} (the motion is "
                             f"stiff for an explicit solver, or the tolerance too tight)")
             raise SolverError(self.message)
-        adaptive = it.automaticStepSize or (self.implicit and it.adaptiveStep)
-        if adaptive and it.currentStepIndex > 0 and it.currentStepSize <= it.minStepSize * (1 + 1e-9):
+        if self._adaptive and step <= self._min_step and it.currentStepIndex > 0:
             why = ("Newton did not converge at larger steps" if self.implicit else
                    "the motion is too stiff for an explicit solver at this tolerance")
             self.message = (f"Exudyn {self.method} reached its minimum step size {it.minStepSize:.3g} at t = "
@@ -263,6 +271,7 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
     Returns
     -------
     ndarray, shape (N, 2 (3 + m))
+        The solver stays in ``mbs.sys["dynamicSolver"]`` (its ``it`` counters), as ``SolveDynamic`` keeps it.
     """
     implicit = method in IMPLICIT_SOLVERS
     newton = (NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE) if newton is None else newton
@@ -270,6 +279,7 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
     guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]), post_newton=held is not None)
+    mbs.sys["dynamicSolver"] = engine          # as SolveDynamic keeps it: its counters stay readable after the run
     outputs = {float(t): k for k, t in enumerate(t_eval)}
     try:
         engine.InitializeSolver(mbs, settings)
@@ -304,6 +314,7 @@ def _solve_interval(mbs, engine, settings, guard: StepBudget, t_next: float) -> 
     guard.interval_end = max(guard.interval_end, t_next) if guard.steps else t_next
     if engine.it.automaticStepSize and guard.step_size is not None:
         engine.it.initialStepSize = guard.step_size     # go on at the last step size (Exudyn restarts at max_step)
+    guard.begin_interval()
     USER_FUNCTION_ERRORS.clear()
     try:
         ok = engine.SolveSteps(mbs, settings)

@@ -20,7 +20,6 @@ from .curves import curve_spec
 from .linearized_loads import (
     ALL_PARTS,
     FRAME,
-    HEAD,
     MODAL,
     NODAL,
     NONE,
@@ -32,6 +31,8 @@ from .linearized_loads import (
     flatten,
     held_loads_flat,
     shape_points,
+    shift_head,
+    target_at,
     work_rows,
 )
 from .packing import ElasticArrays
@@ -207,7 +208,7 @@ class HeldEvaluator:
         self.points, self.projection = np.zeros((n_st, 2)), np.zeros((n_st, PROJECTION_COLUMNS))
         self._work = np.zeros((4, work_rows(n_st), n))
         self._ints, self._floats = flatten(self.arrays)
-        self._head = tuple(np.zeros(shape) for shape in ((n,), (n, n), (n, n), (n,), (n, n), (n, n)))
+        self._targets = (np.zeros(TARGET_SIZE), np.zeros(TARGET_SIZE))
         law = self.arrays.law
         self._python_target = feedback is not None and not law.target_in_kernel
         self._python_projection = law.shape != NONE and not law.projection_in_kernel
@@ -238,10 +239,10 @@ class HeldEvaluator:
         return self.force
 
     def shift_time(self, t_from: float, t_to: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> None:
-        """Move the last evaluation (with Jacobians, at ``zeta``, ``zeta_dot``) from ``t_from`` to ``t_to``.
+        """Move the last evaluation (with Jacobians, at ``zeta``, ``zeta_dot``, time ``t_from``) to ``t_to``.
 
-        Only the head feedback depends on time (its commanded pose): its forces and Jacobians at the two times
-        are evaluated and their difference added to :attr:`force`, :attr:`jq`, :attr:`jv`.
+        Only the head feedback depends on time, linearly in its commanded pose
+        (:func:`~exu_floatbeam.kernels.linearized_loads.shift_head`).
 
         Parameters
         ----------
@@ -251,19 +252,17 @@ class HeldEvaluator:
         """
         if self.feedback is None or t_from == t_to:
             return
-        f0, jq0, jv0, f1, jq1, jv1 = self._head
-        for t, f, jq, jv in ((t_from, f0, jq0, jv0), (t_to, f1, jq1, jv1)):
+        before, after = self._targets
+        for t, target in ((t_from, before), (t_to, after)):
             if self._python_target:
-                self._fill_target(t)
-            held_loads_flat(t, zeta, zeta_dot, self._ints, self._floats, self.target, self.points, self.projection,
-                            f, jq, jv, self._work, HEAD)
-        self.force += f1 - f0
-        self.jq += jq1 - jq0
-        self.jv += jv1 - jv0
+                self._fill_target(t, target)
+            else:
+                target_at(t, self._ints, self._floats, target)
+        shift_head(zeta, zeta_dot, self._ints, self._floats, before, after, self.force, self.jq, self._work[0])
 
-    def _fill_target(self, t: float) -> None:
-        fb = self.feedback
+    def _fill_target(self, t: float, out: np.ndarray | None = None) -> None:
+        fb, out = self.feedback, self.target if out is None else out
         target = fb.target(t)
-        self.target[:2], self.target[2:4] = target.position, target.velocity
-        self.target[4], self.target[5] = target.angle, target.angular_velocity
-        self.target[6:] = fb.feedforward(target) if fb.orientation.acceleration_feedforward > 0.0 else 0.0
+        out[:2], out[2:4] = target.position, target.velocity
+        out[4], out[5] = target.angle, target.angular_velocity
+        out[6:] = fb.feedforward(target) if fb.orientation.acceleration_feedforward > 0.0 else 0.0

@@ -41,7 +41,8 @@ TARGET_SIZE = 9           # x, y, vx, vy, angle, rate, feedforward (F1, F2, tau)
 PROJECTION_COLUMNS = 8    # s, foot x, foot y, unit tangent x, y, curvature, |eta'|, d curvature / ds
 __all__ = ["HeldLaw", "HeldArrays", "held_loads", "shape_points", "hold_error", "scatter", "NONE", "FRAME",
            "SECTION", "MODAL", "NODAL", "TARGET_SIZE", "PROJECTION_COLUMNS", "work_rows", "flatten", "held_loads_flat",
-           "HEAD", "SHAPE", "FRICTION", "ELASTIC", "ALL_PARTS"]
+           "HEAD", "SHAPE", "FRICTION", "ELASTIC", "ALL_PARTS",
+           "shift_head", "target_at", "gather_state", "hand_over"]
 
 
 class HeldLaw(NamedTuple):
@@ -602,14 +603,17 @@ def scatter(index, zeta, zeta_dot, f, jq, jv, force, stiffness, damping):
 
 
 @njit(cache=True, error_model="numpy")
-def hold_error(index, coordinates, velocities, force, stiffness, damping, f, defect):
+def hold_error(index, ltg, coordinates, velocities, force, stiffness, damping, f, defect):
     """The difference between the loads ``f`` at a state and what the hold gives there, and its largest entry.
 
     Parameters
     ----------
     index : ndarray, shape (n,), int64
-    coordinates, velocities : ndarray, shape (size,)
-        The object's coordinates and velocities.
+        Where zeta's coordinates sit among the object's.
+    ltg : ndarray, shape (size,), int64
+        Where the object's coordinates sit in the system's.
+    coordinates, velocities : ndarray
+        The system's coordinates and velocities.
     force : ndarray, shape (size,)
     stiffness, damping : ndarray, shape (size, size)
     f : ndarray, shape (n,)
@@ -626,7 +630,7 @@ def hold_error(index, coordinates, velocities, force, stiffness, damping, f, def
         i = index[k]
         held = force[i]
         for j in range(size):
-            held -= stiffness[i, j] * coordinates[j] + damping[i, j] * velocities[j]
+            held -= stiffness[i, j] * coordinates[ltg[j]] + damping[i, j] * velocities[ltg[j]]
         defect[k] = f[k] - held
         worst = max(worst, abs(defect[k]))
     return worst
@@ -706,6 +710,30 @@ def _rows_of(values):
     return out
 
 
+@njit(**INLINE)
+def _model_of(ints, floats):
+    """The :class:`HeldArrays` of :func:`flatten`'s arrays (views into ``floats``)."""
+    g = floats
+    law = HeldLaw(head=ints[0], shape=ints[1], curve_kind=ints[2], position_gain=g[0], velocity_gain=g[1],
+                  angle_gain=g[2], angular_velocity_gain=g[3], shape_gain=g[4], speed=g[5], gap1=g[6], gap2=g[7],
+                  target_in_kernel=ints[3] != 0, projection_in_kernel=ints[4] != 0,
+                  curvature_feedforward=ints[5] != 0, spring_reaction=ints[6] != 0, exact_strain=ints[7] != 0,
+                  friction=ints[8] != 0, forward=g[8], backward=g[9], lateral=g[10], friction_gravity=g[11],
+                  regularization_velocity=g[12])
+    elastic = ElasticArrays(exact_strain=ints[7] != 0, stiffness=_view2(floats, ints, 13), u_start=ints[9],
+                            n_u=ints[10], w_start=ints[11], n_w=ints[12], psi_start=ints[13], n_psi=ints[14],
+                            du=_view2(floats, ints, 14), dw=_view2(floats, ints, 15), psi=_view2(floats, ints, 16),
+                            dpsi=_view2(floats, ints, 17), weights=_view1(floats, ints, 18), alpha1=g[13],
+                            alpha2=g[14])
+    return HeldArrays(law=law, curve=_view1(floats, ints, 0), elastic=elastic, stations=_view1(floats, ints, 1),
+                      weights=_view1(floats, ints, 2), axis_shapes=_view3(floats, ints, 3),
+                      head_shape=_view2(floats, ints, 4), head_rotation=_view1(floats, ints, 5),
+                      modal_w=_view2(floats, ints, 6), modal_w_weighted=_view2(floats, ints, 7),
+                      modal_rows=_rows_of(_view1(floats, ints, 8)), modal_stiffness=_view2(floats, ints, 9),
+                      moment_weighted=_view2(floats, ints, 10), psi_rows=_rows_of(_view1(floats, ints, 11)),
+                      station_psi=_view2(floats, ints, 12))
+
+
 @njit(cache=True, error_model="numpy")
 def held_loads_flat(t, zeta, zeta_dot, ints, floats, target, points, projection, f, jq, jv, work, parts):
     """:func:`held_loads` of a model given as :func:`flatten` arrays (the call from Python).
@@ -723,24 +751,125 @@ def held_loads_flat(t, zeta, zeta_dot, ints, floats, target, points, projection,
     parts : int
         As for :func:`held_loads`.
     """
-    g = floats
-    law = HeldLaw(head=ints[0], shape=ints[1], curve_kind=ints[2], position_gain=g[0], velocity_gain=g[1],
-                  angle_gain=g[2], angular_velocity_gain=g[3], shape_gain=g[4], speed=g[5], gap1=g[6], gap2=g[7],
-                  target_in_kernel=ints[3] != 0, projection_in_kernel=ints[4] != 0,
-                  curvature_feedforward=ints[5] != 0, spring_reaction=ints[6] != 0, exact_strain=ints[7] != 0,
-                  friction=ints[8] != 0, forward=g[8], backward=g[9], lateral=g[10], friction_gravity=g[11],
-                  regularization_velocity=g[12])
-    elastic = ElasticArrays(exact_strain=ints[7] != 0, stiffness=_view2(floats, ints, 13), u_start=ints[9],
-                            n_u=ints[10], w_start=ints[11], n_w=ints[12], psi_start=ints[13], n_psi=ints[14],
-                            du=_view2(floats, ints, 14), dw=_view2(floats, ints, 15), psi=_view2(floats, ints, 16),
-                            dpsi=_view2(floats, ints, 17), weights=_view1(floats, ints, 18), alpha1=g[13],
-                            alpha2=g[14])
-    model = HeldArrays(law=law, curve=_view1(floats, ints, 0), elastic=elastic, stations=_view1(floats, ints, 1),
-                       weights=_view1(floats, ints, 2), axis_shapes=_view3(floats, ints, 3),
-                       head_shape=_view2(floats, ints, 4), head_rotation=_view1(floats, ints, 5),
-                       modal_w=_view2(floats, ints, 6), modal_w_weighted=_view2(floats, ints, 7),
-                       modal_rows=_rows_of(_view1(floats, ints, 8)), modal_stiffness=_view2(floats, ints, 9),
-                       moment_weighted=_view2(floats, ints, 10), psi_rows=_rows_of(_view1(floats, ints, 11)),
-                       station_psi=_view2(floats, ints, 12))
+    model = _model_of(ints, floats)
     held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, work[0], work[1], work[2], work[3],
                parts)
+
+
+@njit(cache=True, error_model="numpy")
+def target_at(t, ints, floats, target):
+    """The paper's commanded pose at ``t`` on a closed-form curve into ``target`` (as :func:`held_loads` fills it).
+
+    Parameters
+    ----------
+    t : float
+    ints, floats : ndarray
+        :func:`flatten` of the model.
+    target : ndarray, shape (TARGET_SIZE,)
+        Written in place.
+    """
+    law = _model_of(ints, floats).law
+    x, y, dx, dy, angle, rate = frame(law.curve_kind, _view1(floats, ints, 0), law.speed * t)
+    target[0], target[1], target[2], target[3] = x, y, law.speed * dx, law.speed * dy
+    target[4], target[5] = angle, law.speed * rate
+    target[6] = target[7] = target[8] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def shift_head(zeta, zeta_dot, ints, floats, target_from, target_to, f, jq, rows):
+    """Move an evaluation of :func:`held_loads` (with Jacobians) from one commanded pose to another.
+
+    The head loads are linear in the commanded pose: the force changes by ``kd dx + kbd dv + d feedforward``, the
+    torque by ``kt d angle + kbt d rate + d feedforward``; of the Jacobians only the section head's geometric terms
+    depend on the force.
+
+    Parameters
+    ----------
+    zeta, zeta_dot : ndarray, shape (n,)
+        The evaluation's state.
+    ints, floats : ndarray
+        :func:`flatten` of the model.
+    target_from, target_to : ndarray, shape (TARGET_SIZE,)
+    f, jq : ndarray, shape (n,), (n, n)
+        The evaluation; changed in place.
+    rows : ndarray, shape (>= 4, n)
+        Scratch space.
+    """
+    model = _model_of(ints, floats)
+    law = model.law
+    if law.head == NONE:
+        return
+    kd, kbd, kt, kbt = law.position_gain, law.velocity_gain, law.angle_gain, law.angular_velocity_gain
+    dfx = kd * (target_to[0] - target_from[0]) + kbd * (target_to[2] - target_from[2]) + target_to[6] - target_from[6]
+    dfy = kd * (target_to[1] - target_from[1]) + kbd * (target_to[3] - target_from[3]) + target_to[7] - target_from[7]
+    dtau = kt * (target_to[4] - target_from[4]) + kbt * (target_to[5] - target_from[5]) + target_to[8] - target_from[8]
+    if law.head == FRAME:
+        f[0] += dfx
+        f[1] += dfy
+        f[2] += dtau
+        return
+    cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+    shape, rot = model.head_shape, model.head_rotation
+    ux, uy = _local(zeta, 1.0, shape)
+    aux, auy = _point_rows(zeta_dot, ux, uy, shape, cos, sin, rows, rows[2:], 0)
+    _apply_point_force(dfx, dfy, aux, auy, rows, 0, f, jq, True)
+    f[2] += dtau
+    for j in range(zeta.shape[0] - 3):
+        f[3 + j] += rot[j] * dtau
+
+
+@njit(cache=True, error_model="numpy")
+def gather_state(coordinates, velocities, where, zeta, zeta_dot):
+    """``zeta``, ``zeta_dot`` from the system's coordinates and velocities; False if any is not finite.
+
+    Parameters
+    ----------
+    coordinates, velocities : ndarray
+        The system's ODE2 coordinates and velocities.
+    where : ndarray, shape (n,), int64
+        Their positions of zeta's coordinates.
+    zeta, zeta_dot : ndarray, shape (n,)
+        Written in place.
+
+    Returns
+    -------
+    bool
+    """
+    finite = True
+    for k in range(where.shape[0]):
+        zeta[k], zeta_dot[k] = coordinates[where[k]], velocities[where[k]]
+        finite = finite and math.isfinite(zeta[k]) and math.isfinite(zeta_dot[k])
+    return finite
+
+
+@njit(cache=True, error_model="numpy")
+def hand_over(zeta, zeta_dot, f, jq, jv, added, index, force, stiffness, damping, last_jv):
+    """The hold's data from an evaluation (plus the extrapolated defect ``added``): :func:`scatter`; True when the
+    damping changed (``last_jv`` is updated then).
+
+    Parameters
+    ----------
+    zeta, zeta_dot, f : ndarray, shape (n,)
+    jq, jv : ndarray, shape (n, n)
+    added : ndarray, shape (n,)
+        Added to ``f`` (the extrapolated defect; zeros for none).
+    index : ndarray, shape (n,), int64
+    force : ndarray, shape (size,)
+    stiffness, damping : ndarray, shape (size, size)
+    last_jv : ndarray, shape (n, n)
+
+    Returns
+    -------
+    bool
+    """
+    n = index.shape[0]
+    for i in range(n):
+        f[i] += added[i]
+    scatter(index, zeta, zeta_dot, f, jq, jv, force, stiffness, damping)
+    changed = False
+    for i in range(n):
+        for j in range(n):
+            if jv[i, j] != last_jv[i, j]:
+                changed = True
+                last_jv[i, j] = jv[i, j]
+    return changed

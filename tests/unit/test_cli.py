@@ -70,7 +70,8 @@ def test_progress_printer_is_quiet_for_short_runs():
 
 
 def test_engine_both_cross_checks_the_same_model(tmp_path, monkeypatch, capsys):
-    """--engine both: both engines at tight tolerances, Exudyn with exact closest points at every stage."""
+    """--engine both: both engines at tight tolerances (Exudyn's following the scenario's, its C++-side shape feedback
+    held to 1e-9); a cross-check outside its bounds exits 1."""
     from exu_floatbeam import paper as paper_module
     from exu_floatbeam import scenario as scenario_module
 
@@ -84,10 +85,16 @@ def test_engine_both_cross_checks_the_same_model(tmp_path, monkeypatch, capsys):
 
     monkeypatch.setattr(paper_module, "simulate", recording)
     assert cli.main(["paper", "--mode", "dynamic", "--engine", "both", "--out", str(tmp_path / "out")]) == 0
-    assert calls == [("galerkin", 1e-10, None), ("exudyn", 1e-10, "stage")]
+    assert calls == [("galerkin", 1e-10, None), ("exudyn", 1e-10, "hold")]
     assert {"crosscheck.png", "crosscheck.json", "solution_exudyn.npz"} <= {p.name for p in (tmp_path / "out").iterdir()}
-    out = capsys.readouterr().out
-    assert "cross-check galerkin vs exudyn: max |d head|" in out and "(bounds 1e-6, 1e-6, 1e-5: within)" in out
+    captured = capsys.readouterr()
+    assert "cross-check galerkin vs exudyn: max |d head|" in captured.out
+    assert "(bounds 1e-6, 1e-6, 1e-5: within)" in captured.out and "run times: galerkin" in captured.out
+    assert "each run costs more than at its engine's defaults" in captured.err
+    monkeypatch.setattr(paper_module, "CROSS_CHECK_BOUNDS", dict(head=1e-16, theta=1e-16, modal=1e-16))
+    assert cli.main(["paper", "--mode", "dynamic", "--engine", "both", "--out", str(tmp_path / "again")]) == 1
+    captured = capsys.readouterr()
+    assert "NOT within" in captured.out and "the cross-check is NOT within its bounds" in captured.err
 
 
 def test_simulate_engine_options():
