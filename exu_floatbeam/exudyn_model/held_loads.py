@@ -39,7 +39,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..kernels.held_inputs import HeldEvaluator
-from ..kernels.linearized_loads import gather_state, hand_over, hold_error
+from ..kernels.hold_step import check_step, finish_step, gather_state, hand_over, hold_error
 from ..model.elastic import ExactStrainForce, LinearElasticForce
 from ..model.loads.body_forces import PlaneFriction
 from .body import PLANE, FloatBeamItems
@@ -172,11 +172,15 @@ class HeldLoads:
     def _hand_over(self, t: float) -> None:
         """The evaluator's last forces and Jacobians (at :attr:`_zeta`, time ``t``) to the GenericODE2."""
         ev = self.evaluator
-        mbs = self.mbs
         changed = hand_over(self._zeta, self._zeta_dot, ev.force, ev.jq, ev.jv, self._added, self.index, self.force,
                             self.stiffness, self.damping, self._last_jv)
+        self._set(t, changed)
+
+    def _set(self, t: float, damping_changed: bool) -> None:
+        """Hand the hold's data to the GenericODE2 (prepared for a step ending at ``t``)."""
+        mbs = self.mbs
         mbs.SetObjectParameter(self.generic, "stiffnessMatrix", self.stiffness)
-        if changed:
+        if damping_changed:
             mbs.SetObjectParameter(self.generic, "dampingMatrix", self.damping)
         mbs.SetObjectParameter(self.generic, "forceVector", self.force)
         self._t_hold = t
@@ -242,16 +246,23 @@ class HeldLoads:
         self.calls += 1
         if t != self._t_last:
             self._t_last, self._repeats = t, 0
-        data, zeta, zeta_dot = mbs.systemData, self._zeta, self._zeta_dot
+        data, zeta, zeta_dot, ev = mbs.systemData, self._zeta, self._zeta_dot, self.evaluator
         coordinates, velocities = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
-        if not gather_state(coordinates, velocities, self._where(mbs), zeta, zeta_dot):
-            check_finite_state(zeta + zeta_dot, t)
+        where = self._where(mbs)
         # one evaluation with the Jacobians: the check here, and the expansion of the repeated or the next step
-        ev = self.evaluator
-        f = ev.evaluate(t, zeta, zeta_dot, jacobian=True)
+        if ev.compiled:
+            error = check_step(t, coordinates, velocities, where, self._ltg, self.index, ev.ints, ev.floats, ev.target,
+                               ev.points, ev.projection, ev.force, ev.jq, ev.jv, ev.work, self.force, self.stiffness,
+                               self.damping, self._defect, zeta, zeta_dot)
+            if error != error:
+                check_finite_state(coordinates[where] + velocities[where], t)
+        else:
+            if not gather_state(coordinates, velocities, where, zeta, zeta_dot):
+                check_finite_state(zeta + zeta_dot, t)
+            f = ev.evaluate(t, zeta, zeta_dot, jacobian=True)
+            error = hold_error(self.index, self._ltg, coordinates, velocities, self.force, self.stiffness,
+                               self.damping, f, self._defect)
         stale = abs(t - self._t_hold) > 1e-12 * (1.0 + abs(t))
-        error = hold_error(self.index, self._ltg, coordinates, velocities, self.force, self.stiffness, self.damping,
-                           f, self._defect)
         if self._repeats == 0:
             if stale:
                 self._expansion_defect[0] = np.nan
@@ -267,12 +278,18 @@ class HeldLoads:
         if not stale:
             self.max_error = max(self.max_error, error)
         t_next = self.next_time(t)
-        ev.shift_time(t, t_next, zeta, zeta_dot)
         if self.extrapolate and self._expansion_defect[0] == self._expansion_defect[0]:     # not NaN
             self._added[:] = self._expansion_defect
         else:
             self._added[:] = 0.0
-        self._hand_over(t_next)
+        if ev.compiled:
+            changed = finish_step(t_next, zeta, zeta_dot, ev.ints, ev.floats, ev.target, ev.target_next, ev.force,
+                                  ev.jq, ev.jv, self._added, self.index, self.force, self.stiffness, self.damping,
+                                  self._last_jv, ev.work[0])
+            self._set(t_next, changed)
+        else:
+            ev.shift_time(t, t_next, zeta, zeta_dot)
+            self._hand_over(t_next)
         return [0.0, -1.0]
 
     def start_interval(self, solver, step: float, end: float) -> None:

@@ -17,6 +17,7 @@ from ..model.elastic import ExactStrainForce
 from ..model.stations import station_psi
 from ..model.target import HeadTangent
 from .curves import curve_spec
+from .hold_step import flatten, held_loads_flat, shift_head, target_at
 from .linearized_loads import (
     ALL_PARTS,
     FRAME,
@@ -28,11 +29,7 @@ from .linearized_loads import (
     TARGET_SIZE,
     HeldArrays,
     HeldLaw,
-    flatten,
-    held_loads_flat,
     shape_points,
-    shift_head,
-    target_at,
     work_rows,
 )
 from .packing import ElasticArrays
@@ -112,6 +109,9 @@ def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays
                 reaction = bool(getattr(load, "spring_reaction", False))
                 if curvature_ff:
                     moment, psi_rows = _c(load.moment_weighted), _c(np.arange(m)[load.psi_rows], np.int64)
+    spring = (gains.shape_gain if shape == NODAL else 0.0) * body.weights
+    nodal_sum = np.einsum("i,ikm->km", spring, body.axis_shapes)
+    nodal_gram = np.einsum("i,ikm,ikn->mn", spring, body.axis_shapes, body.axis_shapes)
     fl = None if friction is None else friction.law
     law = HeldLaw(
         head=head, shape=shape, curve_kind=kind,
@@ -131,7 +131,7 @@ def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays
                       weights=_c(body.weights), axis_shapes=_c(body.axis_shapes), head_shape=_c(body.head_shape),
                       head_rotation=_c(body.head_rotation), modal_w=w, modal_w_weighted=ww, modal_rows=w_rows,
                       modal_stiffness=stiffness, moment_weighted=moment, psi_rows=psi_rows,
-                      station_psi=_c(station_psi(body)))
+                      station_psi=_c(station_psi(body)), nodal_shape_sum=_c(nodal_sum), nodal_gram=_c(nodal_gram))
 
 
 def project_on(substrate, points: np.ndarray, projection: np.ndarray, slope: bool) -> None:
@@ -191,11 +191,19 @@ class HeldEvaluator:
     Attributes
     ----------
     arrays : HeldArrays
+    compiled : bool
+        Target and closest points are the kernel's own: a step's work is two compiled calls
+        (:func:`~exu_floatbeam.kernels.hold_step.check_step`, :func:`~exu_floatbeam.kernels.hold_step.finish_step`).
     force, jq, jv : ndarray, shapes (n,), (n, n), (n, n)
         The last evaluation (the Jacobians: the last one that asked for them).
-    target : ndarray, shape (TARGET_SIZE,)
+    target, target_next : ndarray, shape (TARGET_SIZE,)
+        The commanded pose of the last evaluation, and the one a time shift moved it to.
     points, projection : ndarray
         The shape feedback's points and closest points of the last evaluation.
+    ints, floats : ndarray
+        :func:`~exu_floatbeam.kernels.hold_step.flatten` of :attr:`arrays`.
+    work : ndarray, shape (4, work_rows(N), n)
+        Scratch space of the kernels.
     """
 
     def __init__(self, body, elastic_force, feedback=None, friction=None):
@@ -206,13 +214,16 @@ class HeldEvaluator:
         self._no_jacobian = np.zeros((0, 0))
         self.target = np.zeros(TARGET_SIZE)
         self.points, self.projection = np.zeros((n_st, 2)), np.zeros((n_st, PROJECTION_COLUMNS))
-        self._work = np.zeros((4, work_rows(n_st), n))
-        self._ints, self._floats = flatten(self.arrays)
+        self.work = np.zeros((4, work_rows(n_st), n))
+        self.ints, self.floats = flatten(self.arrays)
         self._targets = (np.zeros(TARGET_SIZE), np.zeros(TARGET_SIZE))
+        self.target_next = np.zeros(TARGET_SIZE)
         law = self.arrays.law
         self._python_target = feedback is not None and not law.target_in_kernel
         self._python_projection = law.shape != NONE and not law.projection_in_kernel
         self._slope = law.curvature_feedforward
+        self._target_times: dict = {}       # the last commanded poses by time (a Python target is costly)
+        self.compiled = not (self._python_target or self._python_projection)
 
     def evaluate(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray, jacobian: bool = True) -> np.ndarray:
         """The loads at ``(t, zeta, zeta_dot)``; with ``jacobian`` also :attr:`jq`, :attr:`jv`.
@@ -234,8 +245,8 @@ class HeldEvaluator:
             shape_points(zeta, self.arrays.law.shape, self.arrays.stations, self.arrays.axis_shapes, self.points)
             project_on(self.feedback.substrate, self.points, self.projection, self._slope)
         jq, jv = (self.jq, self.jv) if jacobian else (self._no_jacobian, self._no_jacobian)
-        held_loads_flat(t, zeta, zeta_dot, self._ints, self._floats, self.target, self.points, self.projection,
-                        self.force, jq, jv, self._work, ALL_PARTS)
+        held_loads_flat(t, zeta, zeta_dot, self.ints, self.floats, self.target, self.points, self.projection,
+                        self.force, jq, jv, self.work, ALL_PARTS)
         return self.force
 
     def shift_time(self, t_from: float, t_to: float, zeta: np.ndarray, zeta_dot: np.ndarray) -> None:
@@ -257,12 +268,20 @@ class HeldEvaluator:
             if self._python_target:
                 self._fill_target(t, target)
             else:
-                target_at(t, self._ints, self._floats, target)
-        shift_head(zeta, zeta_dot, self._ints, self._floats, before, after, self.force, self.jq, self._work[0])
+                target_at(t, self.ints, self.floats, target)
+        shift_head(zeta, zeta_dot, self.ints, self.floats, before, after, self.force, self.jq, self.work[0])
 
     def _fill_target(self, t: float, out: np.ndarray | None = None) -> None:
-        fb, out = self.feedback, self.target if out is None else out
-        target = fb.target(t)
-        out[:2], out[2:4] = target.position, target.velocity
-        out[4], out[5] = target.angle, target.angular_velocity
-        out[6:] = fb.feedforward(target) if fb.orientation.acceleration_feedforward > 0.0 else 0.0
+        out = self.target if out is None else out
+        cached = self._target_times.get(t)
+        if cached is None:
+            fb = self.feedback
+            target = fb.target(t)
+            cached = np.empty(TARGET_SIZE)
+            cached[:2], cached[2:4] = target.position, target.velocity
+            cached[4], cached[5] = target.angle, target.angular_velocity
+            cached[6:] = fb.feedforward(target) if fb.orientation.acceleration_feedforward > 0.0 else 0.0
+            if len(self._target_times) >= 4:
+                self._target_times.pop(next(iter(self._target_times)))
+            self._target_times[t] = cached
+        out[:] = cached

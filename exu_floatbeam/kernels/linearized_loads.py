@@ -39,10 +39,8 @@ HEAD, SHAPE, FRICTION, ELASTIC = 1, 2, 4, 8   # the parts of held_loads (a bit m
 ALL_PARTS = HEAD | SHAPE | FRICTION | ELASTIC
 TARGET_SIZE = 9           # x, y, vx, vy, angle, rate, feedforward (F1, F2, tau)
 PROJECTION_COLUMNS = 8    # s, foot x, foot y, unit tangent x, y, curvature, |eta'|, d curvature / ds
-__all__ = ["HeldLaw", "HeldArrays", "held_loads", "shape_points", "hold_error", "scatter", "NONE", "FRAME",
-           "SECTION", "MODAL", "NODAL", "TARGET_SIZE", "PROJECTION_COLUMNS", "work_rows", "flatten", "held_loads_flat",
-           "HEAD", "SHAPE", "FRICTION", "ELASTIC", "ALL_PARTS",
-           "shift_head", "target_at", "gather_state", "hand_over"]
+__all__ = ["HeldLaw", "HeldArrays", "held_loads", "shape_points", "NONE", "FRAME", "SECTION", "MODAL", "NODAL",
+           "TARGET_SIZE", "PROJECTION_COLUMNS", "work_rows", "HEAD", "SHAPE", "FRICTION", "ELASTIC", "ALL_PARTS"]
 
 
 class HeldLaw(NamedTuple):
@@ -117,6 +115,10 @@ class HeldArrays(NamedTuple):
     psi_rows : ndarray, shape (n_psi,), int64
     station_psi : ndarray, shape (N, m)
         psi at the stations as rows on q (plane friction).
+    nodal_shape_sum : ndarray, shape (2, m)
+        ``sum kb l_i S_i`` of the stations' axis shapes (nodal springs).
+    nodal_gram : ndarray, shape (m, m)
+        ``sum kb l_i S_i^T S_i``.
     """
 
     law: HeldLaw
@@ -134,6 +136,8 @@ class HeldArrays(NamedTuple):
     moment_weighted: np.ndarray
     psi_rows: np.ndarray
     station_psi: np.ndarray
+    nodal_shape_sum: np.ndarray
+    nodal_gram: np.ndarray
 
 
 def work_rows(n_stations: int) -> int:
@@ -376,27 +380,61 @@ def _modal(zeta, law, stations, weights, w, ww, w_rows, stiffness, moment, psi_r
 
 
 @njit(**INLINE)
-def _nodal(zeta, zeta_dot, law, stations, weights, axis, points, projection, f, jq, rows, vrows, cq, cv, r0):
-    """The nodal springs ``kb l_i (foot - p_i)``; returns the work rows used so far."""
+def _nodal(zeta, zeta_dot, law, stations, weights, axis, shape_sum, gram, points, projection, f, jq, rows, cq, cv,
+           r0):
+    """The nodal springs ``F_i = k_i (foot - p_i)``; returns the work rows used so far.
+
+    Jacobian: ``dF/dp = -k I + k g t t^T``; the ``-k P^T P`` sum in closed form (its q-q block and the q-columns of
+    its d-rows are constant: ``gram = sum k S^T S``, ``shape_sum = sum k S``), the rank-one parts as one row each.
+    """
     n = zeta.shape[0]
+    m = n - 3
     with_jacobian = jq.shape[0] == n
     cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+    scratch = np.empty((4, n))
     r = r0
+    total = sum_ax = sum_ay = sum_u2 = 0.0
+    theta_q = np.zeros(m)
     for i in range(stations.shape[0]):
         ux, uy = _local(zeta, stations[i], axis[i])
         px, py = points[i, 0], points[i, 1]
         fx, fy, tx, ty, g = _foot_motion(px, py, projection, i)
         k = law.shape_gain * weights[i]
         sx, sy = k * (fx - px), k * (fy - py)
-        aux, auy = _point_rows(zeta_dot, ux, uy, axis[i], cos, sin, rows, vrows, r)
-        _apply_point_force(sx, sy, aux, auy, rows, r, f, jq, with_jacobian)
-        if with_jacobian:
-            mxx, mxy, myy = k * (g * tx * tx - 1.0), k * g * tx * ty, k * (g * ty * ty - 1.0)   # dF/dp
-            for j in range(n):
-                cq[r, j] = mxx * rows[r, j] + mxy * rows[r + 1, j]
-                cq[r + 1, j] = mxy * rows[r, j] + myy * rows[r + 1, j]
-                cv[r, j] = cv[r + 1, j] = 0.0
-        r += 2
+        aux, auy = _point_rows(zeta_dot, ux, uy, axis[i], cos, sin, scratch, scratch[2:], 0)
+        _apply_point_force(sx, sy, aux, auy, scratch, 0, f, jq, with_jacobian)
+        if not with_jacobian:
+            continue
+        total += k
+        sum_ax -= k * auy                    # k A J u
+        sum_ay += k * aux
+        sum_u2 += k * (ux * ux + uy * uy)
+        for j in range(m):
+            theta_q[j] += k * (-uy * axis[i, 0, j] + ux * axis[i, 1, j])      # k (J u)^T S_j
+        c = k * g
+        for j in range(n):
+            w = tx * scratch[0, j] + ty * scratch[1, j]                         # t^T P
+            rows[r, j], cq[r, j], cv[r, j] = w, c * w, 0.0
+        r += 1
+    if with_jacobian:
+        jq[0, 0] -= total
+        jq[1, 1] -= total
+        jq[0, 2] -= sum_ax
+        jq[2, 0] -= sum_ax
+        jq[1, 2] -= sum_ay
+        jq[2, 1] -= sum_ay
+        jq[2, 2] -= sum_u2
+        for j in range(m):
+            asx = cos * shape_sum[0, j] - sin * shape_sum[1, j]
+            asy = sin * shape_sum[0, j] + cos * shape_sum[1, j]
+            jq[0, 3 + j] -= asx
+            jq[3 + j, 0] -= asx
+            jq[1, 3 + j] -= asy
+            jq[3 + j, 1] -= asy
+            jq[2, 3 + j] -= theta_q[j]
+            jq[3 + j, 2] -= theta_q[j]
+            for i in range(m):
+                jq[3 + i, 3 + j] -= gram[i, j]
     return r
 
 
@@ -562,8 +600,8 @@ def held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, 
             _modal(zeta, law, model.stations, model.weights, model.modal_w, model.modal_w_weighted, model.modal_rows,
                    model.modal_stiffness, model.moment_weighted, model.psi_rows, points, projection, f, jq)
         else:
-            used = _nodal(zeta, zeta_dot, law, model.stations, model.weights, model.axis_shapes, points, projection,
-                          f, jq, rows, vrows, cq, cv, used)
+            used = _nodal(zeta, zeta_dot, law, model.stations, model.weights, model.axis_shapes,
+                          model.nodal_shape_sum, model.nodal_gram, points, projection, f, jq, rows, cq, cv, used)
     if law.friction and parts & FRICTION:
         used = _friction(zeta, zeta_dot, law, model.stations, model.weights, model.axis_shapes, model.station_psi,
                          f, jq, rows, vrows, cq, cv, used)
@@ -573,303 +611,3 @@ def held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, 
         jq += rows[:used].T @ cq[:used]
         if (law.friction and parts & FRICTION) or (law.head == SECTION and parts & HEAD):
             jv += rows[:used].T @ cv[:used]
-
-
-@njit(cache=True, error_model="numpy")
-def scatter(index, zeta, zeta_dot, f, jq, jv, force, stiffness, damping):
-    """The hold's ``ObjectGenericODE2`` data in Exudyn's coordinates: ``force = f - Jq zeta - Jv zeta_dot``,
-    ``stiffness = -Jq``, ``damping = -Jv`` on the rows and columns ``index`` (zero elsewhere).
-
-    Parameters
-    ----------
-    index : ndarray, shape (n,), int64
-        Where zeta's coordinates sit among the object's (``(0, 1, 5, 6, ...)``).
-    zeta, zeta_dot, f : ndarray, shape (n,)
-    jq, jv : ndarray, shape (n, n)
-    force : ndarray, shape (size,)
-    stiffness, damping : ndarray, shape (size, size)
-        Written in place.
-    """
-    n = index.shape[0]
-    force[:] = 0.0
-    for i in range(n):
-        acc = f[i]
-        for j in range(n):
-            acc -= jq[i, j] * zeta[j] + jv[i, j] * zeta_dot[j]
-        force[index[i]] = acc
-        for j in range(n):
-            stiffness[index[i], index[j]] = -jq[i, j]
-            damping[index[i], index[j]] = -jv[i, j]
-
-
-@njit(cache=True, error_model="numpy")
-def hold_error(index, ltg, coordinates, velocities, force, stiffness, damping, f, defect):
-    """The difference between the loads ``f`` at a state and what the hold gives there, and its largest entry.
-
-    Parameters
-    ----------
-    index : ndarray, shape (n,), int64
-        Where zeta's coordinates sit among the object's.
-    ltg : ndarray, shape (size,), int64
-        Where the object's coordinates sit in the system's.
-    coordinates, velocities : ndarray
-        The system's coordinates and velocities.
-    force : ndarray, shape (size,)
-    stiffness, damping : ndarray, shape (size, size)
-    f : ndarray, shape (n,)
-    defect : ndarray, shape (n,)
-        Written in place: ``f`` minus the hold.
-
-    Returns
-    -------
-    float
-    """
-    size = force.shape[0]
-    worst = 0.0
-    for k in range(index.shape[0]):
-        i = index[k]
-        held = force[i]
-        for j in range(size):
-            held -= stiffness[i, j] * coordinates[ltg[j]] + damping[i, j] * velocities[ltg[j]]
-        defect[k] = f[k] - held
-        worst = max(worst, abs(defect[k]))
-    return worst
-
-
-# HeldArrays as two flat arrays (what held_loads_flat takes: a named tuple of arrays costs ~12 us to pass from
-# Python at every call, two arrays ~0.3 us). The law's integers and flags, then one (offset, shape) row per array.
-_LAW_INTS = ("head", "shape", "curve_kind", "target_in_kernel", "projection_in_kernel", "curvature_feedforward",
-             "spring_reaction", "exact_strain", "friction")
-_LAW_FLOATS = ("position_gain", "velocity_gain", "angle_gain", "angular_velocity_gain", "shape_gain", "speed", "gap1",
-               "gap2", "forward", "backward", "lateral", "friction_gravity", "regularization_velocity")
-_ELASTIC_INTS = ("u_start", "n_u", "w_start", "n_w", "psi_start", "n_psi")
-_ARRAYS = ("curve", "stations", "weights", "axis_shapes", "head_shape", "head_rotation", "modal_w", "modal_w_weighted",
-           "modal_rows", "modal_stiffness", "moment_weighted", "psi_rows", "station_psi")
-_ELASTIC_ARRAYS = ("stiffness", "du", "dw", "psi", "dpsi", "weights")
-_HEADER = len(_LAW_INTS) + len(_ELASTIC_INTS)
-
-
-def flatten(model: HeldArrays) -> tuple[np.ndarray, np.ndarray]:
-    """``model`` as the two arrays :func:`held_loads_flat` takes.
-
-    Parameters
-    ----------
-    model : HeldArrays
-
-    Returns
-    -------
-    ints : ndarray, int64
-    floats : ndarray, float64
-    """
-    law, e = model.law, model.elastic
-    ints = [int(getattr(law, name)) for name in _LAW_INTS] + [int(getattr(e, name)) for name in _ELASTIC_INTS]
-    floats = [float(getattr(law, name)) for name in _LAW_FLOATS] + [float(e.alpha1), float(e.alpha2)]
-    arrays = [getattr(model, name) for name in _ARRAYS] + [getattr(e, name) for name in _ELASTIC_ARRAYS]
-    table, chunks, offset = [], [], len(floats)
-    for a in arrays:
-        a = np.asarray(a, dtype=float)
-        shape = a.shape + (1,) * (3 - a.ndim)
-        table += [offset, *shape]
-        chunks.append(a.ravel())
-        offset += a.size
-    return (np.array(ints + table, dtype=np.int64),
-            np.concatenate([np.array(floats)] + chunks).astype(np.float64))
-
-
-@njit(**INLINE)
-def _view(floats, ints, k, ndim):
-    row = _HEADER + 4 * k
-    start, d0, d1, d2 = ints[row], ints[row + 1], ints[row + 2], ints[row + 3]
-    flat = floats[start:start + d0 * d1 * d2]
-    return flat, d0, d1, d2
-
-
-@njit(**INLINE)
-def _view1(floats, ints, k):
-    flat, d0, _, _ = _view(floats, ints, k, 1)
-    return flat
-
-
-@njit(**INLINE)
-def _view2(floats, ints, k):
-    flat, d0, d1, _ = _view(floats, ints, k, 2)
-    return flat.reshape((d0, d1))
-
-
-@njit(**INLINE)
-def _view3(floats, ints, k):
-    flat, d0, d1, d2 = _view(floats, ints, k, 3)
-    return flat.reshape((d0, d1, d2))
-
-
-@njit(**INLINE)
-def _rows_of(values):
-    out = np.empty(values.shape[0], dtype=np.int64)
-    for i in range(values.shape[0]):
-        out[i] = int(values[i] + 0.5)
-    return out
-
-
-@njit(**INLINE)
-def _model_of(ints, floats):
-    """The :class:`HeldArrays` of :func:`flatten`'s arrays (views into ``floats``)."""
-    g = floats
-    law = HeldLaw(head=ints[0], shape=ints[1], curve_kind=ints[2], position_gain=g[0], velocity_gain=g[1],
-                  angle_gain=g[2], angular_velocity_gain=g[3], shape_gain=g[4], speed=g[5], gap1=g[6], gap2=g[7],
-                  target_in_kernel=ints[3] != 0, projection_in_kernel=ints[4] != 0,
-                  curvature_feedforward=ints[5] != 0, spring_reaction=ints[6] != 0, exact_strain=ints[7] != 0,
-                  friction=ints[8] != 0, forward=g[8], backward=g[9], lateral=g[10], friction_gravity=g[11],
-                  regularization_velocity=g[12])
-    elastic = ElasticArrays(exact_strain=ints[7] != 0, stiffness=_view2(floats, ints, 13), u_start=ints[9],
-                            n_u=ints[10], w_start=ints[11], n_w=ints[12], psi_start=ints[13], n_psi=ints[14],
-                            du=_view2(floats, ints, 14), dw=_view2(floats, ints, 15), psi=_view2(floats, ints, 16),
-                            dpsi=_view2(floats, ints, 17), weights=_view1(floats, ints, 18), alpha1=g[13],
-                            alpha2=g[14])
-    return HeldArrays(law=law, curve=_view1(floats, ints, 0), elastic=elastic, stations=_view1(floats, ints, 1),
-                      weights=_view1(floats, ints, 2), axis_shapes=_view3(floats, ints, 3),
-                      head_shape=_view2(floats, ints, 4), head_rotation=_view1(floats, ints, 5),
-                      modal_w=_view2(floats, ints, 6), modal_w_weighted=_view2(floats, ints, 7),
-                      modal_rows=_rows_of(_view1(floats, ints, 8)), modal_stiffness=_view2(floats, ints, 9),
-                      moment_weighted=_view2(floats, ints, 10), psi_rows=_rows_of(_view1(floats, ints, 11)),
-                      station_psi=_view2(floats, ints, 12))
-
-
-@njit(cache=True, error_model="numpy")
-def held_loads_flat(t, zeta, zeta_dot, ints, floats, target, points, projection, f, jq, jv, work, parts):
-    """:func:`held_loads` of a model given as :func:`flatten` arrays (the call from Python).
-
-    Parameters
-    ----------
-    t : float
-    zeta, zeta_dot : ndarray, shape (n,)
-    ints, floats : ndarray
-        :func:`flatten` of the model.
-    target, points, projection, f, jq, jv
-        As for :func:`held_loads`.
-    work : ndarray, shape (4, work_rows(N), n)
-        Scratch space.
-    parts : int
-        As for :func:`held_loads`.
-    """
-    model = _model_of(ints, floats)
-    held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, work[0], work[1], work[2], work[3],
-               parts)
-
-
-@njit(cache=True, error_model="numpy")
-def target_at(t, ints, floats, target):
-    """The paper's commanded pose at ``t`` on a closed-form curve into ``target`` (as :func:`held_loads` fills it).
-
-    Parameters
-    ----------
-    t : float
-    ints, floats : ndarray
-        :func:`flatten` of the model.
-    target : ndarray, shape (TARGET_SIZE,)
-        Written in place.
-    """
-    law = _model_of(ints, floats).law
-    x, y, dx, dy, angle, rate = frame(law.curve_kind, _view1(floats, ints, 0), law.speed * t)
-    target[0], target[1], target[2], target[3] = x, y, law.speed * dx, law.speed * dy
-    target[4], target[5] = angle, law.speed * rate
-    target[6] = target[7] = target[8] = 0.0
-
-
-@njit(cache=True, error_model="numpy")
-def shift_head(zeta, zeta_dot, ints, floats, target_from, target_to, f, jq, rows):
-    """Move an evaluation of :func:`held_loads` (with Jacobians) from one commanded pose to another.
-
-    The head loads are linear in the commanded pose: the force changes by ``kd dx + kbd dv + d feedforward``, the
-    torque by ``kt d angle + kbt d rate + d feedforward``; of the Jacobians only the section head's geometric terms
-    depend on the force.
-
-    Parameters
-    ----------
-    zeta, zeta_dot : ndarray, shape (n,)
-        The evaluation's state.
-    ints, floats : ndarray
-        :func:`flatten` of the model.
-    target_from, target_to : ndarray, shape (TARGET_SIZE,)
-    f, jq : ndarray, shape (n,), (n, n)
-        The evaluation; changed in place.
-    rows : ndarray, shape (>= 4, n)
-        Scratch space.
-    """
-    model = _model_of(ints, floats)
-    law = model.law
-    if law.head == NONE:
-        return
-    kd, kbd, kt, kbt = law.position_gain, law.velocity_gain, law.angle_gain, law.angular_velocity_gain
-    dfx = kd * (target_to[0] - target_from[0]) + kbd * (target_to[2] - target_from[2]) + target_to[6] - target_from[6]
-    dfy = kd * (target_to[1] - target_from[1]) + kbd * (target_to[3] - target_from[3]) + target_to[7] - target_from[7]
-    dtau = kt * (target_to[4] - target_from[4]) + kbt * (target_to[5] - target_from[5]) + target_to[8] - target_from[8]
-    if law.head == FRAME:
-        f[0] += dfx
-        f[1] += dfy
-        f[2] += dtau
-        return
-    cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
-    shape, rot = model.head_shape, model.head_rotation
-    ux, uy = _local(zeta, 1.0, shape)
-    aux, auy = _point_rows(zeta_dot, ux, uy, shape, cos, sin, rows, rows[2:], 0)
-    _apply_point_force(dfx, dfy, aux, auy, rows, 0, f, jq, True)
-    f[2] += dtau
-    for j in range(zeta.shape[0] - 3):
-        f[3 + j] += rot[j] * dtau
-
-
-@njit(cache=True, error_model="numpy")
-def gather_state(coordinates, velocities, where, zeta, zeta_dot):
-    """``zeta``, ``zeta_dot`` from the system's coordinates and velocities; False if any is not finite.
-
-    Parameters
-    ----------
-    coordinates, velocities : ndarray
-        The system's ODE2 coordinates and velocities.
-    where : ndarray, shape (n,), int64
-        Their positions of zeta's coordinates.
-    zeta, zeta_dot : ndarray, shape (n,)
-        Written in place.
-
-    Returns
-    -------
-    bool
-    """
-    finite = True
-    for k in range(where.shape[0]):
-        zeta[k], zeta_dot[k] = coordinates[where[k]], velocities[where[k]]
-        finite = finite and math.isfinite(zeta[k]) and math.isfinite(zeta_dot[k])
-    return finite
-
-
-@njit(cache=True, error_model="numpy")
-def hand_over(zeta, zeta_dot, f, jq, jv, added, index, force, stiffness, damping, last_jv):
-    """The hold's data from an evaluation (plus the extrapolated defect ``added``): :func:`scatter`; True when the
-    damping changed (``last_jv`` is updated then).
-
-    Parameters
-    ----------
-    zeta, zeta_dot, f : ndarray, shape (n,)
-    jq, jv : ndarray, shape (n, n)
-    added : ndarray, shape (n,)
-        Added to ``f`` (the extrapolated defect; zeros for none).
-    index : ndarray, shape (n,), int64
-    force : ndarray, shape (size,)
-    stiffness, damping : ndarray, shape (size, size)
-    last_jv : ndarray, shape (n, n)
-
-    Returns
-    -------
-    bool
-    """
-    n = index.shape[0]
-    for i in range(n):
-        f[i] += added[i]
-    scatter(index, zeta, zeta_dot, f, jq, jv, force, stiffness, damping)
-    changed = False
-    for i in range(n):
-        for j in range(n):
-            if jv[i, j] != last_jv[i, j]:
-                changed = True
-                last_jv[i, j] = jv[i, j]
-    return changed
