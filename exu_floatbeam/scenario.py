@@ -74,8 +74,8 @@ class Scenario:
         needs (:func:`exu_floatbeam.galerkin.tolerances.default_tolerances`: rtol 1e-3 and atol
         ``1e-5 min(1, (4/n)^2)`` for the implicit dynamic runs, rtol 1e-6 and atol 1e-8 for the explicit ones,
         rtol 1e-8 and atol 1e-10 for the quasi-static deformation;
-        docs/performance.md), recorded in ``Solution.info.rtol`` and ``atol``. The Exudyn engine takes its
-        tolerances from :class:`~exu_floatbeam.exudyn_model.ExudynOptions`.
+        docs/performance.md), recorded in ``Solution.info.rtol`` and ``atol``. The Exudyn engine honours them in
+        its own terms, None being its default (:mod:`exu_floatbeam.exudyn_model.options`).
     integrator : str
         ``scipy.integrate.solve_ivp`` method of the standalone solver, or
         ``"auto"``: DOP853 for ``dynamic`` (undamped elastic modes); for
