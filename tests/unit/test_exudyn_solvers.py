@@ -9,6 +9,7 @@ import exu_floatbeam as fb
 from exu_floatbeam.analysis import agreement
 from exu_floatbeam.exudyn_model import ExudynOptions, add_float_beam, add_path_following, integrate
 from exu_floatbeam.exudyn_model import simulate as exudyn_simulate
+from exu_floatbeam.exudyn_model.options import DEFAULT_TOLERANCE
 from exu_floatbeam.exudyn_model.shape_hold import HoldSchedule
 from exu_floatbeam.exudyn_model.solver import _stop_times
 from exu_floatbeam.model.head import FrameHead, SectionHead
@@ -20,7 +21,12 @@ def test_the_solver_follows_the_head_feedback_unless_chosen():
     options = ExudynOptions()
     assert options.solver_for(SectionHead()) == "GeneralizedAlpha" and options.solver_for(FrameHead()) == "DOPRI5"
     assert ExudynOptions(solver="DOPRI5").solver_for(SectionHead()) == "DOPRI5"
-    sc = fb.paper_scenario(deformation="dynamic", t_end=1.0, head_feedback="section", **OFFSET)
+    # no tolerances in the scenario: the engine's own defaults (a fixed implicit step, its explicit tolerance)
+    default = fb.paper_scenario(deformation="dynamic", t_end=1.0, head_feedback="section", **OFFSET)
+    assert default.rtol is None and default.atol is None
+    assert ExudynOptions().explicit_tolerance(default) == DEFAULT_TOLERANCE
+    assert ExudynOptions().implicit_accuracy(default) is None
+    sc = default.replace(rtol=1e-8, atol=1e-10)
     # the scenario's tolerances in this engine's terms: the explicit solvers' absolute one, the implicit accuracy
     assert ExudynOptions().explicit_tolerance(sc) == min(sc.rtol, sc.atol)
     assert ExudynOptions(tolerance=1e-9).explicit_tolerance(sc) == 1e-9
