@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import OutputError
@@ -36,8 +38,7 @@ def atomic_write_bytes(path, data: bytes, *, durable: bool = False) -> Path:
         (a FloatBeamError and an OSError) naming the target when the folder is missing or not writable.
     """
     path = Path(path)
-    if not path.parent.is_dir():
-        raise OutputError(f"cannot write {str(path)!r}: the folder {str(path.parent)!r} does not exist")
+    _check_parent(path)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     except OSError as err:
@@ -59,6 +60,49 @@ def atomic_write_bytes(path, data: bytes, *, durable: bool = False) -> Path:
         _remove(tmp)
         raise
     return path
+
+
+@contextmanager
+def atomic_output_path(path) -> Iterator[Path]:
+    """A temporary file name beside ``path`` for a writer that takes a file name; renamed to ``path`` on success.
+
+    For writers that cannot hand over bytes (a movie encoder): the block writes the temporary file, which then
+    replaces ``path`` atomically; on an error or an interrupt it is removed and ``path`` is left as it was.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Target file; its folder must exist.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file (same folder and suffix as ``path``).
+
+    Raises
+    ------
+    OutputError
+        Naming the target when its folder is missing or not writable.
+    """
+    path = Path(path)
+    _check_parent(path)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
+    except OSError as err:
+        raise OutputError(f"cannot write {str(path)!r}: {err.strerror or err}") from err
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except OSError as err:
+        _remove(tmp)
+        raise OutputError(f"cannot write {str(path)!r}: {err.strerror or err}") from err
+    except BaseException:
+        _remove(tmp)
+        raise
 
 
 def atomic_write_text(path, text: str) -> Path:
@@ -105,6 +149,14 @@ def check_output_folder(folder) -> Path:
     os.close(fd)
     _remove(probe)
     return out
+
+
+def _check_parent(path: Path) -> None:
+    """An OutputError naming ``path`` unless its folder exists (a file in its place is named as such)."""
+    if not path.parent.is_dir():
+        why = (f"{str(path.parent)!r} is a file, not a folder" if path.parent.exists() else
+               f"the folder {str(path.parent)!r} does not exist")
+        raise OutputError(f"cannot write {str(path)!r}: {why}")
 
 
 def _remove(path) -> None:

@@ -13,20 +13,26 @@ DESCRIPTION = """Floating Timoshenko beam (slender snake robot) for the Exudyn m
 
   exu-floatbeam paper [--deformation quasi_static|dynamic] [--n-modes N]
                       [--engine galerkin|exudyn|both] [--controller paper|conforming] [--out DIR]
+                      [--animate FILE.gif|FILE.mp4]
   exu-floatbeam sweep SPEC.toml [--executor local|dask|mpi] [--workers N] [--resume]
   exu-floatbeam run SCENARIO.json [--engine galerkin|exudyn] --out RUN.npz
 """
 
 
 class ProgressPrinter:
-    """Prints ``t`` progress to stderr once a run has taken more than ``delay`` seconds; remembers the last ``t``.
+    """Prints the run's progress in ``t`` to stderr, a line per tenth of ``t_end``, as the integration advances.
+
+    The clock starts at the first call, when the integrator has taken its first output step: what comes before
+    it (building the model, compiling the kernels on a first run) is no progress of the run. Lines are printed
+    once the run has taken more than ``delay`` seconds since then, with the time spent and an estimate of the
+    time left; a short run prints none. The last ``t`` is remembered (for the interrupt message).
 
     Parameters
     ----------
     t_end : float
         The run's end time.
     delay : float
-        Seconds of silence before the first line.
+        Seconds of the run before the first line.
     stream : file, optional
         Default ``sys.stderr``.
     """
@@ -34,20 +40,26 @@ class ProgressPrinter:
     def __init__(self, t_end: float, *, delay: float = 2.0, stream=None):
         self.t_end, self.delay = t_end, delay
         self.stream = sys.stderr if stream is None else stream
-        self.start = time.perf_counter()
+        self.start: float | None = None
+        self.t_first = 0.0
         self.next_fraction = 0.1
         self.t = 0.0
 
     def __call__(self, t: float) -> None:
+        now = time.perf_counter()
+        if self.start is None:
+            self.start, self.t_first = now, t
         self.t = max(self.t, t)
         fraction = t / self.t_end
         if fraction < self.next_fraction:
             return
-        elapsed = time.perf_counter() - self.start
         self.next_fraction = (int(fraction * 10) + 1) / 10
+        elapsed = now - self.start
         if elapsed >= self.delay:
-            print(f"  t = {t:8.2f} / {self.t_end:g} ({100 * fraction:3.0f} %), {elapsed:6.1f} s",
-                  file=self.stream, flush=True)
+            done = (t - self.t_first) / max(self.t_end - self.t_first, 1e-300)
+            left = elapsed * (1.0 - done) / done if done > 0.0 else float("nan")
+            print(f"  t = {t:8.2f} / {self.t_end:g} ({100 * fraction:3.0f} %), {elapsed:6.1f} s, about "
+                  f"{left:.0f} s left", file=self.stream, flush=True)
 
 
 def _positive_int(text: str) -> int:
@@ -58,6 +70,12 @@ def _positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
     return value
+
+
+def _folder(text: str) -> str:
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must name a folder, got an empty string (use --out . for this folder)")
+    return text
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -79,14 +97,18 @@ def build_parser() -> argparse.ArgumentParser:
                        default="quasi_static",
                        help="quasi_static (the paper's Sec. 5) or dynamic (full eq. (9)); --mode is the old name")
     paper.add_argument("--n-modes", "--n", dest="n_modes", type=_positive_int, default=None,
-                       help="mode shapes per field (default 1, with --controller conforming 2); --n is the old name")
+                       help="mode shapes per field, 1 to 16 (default 1, with --controller conforming 2); --n is the old "
+                            "name")
     paper.add_argument("--engine", choices=("galerkin", "exudyn", "both"), default="galerkin",
                        help="standalone solver, the Exudyn FFRF model (dynamic only), or both with a cross-check")
     paper.add_argument("--controller", choices=("paper", "conforming"), default="paper",
                        help="paper: the paper's laws; conforming: also the conforming controller (mean-axis target, "
                             "curvature feedforward and field, springs on the frame; docs/model.md), its figures "
                             "in OUT/conforming and both side by side in OUT/fig3_conforming.png")
-    paper.add_argument("--out", default="results/paper", help="output folder (default results/paper)")
+    paper.add_argument("--out", default="results/paper", type=_folder, help="output folder (default results/paper)")
+    paper.add_argument("--animate", metavar="FILE", default=None,
+                       help="also write an animation of the run (the body on the substrate over time with its "
+                            "target): FILE.gif (ffmpeg if present, else Pillow) or FILE.mp4 (needs ffmpeg)")
     from .sweeps.cli import add_parser  # the sweep subcommand
     add_parser(sub)
     run = sub.add_parser("run", help="run a Scenario from a JSON file (Scenario.to_dict(), e.g. with gravity, "
@@ -126,16 +148,43 @@ def main(argv=None) -> int:
     import matplotlib
     matplotlib.use("Agg")   # the command line draws into files only
     current: dict = {}    # the running job's ProgressPrinter, for the interrupt message
+    made = _missing_folders(args.out)
+    if args.animate is not None:
+        from pathlib import Path
+        made += _missing_folders(Path(args.animate).parent)
     try:
         return _paper(args, current)
     except KeyboardInterrupt:
         progress = current.get("progress")
         where = f" at t = {progress.t:.6g}" if progress is not None else ""
         print(f"exu-floatbeam: interrupted{where}", file=sys.stderr)
+        _remove_empty(made)
         return 130
     except (FloatBeamError, OSError) as err:
         print(f"exu-floatbeam: error: {err}", file=sys.stderr)
+        _remove_empty(made)
         return 2
+
+
+def _missing_folders(folder) -> list:
+    """``folder`` and those of its parents that do not exist yet (innermost first): what a run would create."""
+    from pathlib import Path
+
+    missing, path = [], Path(folder).absolute()
+    while not path.exists() and path != path.parent:
+        missing.append(path)
+        path = path.parent
+    return missing
+
+
+def _remove_empty(folders) -> None:
+    """Remove the folders a failed or interrupted run created, if they are (still) empty, innermost first."""
+    for folder in folders:
+        for inner in (folder / "conforming", folder):
+            try:
+                inner.rmdir()
+            except OSError:       # not there, not empty, or not ours to remove
+                pass
 
 
 def _paper(args, current: dict) -> int:
@@ -146,7 +195,8 @@ def _paper(args, current: dict) -> int:
     if args.engine in ("exudyn", "both") and not scenario.deformation.inertia:
         raise ParameterError(f"--engine {args.engine} needs --deformation dynamic (the Exudyn FFRF model "
                              f"integrates the full dynamics), got --deformation {args.deformation}")
-    out = check_output_folder(args.out)   # before the run, not after it
+    movie = _animation_target(args.animate)   # the animation file, the output folder: before the run
+    out = check_output_folder(args.out)
     runs = _paper_runs(args, scenario, "paper", out, current)
     if args.controller == "conforming":
         from ._io import atomic_write_bytes
@@ -159,7 +209,24 @@ def _paper(args, current: dict) -> int:
                                          [f"paper's controller, n = {scenario.n_modes}",
                                           f"conforming, n = {conforming.n_modes}+1"], t)
         print(f"wrote {atomic_write_bytes(out / 'fig3_conforming.png', figure_bytes(fig))}")
+    if movie is not None:
+        print(f"wrote {runs[0].solution.animate(movie)}")
     return 0
+
+
+def _animation_target(name):
+    """The ``--animate`` file as a Path, checked (format, writer, folder) before the run; None without it."""
+    if name is None:
+        return None
+    from pathlib import Path
+
+    from ._io import check_output_folder
+    from .plotting_animation import writer_for
+
+    path = Path(name)
+    writer_for(path, 20.0)
+    check_output_folder(path.parent)
+    return path
 
 
 def _paper_runs(args, scenario, label: str, out, current: dict) -> list:

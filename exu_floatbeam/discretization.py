@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import instance
-from .errors import ParameterError
+from .errors import ParameterError, SolverError
 from .model.body import FloatingBody, assemble_body
 from .model.elastic import ElasticForce
 from .model.loads.base import BodyLoad
@@ -27,6 +27,12 @@ from .model.loads.contact import SubstrateContact
 from .model.loads.feedback import FeedbackLoads
 from .model.quasi_static import QuasiStaticDeformation
 from .scenario import Scenario
+
+# The standalone solver's default budget (GalerkinOptions.max_evaluations_per_interval) and the fewest right-hand
+# sides a step of each of its methods takes (DOP853: 12 stages, RK45: 6; an implicit step at least one).
+DEFAULT_EVALUATIONS_PER_INTERVAL = 50_000
+_EVALUATIONS_PER_STEP = {"DOP853": 12, "RK45": 6}
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -185,7 +191,8 @@ def feedback_loads(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
 
 
 def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
-                   loads: tuple[BodyLoad, ...] = ()) -> DiscreteModel:
+                   loads: tuple[BodyLoad, ...] = (), *,
+                   max_evaluations_per_interval: int = DEFAULT_EVALUATIONS_PER_INTERVAL) -> DiscreteModel:
     """Everything an engine needs of ``scenario`` (the body rebuilt unless given).
 
     Parameters
@@ -195,12 +202,16 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
         A body already built for ``scenario`` (:func:`build_body`).
     loads : tuple of BodyLoad
         Loads beyond the feedback and those the scenario asks for (:func:`scenario_loads`).
+    max_evaluations_per_interval : int
+        The standalone solver's budget of right-hand sides per output interval: a contact or plane friction
+        whose stable step needs more is refused before anything is built (:func:`check_stiff_steps`).
 
     Returns
     -------
     DiscreteModel
     """
     instance("scenario", scenario, Scenario)
+    check_stiff_steps(scenario, max_evaluations_per_interval)
     body = _body(scenario) if body is None else instance("body", body, FloatingBody)
     elastic = scenario.elastic.bind(body)
     feedback = feedback_loads(scenario, body)
@@ -240,6 +251,56 @@ def stiff_step(scenario: Scenario) -> float | None:
     if scenario.plane_friction is not None:
         steps.append(scenario.plane_friction.stable_step())
     return min(steps) if steps else None
+
+
+def check_stiff_steps(scenario: Scenario, max_evaluations_per_interval: int = DEFAULT_EVALUATIONS_PER_INTERVAL
+                      ) -> None:
+    """Refuse up front a run whose contact or plane friction needs more steps per output interval than the budget.
+
+    The standalone solver limits its steps to :func:`stiff_step`; with ``output_step / h`` steps of at least
+    the method's stages each, a run beyond the budget would stop with the budget's error after spending it.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    max_evaluations_per_interval : int
+        Right-hand sides allowed per output interval.
+
+    Raises
+    ------
+    SolverError
+        Naming the stiffness (or friction), the step it needs, the steps per output interval and what fits.
+    """
+    step = stiff_step(scenario)
+    if step is None:
+        return
+    method = scenario.integrator
+    if method == "auto":
+        method = "Radau" if scenario.head_feedback.stiff else "DOP853"
+    per_step = _EVALUATIONS_PER_STEP.get(method, 1)
+    steps = scenario.output_step / step
+    if steps * per_step <= max_evaluations_per_interval:
+        return
+    fits = per_step * scenario.output_step / max_evaluations_per_interval     # the smallest step the budget allows
+    causes = []
+    contact = scenario.contact
+    if contact is not None:
+        zeta = contact.damping_ratio
+        k_max = (2.8 / (fits * (zeta + np.sqrt(1.0 + zeta ** 2)))) ** 2
+        if contact.stiffness > k_max:
+            causes.append(f"Contact(stiffness={contact.stiffness:g}) (at most {k_max:.3g} fits)")
+        rate = contact.friction * max(scenario.gravity, 0.0) / contact.regularization_velocity
+        if rate * fits > 2.8:
+            causes.append(f"friction={contact.friction:g} with regularization_velocity="
+                          f"{contact.regularization_velocity:g} (at least {fits * rate / 2.8 * contact.regularization_velocity:.3g} fits)")
+    if scenario.plane_friction is not None and scenario.plane_friction.stable_step() < fits:
+        causes.append("the plane friction's regularization")
+    raise SolverError(
+        f"{' and '.join(causes) or 'the contact'} makes the motion stiff: an explicit solver needs steps below "
+        f"h = {step:.3g}, {steps:.3g} steps per output interval of {scenario.output_step:g} ({method}: "
+        f"{steps * per_step:.3g} right-hand sides, more than the budget of {max_evaluations_per_interval}); "
+        f"refused before the run (docs/contact.md): lower the stiffness, raise regularization_velocity, or a "
+        f"smaller output_step with a larger budget")
 
 
 def contact_step_hint(scenario: Scenario) -> str:

@@ -15,6 +15,8 @@ import math
 import warnings
 from dataclasses import dataclass
 
+import numpy as np
+
 from ._validate import FieldsDict, finite_float, known_fields, nonnegative, positive
 from .errors import ParameterError
 
@@ -98,7 +100,22 @@ class BeamParameters:
             object.__setattr__(self, "shear_modulus", g_from_nu)
         else:
             object.__setattr__(self, "shear_modulus", positive("shear_modulus", self.shear_modulus))
+        self._check_scales()
         _check_slenderness(self)
+
+    def _check_scales(self) -> None:
+        """The nondimensional numbers and the units of eq. (6) within the floating-point range (> 0, finite)."""
+        given = (f"length={self.length!r}, youngs_modulus={self.youngs_modulus!r}, shear_modulus={self.shear_modulus!r}, "
+                 f"shear_correction={self.shear_correction!r}, density={self.density!r}, area={self.area!r}, "
+                 f"second_moment={self.second_moment!r}")
+        with np.errstate(over="ignore", under="ignore"):
+            numbers = {"alpha1 = E/(k G)": self.alpha1, "alpha2 = I/(A l^2)": self.alpha2,
+                       "t_bar = l sqrt(rho/(k G))": self.time_scale, "k A G": self.force_scale,
+                       "rho A l": self.mass_scale}
+        for name, value in numbers.items():
+            if not (math.isfinite(value) and value > 0.0):
+                raise ParameterError(f"the beam's {name} = {value!r} is out of the floating-point range with {given}; "
+                                     f"give the values in consistent units of moderate size")
 
     @classmethod
     def nondimensional(cls, *, alpha1: float, alpha2: float) -> BeamParameters:
@@ -123,12 +140,12 @@ class BeamParameters:
     @property
     def alpha1(self) -> float:
         """``E / (k G)``: axial stiffness in units of the shear stiffness."""
-        return self.youngs_modulus / (self.shear_correction * self.shear_modulus)
+        return float(np.float64(self.youngs_modulus) / self.shear_correction / self.shear_modulus)
 
     @property
     def alpha2(self) -> float:
         """``I / (A l^2)``: rotary inertia per unit mass and length, nondimensional."""
-        return self.second_moment / (self.area * self.length ** 2)
+        return float(np.float64(self.second_moment) / self.area / self.length / self.length)
 
     @property
     def slenderness(self) -> float:
@@ -138,12 +155,13 @@ class BeamParameters:
     @property
     def time_scale(self) -> float:
         """Characteristic time ``t_bar = l sqrt(rho / (k G))`` [time]."""
-        return self.length * math.sqrt(self.density / (self.shear_correction * self.shear_modulus))
+        return float(np.float64(self.length) * np.sqrt(np.float64(self.density) / self.shear_correction
+                                                       / self.shear_modulus))
 
     @property
     def force_scale(self) -> float:
         """Force unit ``k A G`` [force]."""
-        return self.shear_correction * self.area * self.shear_modulus
+        return float(np.float64(self.shear_correction) * self.area * self.shear_modulus)
 
     @property
     def length_scale(self) -> float:
@@ -153,7 +171,7 @@ class BeamParameters:
     @property
     def mass_scale(self) -> float:
         """Mass unit ``rho A l`` (the beam's mass) [mass]."""
-        return self.density * self.area * self.length
+        return float(np.float64(self.density) * self.area * self.length)
 
     def to_dict(self) -> dict:
         """Plain dict of the constructor arguments (JSON-serializable).

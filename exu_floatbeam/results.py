@@ -21,7 +21,7 @@ from ._io import atomic_write_bytes
 from ._validate import named_arrays
 from .analysis import conformity
 from .discretization import build_body
-from .errors import FloatBeamError, ParameterError, SolutionFileError
+from .errors import FloatBeamError, ParameterError, ParameterTypeError, SolutionFileError
 from .model.control import tracking_errors
 from .scenario import Scenario
 
@@ -253,9 +253,19 @@ class Solution:
         -------
         ndarray, shape (k, 2)
         """
-        x1 = np.linspace(0.0, 1.0, 101) if X1 is None else np.atleast_1d(np.asarray(X1, dtype=float))
-        if x1.ndim != 1 or np.any(~np.isfinite(x1)) or np.any(x1 < 0.0) or np.any(x1 > 1.0):
-            raise ParameterError("X1 must be a 1-D array of values in [0, 1]")
+        if X1 is None:
+            x1 = np.linspace(0.0, 1.0, 101)
+        else:
+            try:
+                x1 = np.atleast_1d(np.asarray(X1, dtype=float))
+            except (TypeError, ValueError) as err:
+                raise ParameterTypeError(f"X1 must be a 1-D array of real values in [0, 1], got {X1!r}") from err
+            if x1.ndim != 1:
+                raise ParameterError(f"X1 must be a 1-D array of values in [0, 1], got shape {x1.shape}")
+            bad = np.flatnonzero(~((x1 >= 0.0) & (x1 <= 1.0)))   # also NaN
+            if bad.size:
+                raise ParameterError(f"X1 must hold material coordinates in [0, 1], got {float(x1[bad[0]])!r} at index "
+                                     f"{bad[0]}" + (f" (and {bad.size - 1} more outside)" if bad.size > 1 else ""))
         return self.body.axis_points(self.state_at(t), x1)
 
     def summary(self, t: float | None = None) -> dict:
@@ -290,6 +300,32 @@ class Solution:
         from .plotting import plot_tracking_errors  # deferred: importing the package imports no matplotlib
         return plot_tracking_errors(self, axes=ax)
 
+    def animate(self, path, *, frames: int = 100, fps: float = 20.0, dpi: int = 80, progress: bool = True) -> Path:
+        """Write an animation of this run: the body on its substrate over time with the head's target.
+
+        :func:`exu_floatbeam.plotting_animation.animate`: GIF (ffmpeg when present, else Pillow) or MP4
+        (ffmpeg), written atomically, with a progress bar on stderr.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            ``.gif`` or ``.mp4``; its folder must exist.
+        frames : int
+            Frames over the run's time range.
+        fps : float
+            Frames per second.
+        dpi : int
+            Resolution (the frame is 7.2 x 4.5 inches).
+        progress : bool
+            Draw the progress bar.
+
+        Returns
+        -------
+        pathlib.Path
+        """
+        from .plotting_animation import animate  # deferred: importing the package imports no matplotlib
+        return animate(self, path, frames=frames, fps=fps, dpi=dpi, progress=progress)
+
     # ------------------------------------------------------------------ files
     def save(self, path) -> Path:
         """Write the solution to ``path`` (``.npz``, atomically).
@@ -303,7 +339,7 @@ class Solution:
         -------
         pathlib.Path
         """
-        path = Path(path)
+        path = _path("path", path)
         if path.suffix != ".npz":
             raise ParameterError(f"path must end in .npz, got {str(path)!r}")
         return atomic_write_bytes(path, self.to_bytes())
@@ -342,7 +378,7 @@ class Solution:
         SolutionFileError
             Naming the file and what is wrong (missing, truncated, corrupt, another format, wrong shapes).
         """
-        path = Path(path)
+        path = _path("path", path)
         meta, arrays = _read_npz(path)
         try:
             version = meta.get("format_version")
@@ -359,6 +395,7 @@ class Solution:
             raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: its metadata is incomplete or "
                                     f"wrong ({type(err).__name__}: {err})") from err
         _check_shapes(path, arrays)
+        _check_values(path, arrays)
         outputs = arrays.pop("outputs")
         try:
             return cls(scenario=scenario, info=info, outputs=outputs, **arrays)
@@ -405,3 +442,29 @@ def _check_shapes(path: Path, arrays: dict) -> None:
         raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: wrong array shapes: "
                                 + (", ".join(wrong) if wrong else "t must be 1-D and modal 2-D"))
 
+
+
+def _check_values(path: Path, arrays: dict) -> None:
+    """Finite, increasing output times and finite coordinates (the velocity may hold NaN: quasi-static runs)."""
+    t = arrays["t"]
+    if not np.all(np.isfinite(t)):
+        raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: its output times t hold "
+                                f"{np.count_nonzero(~np.isfinite(t))} non-finite values (of {t.size})")
+    if np.any(np.diff(t) <= 0.0):
+        k = int(np.flatnonzero(np.diff(t) <= 0.0)[0])
+        raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: its output times t do not increase "
+                                f"(t[{k}] = {t[k]!r}, t[{k + 1}] = {t[k + 1]!r})")
+    for name in ("head", "theta", "modal"):
+        if not np.all(np.isfinite(arrays[name])):
+            raise SolutionFileError(f"{str(path)!r} is not a valid Solution file: {name} holds non-finite values")
+
+
+def _path(name: str, value) -> Path:
+    """``value`` as a Path, or a ParameterTypeError naming it (a str or an os.PathLike is expected)."""
+    import os
+    if not isinstance(value, (str, os.PathLike)):
+        raise ParameterTypeError(f"{name} must be a str or os.PathLike file name, got {type(value).__name__} "
+                                 f"{value!r}")
+    if str(value) == "":
+        raise ParameterError(f"{name} must name a file, got an empty string")
+    return Path(value)

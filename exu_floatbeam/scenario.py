@@ -33,7 +33,11 @@ from .substrate import Curve, PaperPath, curve_from_dict
 from .variant_choices import variant_choices
 
 INTEGRATORS = ("auto", "DOP853", "RK45", "Radau", "BDF", "LSODA")
-MAX_MODES = 64
+# Modes per field. Above the cut-off frequency 1/sqrt(alpha2) the free-free modes' w- and psi-parts, which the
+# basis moves with separate amplitudes, nearly repeat each other: for the paper's beam the FFRF mass matrix is
+# singular beyond 27 modes (model/body.py refuses it), and beyond 16 its conditioning stalls the dynamic runs'
+# integrators (DOP853 and Radau exceed their budget within t = 1); 16 runs in both deformations and every basis.
+MAX_MODES = 16
 MAX_OUTPUT_TIMES = 5_000_000
 MIN_RTOL = 100 * float(np.finfo(float).eps)
 
@@ -58,7 +62,8 @@ class Scenario:
     gains : ControlGains
         Feedback gains.
     n_modes : int
-        Modes per field (u, w, psi) of the basis.
+        Modes per field (u, w, psi) of the basis, 1 to ``MAX_MODES`` = 16 (a beam stubbier than the paper's
+        allows fewer: the body's error names the n that works).
     deformation : {"quasi_static", "dynamic"} or Deformation
         ``"dynamic"`` integrates eq. (9); ``"quasi_static"`` drops the
         deformation inertia (paper Sec. 5).
@@ -169,7 +174,10 @@ class Scenario:
         _validate.instance("beam", self.beam, BeamParameters)
         _validate.instance("substrate", self.substrate, Curve, "substrate Curve")
         _validate.instance("gains", self.gains, ControlGains)
-        integer("n_modes", self.n_modes, 1, MAX_MODES)
+        if integer("n_modes", self.n_modes, 1) > MAX_MODES:
+            raise ParameterError(f"n_modes must be <= {MAX_MODES} (beyond it the free-free modes' w- and psi-parts "
+                                 f"nearly repeat each other: the body's mass matrix becomes singular and the "
+                                 f"dynamic runs stall), got {self.n_modes!r}")
         for name, family in _VARIANT_FIELDS.items():
             object.__setattr__(self, name, family.resolve(name, getattr(self, name)))
         object.__setattr__(self, "basis", resolve_basis(self.basis))

@@ -34,6 +34,7 @@ from ..model.body import FloatingBody, make_body
 from ..model.elastic import ElasticForce, ElasticLaw
 from ..model.loads.body_forces import modal_damping_matrix
 from ..parameters import BeamParameters
+from .graphics import set_body_graphics
 from .supported import check_supported
 from .user_functions import recording_errors
 
@@ -224,7 +225,8 @@ def _sensor(mbs, node, variable):
 def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.0), angle: float = 0.0,
                    velocity=(0.0, 0.0), angular_velocity: float = 0.0, modal_coordinates=None,
                    modal_velocities=None, n_stations: int | None = None,
-                   elastic: ElasticLaw | str = "linear", modal_damping: float = 0.0) -> FloatBeamItems:
+                   elastic: ElasticLaw | str = "linear", modal_damping: float = 0.0,
+                   graphics: bool = True) -> FloatBeamItems:
     """Add a floating Timoshenko beam to the user's ``mbs``.
 
     Nothing else happens: no SystemContainer is created, nothing is assembled,
@@ -254,6 +256,9 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
     modal_damping : float
         Damping ratio of every elastic mode (the object's ``dampingMatrixReduced``,
         :func:`~exu_floatbeam.model.loads.body_forces.modal_damping_matrix`); 0: undamped.
+    graphics : bool
+        Draw the body in Exudyn's viewer (its surface through the stations), and with it the substrate and the
+        head's target of its path following and contact (:mod:`~exu_floatbeam.exudyn_model.graphics`).
 
     Returns
     -------
@@ -267,12 +272,13 @@ def add_float_beam(mbs, beam: BeamParameters, basis: Basis, *, position=(0.0, 0.
     check_supported("elastic", law)
     return add_floating_body(mbs, body, law.bind(body), position=position, angle=angle, velocity=velocity,
                              angular_velocity=angular_velocity, modal_coordinates=modal_coordinates,
-                             modal_velocities=modal_velocities, modal_damping=modal_damping)
+                             modal_velocities=modal_velocities, modal_damping=modal_damping, graphics=graphics)
 
 
 def add_floating_body(mbs, body: FloatingBody, elastic_force: ElasticForce, *, position=(0.0, 0.0),
                       angle: float = 0.0, velocity=(0.0, 0.0), angular_velocity: float = 0.0,
-                      modal_coordinates=None, modal_velocities=None, modal_damping: float = 0.0) -> FloatBeamItems:
+                      modal_coordinates=None, modal_velocities=None, modal_damping: float = 0.0,
+                      graphics: bool = True) -> FloatBeamItems:
     """Add an already discretized floating body to ``mbs`` (what :func:`add_float_beam` does after ``make_body``).
 
     For bodies that :func:`~exu_floatbeam.model.body.make_body` does not build directly, e.g. a substructure of
@@ -288,7 +294,7 @@ def add_floating_body(mbs, body: FloatingBody, elastic_force: ElasticForce, *, p
     elastic_force : ElasticForce
         The elastic law bound to ``body``; its linear part becomes the object's reduced stiffness, the rest a
         ``forceUserFunction`` contribution.
-    position, angle, velocity, angular_velocity, modal_coordinates, modal_velocities, modal_damping
+    position, angle, velocity, angular_velocity, modal_coordinates, modal_velocities, modal_damping, graphics
         As in :func:`add_float_beam`.
 
     Returns
@@ -307,12 +313,13 @@ def add_floating_body(mbs, body: FloatingBody, elastic_force: ElasticForce, *, p
     q0 = np.zeros(m) if modal_coordinates is None else real_vector("modal_coordinates", modal_coordinates, m)
     q0_t = np.zeros(m) if modal_velocities is None else real_vector("modal_velocities", modal_velocities, m)
     damping = modal_damping_matrix(body, modal_damping) if nonnegative("modal_damping", modal_damping) else None
-    return add_body_trusted(mbs, body, elastic_force, pos, theta0, vel, omega0, q0, q0_t, damping)
+    return add_body_trusted(mbs, body, elastic_force, pos, theta0, vel, omega0, q0, q0_t, damping,
+                            graphics=bool(graphics))
 
 
 def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, position, angle: float, velocity,
                      angular_velocity: float, q0: np.ndarray, q0_t: np.ndarray,
-                     damping: np.ndarray | None) -> FloatBeamItems:
+                     damping: np.ndarray | None, *, graphics: bool = True) -> FloatBeamItems:
     """:func:`add_floating_body` that trusts its arguments (the engine's own path, from a Scenario).
 
     Parameters
@@ -329,6 +336,8 @@ def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, posit
         Initial modal coordinates and rates.
     damping : ndarray, shape (m, m), or None
         The object's ``dampingMatrixReduced`` (None: undamped).
+    graphics : bool
+        The body's surface in Exudyn's viewer (:func:`~exu_floatbeam.exudyn_model.graphics.set_body_graphics`).
 
     Returns
     -------
@@ -337,6 +346,7 @@ def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, posit
     m = body.n_elastic
     pos, theta0 = position, angle
     rigid, modal, obj = _add_object(mbs, body, elastic_force, velocity, angular_velocity)
+    set_body_graphics(mbs, obj, len(body.stations), show=graphics)
     mbs.SetNodeParameter(rigid, "initialCoordinates", [pos[0], pos[1], 0.0, 0.0, 0.0, theta0])
     mbs.SetNodeParameter(modal, "initialCoordinates", list(q0))
     mbs.SetNodeParameter(modal, "initialCoordinates_t", list(q0_t))

@@ -27,8 +27,14 @@ Exudyn 1.13.6 (measured; docs/contact.md):
 * sphere and triangle stiffnesses act in series and the dampings in parallel:
   the triangles get a stiffness 1e3 times the largest station's and no damping,
   each sphere the stiffness that makes the series value k w_j exactly and the damping c w_j;
-* friction acts at the sphere centre, the axis point (Exudyn warns that position
-  markers carry no orientation): the moment R F_t about the axis is left out, as in the model layer.
+* friction acts at the sphere centre, the axis point: the station markers are position markers, for
+  which Exudyn takes the sphere's rotation and rotation Jacobian as zero, so the contact point slides with
+  the axis point and the moment R F_t about the axis is left out, as in the model layer's law;
+* two friction materials: the spheres' (index 0, no friction among themselves: sphere-sphere contact is
+  off) and the substrate's (index 1), with mu only between the two. Exudyn's ``FinalizeContact`` warns
+  ("... will not work as intended with friction!") when the pairings among the spheres' materials are
+  nonzero and a sphere sits on a position marker, meaning that such a sphere cannot roll; the spheres here
+  rub the substrate only, and sliding at the axis point is the law intended, so the warning does not apply.
 
 The law is the model layer's :class:`~exu_floatbeam.model.loads.contact.SubstrateContact`
 on the same facets; :class:`ContactItems` evaluates it at the current state (the
@@ -39,6 +45,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import exudyn.graphics as gfx
 import exudyn.itemInterface as eii
 import numpy as np
 
@@ -55,9 +62,11 @@ from ..model.loads.body_forces import (
 from ..model.loads.contact import Contact, ContactState, SubstrateContact
 from ..substrate import Curve
 from .body import PLANE, FloatBeamItems, check_items
+from .graphics import SUBSTRATE_COLOR, shows_body
 
 STRIP_HALF_WIDTH = 1.0        # z extent of the triangle strip, beyond any contact radius used
 TRIANGLE_STIFFNESS_FACTOR = 1e3
+SPHERE_MATERIAL, SUBSTRATE_MATERIAL = 0, 1   # GeneralContact friction materials (module docstring)
 SEARCH_TREE_CELLS = 200       # most cells along the longer side of the search box
 
 
@@ -358,28 +367,49 @@ def _add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact)
     law = SubstrateContact(items.body, substrate, contact, geometry="facets")
     law.check_start(_initial_zeta(mbs, items))
     items.forces.claim("substrate contact")
-    ground = mbs.AddObject(eii.ObjectGround(visualization=eii.VObjectGround(show=False)))
+    ground = mbs.AddObject(eii.ObjectGround(visualization=facet_graphics(mbs, items, law.facets.vertices)))
     ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
     gc = mbs.AddGeneralContact()
     gc.verboseMode = 0
     gc.sphereSphereContact = False
     gc.computeContactForces = True
     gc.frictionProportionalZone = contact.regularization_velocity
-    gc.SetFrictionPairings(np.array([[contact.friction]]))
+    mu = contact.friction
+    gc.SetFrictionPairings(np.array([[0.0, mu], [mu, 0.0]]))   # spheres (0) rub the substrate (1) only
     k_station, c_station = law.stiffness, law.damping
     k_triangle = TRIANGLE_STIFFNESS_FACTOR * float(k_station.max())
     spheres = tuple(
         gc.AddSphereWithMarker(marker, radius=law.radius,
                                contactStiffness=float(k * k_triangle / (k_triangle - k)),   # series: k_eff = k
-                               contactDamping=float(c), frictionMaterialIndex=0)
+                               contactDamping=float(c), frictionMaterialIndex=SPHERE_MATERIAL)
         for marker, k, c in zip(items.station_markers, k_station, c_station))
     points, triangles = strip_triangles(law.facets.vertices, law.side_sign)
     gc.AddTrianglesRigidBodyBased(rigidBodyMarkerIndex=ground_marker, contactStiffness=k_triangle,
-                                  contactDamping=0.0, frictionMaterialIndex=0, pointList=points.tolist(),
+                                  contactDamping=0.0, frictionMaterialIndex=SUBSTRATE_MATERIAL,
+                                  pointList=points.tolist(),
                                   triangleList=triangles.tolist(), staticTriangles=True)
     _search_tree(gc, law)
     return ContactItems(general_contact=gc, ground=ground, ground_marker=ground_marker, spheres=spheres, law=law,
                         items=items)
+
+
+def facet_graphics(mbs, items: FloatBeamItems, vertices: np.ndarray):
+    """The contact's ground object's visualization: the facets Exudyn's contact sees, if the body is drawn.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    items : FloatBeamItems
+    vertices : ndarray, shape (K + 1, 2)
+
+    Returns
+    -------
+    exudyn.itemInterface.VObjectGround
+    """
+    if not shows_body(mbs, items.object):
+        return eii.VObjectGround(show=False)
+    points = np.column_stack([vertices, np.zeros(len(vertices))])
+    return eii.VObjectGround(graphicsData=[gfx.Lines(points.tolist(), color=SUBSTRATE_COLOR)])
 
 
 def _search_tree(gc, law: SubstrateContact) -> None:

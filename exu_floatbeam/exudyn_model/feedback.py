@@ -33,6 +33,7 @@ from ..model.target import OrientationTarget
 from ..parameters import ControlGains
 from ..substrate import Curve
 from .body import OVT, PLANE, FloatBeamItems, check_items
+from .graphics import add_path_graphics
 from .options import CLOSEST_POINTS, HEAD_LOADS, HOLD_TOLERANCE
 from .shape_hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
 from .supported import check_supported
@@ -470,6 +471,7 @@ def add_feedback_trusted(mbs, items: FloatBeamItems, feedback: FeedbackLoads, cl
     shape_force = None
     if feedback.has_shape_loads:
         shape_force = _add_shape_feedback(mbs, items, feedback, closest, hold_tolerance)
+    add_path_graphics(mbs, items.object, feedback.substrate, feedback.speed)    # for Exudyn's viewer
     return PathFollowingItems(feedback=feedback, head_loads=how, closest_points=closest, loads=head_items.loads,
                               head_connectors=head_items.connectors, symbolic_functions=head_items.functions,
                               shape_force=shape_force)

@@ -41,12 +41,24 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .._validate import instance, integer
+from ..errors import ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, BasisFamily, FieldLayout, check_derivative, check_stations
 from .quadrature import gauss_legendre
 
 # Euler-Bernoulli free-free roots solve cos(a) cosh(a) = 1.
 _EB_TOL = 1e-14
+# The most frequencies (or modes per field) one call computes: the root scan costs about 8 ms per root (500
+# take ~4 s); a body uses far fewer (the paper's beam's FFRF mass matrix is singular beyond 27 modes).
+MAX_FREQUENCIES = 500
+
+
+def _count(name: str, n) -> int:
+    """``n`` as an int in [1, MAX_FREQUENCIES]."""
+    if integer(name, n, 1) > MAX_FREQUENCIES:
+        raise ParameterError(f"{name} must be <= {MAX_FREQUENCIES} (the most frequencies or modes one call "
+                             f"computes; ~8 ms each), got {n!r}")
+    return int(n)
 
 
 def euler_bernoulli_roots(n: int) -> np.ndarray:
@@ -55,19 +67,20 @@ def euler_bernoulli_roots(n: int) -> np.ndarray:
     Parameters
     ----------
     n : int
-        How many (>= 1).
+        How many (1 to MAX_FREQUENCIES = 500).
 
     Returns
     -------
     ndarray, shape (n,)
         ``a_k`` with bending frequencies ``omega_k = a_k^2 sqrt(EI/(rho A l^4))``.
     """
-    return _euler_bernoulli_roots(integer("n", n, 1))
+    return _euler_bernoulli_roots(_count("n", n))
 
 
 def _euler_bernoulli_roots(n: int) -> np.ndarray:
     def _f(a):  # cos a cosh a - 1, scaled by 1/cosh a to stay O(1)
-        return np.cos(a) - 1.0 / np.cosh(a)
+        with np.errstate(over="ignore"):    # 1/cosh a = 0 beyond a ~ 710
+            return np.cos(a) - 1.0 / np.cosh(a)
 
     roots = []
     for k in range(1, n + 1):
@@ -83,14 +96,14 @@ def axial_frequencies(beam: BeamParameters, n: int) -> np.ndarray:
     ----------
     beam : BeamParameters
     n : int
-        How many (>= 1).
+        How many (1 to MAX_FREQUENCIES = 500).
 
     Returns
     -------
     ndarray, shape (n,)
     """
     instance("beam", beam, BeamParameters)
-    n = integer("n", n, 1)
+    n = _count("n", n)
     return np.arange(1, n + 1) * np.pi * np.sqrt(beam.alpha1)
 
 
@@ -116,7 +129,8 @@ def _cs(lam, xi):
     arg = root * xi
     small = np.abs(lam) * xi * xi < 1e-6
     safe_root = np.where(root > 0.0, root, 1.0)
-    c_pos, s_pos = np.cosh(arg), np.sinh(arg) / safe_root
+    with np.errstate(over="ignore"):    # the hyperbolic branch of a negative L is computed and dropped
+        c_pos, s_pos = np.cosh(arg), np.sinh(arg) / safe_root
     c_neg, s_neg = np.cos(arg), np.sin(arg) / safe_root
     c = np.where(lam > 0.0, c_pos, c_neg)
     s = np.where(lam > 0.0, s_pos, s_neg)
@@ -158,10 +172,11 @@ def _bracket_roots(func, omega_grid):
 def _bending_roots(alpha1: float, alpha2: float, n: int):
     """First ``n`` elastic bending frequencies with their symmetry flags (True: symmetric); computed once."""
     eb = _euler_bernoulli_roots(n + 1) ** 2 * np.sqrt(alpha1 * alpha2)
-    # Timoshenko frequencies lie below the Euler-Bernoulli ones; the lowest
-    # elastic root is far above omega_lo, which stays clear of the rigid roots at 0.
+    # Timoshenko frequencies lie below the Euler-Bernoulli ones and, high up, near those of a shear beam
+    # (wave speed 1: k pi); the scan starts below the smaller of the two and widens until it holds n roots.
+    # The lowest elastic root is far above omega_lo, which stays clear of the rigid roots at 0.
     omega_lo = 1e-3 * min(eb[0], 1.0 / np.sqrt(alpha2))
-    omega_hi = 1.05 * eb[n - 1]
+    omega_hi = 1.05 * min(eb[n - 1], (n + 1) * np.pi)
     while True:
         # grid fine against the wave-number phase: both sqrt|L| change by < pi/200 per step
         lam1, lam2 = _wave_numbers(alpha1, alpha2, omega_hi)
@@ -187,14 +202,14 @@ def bending_frequencies(beam: BeamParameters, n: int) -> np.ndarray:
     ----------
     beam : BeamParameters
     n : int
-        How many (>= 1).
+        How many (1 to MAX_FREQUENCIES = 500).
 
     Returns
     -------
     ndarray, shape (n,)
     """
     instance("beam", beam, BeamParameters)
-    n = integer("n", n, 1)
+    n = _count("n", n)
     return np.array([w for w, _ in _bending_roots(beam.alpha1, beam.alpha2, n)])
 
 
@@ -356,7 +371,8 @@ def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
     ----------
     beam : BeamParameters
     n_modes : int
-        Modes per field (>= 1).
+        Modes per field (1 to MAX_FREQUENCIES = 500; a body of the paper's beam on more than 27 has a singular
+        mass matrix, :func:`~exu_floatbeam.model.body.make_body`).
 
     Returns
     -------
@@ -365,7 +381,7 @@ def modal_basis(beam: BeamParameters, n_modes: int) -> ModalBasis:
         normalized in the kinetic-energy inner product.
     """
     instance("beam", beam, BeamParameters)
-    return _modal_basis(beam, integer("n_modes", n_modes, 1))
+    return _modal_basis(beam, _count("n_modes", n_modes))
 
 
 def _modal_basis(beam: BeamParameters, n: int) -> ModalBasis:

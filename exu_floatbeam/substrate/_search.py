@@ -78,8 +78,7 @@ def build_table(curve) -> "_SampleTable":
     n_sub = np.maximum(n_sub, 1)
     if n_sub.sum() > _MAX_SAMPLES:
         n_sub = np.maximum(np.floor(n_sub * _MAX_SAMPLES / n_sub.sum()), 1)
-    s = np.concatenate([np.linspace(a, b, int(k), endpoint=False)
-                        for a, b, k in zip(nodes[:-1], nodes[1:], n_sub)] + [nodes[-1:]])
+    s = np.concatenate([_subdivide(nodes, n_sub.astype(np.int64)), nodes[-1:]])
     z, dz, ddz = curve._eval(s)
     if not (np.isfinite(z).all() and np.isfinite(dz).all() and np.isfinite(ddz).all()):
         raise CurveError("the curve evaluates to non-finite values")
@@ -99,6 +98,15 @@ def build_table(curve) -> "_SampleTable":
         if isinstance(value, np.ndarray):
             value.flags.writeable = False
     return table
+
+
+def _subdivide(nodes, counts):
+    """``counts[i]`` equal steps from ``nodes[i]`` toward ``nodes[i + 1]`` (end excluded), all intervals at once:
+    the values of ``np.linspace(nodes[i], nodes[i + 1], counts[i], endpoint=False)``, concatenated."""
+    interval = np.repeat(np.arange(len(counts)), counts)
+    j = np.arange(interval.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    step = (nodes[1:] - nodes[:-1]) / counts
+    return j * step[interval] + nodes[:-1][interval]
 
 
 def closest_on_table(curve, points):

@@ -1,6 +1,7 @@
 """A smooth curve through user points (natural cubic spline), also read from CSV."""
 
 import dataclasses
+import io
 import re
 from pathlib import Path
 
@@ -12,25 +13,25 @@ from ._curve import Curve
 
 
 def _validate_points(points, name="points", labels=None):
-    """Check points, shape (N, 2); `labels` name the rows in messages."""
+    """Check points, shape (N, 2); ``labels(i)`` names row i in messages (default ``"row i"``)."""
     try:
         arr = np.asarray(points, dtype=float)
     except (TypeError, ValueError) as err:
         raise CurveError(f"{name} must be a real array of shape (N, 2): {err}") from err
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise CurveError(f"{name} must have shape (N, 2), got shape {arr.shape}")
-    labels = labels or [f"row {i}" for i in range(len(arr))]
+    label = labels or (lambda i: f"row {i}")
     bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
     if len(bad):
         raise CurveError(f"{name} contains NaN or inf values "
-                         f"({', '.join(labels[i] for i in bad[:5])})")
-    distinct = len(np.unique(arr, axis=0))
-    if distinct < 2:
+                         f"({', '.join(label(i) for i in bad[:5])})")
+    if len(arr) < 2 or not np.any(arr != arr[0]):
+        distinct = min(len(arr), 1)
         raise CurveError(f"{name} must contain at least two distinct points, got {len(arr)} "
                          f"point(s) with {distinct} distinct")
     repeated = np.flatnonzero(np.all(arr[1:] == arr[:-1], axis=1))
     if len(repeated):
-        pairs = "; ".join(f"{labels[i]} and {labels[i + 1]}" for i in repeated[:5])
+        pairs = "; ".join(f"{label(i)} and {label(i + 1)}" for i in repeated[:5])
         raise CurveError(f"{name} has repeated consecutive points ({pairs}); "
                          "remove the duplicates")
     return arr
@@ -111,32 +112,66 @@ class SplineCurve(Curve):
         """
         path = Path(path)
         try:
-            lines = path.read_text(encoding="utf-8").splitlines()
+            text = path.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as err:
             raise CurveError(f"cannot read curve file '{path}': {err}") from err
         if header not in (None, True, False):
             raise CurveError(f"header must be True, False or None, got {header!r}")
-        rows, labels, first = [], [], True
-        for number, line in enumerate(lines, start=1):
-            text = line.strip()
-            if not text or text.startswith("#"):
-                continue
-            fields = [f for f in re.split(r"[,;\s]+", text) if f]
-            numeric = [_is_number(f) for f in fields]
-            if first and (header is True or (header is None and not any(numeric))):
-                first = False
-                continue
-            first = False
-            if not all(numeric):
-                raise CurveError(f"line {number} of '{path}' is not numeric: {text!r} (a header is accepted only "
-                                 f"as the first line, with no numeric field)")
-            if len(fields) != 2:
-                raise CurveError(f"line {number} of '{path}' has {len(fields)} columns, expected 2 (x, y)")
-            rows.append([float(f) for f in fields])
-            labels.append(f"line {number}")
-        if not rows:
+        lines = text.splitlines()
+        first = next((k for k, line in enumerate(lines) if _is_data(line)), None)
+        if first is not None:
+            fields = [f for f in re.split(r"[,;\s]+", lines[first].strip()) if f]
+            if header is True or (header is None and not any(_is_number(f) for f in fields)):
+                lines[first] = ""                    # the header: skipped like a blank line
+        if first is None or not any(_is_data(line) for line in lines[first:]):
             raise CurveError(f"curve file '{path}' contains no data rows")
-        return cls(_validate_points(rows, name=f"curve file '{path}'", labels=labels))
+        rows = _fast_rows(lines)
+        numbers = None
+
+        def label(i: int) -> str:                    # the file line of data row i, counted when a message needs it
+            nonlocal numbers
+            numbers = numbers or [k for k, line in enumerate(lines, start=1) if _is_data(line)]
+            return f"line {numbers[i]}"
+
+        if rows is None:                 # some line is not two numbers: find it and say which
+            rows = _checked_rows(path, lines)
+        return cls(_validate_points(rows, name=f"curve file '{path}'", labels=label))
+
+
+def _is_data(line: str) -> bool:
+    text = line.strip()
+    return bool(text) and not text.startswith("#")
+
+
+_SEPARATORS = str.maketrans(",;", "  ")
+
+
+def _fast_rows(lines):
+    """The data lines as an (N, 2) array by numpy's parser (blank and ``#`` lines skipped), or None if one is
+    not two numbers."""
+    body = "\n".join(lines).translate(_SEPARATORS)
+    try:
+        rows = np.loadtxt(io.StringIO(body), dtype=float, ndmin=2, comments="#")
+    except ValueError:
+        return None
+    return rows if rows.shape[1] == 2 else None
+
+
+def _checked_rows(path, lines):
+    """The data lines parsed one by one; the first that is not two numbers is an error naming it."""
+    rows = []
+    for number, line in enumerate(lines, start=1):
+        if not _is_data(line):
+            continue
+        text = line.strip()
+        fields = [f for f in re.split(r"[,;\s]+", text) if f]
+        if not all(_is_number(f) for f in fields):
+            raise CurveError(f"line {number} of '{path}' is not numeric: {text!r} (a header is accepted only "
+                             f"as the first line, with no numeric field)")
+        if len(fields) != 2:
+            raise CurveError(f"line {number} of '{path}' has {len(fields)} columns, expected 2 (x, y)")
+        rows.append([float(f) for f in fields])
+    return rows
 
 
 def _is_number(text: str) -> bool:
