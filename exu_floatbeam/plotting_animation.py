@@ -145,18 +145,18 @@ def animate(solution, path, *, frames: int = 100, fps: float = 20.0, dpi: int = 
     frames = integer("frames", frames, 2, 5000)
     fps, dpi = positive("fps", fps), integer("dpi", dpi, 10, 600)
     writer = writer_for(path, fps)
-    fig, update = _scene(solution, np.linspace(solution.t[0], solution.t[-1], frames))
     bar = ProgressBar(frames, f"animation {path.name}") if progress else None
-    from matplotlib import animation
     import matplotlib.pyplot as plt
+    from matplotlib import animation
 
-    try:
-        movie = animation.FuncAnimation(fig, update, frames=frames, blit=False, repeat=False)
-        with atomic_output_path(path) as temporary:
+    with atomic_output_path(path) as temporary:          # the folder is checked before anything is drawn
+        fig, update = _scene(solution, np.linspace(solution.t[0], solution.t[-1], frames))
+        try:
+            movie = animation.FuncAnimation(fig, update, frames=frames, blit=False, repeat=False)
             movie.save(str(temporary), writer=writer, dpi=dpi,
                        progress_callback=None if bar is None else (lambda i, n: bar(i + 1, n)))
-    finally:
-        plt.close(fig)
+        finally:
+            plt.close(fig)
     return path
 
 
