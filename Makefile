@@ -1,11 +1,12 @@
-# The README's two commands: `make paper` and `make test`. Each sets up .venv itself.
+# The README's commands: `make paper`, `make test` (the whole suite) and `make test-fast` (the tests not marked
+# slow: under a minute, every module touched). Each sets up .venv itself.
 PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.exu_floatbeam-installed
 OUT ?= results/paper
 
-.PHONY: paper test bench clean
+.PHONY: paper test test-fast bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +19,9 @@ paper: $(STAMP)
 
 test: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m pytest -q
+
+test-fast: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m pytest -q -m "not slow"
 
 bench: $(STAMP)
 	@for script in bench/bench_*.py; do echo "== $$script"; MPLBACKEND=Agg $(PY) $$script || exit 1; done

@@ -10,6 +10,33 @@ import pytest
 matplotlib.use("Agg")   # the package never chooses a backend; the tests draw into files only
 
 ROOT = Path(__file__).resolve().parents[1]
+SLOW_LIST = Path(__file__).with_name("slow_tests.txt")
+
+
+def _slow_ids() -> set[str]:
+    """The node ids of tests/slow_tests.txt (tests of a second or more that carry no marker in their file)."""
+    lines = (line.strip() for line in SLOW_LIST.read_text().splitlines())
+    return {line for line in lines if line and not line.startswith("#")}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark the tests of tests/slow_tests.txt slow (``make test-fast`` runs ``-m "not slow"``).
+
+    When the whole suite is collected, a line that names no test is an error: a renamed slow test must not turn
+    fast unnoticed.
+    """
+    slow = _slow_ids()
+    seen = set()
+    for item in items:
+        node = item.nodeid
+        if node in slow:
+            item.add_marker(pytest.mark.slow)
+            seen.add(node)
+    whole = not config.args or [Path(a).resolve() for a in config.args] == [ROOT / "tests"]
+    stale = sorted(slow - seen)
+    if whole and stale and not config.getoption("keyword") and not config.getoption("markexpr", default=""):
+        raise pytest.UsageError(f"tests/slow_tests.txt names tests that do not exist (renamed or removed?): "
+                                f"{stale[:5]}{' ...' if len(stale) > 5 else ''}")
 
 
 @pytest.fixture

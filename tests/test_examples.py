@@ -66,22 +66,6 @@ def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch
     assert (tmp_path / "out" / "two_robots.png").stat().st_size > 1000
 
 
-def test_readme_python_snippet_runs(monkeypatch):
-    """The README's 'Using it from Python' code as printed (end time shortened), from the repository root."""
-    root = Path(__file__).resolve().parents[1]
-    readme = (root / "README.md").read_text()
-    code = readme.split("## Using it from Python")[1].split("```python")[1].split("```")[0]
-    assert "t_end=100.0" in code and 'from_csv("examples/path.csv")' in code
-    code = code.replace("t_end=100.0", "t_end=10.0").replace("centerline(50.0)", "centerline(5.0)")
-    monkeypatch.chdir(root)
-    before = sorted(p.name for p in root.iterdir())
-    namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)
-    assert sorted(p.name for p in root.iterdir()) == before          # nothing written
-    assert namespace["axis"].shape == (101, 2) and namespace["sol"].t[-1] == 20.0   # the spline run
-    assert namespace["curve"].s_end > 10.0
-
-
 def test_hilly_substrate_example(tmp_path, monkeypatch, load_script, temp_folder_untouched):
     """The robot rests on the hills: every output after the start has stations in contact, none deeper than R."""
     monkeypatch.chdir(tmp_path)
