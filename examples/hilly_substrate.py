@@ -67,11 +67,12 @@ def build_and_run(t_end: float = 30.0, n_outputs: int = 7):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--t-end", type=float, default=30.0)
+    p.add_argument("--t-end", type=float, default=30.0, metavar="T",
+                   help="simulated time, nondimensional (t_bar; default 30: the head runs 3 body lengths over the hills)")
     p.add_argument("--out", type=Path, default=None, help="folder for hilly_substrate.png (default: write nothing)")
     args = p.parse_args(argv)
     t, axes, forces, stations, path = build_and_run(args.t_end)
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.5))
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(10, 6.5))
     s = np.linspace(path.s_start, path.s_end, 400)
     curve = path.position(s)
     top.plot(curve[:, 0], curve[:, 1], color="0.4", lw=2, label="substrate")
@@ -85,7 +86,7 @@ def main(argv=None):
         bottom.plot(stations, forces[k], color=colours[k], marker=".")
     top.set(xlabel="x (body lengths)", ylabel="y (body lengths)",
             title="Robot body over time on the hills (y exaggerated)")
-    top.legend(fontsize=7, ncol=3)
+    top.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))     # beside the panel, off the body
     bottom.set(xlabel="material coordinate X1 (tail 0, head 1)", ylabel="normal force per length (weight = 1)",
                title="Contact normal force along the body")
     fig.tight_layout()

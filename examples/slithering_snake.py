@@ -91,7 +91,8 @@ def build_and_run(t_end: float = 60.0, n_outputs: int = 121):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--t-end", type=float, default=60.0)
+    p.add_argument("--t-end", type=float, default=60.0, metavar="T",
+                   help="simulated time, nondimensional (t_bar; default 60: about 5 periods of the curvature wave)")
     p.add_argument("--out", type=Path, default=None, help="folder for slithering_snake.png (default: write nothing)")
     args = p.parse_args(argv)
     t, axes, centre, _ = build_and_run(args.t_end)

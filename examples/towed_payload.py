@@ -82,7 +82,8 @@ def plot(path, head_track, payload_track):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--t-end", type=float, default=60.0)
+    parser.add_argument("--t-end", type=float, default=60.0, metavar="T",
+                        help="simulated time, nondimensional (t_bar; default 60)")
     parser.add_argument("--out", default=None, help="folder for towed_payload.png (default: write nothing)")
     args = parser.parse_args(argv)
     path, head_track, payload_track = build_and_run(args.t_end)

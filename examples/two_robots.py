@@ -78,7 +78,8 @@ def plot(tracks, mbs):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--t-end", type=float, default=100.0)
+    parser.add_argument("--t-end", type=float, default=100.0, metavar="T",
+                        help="simulated time, nondimensional (t_bar; default 100)")
     parser.add_argument("--out", default=None, help="folder for two_robots.png (default: write nothing)")
     args = parser.parse_args(argv)
     tracks, mbs = build_and_run(args.t_end)

@@ -169,7 +169,13 @@ def _snapshots_panel(ax, solution, times) -> None:
     ax.grid(alpha=0.3)
 
 
-def _zoom_panel(ax, solution, zoom_time: float, magnification: float, label: str) -> None:
+def _zoom_panel(ax, solution, zoom_time: float, magnification: float, label: str, *, body_frame: bool = False) -> None:
+    """The body at ``zoom_time`` with its undeformed (rigid) placement and the substrate near it.
+
+    With ``body_frame`` the panel is drawn in the body's frame (x along the undeformed axis, the head at 0), the
+    axis limits tight around the body: at true scale the bend of the axis toward the substrate then shows in a
+    wide, low panel.
+    """
     sub, body = solution.scenario.substrate, solution.body
     zeta = solution.state_at(zoom_time)
     rigid = zeta.copy()
@@ -179,15 +185,31 @@ def _zoom_panel(ax, solution, zoom_time: float, magnification: float, label: str
     deformed = body.axis_points(rigid + magnification * (zeta - rigid), x1)
     s_near = sub.closest(undeformed)
     near = sub.position(np.linspace(s_near.min() - 0.3, s_near.max() + 0.3, 200))
+    if body_frame:
+        c, s_ = np.cos(zeta[2]), np.sin(zeta[2])
+
+        def local(points):
+            d = points - zeta[:2]
+            return np.column_stack([c * d[:, 0] + s_ * d[:, 1], -s_ * d[:, 0] + c * d[:, 1]])
+
+        undeformed, deformed, near = local(undeformed), local(deformed), local(near)
+        keep = (near[:, 0] > -1.15) & (near[:, 0] < 0.15)
+        near = near[keep]
     ax.plot(near[:, 0], near[:, 1], color="0.55", lw=1.5, label="substrate")
     ax.plot(undeformed[:, 0], undeformed[:, 1], "k--", lw=1.0, label="undeformed axis (rigid placement)")
     scale = "true scale" if magnification == 1.0 else f"deformation x {magnification:g}"
     ax.plot(deformed[:, 0], deformed[:, 1], "C3-", lw=2.0, label=f"deformed axis ({scale})")
     ax.plot(*deformed[-1], "o", mfc="none", mec="C3", ms=7)
-    ax.set_aspect("equal", adjustable="datalim")   # true shapes; the panel keeps its size
-    ax.set_xlabel(r"$x_1$ [$\ell$]")
-    ax.set_ylabel(r"$x_2$ [$\ell$]")
-    ax.set_title(f"{label} t = {zoom_time:g}, {scale}", fontsize=10)
+    if body_frame:
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel(r"along the undeformed axis, head at 0 [$\ell$]")
+        ax.set_ylabel(r"normal to it [$\ell$]")
+    else:
+        ax.set_aspect("equal", adjustable="datalim")   # true shapes; the panel keeps its size
+        ax.set_xlabel(r"$x_1$ [$\ell$]")
+        ax.set_ylabel(r"$x_2$ [$\ell$]")
+    where = " in the body frame" if body_frame else ""
+    ax.set_title(f"{label} t = {zoom_time:g}{where}, {scale}", fontsize=10)
     ax.legend(fontsize=7, loc="best")
     ax.grid(alpha=0.3)
 
@@ -195,6 +217,9 @@ def _zoom_panel(ax, solution, zoom_time: float, magnification: float, label: str
 def plot_snapshots(solution, times=(0.0, 200.0, 320.0, 500.0), zoom_time: float = 310.0,
                    magnification: float | None = None, *, axes=None):
     """Fig. 2: (a) snapshots, (b) zoom at ``zoom_time`` at true scale, (c) magnified, (d) gap along X1.
+
+    The zooms (b) and (c) are wide panels in the body's frame (x along the undeformed axis), tight around the
+    body, so that the bend toward the substrate shows at true scale in (b), not only magnified in (c).
 
     Parameters
     ----------
@@ -214,16 +239,16 @@ def plot_snapshots(solution, times=(0.0, 200.0, 320.0, 500.0), zoom_time: float 
     matplotlib.figure.Figure
     """
     if axes is None:
-        fig = plt.figure(figsize=(13.0, 8.5))
-        grid = fig.add_gridspec(2, 6)
+        fig = plt.figure(figsize=(13.0, 10.0))
+        grid = fig.add_gridspec(3, 6, height_ratios=(2.2, 1.0, 1.0))
         ax_a, ax_d = fig.add_subplot(grid[0, :4]), fig.add_subplot(grid[0, 4:])
-        ax_b, ax_c = fig.add_subplot(grid[1, :3]), fig.add_subplot(grid[1, 3:])
+        ax_b, ax_c = fig.add_subplot(grid[1, :]), fig.add_subplot(grid[2, :])
     else:
         fig, (ax_a, ax_b, ax_c, ax_d) = _axes(axes, 4)
     factor = _deformation_scale(solution, zoom_time) if magnification is None else float(magnification)
     _snapshots_panel(ax_a, solution, times)
-    _zoom_panel(ax_b, solution, zoom_time, 1.0, "(b) zoom at")
-    _zoom_panel(ax_c, solution, zoom_time, factor, "(c) zoom at")
+    _zoom_panel(ax_b, solution, zoom_time, 1.0, "(b) zoom at", body_frame=True)
+    _zoom_panel(ax_c, solution, zoom_time, factor, "(c) zoom at", body_frame=True)
     shape = shape_adaptation(solution, zoom_time)
     ax_d.plot(shape.x1, shape.gap_undeformed, "k--", lw=1.0, label=f"undeformed, RMS {shape.rms_gap_undeformed:.2e}")
     ax_d.plot(shape.x1, shape.gap_deformed, "C3-", lw=1.5, label=f"deformed, RMS {shape.rms_gap_deformed:.2e}")

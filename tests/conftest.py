@@ -14,7 +14,9 @@ SLOW_LIST = Path(__file__).with_name("slow_tests.txt")
 
 
 def _slow_ids() -> set[str]:
-    """The node ids of tests/slow_tests.txt (tests of a second or more that carry no marker in their file)."""
+    """The lines of tests/slow_tests.txt: node ids of tests (of a second or more, or sharing a costly fixture
+    with one) that carry no marker in their file; a test function's name stands for all its parameters, a file
+    for all its tests."""
     lines = (line.strip() for line in SLOW_LIST.read_text().splitlines())
     return {line for line in lines if line and not line.startswith("#")}
 
@@ -29,9 +31,11 @@ def pytest_collection_modifyitems(config, items):
     seen = set()
     for item in items:
         node = item.nodeid
-        if node in slow:
+        # an entry is a test, a test function with all its parameters, or a whole file
+        entries = {node, node.split("[", 1)[0], node.split("::", 1)[0]} & slow
+        if entries:
             item.add_marker(pytest.mark.slow)
-            seen.add(node)
+            seen |= entries
     whole = not config.args or [Path(a).resolve() for a in config.args] == [ROOT / "tests"]
     stale = sorted(slow - seen)
     if whole and stale and not config.getoption("keyword") and not config.getoption("markexpr", default=""):

@@ -37,6 +37,7 @@ def test_a_run_at_the_bound_works_and_tracks_the_target(deformation):
     assert np.abs(sol.tracking_error - coarse.tracking_error).max() < 1e-3 * peak
 
 
+@pytest.mark.slow
 def test_a_singular_mass_matrix_names_the_modes_above_the_cut_off_and_the_n_that_works():
     with pytest.raises(ParameterError) as err:
         make_body(STUBBY, 24)

@@ -29,6 +29,7 @@ def _incline(friction: float) -> fb.Scenario:
                        output_step=0.25, rtol=1e-9, atol=1e-11)
 
 
+@pytest.mark.slow
 def test_a_contact_run_with_friction_prints_no_exudyn_warning_and_friction_acts(capfd):
     rough = fb.simulate(_incline(0.2), "exudyn", tolerance=1e-11, max_step=0.01)
     out = capfd.readouterr()

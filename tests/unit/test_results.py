@@ -57,5 +57,5 @@ def test_centerline_head_and_tail(short_run):
     assert np.linalg.norm(line[1] - line[0]) == pytest.approx(1.0, abs=0.02)  # small deformation
     with pytest.raises(ParameterError, match="t must lie in"):
         sol.centerline(99.0)
-    with pytest.raises(ParameterError, match="X1 must be"):
+    with pytest.raises(ParameterError, match=r"X1 must hold material coordinates in \[0, 1\], got 1\.5"):
         sol.centerline(1.0, [1.5])
