@@ -68,7 +68,8 @@ def build_and_run(t_end: float = 30.0, n_outputs: int = 7):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--t-end", type=float, default=30.0, metavar="T",
-                   help="simulated time, nondimensional (t_bar; default 30: the head runs 3 body lengths over the hills)")
+                   help="simulated time, nondimensional (t_bar; default 30: the head runs 3 body lengths "
+                        "over the hills)")
     p.add_argument("--out", type=Path, default=None, help="folder for hilly_substrate.png (default: write nothing)")
     args = p.parse_args(argv)
     t, axes, forces, stations, path = build_and_run(args.t_end)

@@ -97,8 +97,8 @@ def build_parser() -> argparse.ArgumentParser:
                        default="quasi_static",
                        help="quasi_static (the paper's Sec. 5) or dynamic (full eq. (9)); --mode is the old name")
     paper.add_argument("--n-modes", "--n", dest="n_modes", type=_positive_int, default=None,
-                       help="mode shapes per field, 1 to 16 (default 1, with --controller conforming 2); --n is the old "
-                            "name")
+                       help="mode shapes per field, 1 to 16 (default 1, with --controller conforming 2); --n is "
+                            "the old name")
     paper.add_argument("--engine", choices=("galerkin", "exudyn", "both"), default="galerkin",
                        help="standalone solver, the Exudyn FFRF model (dynamic only), or both with a cross-check")
     paper.add_argument("--controller", choices=("paper", "conforming"), default="paper",

@@ -291,8 +291,9 @@ def check_stiff_steps(scenario: Scenario, max_evaluations_per_interval: int = DE
             causes.append(f"Contact(stiffness={contact.stiffness:g}) (at most {k_max:.3g} fits)")
         rate = contact.friction * max(scenario.gravity, 0.0) / contact.regularization_velocity
         if rate * fits > 2.8:
+            v_min = fits * rate / 2.8 * contact.regularization_velocity
             causes.append(f"friction={contact.friction:g} with regularization_velocity="
-                          f"{contact.regularization_velocity:g} (at least {fits * rate / 2.8 * contact.regularization_velocity:.3g} fits)")
+                          f"{contact.regularization_velocity:g} (at least {v_min:.3g} fits)")
     if scenario.plane_friction is not None and scenario.plane_friction.stable_step() < fits:
         causes.append("the plane friction's regularization")
     raise SolverError(

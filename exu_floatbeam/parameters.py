@@ -105,9 +105,9 @@ class BeamParameters:
 
     def _check_scales(self) -> None:
         """The nondimensional numbers and the units of eq. (6) within the floating-point range (> 0, finite)."""
-        given = (f"length={self.length!r}, youngs_modulus={self.youngs_modulus!r}, shear_modulus={self.shear_modulus!r}, "
-                 f"shear_correction={self.shear_correction!r}, density={self.density!r}, area={self.area!r}, "
-                 f"second_moment={self.second_moment!r}")
+        given = (f"length={self.length!r}, youngs_modulus={self.youngs_modulus!r}, "
+                 f"shear_modulus={self.shear_modulus!r}, shear_correction={self.shear_correction!r}, "
+                 f"density={self.density!r}, area={self.area!r}, second_moment={self.second_moment!r}")
         with np.errstate(over="ignore", under="ignore"):
             numbers = {"alpha1 = E/(k G)": self.alpha1, "alpha2 = I/(A l^2)": self.alpha2,
                        "t_bar = l sqrt(rho/(k G))": self.time_scale, "k A G": self.force_scale,

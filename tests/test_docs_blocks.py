@@ -61,7 +61,7 @@ def test_every_block_says_its_language_and_every_file_block_is_used():
         found = blocks(page)
         unnamed = [line for lang, _, _, line in found if not lang]
         assert not unnamed, f"{_page_name(page)}: blocks without a language at lines {unnamed}"
-        for lang, name, code, line in found:
+        for lang, name, _, line in found:
             if lang == "toml":
                 assert name is not None, f"{_page_name(page)}:{line}: a toml block is a file (# NAME.toml)"
             if name is not None and _page_name(page) not in OWN_TESTS:

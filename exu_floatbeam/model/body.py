@@ -50,7 +50,7 @@ from .._validate import instance, integer
 from ..errors import ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout
-from .modes import ModalBasis, modal_basis
+from .modes import ModalBasis, modal_basis, too_many_modes
 from .quadrature import gauss_lobatto
 
 J = np.array([[0.0, -1.0], [1.0, 0.0]])    # rotation by +90 degrees
@@ -456,28 +456,11 @@ def assemble_body(beam: BeamParameters, basis: Basis, n_stations: int) -> Floati
     condition = np.linalg.cond(mass)
     if not condition < _MAX_MASS_CONDITION:
         if isinstance(basis, ModalBasis):
-            raise ParameterError(_too_many_modes(basis, mass, condition))
+            raise ParameterError(too_many_modes(basis, mass, condition, _MAX_MASS_CONDITION))
         raise ParameterError(f"the basis makes the FFRF mass matrix singular (condition number {condition:.3g} "
                              f"with {n_st} stations): its fields repeat a rigid motion or each other, or the "
                              f"stations are too few for its fields; lower n_modes")
     return body
-
-
-def _too_many_modes(basis: ModalBasis, mass: np.ndarray, condition: float) -> str:
-    """Why the free-free basis of ``basis.n`` modes makes the mass matrix singular, and the n that works."""
-    lay = basis.layout
-
-    def prefix_condition(k: int) -> float:
-        rows = np.r_[0:3, 3 + np.arange(k), 3 + lay.n_u + np.arange(k), 3 + lay.n_u + lay.n_w + np.arange(k)]
-        return np.linalg.cond(mass[np.ix_(rows, rows)])
-
-    works = max((k for k in range(1, basis.n) if prefix_condition(k) < _MAX_MASS_CONDITION), default=0)
-    cut_off = 1.0 / math.sqrt(basis.alpha2)
-    above = int(np.count_nonzero(basis.bending_frequencies > cut_off))
-    return (f"n_modes = {basis.n} is too many for this beam: the FFRF mass matrix is singular (condition number "
-            f"{condition:.3g}). {above} of its {basis.n} bending modes lie above the cut-off frequency "
-            f"1/sqrt(alpha2) = {cut_off:.4g}, where the w- and psi-parts of the modes, which the paper's basis "
-            f"moves with separate amplitudes, repeat each other; use n_modes <= {works} for this beam")
 
 
 def _point_cloud(beam: BeamParameters, basis: Basis, n_st: int) -> FloatingBody:

@@ -404,6 +404,43 @@ def _modal_basis(beam: BeamParameters, n: int) -> ModalBasis:
                       _modes=modes, _scale=scale)
 
 
+def too_many_modes(basis: ModalBasis, mass: np.ndarray, condition: float, limit: float) -> str:
+    """Why the FFRF mass matrix of a body on ``basis`` is singular, and the ``n_modes`` that works for its beam.
+
+    Above the cut-off frequency 1/sqrt(alpha2) the modes' w- and psi-parts, which the basis moves with separate
+    amplitudes, nearly repeat each other; the modes of fewer per field are the first ones of these, so the
+    largest n whose rows and columns of ``mass`` keep the condition number below ``limit`` is the n that works.
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    mass : ndarray, shape (3 + 3 n, 3 + 3 n)
+        The body's mass matrix (rigid coordinates, then a, b, c).
+    condition : float
+        Its condition number.
+    limit : float
+        The largest condition number accepted.
+
+    Returns
+    -------
+    str
+        The message of the error.
+    """
+    lay = basis.layout
+
+    def prefix_condition(k: int) -> float:
+        rows = np.r_[0:3, 3 + np.arange(k), 3 + lay.n_u + np.arange(k), 3 + lay.n_u + lay.n_w + np.arange(k)]
+        return np.linalg.cond(mass[np.ix_(rows, rows)])
+
+    works = max((k for k in range(1, basis.n) if prefix_condition(k) < limit), default=0)
+    cut_off = 1.0 / np.sqrt(basis.alpha2)
+    above = int(np.count_nonzero(basis.bending_frequencies > cut_off))
+    return (f"n_modes = {basis.n} is too many for this beam: the FFRF mass matrix is singular (condition number "
+            f"{condition:.3g}). {above} of its {basis.n} bending modes lie above the cut-off frequency "
+            f"1/sqrt(alpha2) = {cut_off:.4g}, where the w- and psi-parts of the modes, which the paper's basis "
+            f"moves with separate amplitudes, repeat each other; use n_modes <= {works} for this beam")
+
+
 class FreeFree(BasisFamily):
     """The paper's basis: ``n_modes`` free-free axial modes and ``n_modes`` bending modes (w and psi parts)."""
 

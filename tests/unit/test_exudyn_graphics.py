@@ -11,7 +11,7 @@ import pytest
 import exu_floatbeam as fb
 
 exu = pytest.importorskip("exudyn")
-from exu_floatbeam.exudyn_model import add_float_beam, add_path_following, integrate  # noqa: E402
+from exu_floatbeam.exudyn_model import add_float_beam, add_path_following  # noqa: E402
 from exu_floatbeam.exudyn_model.graphics import TargetGraphics, body_triangles, substrate_points  # noqa: E402
 
 OVT = exu.OutputVariableType
