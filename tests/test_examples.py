@@ -98,3 +98,15 @@ def test_readme_contact_snippet_runs(tmp_path, monkeypatch):
     exec(compile(code, "README.md", "exec"), namespace)
     assert list(tmp_path.iterdir()) == []
     np.testing.assert_allclose(namespace["contact"].state(namespace["mbs"]).total_force, [0.0, 1.0], atol=1e-3)
+
+
+@pytest.mark.parametrize("name", ["hilly_substrate", "slithering_snake", "towed_payload", "two_robots"])
+def test_every_examples_help_says_what_t_end_is(name):
+    import subprocess
+    import sys
+    root = Path(__file__).resolve().parents[1]
+    run = subprocess.run([sys.executable, str(root / "examples" / f"{name}.py"), "--help"], capture_output=True,
+                         text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    described = run.stdout.split("\n  --t-end T", 1)[1].split("\n  --out", 1)[0]      # its entry under options
+    assert "simulated time, nondimensional" in " ".join(described.split())

@@ -174,3 +174,11 @@ def test_a_million_point_csv_curve_loads_in_seconds(tmp_path):
     assert len(curve.points) == 10 ** 6 and took < 60.0, took     # 33 s before on an idle machine, ~5 s now
     s = curve.closest(rows[[1000, 500_000]])            # the spline passes through its points
     np.testing.assert_allclose(curve.position(s), rows[[1000, 500_000]], atol=1e-9)
+
+
+def test_a_sweep_out_under_a_file_is_an_output_error_naming_it(tmp_path):
+    (tmp_path / "f").write_text("")
+    start = time.perf_counter()
+    with pytest.raises(OutputError, match=r"cannot write into '.*f': it exists and is not a folder"):
+        fb.sweep(fb.paper_scenario(t_end=1.0), [{"speed": 0.03}], out=tmp_path / "f" / "s.csv", progress=False)
+    assert time.perf_counter() - start < 5.0
