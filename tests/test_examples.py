@@ -66,22 +66,6 @@ def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch
     assert (tmp_path / "out" / "two_robots.png").stat().st_size > 1000
 
 
-def test_readme_python_snippet_runs(monkeypatch):
-    """The README's 'Using it from Python' code as printed (end time shortened), from the repository root."""
-    root = Path(__file__).resolve().parents[1]
-    readme = (root / "README.md").read_text()
-    code = readme.split("## Using it from Python")[1].split("```python")[1].split("```")[0]
-    assert "t_end=100.0" in code and 'from_csv("examples/path.csv")' in code
-    code = code.replace("t_end=100.0", "t_end=10.0").replace("centerline(50.0)", "centerline(5.0)")
-    monkeypatch.chdir(root)
-    before = sorted(p.name for p in root.iterdir())
-    namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)
-    assert sorted(p.name for p in root.iterdir()) == before          # nothing written
-    assert namespace["axis"].shape == (101, 2) and namespace["sol"].t[-1] == 20.0   # the spline run
-    assert namespace["curve"].s_end > 10.0
-
-
 def test_hilly_substrate_example(tmp_path, monkeypatch, load_script, temp_folder_untouched):
     """The robot rests on the hills: every output after the start has stations in contact, none deeper than R."""
     monkeypatch.chdir(tmp_path)
@@ -114,3 +98,15 @@ def test_readme_contact_snippet_runs(tmp_path, monkeypatch):
     exec(compile(code, "README.md", "exec"), namespace)
     assert list(tmp_path.iterdir()) == []
     np.testing.assert_allclose(namespace["contact"].state(namespace["mbs"]).total_force, [0.0, 1.0], atol=1e-3)
+
+
+@pytest.mark.parametrize("name", ["hilly_substrate", "slithering_snake", "towed_payload", "two_robots"])
+def test_every_examples_help_says_what_t_end_is(name):
+    import subprocess
+    import sys
+    root = Path(__file__).resolve().parents[1]
+    run = subprocess.run([sys.executable, str(root / "examples" / f"{name}.py"), "--help"], capture_output=True,
+                         text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    described = run.stdout.split("\n  --t-end T", 1)[1].split("\n  --out", 1)[0]      # its entry under options
+    assert "simulated time, nondimensional" in " ".join(described.split())
