@@ -357,7 +357,7 @@ def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, posit
     m = body.n_elastic
     pos, theta0 = position, angle
     rigid, modal, obj = _add_object(mbs, body, elastic_force, velocity, angular_velocity)
-    set_body_graphics(mbs, obj, len(body.stations), show=graphics)
+    set_body_graphics(mbs, obj, body, rigid, modal, show=graphics)
     mbs.SetNodeParameter(rigid, "initialCoordinates", [pos[0], pos[1], 0.0, 0.0, 0.0, theta0])
     mbs.SetNodeParameter(modal, "initialCoordinates", list(q0))
     mbs.SetNodeParameter(modal, "initialCoordinates_t", list(q0_t))

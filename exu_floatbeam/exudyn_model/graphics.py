@@ -2,16 +2,18 @@
 
 An Exudyn user who calls ``exu.StartRenderer()`` or ``mbs.SolutionViewer()`` sees
 
-* the body (:func:`set_body_graphics`): the ``ObjectFFRFreducedOrder``'s visualization as triangles through
-  its mesh nodes at the stations, the strip between the rows X2 = -r and X2 = +r (r = sqrt(alpha2), where the
-  body's mass points sit), so the surface moves with the rigid frame and the modes as Exudyn computes them (also
-  when a solution file is replayed: the triangles follow the stored coordinates);
+* the body (:func:`set_body_graphics`): a ground object whose graphics user function (:class:`BodyGraphics`)
+  draws the strip between the rows X2 = -r and X2 = +r (r = sqrt(alpha2), where the body's mass points sit) as
+  triangles through the body's cloud points at the coordinates being shown (also when a solution file is
+  replayed: they follow the stored coordinates). The ``ObjectFFRFreducedOrder`` itself draws nothing: triangles
+  on its mesh would need a mesh node per cloud point, and Exudyn's FFRF object pays for every mesh node at every
+  residual (+15 % run time for the paper run), while the user function runs only when the viewer draws;
 * the substrate (:func:`add_substrate_graphics`): a polyline on a ground object, drawn once;
 * the head's target (:func:`add_target_graphics`): a marker at eta(speed t) on a ground object whose graphics
   user function reads the time being shown.
 
-They are on by default: ``add_float_beam(..., graphics=False)`` switches them off for that body (its object is
-then hidden, and path following and contact add no ground graphics for it). Nothing here runs while solving;
+They are on by default: ``add_float_beam(..., graphics=False)`` switches them off for that body (no surface,
+its object hidden, and path following and contact add no ground graphics for it). Nothing here runs while solving;
 the viewer asks for the graphics when it draws.
 """
 
@@ -29,13 +31,14 @@ SUBSTRATE_COLOR = [0.35, 0.35, 0.35, 1.0]
 TARGET_COLOR = [0.85, 0.15, 0.1, 1.0]
 SUBSTRATE_SAMPLES = 800       # points of the substrate's polyline
 TARGET_RADIUS = 0.02          # of the target's marker, body lengths
+_SHOWN = exu.ConfigurationType.Visualization
 
 
 def body_triangles(n_stations: int) -> list[list[int]]:
-    """Mesh-node triangles of the body's strip: two per station interval, counterclockwise seen from +z.
+    """Cloud-point triangles of the body's strip: two per station interval, counterclockwise seen from +z.
 
-    The mesh nodes (``exudyn_model/body.py``): station j at X2 = -r is node j, at X2 = +r node N + j (N
-    stations, tail first), then the axis nodes.
+    The cloud (:class:`~exu_floatbeam.model.body.FloatingBody`): station j at X2 = -r is point j, at X2 = +r
+    point N + j (N stations, tail first).
 
     Parameters
     ----------
@@ -55,22 +58,66 @@ def body_triangles(n_stations: int) -> list[list[int]]:
     return triangles
 
 
-def set_body_graphics(mbs, object_number: int, n_stations: int, show: bool = True) -> None:
-    """Give the body's ``ObjectFFRFreducedOrder`` its surface triangles (or hide it).
+class BodyGraphics:
+    """The graphics user function of the body's ground object: its surface at the coordinates being shown.
+
+    Parameters
+    ----------
+    body : FloatingBody
+    rigid_node, modal_node : int
+        The body's ``NodeRigidBodyRxyz`` and ``NodeGenericODE2``.
+    """
+
+    def __init__(self, body, rigid_node: int, modal_node: int):
+        self.body, self.rigid_node, self.modal_node = body, int(rigid_node), int(modal_node)
+        self.triangles = body_triangles(len(body.stations))
+
+    def points(self, mbs) -> np.ndarray:
+        """The cloud points' global positions in the visualization configuration, shape (2 N, 3), z = 0.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+
+        Returns
+        -------
+        ndarray, shape (2 N, 3)
+        """
+        rigid = mbs.GetNodeOutput(self.rigid_node, exu.OutputVariableType.Coordinates, configuration=_SHOWN)
+        modal = mbs.GetNodeOutput(self.modal_node, exu.OutputVariableType.Coordinates, configuration=_SHOWN)
+        zeta = np.concatenate([np.asarray(rigid)[[0, 1, 5]], np.asarray(modal, dtype=float)])
+        xy = self.body.point_positions(zeta)
+        return np.column_stack([xy, np.zeros(len(xy))])
+
+    def __call__(self, mbs, item_number: int) -> list:
+        return [gfx.FromPointsAndTrigs(self.points(mbs), self.triangles, color=BODY_COLOR)]
+
+
+def set_body_graphics(mbs, object_number: int, body, rigid_node: int, modal_node: int, show: bool = True) -> int | None:
+    """Give the body its surface in the viewer (a ground object with :class:`BodyGraphics`), or hide it.
 
     Parameters
     ----------
     mbs : exudyn.MainSystem
     object_number : int
-        The ``ObjectFFRFreducedOrder``.
-    n_stations : int
+        The body's ``ObjectFFRFreducedOrder`` (drawing nothing itself; its ``Vshow`` records ``show``).
+    body : FloatingBody
+    rigid_node, modal_node : int
     show : bool
-        False: the object is not drawn (and :func:`shows_body` is False for it).
+        False: the body is not drawn (and :func:`shows_body` is False for it).
+
+    Returns
+    -------
+    int or None
+        The ground object drawing the surface, or None.
     """
-    mbs.SetObjectParameter(object_number, "VtriangleMesh", body_triangles(n_stations) if show else [])
-    mbs.SetObjectParameter(object_number, "Vcolor", BODY_COLOR)
-    mbs.SetObjectParameter(object_number, "VshowNodes", False)       # the surface, not the point cloud
+    mbs.SetObjectParameter(object_number, "VtriangleMesh", [])
+    mbs.SetObjectParameter(object_number, "VshowNodes", False)
     mbs.SetObjectParameter(object_number, "Vshow", bool(show))
+    if not show:
+        return None
+    draw = BodyGraphics(body, rigid_node, modal_node)
+    return mbs.AddObject(eii.ObjectGround(visualization=eii.VObjectGround(graphicsDataUserFunction=draw)))
 
 
 def shows_body(mbs, object_number: int) -> bool:

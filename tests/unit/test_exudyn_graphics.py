@@ -1,9 +1,9 @@
 """The robot in Exudyn's own viewer: the graphics data handed to Exudyn, and a solution file that replays it.
 
 No display here: the tests read what the plug-in gave the items (the body's triangles through its mesh nodes,
-the substrate's polyline, the target's graphics user function) and check that a solution file written by the
-scene, loaded back as Exudyn's SolutionViewer does, puts the body's mesh nodes (the triangles' corners) where
-the package's body has its surface at the stored coordinates.
+the substrate's polyline, the graphics user functions of the body's surface and of the target) and check that a
+solution file written by the scene, loaded back as Exudyn's SolutionViewer does, puts the surface's corners where
+the package's body has its cloud points at the stored coordinates.
 """
 import numpy as np
 import pytest
@@ -12,7 +12,12 @@ import exu_floatbeam as fb
 
 exu = pytest.importorskip("exudyn")
 from exu_floatbeam.exudyn_model import add_float_beam, add_path_following  # noqa: E402
-from exu_floatbeam.exudyn_model.graphics import TargetGraphics, body_triangles, substrate_points  # noqa: E402
+from exu_floatbeam.exudyn_model.graphics import (  # noqa: E402
+    BodyGraphics,
+    TargetGraphics,
+    body_triangles,
+    substrate_points,
+)
 
 OVT = exu.OutputVariableType
 VIS = exu.ConfigurationType.Visualization
@@ -34,12 +39,20 @@ def _grounds(mbs):
             if mbs.GetObject(i)["objectType"] == "Ground"]
 
 
-def test_the_body_is_drawn_as_triangles_through_its_station_nodes():
+def _drawers(mbs, kind):
+    return [g["VgraphicsDataUserFunction"]["function"] for g in _grounds(mbs)
+            if isinstance(g["VgraphicsDataUserFunction"], dict)
+            and isinstance(g["VgraphicsDataUserFunction"]["function"], kind)]
+
+
+def test_the_body_is_drawn_as_triangles_through_its_cloud_points():
     _, mbs, robot, _, _ = _scene()
     item = mbs.GetObject(robot.object)
+    assert item["Vshow"] and len(item["VtriangleMesh"]) == 0      # the FFRF object draws nothing itself
+    (draw,) = _drawers(mbs, BodyGraphics)
     n = len(robot.body.stations)
-    triangles = np.asarray(item["VtriangleMesh"])
-    assert item["Vshow"] and triangles.shape == (2 * (n - 1), 3)
+    triangles = np.asarray(draw.triangles)
+    assert triangles.shape == (2 * (n - 1), 3)
     np.testing.assert_array_equal(triangles, body_triangles(n))
     assert triangles.min() == 0 and triangles.max() == 2 * n - 1        # the rows X2 = -r and +r, not the axis
     # in the reference configuration every triangle is counterclockwise seen from +z, with the area of its
@@ -49,6 +62,12 @@ def test_the_body_is_drawn_as_triangles_through_its_station_nodes():
     areas = 0.5 * ((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
     assert np.all(areas > 0.0)
     assert areas.sum() == pytest.approx(2.0 * robot.body.radius, rel=1e-12)
+    mbs.Assemble()
+    (graphics,) = draw(mbs, 0)                    # what the viewer gets: the points at the initial coordinates
+    assert graphics["type"] == "TriangleList"
+    zeta0 = robot.coordinates(mbs)[0]
+    shown = np.asarray(graphics["points"], dtype=float).reshape(-1, 3)
+    np.testing.assert_allclose(shown[:, :2], robot.body.point_positions(zeta0), atol=1e-12)
 
 
 def test_the_substrate_and_the_moving_target_are_ground_graphics():
@@ -64,8 +83,8 @@ def test_the_substrate_and_the_moving_target_are_ground_graphics():
                                atol=1e-12)
     users = [g["VgraphicsDataUserFunction"]["function"] for g in grounds
              if isinstance(g["VgraphicsDataUserFunction"], dict)]
-    assert len(users) == 1 and isinstance(users[0], TargetGraphics)
-    target = users[0]
+    assert sorted(type(u).__name__ for u in users) == ["BodyGraphics", "TargetGraphics"]
+    (target,) = _drawers(mbs, TargetGraphics)
     for t in (0.0, 100.0, 400.0):
         np.testing.assert_allclose(target.position(t)[:2], path.position(0.03 * t), atol=1e-12)
     mbs.Assemble()
@@ -78,6 +97,7 @@ def test_graphics_switched_off_hide_the_body_and_add_no_ground_graphics():
     _, mbs, robot, _, _ = _scene(graphics=False)
     assert not mbs.GetObject(robot.object)["Vshow"]
     assert not any(g["VgraphicsData"] or isinstance(g["VgraphicsDataUserFunction"], dict) for g in _grounds(mbs))
+    assert _drawers(mbs, BodyGraphics) == []
 
 
 def test_a_solution_file_of_the_scene_replays_the_bodys_surface(tmp_path):
@@ -106,10 +126,10 @@ def test_a_solution_file_of_the_scene_replays_the_bodys_surface(tmp_path):
     np.testing.assert_allclose(zeta, final, atol=1e-12)          # the file holds the body's coordinates
     assert np.abs(zeta[3:]).max() > 1e-6                          # and they are deformed
     body, n = robot.body, len(robot.body.stations)
-    corners = np.array([mbs.GetObjectOutputSuperElement(robot.object, OVT.Position, meshNodeNumber=k,
-                                                        configuration=VIS)[:2] for k in range(2 * n)])
+    (draw,) = _drawers(mbs, BodyGraphics)
+    corners = np.asarray(draw(mbs, 0)[0]["points"], dtype=float).reshape(-1, 3)[:, :2]
+    assert len(corners) == 2 * n
     np.testing.assert_allclose(corners, body.point_positions(zeta), atol=1e-12)    # the triangles' corners
-    target = next(g["VgraphicsDataUserFunction"]["function"] for g in _grounds(mbs)
-                  if isinstance(g["VgraphicsDataUserFunction"], dict))
+    (target,) = _drawers(mbs, TargetGraphics)
     shown = np.asarray(target(mbs, 0)[0]["points"])[0, :2]        # the target at the replayed time, t = 2
     np.testing.assert_allclose(shown, fb.PaperPath().position(0.03 * 2.0), atol=1e-12)
