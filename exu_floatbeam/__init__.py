@@ -27,6 +27,7 @@ from .model.basis import Basis, FieldLayout
 from .model.fe import fe_axial_frequencies, fe_bending_frequencies
 from .model.loads.body_forces import PlaneFrictionLaw
 from .model.loads.contact import Contact
+from .model.loads.muscle import MuscleTorques
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
 from .model.target import MeanAxis
 from .parameters import BeamParameters, ControlGains, paper_beam
@@ -45,5 +46,5 @@ __all__ = [
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
     "OutputError", "sweep", "grid", "latin_hypercube", "sobol", "halton", "SweepResult", "Contact", "PlaneFrictionLaw",
-    "MeanAxis",
+    "MuscleTorques", "MeanAxis",
 ]

@@ -25,6 +25,7 @@ from .model.elastic import ElasticForce
 from .model.loads.base import BodyLoad
 from .model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
 from .model.loads.contact import SubstrateContact
+from .model.loads.muscle import MuscleCouple, RotationDamping
 from .model.loads.feedback import FeedbackLoads
 from .model.quasi_static import QuasiStaticDeformation
 from .scenario import Scenario
@@ -225,8 +226,8 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
     Returns
     -------
     tuple of BodyLoad
-        Gravity, substrate contact (on ``scenario.contact.geometry``), plane friction and modal damping,
-        those the scenario asks for, in this order.
+        Gravity, substrate contact (on ``scenario.contact.geometry``), plane friction, modal damping, muscle
+        couples and rotation damping, those the scenario asks for, in this order.
     """
     loads: list[BodyLoad] = []
     if scenario.gravity > 0.0:
@@ -237,6 +238,10 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
         loads.append(PlaneFriction(body, scenario.plane_friction))
     if scenario.modal_damping > 0.0:
         loads.append(ModalDamping(body, scenario.modal_damping))
+    if scenario.muscle_torques is not None:
+        loads.append(MuscleCouple(body, scenario.muscle_torques))
+    if scenario.rotation_damping > 0.0:
+        loads.append(RotationDamping(body, scenario.rotation_damping))
     return tuple(loads)
 
 

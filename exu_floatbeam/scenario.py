@@ -24,6 +24,7 @@ from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
 from .model.loads.body_forces import PlaneFrictionLaw, gravity_vector
+from .model.loads.muscle import MuscleTorques
 from .model.loads.contact import Contact
 from .model.loads.feedback import conforming_terms
 from .model.shape import ShapeFeedback
@@ -130,6 +131,12 @@ class Scenario:
         (:class:`~exu_floatbeam.model.loads.body_forces.PlaneFrictionLaw`); None: none.
     modal_damping : float
         Damping ratio of every elastic mode (0: undamped, the paper's model).
+    muscle_torques : MuscleTorques, dict or None
+        A travelling wave of active internal couples (:class:`~exu_floatbeam.model.loads.muscle.MuscleTorques`,
+        a continuum snake's muscles); None: none.
+    rotation_damping : float
+        Rate c >= 0 of a torque density -alpha2 c phi_dot on the section rotations
+        (:class:`~exu_floatbeam.model.loads.muscle.RotationDamping`, PyElastica's damper); 0: none.
     initial_velocity : (float, float)
         Initial global velocity of the whole body (a rigid translation).
     path_following : bool
@@ -163,6 +170,8 @@ class Scenario:
     contact: Contact | None = None
     plane_friction: PlaneFrictionLaw | None = None
     modal_damping: float = 0.0
+    muscle_torques: MuscleTorques | None = None
+    rotation_damping: float = 0.0
     initial_velocity: tuple[float, float] = (0.0, 0.0)
     path_following: bool = True
 
@@ -214,19 +223,21 @@ class Scenario:
         gravity_vector(self.gravity, self.gravity_direction)
         object.__setattr__(self, "gravity", float(self.gravity))
         object.__setattr__(self, "gravity_direction", vector2("gravity_direction", self.gravity_direction))
-        for name, cls in (("contact", Contact), ("plane_friction", PlaneFrictionLaw)):
+        for name, cls in (("contact", Contact), ("plane_friction", PlaneFrictionLaw),
+                          ("muscle_torques", MuscleTorques)):
             value = getattr(self, name)
             if isinstance(value, dict):
                 object.__setattr__(self, name, cls.from_dict(value))
             elif value is not None:
                 _validate.instance(name, value, cls, f"{cls.__name__}, a dict of its fields or None")
         object.__setattr__(self, "modal_damping", _validate.nonnegative("modal_damping", self.modal_damping))
+        object.__setattr__(self, "rotation_damping", _validate.nonnegative("rotation_damping",
+                                                                           self.rotation_damping))
         object.__setattr__(self, "initial_velocity", vector2("initial_velocity", self.initial_velocity))
         if not isinstance(self.path_following, bool):
             raise ParameterTypeError(f"path_following must be True or False, got {self.path_following!r}")
-        if (self.contact is not None or self.plane_friction is not None or self.gravity > 0.0
-                or self.modal_damping > 0.0) and not self.deformation.inertia:
-            raise ParameterError(f"gravity, contact, plane friction and modal damping need deformation='dynamic', "
+        if self.environment_loads() and not self.deformation.inertia:
+            raise ParameterError(f"{', '.join(self.environment_loads())} need deformation='dynamic', "
                                  f"got deformation={self.deformation.name!r}")
 
     def environment_loads(self) -> tuple[str, ...]:
@@ -237,7 +248,9 @@ class Scenario:
         tuple of str
         """
         names = [("gravity", self.gravity > 0.0), ("substrate contact", self.contact is not None),
-                 ("plane friction", self.plane_friction is not None), ("modal damping", self.modal_damping > 0.0)]
+                 ("plane friction", self.plane_friction is not None), ("modal damping", self.modal_damping > 0.0),
+                 ("muscle couples", self.muscle_torques is not None),
+                 ("rotation damping", self.rotation_damping > 0.0)]
         return tuple(n for n, on in names if on)
 
     def controller_options(self) -> dict:
@@ -260,7 +273,7 @@ class Scenario:
         (:data:`exu_floatbeam.exudyn_model.SUPPORTED_VARIANTS`): the variant's name for ``deformation``,
         ``head_feedback``, ``shape_feedback``, ``basis``, ``elastic`` and ``orientation_target``; ``"on"`` or
         ``"off"`` for ``curvature_feedforward``, ``spring_reaction``, ``gravity``, ``contact``,
-        ``plane_friction``, ``modal_damping`` and ``path_following``.
+        ``plane_friction``, ``modal_damping``, ``muscle_torques``, ``rotation_damping`` and ``path_following``.
 
         Returns
         -------
@@ -352,7 +365,7 @@ class Scenario:
         d["initial_head_offset"] = list(self.initial_head_offset)
         for key in ("gravity_direction", "initial_velocity"):
             d[key] = list(d[key])
-        for key in ("contact", "plane_friction"):
+        for key in ("contact", "plane_friction", "muscle_torques"):
             if d[key] is not None:
                 d[key] = d[key].to_dict()
         return d

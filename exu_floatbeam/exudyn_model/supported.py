@@ -34,6 +34,8 @@ SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "contact": ON_OFF,
     "plane_friction": ON_OFF,
     "modal_damping": ON_OFF,
+    "muscle_torques": ON_OFF,        # generic forceUserFunction contributions (BodyLoadForce)
+    "rotation_damping": ON_OFF,
     "path_following": ON_OFF,
 }
 

@@ -59,6 +59,8 @@ SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "contact": OFF_ON,
     "plane_friction": OFF_ON,
     "modal_damping": OFF_ON,
+    "muscle_torques": OFF_ON,
+    "rotation_damping": OFF_ON,
     "path_following": OFF_ON,
 }
 """The choices of each Scenario field the standalone solver runs (:mod:`exu_floatbeam.variant_choices`; the

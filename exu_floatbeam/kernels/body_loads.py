@@ -1,6 +1,8 @@
-"""The body loads beyond the feedback in the compiled right-hand side: gravity, modal damping, plane friction.
+"""The body loads beyond the feedback in the compiled right-hand side: gravity, modal damping, plane friction,
+muscle couples and rotation damping.
 
-The same laws as :mod:`exu_floatbeam.model.loads.body_forces` (the tested reference), added to the generalized
+The same laws as :mod:`exu_floatbeam.model.loads.body_forces` and :mod:`exu_floatbeam.model.loads.muscle` (the
+tested references), added to the generalized
 force of :func:`exu_floatbeam.kernels.rhs.rhs` for the dynamic deformation. They enter the kernels as one named
 tuple, :class:`LoadArrays`, a slot of :class:`~exu_floatbeam.kernels.packing.PackedModel`; a load the scenario
 does not ask for is off (its flag False, its arrays placeholders of shape (1,) or (1, 1)).
@@ -26,6 +28,7 @@ import numpy as np
 from numba import njit
 
 from ..model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
+from ..model.loads.muscle import MuscleCouple, RotationDamping
 from ..model.stations import station_psi
 from .plane_friction import add_plane_friction
 
@@ -45,10 +48,19 @@ class LoadArrays(NamedTuple):
     damping : ndarray, shape (m, m)
         The modal damping matrix D (:func:`~exu_floatbeam.model.loads.body_forces.modal_damping_matrix`).
     friction_on : bool
-    friction : ndarray, shape (5,)
-        The plane friction's forward, backward and lateral coefficients, g and the regularization velocity.
+    friction : ndarray, shape (6,)
+        The plane friction's forward, backward and lateral coefficients, g, the regularization velocity and the
+        slip tolerance.
     friction_psi : ndarray, shape (N, m)
         ``psi(x_j)`` of the stations as rows on q (the sections' angles).
+    muscle_on : bool
+    muscle : ndarray, shape (3,)
+        The muscle couples' angular frequency omega, phase and ramp time.
+    muscle_sin, muscle_cos : ndarray, shape (3 + m,)
+        Their generalized forces F_s, F_c (:class:`~exu_floatbeam.model.loads.muscle.MuscleCouple`).
+    rotation_on : bool
+    rotation : ndarray, shape (1 + m, 1 + m)
+        The rotation damping matrix D on (theta, q) (:class:`~exu_floatbeam.model.loads.muscle.RotationDamping`).
     """
 
     gravity_on: bool
@@ -58,9 +70,15 @@ class LoadArrays(NamedTuple):
     friction_on: bool
     friction: np.ndarray
     friction_psi: np.ndarray
+    muscle_on: bool
+    muscle: np.ndarray
+    muscle_sin: np.ndarray
+    muscle_cos: np.ndarray
+    rotation_on: bool
+    rotation: np.ndarray
 
 
-COMPILED_LOADS = (Gravity, ModalDamping, PlaneFriction)
+COMPILED_LOADS = (Gravity, ModalDamping, PlaneFriction, MuscleCouple, RotationDamping)
 """The :class:`~exu_floatbeam.model.loads.base.BodyLoad` types the kernels evaluate (exact types: a user's
 subclass keeps its own ``generalized_force`` on the numpy path)."""
 
@@ -79,9 +97,10 @@ def load_arrays(loads, body) -> LoadArrays:
     LoadArrays
     """
     by_type = {type(load): load for load in loads}
-    gravity, damping, friction = (by_type.get(cls) for cls in COMPILED_LOADS)
+    gravity, damping, friction, muscle, rotation = (by_type.get(cls) for cls in COMPILED_LOADS)
     none2, none1 = np.zeros((1, 1)), np.zeros(1)
     law = None if friction is None else friction.law
+    wave = None if muscle is None else muscle.law
     return LoadArrays(
         gravity_on=gravity is not None,
         gravity=np.zeros(2) if gravity is None else np.ascontiguousarray(gravity.vector, dtype=float),
@@ -89,8 +108,14 @@ def load_arrays(loads, body) -> LoadArrays:
         damping=none2 if damping is None else np.ascontiguousarray(damping.matrix, dtype=float),
         friction_on=friction is not None,
         friction=none1 if law is None else np.array([law.forward, law.backward, law.lateral, law.gravity,
-                                                     law.regularization_velocity]),
-        friction_psi=none2 if friction is None else np.ascontiguousarray(station_psi(body), dtype=float))
+                                                     law.regularization_velocity, law.slip_tolerance]),
+        friction_psi=none2 if friction is None else np.ascontiguousarray(station_psi(body), dtype=float),
+        muscle_on=muscle is not None,
+        muscle=none1 if wave is None else np.array([wave.angular_frequency, wave.phase, wave.ramp_time]),
+        muscle_sin=none1 if muscle is None else np.ascontiguousarray(muscle.sin_force, dtype=float),
+        muscle_cos=none1 if muscle is None else np.ascontiguousarray(muscle.cos_force, dtype=float),
+        rotation_on=rotation is not None,
+        rotation=none2 if rotation is None else np.ascontiguousarray(rotation.matrix, dtype=float))
 
 
 @njit(**INLINE)
@@ -123,14 +148,39 @@ def _modal_damping(zeta_dot, damping, force):
 
 
 @njit(**INLINE)
-def add_body_loads(zeta, zeta_dot, gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi,
-                   mass, first_moment, shape_sum, axis_shapes, stations, weights, force):
+def _muscle_couples(t, wave, sin_force, cos_force, force):
+    """Adds ``r(t) (sin(omega t + phase) F_s + cos(omega t + phase) F_c)`` of
+    :class:`~exu_floatbeam.model.loads.muscle.MuscleCouple` to ``force``."""
+    ramp = min(1.0, max(0.0, t / wave[2]))
+    arg = wave[0] * t + wave[1]
+    a, b = ramp * math.sin(arg), ramp * math.cos(arg)
+    for i in range(force.shape[0]):
+        force[i] += a * sin_force[i] + b * cos_force[i]
+
+
+@njit(**INLINE)
+def _rotation_damping(zeta_dot, rotation, force):
+    """Adds ``-D (theta_dot, q_dot)`` of :class:`~exu_floatbeam.model.loads.muscle.RotationDamping` to ``force``."""
+    n = rotation.shape[0]
+    for i in range(n):
+        acc = 0.0
+        for j in range(n):
+            acc += rotation[i, j] * zeta_dot[2 + j]
+        force[2 + i] -= acc
+
+
+@njit(**INLINE)
+def add_body_loads(t, zeta, zeta_dot, gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi,
+                   muscle_on, muscle, muscle_sin, muscle_cos, rotation_on, rotation, mass, first_moment, shape_sum,
+                   axis_shapes, stations, weights, force):
     """Adds the generalized forces of the loads that are on to ``force`` (shape (3 + m,)).
 
     Parameters
     ----------
+    t : float
     zeta, zeta_dot : ndarray, shape (3 + m,)
-    gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi
+    gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi, muscle_on, muscle, muscle_sin,
+    muscle_cos, rotation_on, rotation
         The fields of :class:`LoadArrays`.
     mass : float
     first_moment : ndarray, shape (2,)
@@ -147,4 +197,8 @@ def add_body_loads(zeta, zeta_dot, gravity_on, gravity, damping_on, damping, fri
         _modal_damping(zeta_dot, damping, force)
     if friction_on:
         add_plane_friction(zeta, zeta_dot, stations, axis_shapes, friction_psi, weights, friction[0], friction[1],
-                           friction[2], friction[3], friction[4], force)
+                           friction[2], friction[3], friction[4], friction[5], force)
+    if muscle_on:
+        _muscle_couples(t, muscle, muscle_sin, muscle_cos, force)
+    if rotation_on:
+        _rotation_damping(zeta_dot, rotation, force)

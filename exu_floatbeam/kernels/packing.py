@@ -48,6 +48,8 @@ COMPILED_VARIANTS: dict[str, tuple[str, ...]] = {
     "contact": ("off",),
     "plane_friction": ("off", "on"),
     "modal_damping": ("off", "on"),
+    "muscle_torques": ("off", "on"),
+    "rotation_damping": ("off", "on"),
     "path_following": ("on", "off"),
 }
 

@@ -22,7 +22,7 @@ from ..model.stations import station_psi
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def add_plane_friction(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral, gravity,
-                       v_reg, out):  # pragma: no cover (compiled)
+                       v_reg, v_tol, out):  # pragma: no cover (compiled)
     """Adds the plane friction's generalized force to ``out`` (shape (3 + m,)); see :func:`plane_friction_force`."""
     m = zeta.shape[0] - 3
     c, s = math.cos(zeta[2]), math.sin(zeta[2])
@@ -46,6 +46,9 @@ def add_plane_friction(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights,
         scale = gravity * weights[j] / max(math.hypot(vt, vn), v_reg)
         ft = -(forward if vt > 0.0 else backward) * vt * scale
         fn = -lateral * vn * scale
+        if v_tol > 0.0:                                                 # the kinetic dead zone
+            ft *= min(1.0, max(0.0, abs(vt) / v_tol - 1.0))
+            fn *= min(1.0, max(0.0, abs(vn) / v_tol - 1.0))
         fx, fy = ft * ex - fn * ey, ft * ey + fn * ex
         bx, by = c * fx + s * fy, -s * fx + c * fy                      # A^T F
         out[0] += fx
@@ -57,7 +60,7 @@ def add_plane_friction(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights,
 
 @numba.njit(cache=True, error_model="numpy")
 def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral,
-                         gravity, v_reg):  # pragma: no cover (compiled)
+                         gravity, v_reg, v_tol):  # pragma: no cover (compiled)
     """Generalized force of the plane friction (``PlaneFriction.generalized_force``), compiled.
 
     Parameters
@@ -68,8 +71,8 @@ def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weight
     psi_rows : ndarray, shape (N, m)
         ``psi(x_j)`` as rows on q.
     weights : ndarray, shape (N,)
-    forward, backward, lateral, gravity, v_reg : float
-        The law's coefficients, g and the regularization velocity.
+    forward, backward, lateral, gravity, v_reg, v_tol : float
+        The law's coefficients, g, the regularization velocity and the slip tolerance (0: no dead zone).
 
     Returns
     -------
@@ -77,7 +80,7 @@ def plane_friction_force(zeta, zeta_dot, stations, axis_shapes, psi_rows, weight
     """
     out = np.zeros(zeta.shape[0])
     add_plane_friction(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral, gravity,
-                       v_reg, out)
+                       v_reg, v_tol, out)
     return out
 
 
@@ -106,7 +109,7 @@ class CompiledPlaneFriction(PlaneFriction):
         return plane_friction_force(np.ascontiguousarray(zeta, dtype=float),
                                     np.ascontiguousarray(zeta_dot, dtype=float), b.stations, b.axis_shapes,
                                     station_psi(b), b.weights, law.forward, law.backward, law.lateral, law.gravity,
-                                    law.regularization_velocity)
+                                    law.regularization_velocity, law.slip_tolerance)
 
 
 def compiled_load(load):

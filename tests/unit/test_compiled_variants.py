@@ -89,6 +89,12 @@ CASES = {
     ("plane_friction", "on"): dict(plane_friction=fb.PlaneFrictionLaw(forward=0.1, backward=0.3, lateral=0.2)),
     ("modal_damping", "off"): dict(modal_damping=0.0),
     ("modal_damping", "on"): dict(modal_damping=0.03),
+    ("muscle_torques", "off"): dict(muscle_torques=None),
+    ("muscle_torques", "on"): dict(muscle_torques=fb.MuscleTorques(coefficients=(1e-3, 2e-3, 3e-3, 1e-3, 2e-3),
+                                                                   period=4.0, wave_number=5.0, phase=0.3,
+                                                                   ramp_time=20.0)),
+    ("rotation_damping", "off"): dict(rotation_damping=0.0),
+    ("rotation_damping", "on"): dict(rotation_damping=3.0),
     ("path_following", "on"): dict(path_following=True),
     ("path_following", "off"): dict(path_following=False, gravity=0.4),
 }
@@ -176,6 +182,18 @@ def test_the_loads_together_with_the_accurate_model_agree():
     scenario = fb.paper_scenario(**{**BASE, "basis": "krylov", "elastic": "exact_strain", "head_feedback": "section",
                                     "shape_feedback": "nodal", "gravity": 0.3, "modal_damping": 0.02,
                                     "plane_friction": fb.PlaneFrictionLaw(forward=0.2, lateral=0.4)})
+    _rhs_agree(scenario)
+
+
+def test_the_snake_loads_together_agree():
+    """Muscle couples, rotation damping and the dead-zone friction at once (a continuum snake's loads)."""
+    law = fb.PlaneFrictionLaw(forward=0.1, backward=0.15, lateral=0.2, regularization_velocity=1e-5,
+                              slip_tolerance=2e-3)
+    scenario = fb.paper_scenario(**{**BASE, "basis": fb.Attachment(points=(0.0, 1.0), axial_modes=2),
+                                    "elastic": "exact_strain", "path_following": False, "plane_friction": law,
+                                    "muscle_torques": fb.MuscleTorques(coefficients=(3e-3, 1e-3, 2e-3, 4e-3),
+                                                                       period=3.0),
+                                    "rotation_damping": 5.0})
     _rhs_agree(scenario)
 
 

@@ -2,6 +2,7 @@
 
 * :mod:`~exu_floatbeam.model.loads.feedback`: the path-following feedback (10a)-(10c), :class:`FeedbackLoads`;
 * :mod:`~exu_floatbeam.model.loads.body_forces`: gravity, modal damping, anisotropic friction on a plane;
+* :mod:`~exu_floatbeam.model.loads.muscle`: active muscle couples (a travelling wave) and section-rotation damping;
 * :mod:`~exu_floatbeam.model.loads.contact` (with :mod:`~exu_floatbeam.model.loads.facets`): unilateral contact
   with the substrate and Coulomb friction;
 * :mod:`~exu_floatbeam.model.loads.base`: :class:`BodyLoad`, the base of every load beyond the feedback
@@ -17,6 +18,7 @@ from .base import BodyLoad
 from .body_forces import Gravity, ModalDamping, PlaneFriction, PlaneFrictionLaw
 from .contact import Contact, SubstrateContact
 from .feedback import FeedbackLoads
+from .muscle import MuscleCouple, MuscleTorques, RotationDamping
 
 __all__ = ["BodyLoad", "Gravity", "ModalDamping", "PlaneFriction", "PlaneFrictionLaw", "Contact", "SubstrateContact",
-           "FeedbackLoads"]
+           "FeedbackLoads", "MuscleCouple", "MuscleTorques", "RotationDamping"]

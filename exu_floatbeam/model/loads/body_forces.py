@@ -18,7 +18,13 @@ cross-section direction e_j = (cos phi_j, sin phi_j), phi_j = theta + psi(x_j)
     F_j = -w_j g [mu_t (v . e_j) e_j + mu_n (v . n_j) n_j] / max(|v|, v_reg),
     mu_t = mu_forward if v . e_j > 0 else mu_backward,    mu_n = mu_lateral,
 
-isotropic for equal coefficients, where it is the contact's regularized Coulomb law.
+isotropic for equal coefficients, where it is the contact's regularized Coulomb law. A slip tolerance
+v_tol > 0 adds PyElastica's kinetic dead zone (``RodPlaneContactWithAnisotropicFriction``, no static friction):
+each component's force is scaled by its kinetic weight
+
+    s(v_c) = min(1, max(0, |v_c| / v_tol - 1)),   v_c = v . e_j or v . n_j,
+
+zero below v_tol and full above 2 v_tol (v_tol = 0: s = 1, the default).
 """
 
 from __future__ import annotations
@@ -160,6 +166,8 @@ class PlaneFrictionLaw(FieldsDict):
         g pressing the body on the plane (> 0).
     regularization_velocity : float
         v_reg (> 0).
+    slip_tolerance : float
+        v_tol >= 0 of the kinetic dead zone (module docstring); 0 (default): none.
     """
 
     forward: float = 0.1
@@ -167,6 +175,7 @@ class PlaneFrictionLaw(FieldsDict):
     lateral: float = 0.1
     gravity: float = 1.0
     regularization_velocity: float = 1e-3
+    slip_tolerance: float = 0.0
 
     def __post_init__(self):
         for name in ("forward", "backward", "lateral"):
@@ -174,6 +183,7 @@ class PlaneFrictionLaw(FieldsDict):
         object.__setattr__(self, "gravity", positive("gravity", self.gravity))
         object.__setattr__(self, "regularization_velocity",
                            positive("regularization_velocity", self.regularization_velocity))
+        object.__setattr__(self, "slip_tolerance", nonnegative("slip_tolerance", self.slip_tolerance))
 
     def stable_step(self) -> float:
         """The largest explicit step (stability radius ~2.8) while sticking: the law is a damper mu g / v_reg.
@@ -184,6 +194,23 @@ class PlaneFrictionLaw(FieldsDict):
         """
         rate = max(self.forward, self.backward, self.lateral) * self.gravity / self.regularization_velocity
         return 2.8 / rate if rate > 0.0 else math.inf
+
+
+def kinetic_weight(velocity, tolerance: float) -> np.ndarray:
+    """The dead zone's kinetic weight ``s(v) = min(1, max(0, |v| / v_tol - 1))`` (module docstring).
+
+    Parameters
+    ----------
+    velocity : array_like
+        A slip velocity component.
+    tolerance : float
+        v_tol > 0.
+
+    Returns
+    -------
+    ndarray, the shape of ``velocity``
+    """
+    return np.clip(np.abs(velocity) / tolerance - 1.0, 0.0, 1.0)
 
 
 def plane_friction_forces(law: PlaneFrictionLaw, weights: np.ndarray, angles: np.ndarray,
@@ -209,6 +236,9 @@ def plane_friction_forces(law: PlaneFrictionLaw, weights: np.ndarray, angles: np
     scale = law.gravity * weights / np.maximum(np.hypot(vt, vn), law.regularization_velocity)
     ft = -np.where(vt > 0.0, law.forward, law.backward) * vt * scale
     fn = -law.lateral * vn * scale
+    if law.slip_tolerance > 0.0:
+        ft = ft * kinetic_weight(vt, law.slip_tolerance)
+        fn = fn * kinetic_weight(vn, law.slip_tolerance)
     return np.column_stack([ft * e[:, 0] - fn * e[:, 1], ft * e[:, 1] + fn * e[:, 0]])
 
 
