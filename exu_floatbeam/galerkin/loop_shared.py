@@ -1,5 +1,6 @@
 """What the two compiled step loops (:mod:`~exu_floatbeam.galerkin.dop853`, :mod:`~exu_floatbeam.galerkin.radau`)
-share: their status codes, Hairer's starting step size and the forward-difference Jacobian of a packed model.
+share: their status codes, Hairer's starting step size and the Jacobian of a packed model (forward differences,
+or the approximate analytic one of :mod:`exu_floatbeam.kernels.jacobian` where it covers the model).
 
 A loop stops with a status instead of raising (the engine raises the package's SolverError): :data:`OK`, a
 spent budget of right-hand sides per output interval (:data:`BUDGET`), a non-finite rate
@@ -13,6 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..kernels.jacobian import approximate_jacobian, covers
 from ..kernels.rhs import rhs, work_size
 
 OK, BUDGET, NON_FINITE, STEP_TOO_SMALL = 0, 1, 2, 3
@@ -99,3 +101,29 @@ def jacobian(model, t, y, f0, out):
         for i in range(n):
             out[i, j] = (rate[i] - f0[i]) / step
         shifted[j] = y[j]
+
+
+@njit(cache=True, error_model="numpy")
+def step_jacobian(model, t, y, f0, out):
+    """The implicit loop's Jacobian: :func:`~exu_floatbeam.kernels.jacobian.approximate_jacobian` where it
+    covers the model (the dynamic deformation without path following), else :func:`jacobian`.
+
+    Parameters
+    ----------
+    model : PackedModel
+    t : float
+    y, f0 : ndarray, shape (n,)
+        The state and its rate.
+    out : ndarray, shape (n, n)
+        Written in place.
+
+    Returns
+    -------
+    int
+        The right-hand sides it took (0 for the analytic one).
+    """
+    if covers(model):
+        approximate_jacobian(model, t, y, out)
+        return 0
+    jacobian(model, t, y, f0, out)
+    return y.shape[0]

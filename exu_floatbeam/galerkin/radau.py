@@ -5,7 +5,8 @@ collocation system ``Z = h (A x I) F(Z)`` of the stage increments is solved by s
 iterations on ``W = (T^-1 x I) Z``, where ``T^-1 A^-1 T`` is block diagonal with the real eigenvalue
 ``gamma`` of ``A^-1`` and the 2x2 block of its complex pair ``alpha +- i beta``; one real and one complex
 system of size n per iteration, with the LU factors of ``gamma/h I - J`` and ``(alpha - i beta)/h I - J``
-(``J`` a forward-difference Jacobian, :func:`exu_floatbeam.galerkin.loop_shared.jacobian`). Both deformations'
+(``J`` a forward-difference Jacobian, or the approximate analytic one where it covers the model:
+:func:`exu_floatbeam.galerkin.loop_shared.step_jacobian`). Both deformations'
 states are ``y = (x, x_dot)`` with the rate ``(x_dot, a(x, x_dot))``, so ``J = [[0, I], [A, B]]`` and each system
 ``(s I - J) z = r`` reduces to one of half the size, ``(s^2 I - s B - A) z1 = r2 + (s I - B) r1``,
 ``z2 = s z1 - r1`` (:func:`_reduced_factor`, :func:`_reduced_solve`): an eighth of the LU work. The local error is
@@ -32,7 +33,7 @@ import numpy as np
 from numba import njit
 
 from ..kernels.rhs import rhs, work_size
-from .loop_shared import BUDGET, NON_FINITE, OK, STEP_TOO_SMALL, jacobian
+from .loop_shared import BUDGET, NON_FINITE, OK, STEP_TOO_SMALL, step_jacobian
 
 _S6 = math.sqrt(6.0)
 _C = np.array([(4.0 - _S6) / 10.0, (4.0 + _S6) / 10.0, 1.0])
@@ -282,10 +283,10 @@ def _error_norm(model, t, y, step, z, f0, y_new, err, jac, gamma, lu_r, piv_r, r
 @njit(cache=True, error_model="numpy", fastmath=FAST)
 def _fresh_jacobian(model, t, y, f0, jac, stats):
     """The Jacobian at ``(t, y)`` into ``jac``; returns the right-hand sides it took."""
-    jacobian(model, t, y, f0, jac)
-    stats[0] += y.shape[0]
+    spent = step_jacobian(model, t, y, f0, jac)
+    stats[0] += spent
     stats[3] += 1
-    return y.shape[0]
+    return spent
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST)
@@ -323,8 +324,7 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     piv_r, piv_c = np.empty(half, np.int64), np.empty(half, np.int64)
     z, z_prev = np.zeros((3, n)), np.zeros((3, n))
     rhs(model, t_rate, y, f0, work)
-    jacobian(model, t_rate, y, f0, jac)
-    stats[0] += n + 1
+    stats[0] += step_jacobian(model, t_rate, y, f0, jac) + 1
     stats[3] += 1
     fresh, h_lu, h_prev, h_old, err_old = True, -1.0, -1.0, -1.0, -1.0
     n_out = t_out.shape[0]
