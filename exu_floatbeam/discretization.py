@@ -25,8 +25,8 @@ from .model.elastic import ElasticForce
 from .model.loads.base import BodyLoad
 from .model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
 from .model.loads.contact import SubstrateContact
-from .model.loads.muscle import MuscleCouple, RotationDamping
 from .model.loads.feedback import FeedbackLoads
+from .model.loads.muscle import MuscleCouple, RotationDamping
 from .model.quasi_static import QuasiStaticDeformation
 from .scenario import Scenario
 from .variant_choices import USER_DEFINED, choice_name

@@ -24,9 +24,9 @@ from .model.deformation import Deformation
 from .model.elastic import ElasticLaw
 from .model.head import HeadFeedback
 from .model.loads.body_forces import PlaneFrictionLaw, gravity_vector
-from .model.loads.muscle import MuscleTorques
 from .model.loads.contact import Contact
 from .model.loads.feedback import conforming_terms
+from .model.loads.muscle import MuscleTorques
 from .model.shape import ShapeFeedback
 from .model.target import MeanAxis, OrientationTarget
 from .parameters import BeamParameters, ControlGains, paper_beam

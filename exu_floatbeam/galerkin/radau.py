@@ -16,7 +16,9 @@ states are ``y = (x, x_dot)`` with the rate ``(x_dot, a(x, x_dot))``, so ``J = [
 measured like the explicit loop's (``atol`` per component plus ``rtol`` times the larger of ``|y|`` and
 ``|y_new|``, root mean square) and, after a rejection, refined once by the same solve at ``y + err``.
 The step size follows Gustafsson's predictive controller with the exponent 1/4 and the safety factor
-``0.9 (2 k_max + 1) / (2 k_max + k)`` for ``k`` Newton iterations; the Jacobian is kept while the Newton
+``0.9 (2 k_max + 1) / (2 k_max + k)`` for ``k`` Newton iterations, and does not grow right after a rejection
+(RADAU5's rule; it halves the Newton failures and the cost of validation/snake_vs_pyelastica.py's continuum
+snake, 2.2 -> 1.1 s). The Jacobian is kept while the Newton
 iterations contract fast. The starting guess of the stages extrapolates the last step's collocation
 polynomial, and the same polynomial gives the states at the output times inside a step (dense output,
 of the stage order 3 in the step; scipy's Radau does the same): unlike :mod:`~exu_floatbeam.galerkin.dop853`, the
@@ -367,6 +369,8 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
                 continue
             break
         factor = min(10.0, safety * _predicted(step, h_old, norm, err_old))
+        if rejected:
+            factor = min(factor, 1.0)        # no growth right after a rejection (Hairer's RADAU5)
         refresh = iterations > 2 and rate > 1e-3
         if not refresh and 1.0 <= factor < 1.2:
             factor = 1.0                     # keep the factors
