@@ -29,7 +29,8 @@ SWITCHED_ON = {"curvature_feedforward": dict(curvature_feedforward=1.0), "spring
                "gravity": dict(gravity=0.1), "contact": dict(contact=fb.Contact(radius=0.1), substrate=LINE,
                                                              initial_head_offset=(0.0, 0.2)),
                "plane_friction": dict(plane_friction=fb.PlaneFrictionLaw()), "modal_damping": dict(modal_damping=0.01),
-               "path_following": dict(path_following=True)}
+               "muscle_torques": dict(muscle_torques=fb.MuscleTorques(period=2.0)),
+               "rotation_damping": dict(rotation_damping=1.0), "path_following": dict(path_following=True)}
 SWITCHED_OFF = {"path_following": dict(path_following=False)}
 
 
