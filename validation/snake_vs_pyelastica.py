@@ -91,7 +91,8 @@ def markdown(results: list[dict], choice: ModelChoice, fast: bool) -> str:
              f"at rtol {choice.rtol:g}, friction regularized at {choice.regularization_velocity:g} m/s), mu = "
              f"{SnakeCase().mu:.4f} held at the example's value. Speed: |COM(11 T) - COM(2 T)| / 9 T; lateral: the "
              "body's half-width across the direction of travel. Wall times on a shared, loaded 2-core machine "
-             "(PyElastica's `integrate`; the package's `simulate` after its kernels were compiled).", "",
+             "(PyElastica's `integrate`, one run; the package's `simulate` after its kernels were compiled, the "
+             "minimum of 3 runs).", "",
              "| case | T (s) | speed PyElastica (m/s) | speed package (m/s) | difference | lateral PyElastica (m) "
              "| lateral package (m) | wall PyElastica (s) | wall package (s) | speed-up |",
              "|---|---|---|---|---|---|---|---|---|---|"]
@@ -128,12 +129,12 @@ def figure(results: list[dict]) -> bytes:
         run = example["runs"][code]
         com = np.array(run["track"]["com"])
         axes[0].plot(com[:, 0], com[:, 1], color=color, label=label)
-        for k, nodes in enumerate(run["snapshots"]["nodes"]):
-            nodes = np.array(nodes)
-            axes[1].plot(nodes[:, 0], nodes[:, 1], color=color, lw=1.0, alpha=0.35 + 0.65 * k / 8,
-                         label=label if k == 0 else None)
+        for k, nodes in enumerate(run["snapshots"]["nodes"][::2]):         # a quarter period apart, stacked
+            nodes = np.array(nodes) - [0.0, 0.15 * k]
+            axes[1].plot(nodes[:, 0], nodes[:, 1], color=color, lw=1.5, label=label if k == 0 else None)
     axes[0].set(title=f"COM track, T = {EXAMPLE_PERIOD:g} s", xlabel="forward (m)", ylabel="lateral (m)")
-    axes[1].set(title="body over the last period", xlabel="forward (m)", ylabel="lateral (m)")
+    axes[1].set(title="body over the last period (every T/4, shifted down 0.15 m)", xlabel="forward (m)",
+                ylabel="lateral (m)")
     for ax in axes[:2]:
         ax.set_aspect("equal", adjustable="datalim")
         ax.legend()

@@ -1,6 +1,7 @@
 """The continuum snake's loads: muscle couples (MuscleTorques), the section-rotation damper, the friction's kinetic
 dead zone, and the approximate Jacobian of the implicit loop."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -10,6 +11,7 @@ from exu_floatbeam import ParameterError
 from exu_floatbeam.discretization import build_body, scenario_loads
 from exu_floatbeam.model.loads.body_forces import PlaneFrictionLaw, kinetic_weight, plane_friction_forces
 from exu_floatbeam.model.loads.muscle import MuscleCouple, MuscleTorques, RotationDamping, spline_amplitude
+from validation._lib.snake_case import ModelChoice, SnakeCase, package_scenario
 
 COEFFICIENTS = (3.4e-3, 3.3e-3, 4.2e-3, 2.6e-3, 3.6e-3, 3.5e-3)
 
@@ -139,3 +141,17 @@ def test_the_approximate_jacobian_tends_to_the_forward_difference_one_near_rest(
         np.testing.assert_array_equal(approx[:nc], exact[:nc].round())        # [0, I]
         errors.append(np.abs(approx[nc:] - exact[nc:]).max() / np.abs(exact[nc:]).max())
     assert errors[1] < 0.05 and errors[1] < 0.3 * errors[0], errors
+
+
+def test_the_exudyn_engine_runs_the_snake_loads_like_the_standalone_one():
+    """Muscles, rotation damping and plane friction through Exudyn's generic forceUserFunction path."""
+    pytest.importorskip("exudyn")
+    case = SnakeCase(period=2.0)
+    scenario = replace(package_scenario(case, ModelChoice(n_modes=2)), t_end=10.0, output_step=1.0, rtol=1e-6,
+                       atol=1e-9)
+    standalone, exudyn = fb.simulate(scenario), fb.simulate(scenario, engine="exudyn")
+    assert exudyn.info.engine == "exudyn"
+    peak = np.abs(standalone.modal).max()
+    assert peak > 1e-4                                       # the muscles bend the body
+    np.testing.assert_allclose(exudyn.modal, standalone.modal, rtol=0, atol=1e-5 * peak)
+    np.testing.assert_allclose(exudyn.head, standalone.head, rtol=0, atol=1e-8)

@@ -244,7 +244,7 @@ def package_scenario(case: SnakeCase, choice: ModelChoice = ModelChoice()) -> fb
                        muscle_torques=muscle, rotation_damping=rotation_rate)
 
 
-def run_package(case: SnakeCase, choice: ModelChoice = ModelChoice(), snapshots: int = 8) -> dict:
+def run_package(case: SnakeCase, choice: ModelChoice = ModelChoice(), snapshots: int = 8, repeats: int = 3) -> dict:
     """The case on the package's standalone engine (warmed up first: the kernels' compilation is not timed).
 
     Parameters
@@ -252,6 +252,8 @@ def run_package(case: SnakeCase, choice: ModelChoice = ModelChoice(), snapshots:
     case : SnakeCase
     choice : ModelChoice
     snapshots : int
+    repeats : int
+        Runs timed; the wall time is their minimum (the machine is shared; each run costs about 1-2 s).
 
     Returns
     -------
@@ -260,9 +262,12 @@ def run_package(case: SnakeCase, choice: ModelChoice = ModelChoice(), snapshots:
     """
     scenario = package_scenario(case, choice)
     fb.simulate(replace(scenario, t_end=5.0 * scenario.output_step))        # compile / load the kernels
-    start = time.perf_counter()
-    solution = fb.simulate(scenario)
-    wall = time.perf_counter() - start
+    walls = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        solution = fb.simulate(scenario)
+        walls.append(time.perf_counter() - start)
+    wall = min(walls)
     beam, body = scenario.beam, solution.body
     t = solution.t * beam.time_scale
     x1 = np.linspace(0.0, 1.0, 51)
