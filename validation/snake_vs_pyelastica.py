@@ -41,7 +41,7 @@ TOLERANCE = 0.05
 NAME = "snake_vs_pyelastica"
 
 
-def compare(period: float, name: str, choice: ModelChoice = ModelChoice()) -> dict:
+def compare(period: float, name: str, choice: ModelChoice) -> dict:
     """Both codes on the case of ``period`` (mu held); the JSON row and the tracks for the figure.
 
     Parameters
