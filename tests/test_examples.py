@@ -105,6 +105,19 @@ def test_slithering_snake_moves_forward(tmp_path, monkeypatch, load_script, temp
     assert (tmp_path / "out" / "slithering_snake.png").stat().st_size > 1000
 
 
+def test_continuum_snake_moves_forward_at_pyelasticas_speed(tmp_path, monkeypatch, load_script,
+                                                             temp_folder_untouched):
+    monkeypatch.chdir(tmp_path)
+    mod = load_script("examples", "continuum_snake")
+    t, centre = mod.main(["--periods", "4"])
+    assert list(tmp_path.iterdir()) == []
+    period = t >= t[-1] - 2.0 - 1e-9                      # the last period (T = 2 s)
+    speed = np.linalg.norm(centre[-1] - centre[period][0]) / 2.0
+    assert 0.02 < speed < 0.035                            # PyElastica's rod: 0.0279 m/s (docs/validation.md)
+    mod.main(["--periods", "0.2", "--out", str(tmp_path / "out")])
+    assert (tmp_path / "out" / "continuum_snake.png").stat().st_size > 1000
+
+
 def test_readme_contact_snippet_runs(tmp_path, monkeypatch):
     """The README's contact code as printed: the body comes to rest and carries its weight."""
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
