@@ -70,6 +70,26 @@ def compare(period: float, name: str, choice: ModelChoice) -> dict:
     return {"row": row, "runs": {"pyelastica": peer, "package": package}}
 
 
+def compute(fast: bool = False, choice: ModelChoice | None = None) -> list[dict]:
+    """The example's gait and the period sweep (``fast``: the periods >= 2 s only), both codes.
+
+    Parameters
+    ----------
+    fast : bool
+    choice : ModelChoice, optional
+        The reduced model (default :class:`~validation._lib.snake_case.ModelChoice`).
+
+    Returns
+    -------
+    list of dict
+        Of :func:`compare`, the example first.
+    """
+    choice = ModelChoice() if choice is None else choice
+    results = [compare(EXAMPLE_PERIOD, "optimised gait (example)", choice)]
+    return results + [compare(period, f"period sweep T = {period:g} s", choice)
+                      for period in (FAST_SWEEP if fast else SWEEP)]
+
+
 def markdown(results: list[dict], choice: ModelChoice, fast: bool) -> str:
     """The table of the cases and the settings.
 
@@ -168,9 +188,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     folder = out_dir(args)
     choice = ModelChoice()
-    sweep = FAST_SWEEP if args.fast else SWEEP
-    results = [compare(EXAMPLE_PERIOD, "optimised gait (example)", choice)]
-    results += [compare(period, f"period sweep T = {period:g} s", choice) for period in sweep]
+    results = compute(args.fast, choice)
     document = json.dumps({"cases": [r["row"] for r in results]}, indent=1)
     files = {f"{NAME}.md": markdown(results, choice, args.fast).encode(), f"{NAME}.json": document.encode(),
              f"{NAME}.png": figure(results)}
