@@ -7,9 +7,10 @@ Every numba kernel of the package's model lives here; :mod:`exu_floatbeam.model`
 Modules: :mod:`~exu_floatbeam.kernels.rhs` (the right-hand sides of both deformation variants),
 :mod:`~exu_floatbeam.kernels.packing` (a :class:`~exu_floatbeam.discretization.DiscreteModel` packed into the
 named tuples the kernels take, :data:`COMPILED_VARIANTS` and :func:`unsupported`),
-:mod:`~exu_floatbeam.kernels.body_loads` (gravity, modal damping and plane friction in the right-hand side, and
-how to add a compiled load), :mod:`~exu_floatbeam.kernels.curves` (closest points and frames of the closed-form
-curves) and :mod:`~exu_floatbeam.kernels.plane_friction` (the plane friction's generalized force).
+:mod:`~exu_floatbeam.kernels.body_loads` (gravity, modal damping, plane friction, muscle couples and rotation
+damping in the right-hand side, and how to add a compiled load), :mod:`~exu_floatbeam.kernels.curves` (closest
+points and frames of the closed-form curves), :mod:`~exu_floatbeam.kernels.plane_friction` (the plane friction's
+generalized force) and :mod:`~exu_floatbeam.kernels.jacobian` (the approximate Jacobian of the implicit loop).
 """
 
 from .packing import COMPILED_VARIANTS, CompiledModel, compile_model, compiled_for, unsupported
