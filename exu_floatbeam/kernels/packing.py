@@ -4,11 +4,12 @@
 variants, the frame and section head feedback, the modal and nodal shape feedback, any basis (the body is
 arrays), the linear and the exact-strain elastic laws, the paper's orientation target, gravity, modal damping,
 plane friction, muscle couples and rotation damping (:mod:`~exu_floatbeam.kernels.body_loads`), with or without
-path following; not the mean-axis target, the curvature feedforward, the springs' reaction or contact. :func:`unsupported` names what a
-model asks beyond that (also a substrate without a closed form, :func:`~exu_floatbeam.kernels.curves.curve_spec`,
-and a body load of another type); the standalone solver keeps the numpy reference path for it, with a
-:class:`~exu_floatbeam.errors.PerformanceWarning` naming it once per process. :func:`compile_model` packs a covered
-:class:`~exu_floatbeam.discretization.DiscreteModel` into the named tuples below (:class:`PackedModel`).
+path following; not the mean-axis target, the curvature feedforward, the springs' reaction or contact.
+:func:`unsupported` names what a model asks beyond that (also a substrate without a closed form,
+:func:`~exu_floatbeam.kernels.curves.curve_spec`, and a body load of another type); the standalone solver keeps
+the numpy reference path for it, with a :class:`~exu_floatbeam.errors.PerformanceWarning` naming it once per
+process. :func:`compile_model` packs a covered :class:`~exu_floatbeam.discretization.DiscreteModel` into the named
+tuples below (:class:`PackedModel`).
 """
 
 from __future__ import annotations
