@@ -83,12 +83,18 @@ def scenario(fields, n: int, t_end: float, **extra):
     return fb.paper_scenario(**kw, **fields, **extra).replace(basis=basis, elastic=elastic)
 
 
-def timed(function, repeat: int):
-    best, result = float("inf"), None
+CPU = {}      # the least CPU seconds (time.process_time) of the last timed() call, by its label
+
+
+def timed(function, repeat: int, label: str | None = None):
+    best, best_cpu, result = float("inf"), float("inf"), None
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         result = function()
         best = min(best, time.perf_counter() - start)
+        best_cpu = min(best_cpu, time.process_time() - start_cpu)
+    if label is not None:
+        CPU[label] = best_cpu
     return result, best
 
 
@@ -113,11 +119,12 @@ def row(name: str, fields, args) -> None:
     sc = scenario(fields, args.n, args.t_end)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")        # the per-iteration note of a user's load, accuracy not met
-        exudyn, t_exudyn = timed(lambda: fb.simulate(sc, "exudyn"), args.repeat)
-        standalone, t_standalone = timed(lambda: fb.simulate(sc), args.repeat)
+        fb.simulate(sc.replace(t_end=0.5))                  # compile the standalone kernels of this variant first
+        exudyn, t_exudyn = timed(lambda: fb.simulate(sc, "exudyn"), args.repeat, "exudyn")
+        standalone, t_standalone = timed(lambda: fb.simulate(sc), args.repeat, "standalone")
         method = exudyn.info.method
-        (scene, python), _ = timed(lambda: fixed_step_run(sc, method), 1)
-        (floor, _), _ = timed(lambda: fixed_step_run(sc, method, path_following=False), args.repeat)
+        scene, python = min((fixed_step_run(sc, method) for _ in range(args.repeat)), key=lambda r: r[0])
+        floor = min(fixed_step_run(sc, method, path_following=False)[0] for _ in range(args.repeat))
     d = exudyn.info.details
     agree = fb.agreement(standalone, exudyn)
     how = f"{method}, loads {d.get('loads')}"
@@ -127,7 +134,8 @@ def row(name: str, fields, args) -> None:
         how += f", step {d['implicit_step']:g}"
     python_part = f", Python {python / scene:.0%} of it, wall/(wall - Python) {scene / (scene - python):.2f}" \
         if python else ""
-    print(f"{name}: Exudyn {t_exudyn:.2f} s ({how}); standalone {t_standalone:.2f} s ({standalone.info.method}); "
+    print(f"{name}: Exudyn {t_exudyn:.2f} s (CPU {CPU['exudyn']:.2f} s; {how}); standalone {t_standalone:.2f} s "
+          f"(CPU {CPU['standalone']:.2f} s; {standalone.info.method}); "
           f"ratio {t_exudyn / t_standalone:.1f}; fixed step {FLOOR_STEP:g}: scene {scene:.2f} s, bare body "
           f"{floor:.2f} s, overhead {scene / floor:.2f}{python_part}; agreement head {agree.head:.1e}, theta "
           f"{agree.theta:.1e}, modal {agree.modal:.1e} of the peaks", flush=True)
