@@ -29,7 +29,7 @@ from .options import (
     NEWTON_ABSOLUTE_TOLERANCE,
     NEWTON_RELATIVE_TOLERANCE,
 )
-from .user_functions import USER_FUNCTION_ERRORS, chain_post_newton, chain_pre_step, recording_errors
+from .user_functions import USER_FUNCTION_ERRORS, chain_post_newton, chain_post_step, chain_pre_step, recording_errors
 
 
 def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: float = 0.05,
@@ -78,6 +78,8 @@ def _settings(end_time: float, tolerance: float, max_step: float, solver: str, h
         ti.absoluteTolerance = tolerance
         ti.relativeTolerance = 0.0
         ti.minimumStepSize = 1e-12  # stiff variants (section feedback) need steps ~1e-4 and below
+    if solver not in IMPLICIT_SOLVERS:  # the accelerations at a step's end are its next step's first stage anyway
+        ti.explicit.computeEndOfStepAccelerations = False
     if solver in IMPLICIT_SOLVERS:
         ti.generalizedAlpha.spectralRadius = 0.9
         ti.adaptiveStep = True
@@ -112,16 +114,23 @@ class StepBudget:
     post_newton : bool
         Count in the post-Newton user function instead (the held loads' one Python call per step: the
         count joins it instead of adding a pre-step call).
+    post_step : bool
+        Count in the post-step user function instead (joining a C++-side hold's refresh: one call per step). It
+        sees accepted steps only; a solver rejecting step after step reaches its minimum step size, where it
+        accepts them, and is stopped there.
     """
 
-    def __init__(self, mbs, budget: int, solver, method: str, t_end: float, post_newton: bool = False):
+    def __init__(self, mbs, budget: int, solver, method: str, t_end: float, post_newton: bool = False,
+                 post_step: bool = False):
         self.mbs, self.budget, self.solver, self.method, self.t_end = mbs, budget, solver, method, t_end
         self.steps, self.interval_end, self.message = 0, t_end, None
         self.step_size = None        # the last step not shortened to end an interval
         self.implicit = method in IMPLICIT_SOLVERS
-        self.post_newton = post_newton
+        self.post_newton, self.post_step = post_newton, post_step and not post_newton
         if post_newton:
             self.previous = chain_post_newton(mbs, self._count_post_newton)
+        elif self.post_step:
+            self.previous = chain_post_step(mbs, self._count)
         else:
             self.previous = chain_pre_step(mbs, self._count)
 
@@ -162,6 +171,9 @@ class StepBudget:
         if self.post_newton:
             previous = recording_errors(self.previous, "post-Newton") if callable(self.previous) else 0
             self.mbs.SetPostNewtonUserFunction(previous)
+        elif self.post_step:
+            previous = recording_errors(self.previous, "post-step") if callable(self.previous) else 0
+            self.mbs.SetPostStepUserFunction(previous)
         else:
             previous = recording_errors(self.previous, "pre-step") if callable(self.previous) else 0
             self.mbs.SetPreStepUserFunction(previous)
@@ -278,7 +290,10 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
     settings = _settings(float(t_eval[-1]), tolerance, step, method, held is not None, newton)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
-    guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]), post_newton=held is not None)
+    # the count joins the step's one Python call where there is one: the held loads' post-Newton function, or the
+    # post-step refresh of a C++-side hold (watch)
+    guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]), post_newton=held is not None,
+                       post_step=bool(watch))
     mbs.sys["dynamicSolver"] = engine          # as SolveDynamic keeps it: its counters stay readable after the run
     outputs = {float(t): k for k, t in enumerate(t_eval)}
     try:
