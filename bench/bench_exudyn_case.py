@@ -46,12 +46,17 @@ def load_text() -> str:
     return f"machine load {one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
 
 
-def timed(function, repeat: int):
-    best, result = float("inf"), None
+CPU: dict = {}     # the least CPU seconds (time.process_time) of the last timed() call, by its label
+
+
+def timed(function, repeat: int, label: str = "last"):
+    best, best_cpu, result = float("inf"), float("inf"), None
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         result = function()
         best = min(best, time.perf_counter() - start)
+        best_cpu = min(best_cpu, time.process_time() - start_cpu)
+    CPU[label] = best_cpu
     return result, best
 
 
@@ -63,14 +68,17 @@ def headline(args, ref) -> None:
     sc = case(T_END, **ACCURATE)
     fb.simulate(sc.replace(t_end=1.0))                      # compile the kernels of this variant
     fb.simulate(sc.replace(t_end=1.0), "exudyn")
-    exudyn, t_exudyn = timed(lambda: fb.simulate(sc, "exudyn"), args.repeat)
-    standalone, t_standalone = timed(lambda: fb.simulate(sc), args.repeat)
+    exudyn, t_exudyn = timed(lambda: fb.simulate(sc, "exudyn"), args.repeat, "exudyn")
+    standalone, t_standalone = timed(lambda: fb.simulate(sc), args.repeat, "standalone")
     d = exudyn.info.details
     print(f"case (section/nodal, krylov/exact_strain n = 4, start (0, 0.02)/0.03, t in [0, {T_END:g}]):")
     print(f"  Exudyn default ({exudyn.info.method}, step {d.get('implicit_step')}, loads {d.get('loads')}): "
-          f"{t_exudyn:.2f} s, error {max_error(points(exudyn, ref), ref):.1e} vs the {ref.n_elements}-element "
+          f"{t_exudyn:.2f} s (CPU {CPU['exudyn']:.2f} s; Python {d.get('hold_python_seconds', 0.0):.2f} s, Newton "
+          f"{d.get('newton_iterations')} iterations), error {max_error(points(exudyn, ref), ref):.1e} vs the "
+          f"{ref.n_elements}-element "
           f"exact beam")
-    print(f"  standalone default ({standalone.info.method}, rtol {standalone.info.rtol:g}): {t_standalone:.2f} s, "
+    print(f"  standalone default ({standalone.info.method}, rtol {standalone.info.rtol:g}): {t_standalone:.2f} s "
+          f"(CPU {CPU['standalone']:.2f} s), "
           f"error {max_error(points(standalone, ref), ref):.1e}; ratio Exudyn / standalone "
           f"{t_exudyn / t_standalone:.1f}", flush=True)
     if args.skip_steps:
@@ -78,12 +86,12 @@ def headline(args, ref) -> None:
     tight = fb.simulate(sc.replace(rtol=1e-10, atol=1e-12))
     tight_points = points(tight, ref)
     print(f"  standalone rtol 1e-10: error {max_error(tight_points, ref):.1e} vs the exact beam")
-    print("  | implicit step | Exudyn wall | vs exact beam | vs standalone rtol 1e-10 |")
+    print("  | implicit step | Exudyn wall (CPU) | vs exact beam | vs standalone rtol 1e-10 |")
     print("  |---|---|---|---|")
     for h in args.steps:
-        sol, wall = timed(lambda: fb.simulate(sc, "exudyn", implicit_step=h), args.repeat)
+        sol, wall = timed(lambda h=h: fb.simulate(sc, "exudyn", implicit_step=h), args.repeat)
         p = points(sol, ref)
-        print(f"  | {h:g} | {wall:.2f} s | {max_error(p, ref):.1e} | "
+        print(f"  | {h:g} | {wall:.2f} s ({CPU['last']:.2f} s) | {max_error(p, ref):.1e} | "
               f"{float(np.linalg.norm(p - tight_points, axis=2).max()):.1e} |", flush=True)
 
 
@@ -94,16 +102,18 @@ def paper(args) -> None:
     sc = fb.paper_scenario(deformation="dynamic", n_modes=1)
     warm_up([sc.replace(t_end=1.0)])
     fb.simulate(sc.replace(t_end=1.0), "exudyn")
-    _, t_exudyn = timed(lambda: fb.simulate(sc, "exudyn"), args.repeat)
-    _, t_standalone = timed(lambda: fb.simulate(sc), args.repeat)
-    print(f"paper run n = 1, t in [0, {sc.t_end:g}]: Exudyn {t_exudyn:.2f} s, standalone {t_standalone:.2f} s")
+    _, t_exudyn = timed(lambda: fb.simulate(sc, "exudyn"), args.repeat, "exudyn")
+    _, t_standalone = timed(lambda: fb.simulate(sc), args.repeat, "standalone")
+    print(f"paper run n = 1, t in [0, {sc.t_end:g}]: Exudyn {t_exudyn:.2f} s (CPU {CPU['exudyn']:.2f} s), "
+          f"standalone {t_standalone:.2f} s (CPU {CPU['standalone']:.2f} s)")
     tight = sc.replace(rtol=1e-10, atol=1e-12)             # what --engine both runs (cli._paper_runs)
-    a, t_a = timed(lambda: fb.simulate(tight), args.repeat)
-    b, t_b = timed(lambda: fb.simulate(tight, "exudyn", hold_tolerance=CROSS_CHECK_HOLD_TOLERANCE), args.repeat)
+    a, t_a = timed(lambda: fb.simulate(tight), args.repeat, "a")
+    b, t_b = timed(lambda: fb.simulate(tight, "exudyn", hold_tolerance=CROSS_CHECK_HOLD_TOLERANCE), args.repeat, "b")
     agree = fb.agreement(a, b)
     print(f"  --engine both's runs: standalone {t_a:.2f} s + Exudyn {t_b:.2f} s = {t_a + t_b:.2f} s, against "
           f"{t_standalone + t_exudyn:.2f} s for the two engines alone at their defaults "
-          f"({(t_a + t_b) / (t_standalone + t_exudyn):.1f}x); agreement head {agree.head:.1e}, theta "
+          f"({(t_a + t_b) / (t_standalone + t_exudyn):.1f}x; CPU {CPU['a'] + CPU['b']:.2f} s against "
+          f"{CPU['standalone'] + CPU['exudyn']:.2f} s); agreement head {agree.head:.1e}, theta "
           f"{agree.theta:.1e}", flush=True)
 
 

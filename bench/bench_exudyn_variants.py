@@ -10,7 +10,8 @@ For each variant (a short run from the offset start, head 0.2 off the path, 0.3 
   h = 0.01 for the explicit ones, whose adaptive steps have no fixed counterpart) and that scene's time: overhead =
   scene / floor. For held loads also the share of the run spent in Python (``hold_python_seconds``) and
   ``wall / (wall - Python)``: the cost of the one Python call per step apart from the Newton iterations the loads'
-  dynamics need (the bare body at rest converges in one);
+  dynamics need (the bare body at rest converges in one); and both runs' Newton iterations with the time per
+  iteration, scene over bare body (the overhead at the same Newton work);
 * the agreement of the two default runs (head, theta, the modal coordinates' largest difference over their peak).
 
 With ``--tight`` each variant also runs both engines at ``rtol=1e-10`` (Exudyn: Richardson extrapolation to the
@@ -32,7 +33,6 @@ for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import warnings  # noqa: E402
 
-import numpy as np  # noqa: E402
 
 import exu_floatbeam as fb  # noqa: E402
 from exu_floatbeam.exudyn_model import build_system  # noqa: E402
@@ -98,8 +98,9 @@ def timed(function, repeat: int, label: str | None = None):
     return result, best
 
 
-def fixed_step_run(sc, method: str, path_following: bool = True) -> tuple[float, float]:
-    """(wall, Python seconds of the held loads) of one fixed-step run; the bare body without feedback and loads."""
+def fixed_step_run(sc, method: str, path_following: bool = True) -> tuple[float, float, int]:
+    """(wall, Python seconds of the held loads, Newton iterations) of one fixed-step run; the bare body without
+    feedback and loads."""
     if not path_following:
         sc = sc.replace(elastic="linear", gravity=0.0, plane_friction=None, contact=None, modal_damping=0.0)
     solver = "GeneralizedAlpha" if method in IMPLICIT_SOLVERS else "DOPRI5"
@@ -112,7 +113,9 @@ def fixed_step_run(sc, method: str, path_following: bool = True) -> tuple[float,
         integrate_trusted(system.mbs, system.items, sc.output_times(), 0.0, FLOOR_STEP, fixed, 10 ** 6,
                           held=system.held)
     wall = time.perf_counter() - start
-    return wall, system.held.python_time if system.held is not None else 0.0
+    solver = system.mbs.sys.get("dynamicSolver")
+    newton = int(solver.it.newtonStepsCount) if fixed != "RK67" and solver is not None else 0
+    return wall, system.held.python_time if system.held is not None else 0.0, newton
 
 
 def row(name: str, fields, args) -> None:
@@ -123,8 +126,9 @@ def row(name: str, fields, args) -> None:
         exudyn, t_exudyn = timed(lambda: fb.simulate(sc, "exudyn"), args.repeat, "exudyn")
         standalone, t_standalone = timed(lambda: fb.simulate(sc), args.repeat, "standalone")
         method = exudyn.info.method
-        scene, python = min((fixed_step_run(sc, method) for _ in range(args.repeat)), key=lambda r: r[0])
-        floor = min(fixed_step_run(sc, method, path_following=False)[0] for _ in range(args.repeat))
+        scene, python, newton = min((fixed_step_run(sc, method) for _ in range(args.repeat)), key=lambda r: r[0])
+        floor, _, floor_newton = min((fixed_step_run(sc, method, path_following=False) for _ in range(args.repeat)),
+                                     key=lambda r: r[0])
     d = exudyn.info.details
     agree = fb.agreement(standalone, exudyn)
     how = f"{method}, loads {d.get('loads')}"
@@ -134,6 +138,9 @@ def row(name: str, fields, args) -> None:
         how += f", step {d['implicit_step']:g}"
     python_part = f", Python {python / scene:.0%} of it, wall/(wall - Python) {scene / (scene - python):.2f}" \
         if python else ""
+    if newton and floor_newton:     # the same Newton work: the time per Newton iteration, scene over bare body
+        python_part += (f", Newton iterations {newton} vs {floor_newton}, per iteration overhead "
+                        f"{(scene / newton) / (floor / floor_newton):.2f}")
     print(f"{name}: Exudyn {t_exudyn:.2f} s (CPU {CPU['exudyn']:.2f} s; {how}); standalone {t_standalone:.2f} s "
           f"(CPU {CPU['standalone']:.2f} s; {standalone.info.method}); "
           f"ratio {t_exudyn / t_standalone:.1f}; fixed step {FLOOR_STEP:g}: scene {scene:.2f} s, bare body "
@@ -146,9 +153,11 @@ def row(name: str, fields, args) -> None:
             (a, b), wall = timed(lambda: (fb.simulate(tight), fb.simulate(tight, "exudyn")), 1)
         agree, d = fb.agreement(a, b), b.info.details
         estimate = d.get("accuracy_estimate")
-        print(f"    rtol 1e-10: agreement head {agree.head:.1e}, theta {agree.theta:.1e}, modal {agree.modal_absolute:.1e}"
-              f" (absolute); Exudyn {b.info.method}"
-              + (f", estimate {estimate:.1e}, steps {d['implicit_runs']}" if estimate is not None else "")
+        print(f"    rtol 1e-10: agreement head {agree.head:.1e}, theta {agree.theta:.1e}, modal "
+              f"{agree.modal_absolute:.1e} (absolute); Exudyn {b.info.method}"
+              + (f", estimate {estimate:.1e} ({'met' if d['accuracy_met'] else 'NOT met'}), "
+                 f"{len(d['implicit_runs'])} runs down to h = {d['implicit_runs'][-1]:.2g}"
+                 if estimate is not None else "")
               + f"; both runs {wall:.1f} s", flush=True)
 
 
