@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .curves import frame
 from .linearized_loads import (
     ALL_PARTS,
     FRAME,
@@ -26,7 +27,6 @@ from .linearized_loads import (
     _point_rows,
     held_loads,
 )
-from .curves import frame
 from .packing import ElasticArrays
 from .rhs import INLINE
 
