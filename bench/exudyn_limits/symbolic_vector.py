@@ -3,8 +3,8 @@
     python bench/exudyn_limits/symbolic_vector.py          # runs N = 7, 8, 20, each in its own subprocess
     python bench/exudyn_limits/symbolic_vector.py --one N  # the bare reproduction (N >= 8 aborts this process)
 
-Measured with exudyn 1.13.6: N = 7 records; N = 8 aborts ("free(): invalid pointer", exit -6 / 134); N = 20
-segfaults (exit -11 / 139). A symbolic force of any FFRF body (7 or more coordinates: 6 rigid plus the modes)
+Measured with exudyn 1.13.6: N = 7 records; N = 8 and N = 20 abort ("free(): invalid pointer", SIGABRT: exit
+code -6 from subprocess, 134 from a shell; N = 20 segfaulted, SIGSEGV, in an earlier run). A symbolic force of any FFRF body (7 or more coordinates: 6 rigid plus the modes)
 needs such a Vector, so symbolic user functions cannot carry the package's loads.
 """
 
