@@ -6,11 +6,9 @@ Gauss-Lobatto station at X2 = -r and +r, ``r = sqrt(alpha2)``, with half the sta
 fields as mode vectors with separate u, w, psi amplitudes, reduced stiffness the elastic law's linear part (the
 paper's Kbar), a ``RotationRxyz`` rigid node whose z, rotX and rotY are constrained to keep the motion planar. The
 rigid node's position is the frame origin, the head X1 = 1; its rotZ is theta. The object's mesh
-(:func:`mesh_nodes`) is massless: the point cloud's two rows at X2 = -r, +r (the corners of the surface Exudyn's
-viewer draws, :mod:`~exu_floatbeam.exudyn_model.graphics`; the head section's two are the path following's), then
-one node per station on the axis (where the station markers, contact and a user's markers sit). Exudyn's FFRF
-object forms its mass matrix and quadratic velocity terms from the invariants only, so the mesh costs nothing at
-run time.
+(:func:`mesh_nodes`) is massless: one node per station on the axis (where the station markers, contact and a
+user's markers sit), then the head section's two nodes at X2 = -r, +r. Exudyn's FFRF object forms its mass
+matrix and quadratic velocity terms from the invariants only, so the mesh costs nothing at run time.
 
 Distributed loads evaluated in Python at every solver stage (a nonlinear elastic law, the per-iteration shape
 feedback, a user's load) go through the object's one ``forceUserFunction``: :class:`ForceComposer` sums the
@@ -371,12 +369,12 @@ def add_body_trusted(mbs, body: FloatingBody, elastic_force: ElasticForce, posit
         for i in (2, 3, 4))
     n_st = len(body.stations)
 
-    def _node_marker(k):  # the mesh node k (mesh_nodes: the rows X2 = -r, +r, then the stations' axis points)
+    def _node_marker(k):  # the mesh node k (mesh_nodes: the stations' axis points, then the head's two)
         return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[k],
                                                             weightingFactors=[1.0]))
 
-    stations = tuple(_node_marker(2 * n_st + j) for j in range(n_st))
-    head_nodes = tuple(_node_marker(k) for k in (n_st - 1, 2 * n_st - 1))
+    stations = tuple(_node_marker(j) for j in range(n_st))
+    head_nodes = tuple(_node_marker(k) for k in (n_st, n_st + 1))
     forces = ForceComposer(mbs, obj, 6 + m)
     if damping is not None:
         forces.claim("modal damping")
@@ -442,8 +440,7 @@ def _mode_vectors(shapes: np.ndarray) -> np.ndarray:
 
 
 def mesh_nodes(body: FloatingBody):
-    """The object's mesh: the point cloud's rows X2 = -r, +r (station j at -r is node j, at +r node N + j), then one
-    node per station on the axis (node 2 N + j).
+    """The object's mesh: one node per station on the axis (tail first), then the head's two at X2 = -r, +r.
 
     Parameters
     ----------
@@ -451,13 +448,15 @@ def mesh_nodes(body: FloatingBody):
 
     Returns
     -------
-    positions : ndarray, shape (3 N, 2)
+    positions : ndarray, shape (N + 2, 2)
         Reference positions in the frame (X1 - 1, X2).
-    shapes : ndarray, shape (3 N, 2, m)
+    shapes : ndarray, shape (N + 2, 2, m)
     """
     n_st = len(body.stations)
     axis = np.column_stack([body.stations - 1.0, np.zeros(n_st)])
-    return np.vstack([body.local_positions, axis]), np.concatenate([body.shapes, body.axis_shapes])
+    head = np.array([[0.0, -body.radius], [0.0, body.radius]])
+    head_shapes = np.stack([body.shapes[n_st - 1], body.shapes[2 * n_st - 1]])    # the cloud's head points
+    return np.vstack([axis, head]), np.concatenate([body.axis_shapes, head_shapes])
 
 
 def _add_object(mbs, body: FloatingBody, elastic: ElasticForce, velocity, angular_velocity):
