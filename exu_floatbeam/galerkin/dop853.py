@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..kernels.rhs import rhs, work_size
+from ..kernels.dispatch import model_work_size, rhs
 from . import dop853_tableau as _tableau
 from .loop_shared import BUDGET, NON_FINITE, OK, STEP_TOO_SMALL
 
@@ -126,7 +126,7 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     exponent, err_old = -(1.0 / 8.0 - 0.2 * beta), 1e-4
     k = np.empty((N_STAGES + 1, n))
     y_new = np.empty(n)
-    work = np.empty(3 * n + work_size(model.body.h0.shape[0]))
+    work = np.empty(3 * n + model_work_size(model))
     rhs(model, t_rate, y, k[0], work)
     stats[0] += 1
     for m in range(t_out.shape[0]):

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..kernels.rhs import rhs, work_size
+from ..kernels.dispatch import model_work_size, rhs
 
 OK, BUDGET, NON_FINITE, STEP_TOO_SMALL = 0, 1, 2, 3
 
@@ -56,7 +56,7 @@ def initial_step(model, t0, y0, f0, t_bound, rtol, atol, stats, order=7):
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound - t0)
     f1 = np.empty(n)
-    work = np.empty(work_size(model.body.h0.shape[0]))
+    work = np.empty(model_work_size(model))
     rhs(model, t0 + h0, y0 + h0 * f0, f1, work)
     stats[0] += 1
     d2 = _rms(f1 - f0, scale) / h0
@@ -81,7 +81,7 @@ def jacobian(model, t, y, f0, out):
         Written in place; column j is ``(f(y + d_j e_j) - f0) / d_j``, ``d_j = sqrt(eps) max(1, |y_j|)``.
     """
     n = y.shape[0]
-    work = np.empty(work_size(model.body.h0.shape[0]))
+    work = np.empty(model_work_size(model))
     shifted, rate = y.copy(), np.empty(n)
     for j in range(n):
         step = 1.4901161193847656e-08 * max(1.0, abs(y[j]))

@@ -28,7 +28,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..kernels.rhs import rhs, work_size
+from ..kernels.dispatch import model_work_size, rhs
 from .loop_shared import BUDGET, NON_FINITE, OK, STEP_TOO_SMALL, jacobian
 
 _S6 = math.sqrt(6.0)
@@ -267,7 +267,7 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     """
     c, e, _, _, eig = tableau
     n = y.shape[0]
-    work = np.empty(work_size(model.body.h0.shape[0]))
+    work = np.empty(model_work_size(model))
     f0, y_new, err = np.empty(n), np.empty(n), np.empty(n)
     jac = np.empty((n, n))
     lu_r, lu_c = np.empty((n, n)), np.empty((n, n), np.complex128)
