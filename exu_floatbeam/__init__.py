@@ -6,7 +6,9 @@ Public API: parameters (:class:`BeamParameters`, :class:`ControlGains`,
 (:func:`modal_basis`, :func:`bending_frequencies`, :func:`axial_frequencies`,
 the FE checks :func:`fe_bending_frequencies`, :func:`fe_axial_frequencies`),
 substrate curves (:mod:`exu_floatbeam.substrate`), :func:`simulate`,
-:class:`Solution` and :func:`agreement`. The discrete model is in
+:class:`Solution` and :func:`agreement`; the spatial model: :func:`spatial_scenario`,
+:class:`SpatialScenario`, :class:`SpatialSolution`, :class:`SpatialBeamParameters` (also run by
+:func:`simulate`). The discrete model is in
 :mod:`exu_floatbeam.model`, the Exudyn plug-in in :mod:`exu_floatbeam.exudyn_model`.
 """
 
@@ -28,11 +30,14 @@ from .model.fe import fe_axial_frequencies, fe_bending_frequencies
 from .model.loads.body_forces import PlaneFrictionLaw
 from .model.loads.contact import Contact
 from .model.modes import ModalBasis, axial_frequencies, bending_frequencies, euler_bernoulli_roots, modal_basis
+from .model.spatial_beam import SpatialBeamParameters
 from .model.target import MeanAxis
 from .parameters import BeamParameters, ControlGains, paper_beam
 from .results import RunInfo, Solution
 from .scenario import Scenario, conforming_scenario, paper_scenario
 from .simulation import ENGINES, simulate
+from .spatial_results import SpatialSolution
+from .spatial_scenario import SpatialScenario, spatial_scenario
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
 from .sweeps import SweepResult, grid, halton, latin_hypercube, sobol, sweep
 
@@ -45,5 +50,5 @@ __all__ = [
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
     "OutputError", "sweep", "grid", "latin_hypercube", "sobol", "halton", "SweepResult", "Contact", "PlaneFrictionLaw",
-    "MeanAxis",
+    "MeanAxis", "spatial_scenario", "SpatialScenario", "SpatialSolution", "SpatialBeamParameters",
 ]

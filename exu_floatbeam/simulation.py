@@ -1,4 +1,4 @@
-"""One entry point for both engines: :func:`simulate`."""
+"""One entry point for both engines and both models: :func:`simulate` (a planar Scenario or a SpatialScenario)."""
 
 from __future__ import annotations
 
@@ -10,6 +10,8 @@ from ._validate import choice, instance
 from .errors import ParameterError
 from .results import Solution
 from .scenario import Scenario
+from .spatial_results import SpatialSolution
+from .spatial_scenario import SpatialScenario
 
 ENGINES = ("galerkin", "exudyn")
 
@@ -40,13 +42,14 @@ def engine_options(engine: str, options: dict):
     return cls(**options)
 
 
-def simulate(scenario: Scenario, engine: Literal["galerkin", "exudyn"] = "galerkin", *,
-             progress: Callable[[float], None] | None = None, **options) -> Solution:
+def simulate(scenario: Scenario | SpatialScenario, engine: Literal["galerkin", "exudyn"] = "galerkin", *,
+             progress: Callable[[float], None] | None = None, **options) -> Solution | SpatialSolution:
     """Simulate ``scenario`` with the chosen engine.
 
     Parameters
     ----------
-    scenario : Scenario
+    scenario : Scenario or SpatialScenario
+        The planar model or the spatial one (:func:`~exu_floatbeam.spatial_scenario.spatial_scenario`).
     engine : {"galerkin", "exudyn"}
         The standalone solver or the Exudyn FFRF model.
     progress : callable, optional
@@ -59,12 +62,18 @@ def simulate(scenario: Scenario, engine: Literal["galerkin", "exudyn"] = "galerk
 
     Returns
     -------
-    Solution
-        The same type from both engines.
+    Solution or SpatialSolution
+        The same type from both engines (a SpatialSolution of a SpatialScenario).
     """
-    instance("scenario", scenario, Scenario)
+    instance("scenario", scenario, (Scenario, SpatialScenario), "Scenario or SpatialScenario")
     choice("engine", engine, ENGINES)
     opts = engine_options(engine, options)
+    if isinstance(scenario, SpatialScenario):
+        if engine == "galerkin":
+            from .galerkin.spatial_engine import simulate_spatial as run
+        else:
+            from .exudyn_model.spatial_run import simulate_spatial as run
+        return run(scenario, progress=progress, options=opts)
     if engine == "galerkin":
         from .galerkin import simulate as run
     else:

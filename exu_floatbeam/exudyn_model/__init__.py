@@ -26,7 +26,10 @@ forms in :mod:`~exu_floatbeam.exudyn_model.symbolic_head` and
 :mod:`~exu_floatbeam.exudyn_model.shape_hold`),
 :mod:`~exu_floatbeam.exudyn_model.solver` (settings, :func:`integrate`, the
 step budget), :mod:`~exu_floatbeam.exudyn_model.run` (:func:`build_system`,
-:func:`simulate`). The builders check every argument; :func:`build_system`
+:func:`simulate`); the spatial body in :mod:`~exu_floatbeam.exudyn_model.spatial_body`
+(:func:`add_spatial_float_beam`), its feedback in :mod:`~exu_floatbeam.exudyn_model.spatial_feedback`
+(:func:`add_spatial_path_following`) and a SpatialScenario's run in
+:mod:`~exu_floatbeam.exudyn_model.spatial_run`. The builders check every argument; :func:`build_system`
 builds from a checked Scenario through their trusting cores.
 """
 
@@ -46,9 +49,14 @@ from .feedback import PathFollowingItems, add_path_following
 from .options import ExudynOptions
 from .run import ExudynSystem, build_system, simulate
 from .solver import integrate, simulation_settings
+from .spatial_body import SpatialFloatBeamItems, add_spatial_float_beam
+from .spatial_feedback import SpatialPathFollowingItems, add_spatial_path_following
+from .spatial_run import SPATIAL_SUPPORTED_VARIANTS, build_spatial_system
 from .supported import SUPPORTED_VARIANTS
 
 __all__ = ["add_float_beam", "add_floating_body", "add_path_following", "add_body_load", "build_system", "simulate",
            "integrate", "simulation_settings", "FloatBeamItems", "PathFollowingItems", "ExudynSystem", "ExudynOptions",
            "ForceComposer", "add_substrate_contact", "add_contact", "ContactItems", "add_gravity", "GravityItems",
-           "add_plane_friction", "set_modal_damping", "SUPPORTED_VARIANTS", "LOAD_ADAPTERS"]
+           "add_plane_friction", "set_modal_damping", "SUPPORTED_VARIANTS", "LOAD_ADAPTERS",
+           "add_spatial_float_beam", "add_spatial_path_following", "build_spatial_system", "SpatialFloatBeamItems",
+           "SpatialPathFollowingItems", "SPATIAL_SUPPORTED_VARIANTS"]

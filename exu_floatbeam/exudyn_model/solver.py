@@ -19,6 +19,7 @@ import numpy as np
 from .._validate import choice, instance, integer, positive
 from ..errors import FloatBeamError, ParameterError, SolverError
 from .body import FloatBeamItems, check_mbs
+from .spatial_body import SpatialFloatBeamItems
 from .options import ADAPTIVE_SOLVERS, DEFAULT_IMPLICIT_STEP, DEFAULT_TOLERANCE, FIXED_STEP_SOLVERS, IMPLICIT_SOLVERS
 from .user_functions import USER_FUNCTION_ERRORS, chain_pre_step
 
@@ -154,7 +155,7 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_
     ----------
     mbs : exudyn.MainSystem
         Assembled, at its initial state at ``t_eval[0] = 0``.
-    items : FloatBeamItems
+    items : FloatBeamItems or SpatialFloatBeamItems
     t_eval : array_like, shape (N,)
         Increasing output times starting at 0.
     tolerance : float
@@ -183,11 +184,13 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_
 
     Returns
     -------
-    ndarray, shape (N, 2 (3 + m))
-        ``(zeta, zeta_dot)`` of the body at every output time.
+    ndarray, shape (N, 2 (3 + m)) or (N, 2 (6 + m))
+        ``(zeta, zeta_dot)`` of the body at every output time (of a spatial body its coordinates ``(d, rotation
+        vector, q)`` and velocities ``(v, omega, q_dot)``).
     """
     check_mbs(mbs)
-    instance("items", items, FloatBeamItems, "FloatBeamItems of add_float_beam")
+    instance("items", items, (FloatBeamItems, SpatialFloatBeamItems),
+             "FloatBeamItems of add_float_beam or SpatialFloatBeamItems of add_spatial_float_beam")
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size < 2 or t_eval[0] != 0.0 or np.any(np.diff(t_eval) <= 0.0):
         raise ParameterError("t_eval must be an increasing 1-D array of at least two times starting at 0")

@@ -202,7 +202,17 @@ def spatial_unsupported(model: SpatialDiscreteModel) -> str | None:
     return None
 
 
-def _body_arrays(body) -> SpatialBodyArrays:
+def body_arrays(body) -> SpatialBodyArrays:
+    """The body's invariants for the kernels, the sparse tensors as lists of their nonzero entries.
+
+    Parameters
+    ----------
+    body : SpatialBody
+
+    Returns
+    -------
+    SpatialBodyArrays
+    """
     p_i, p_j, p_k, p_l, p_v = _sparse(body.shape_products)
     g_a, g_k, g_l, g_v = _sparse(body._gyro)
     minv_i, minv_j, minv_v = _sparse(body._modal_mass_inv)
@@ -214,8 +224,21 @@ def _body_arrays(body) -> SpatialBodyArrays:
         stations=_c(body.stations), weights=_c(body.weights))
 
 
-def _elastic_arrays(model) -> SpatialElasticArrays:
-    e, lay = model.elastic, model.body.layout
+def elastic_arrays(elastic, layout) -> SpatialElasticArrays:
+    """The elastic law for the kernels: Kbar's nonzero entries, or the exact strains' fields.
+
+    Parameters
+    ----------
+    elastic : ElasticForce
+        :class:`~exu_floatbeam.model.elastic.LinearElasticForce` or
+        :class:`~exu_floatbeam.model.spatial_elastic.SpatialExactStrainForce`.
+    layout : SpatialFieldLayout
+
+    Returns
+    -------
+    SpatialElasticArrays
+    """
+    e, lay = elastic, layout
     k_i, k_j, k_v = _sparse(e.stiffness)
     starts = _c([lay.slice(name).start for name in ("u", "w2", "w3", "phi", "psi2", "psi3")], np.int64)
     if isinstance(e, SpatialExactStrainForce):
@@ -231,8 +254,18 @@ def _elastic_arrays(model) -> SpatialElasticArrays:
                                 weights=np.zeros(0), c_gamma=np.zeros(3), c_kappa=np.zeros(3))
 
 
-def _feedback_arrays(model) -> SpatialFeedbackArrays:
-    fb, g = model.feedback, model.feedback.gains
+def feedback_arrays(feedback) -> SpatialFeedbackArrays:
+    """The spatial feedback for the kernels (its substrate must have a closed form, :func:`space_curve_spec`).
+
+    Parameters
+    ----------
+    feedback : SpatialFeedbackLoads
+
+    Returns
+    -------
+    SpatialFeedbackArrays
+    """
+    fb, g = feedback, feedback.gains
     spec = space_curve_spec(fb.substrate)
     law = SpatialFeedbackLaw(head=HEAD_KINDS[fb.head], shape=SHAPE_KINDS[fb.shape], curve_kind=int(spec.kind),
                              position_gain=float(g.position_gain), velocity_gain=float(g.velocity_gain),
@@ -243,6 +276,49 @@ def _feedback_arrays(model) -> SpatialFeedbackArrays:
     return SpatialFeedbackArrays(law=law, curve=_c(spec.parameters), w2=_c(fb.w2), w2_weighted=_c(fb.w2_weighted),
                                  w3=_c(fb.w3), w3_weighted=_c(fb.w3_weighted), p_local=_c(fb.p_local),
                                  start2=int(fb.rows2.start), start3=int(fb.rows3.start))
+
+
+class CompiledSpatialLoads:
+    """The compiled spatial feedback and elastic forces of one body, for the Exudyn engine's force user function.
+
+    Parameters
+    ----------
+    body : SpatialBody
+    feedback : SpatialFeedbackLoads or None
+        With a closed-form substrate (:func:`space_curve_spec`); None: no feedback.
+    elastic : ElasticForce or None
+        An exact-strain law (its nonlinear part is computed); None: none.
+    """
+
+    def __init__(self, body, feedback=None, elastic=None):
+        m = body.n_elastic
+        self.body = body_arrays(body)
+        self.feedback = None if feedback is None else feedback_arrays(feedback)
+        self.elastic = None if elastic is None else elastic_arrays(elastic, body.layout)
+        self.work = np.empty(int(kernels.spatial_work_size(m)))
+        self.scratch = np.empty((3, 3))
+
+    def add_feedback(self, t: float, q: np.ndarray, q_t: np.ndarray, out: np.ndarray) -> None:
+        """Add the feedback's generalized forces to ``out`` (6 + m,), the Exudyn object's coordinates.
+
+        Parameters
+        ----------
+        t : float
+        q, q_t : ndarray, shape (6 + m,)
+            ``(d, rotation vector, q)`` and ``(v, omega, q_dot)`` (the Lie-group node's and the modal ones).
+        out : ndarray, shape (6 + m,)
+        """
+        kernels.exudyn_feedback(float(t), q, q_t, self.body, self.feedback, self.work, out)
+
+    def add_elastic(self, q: np.ndarray, out: np.ndarray) -> None:
+        """Add the exact strains' forces beyond Kbar q to ``out[6:]``.
+
+        Parameters
+        ----------
+        q : ndarray, shape (6 + m,)
+        out : ndarray, shape (6 + m,)
+        """
+        kernels.exact_strain_beyond_linear(q, self.elastic, out, self.scratch)
 
 
 @dataclass(frozen=True, eq=False)
@@ -295,8 +371,9 @@ def compile_spatial_model(model: SpatialDiscreteModel) -> CompiledSpatialModel:
     reason = spatial_unsupported(model)
     if reason is not None:
         raise ValueError(f"the compiled spatial kernel does not cover {reason}")
-    packed = SpatialPackedModel(path_following=bool(model.scenario.path_following), body=_body_arrays(model.body),
-                                elastic=_elastic_arrays(model), feedback=_feedback_arrays(model))
+    packed = SpatialPackedModel(path_following=bool(model.scenario.path_following), body=body_arrays(model.body),
+                                elastic=elastic_arrays(model.elastic, model.body.layout),
+                                feedback=feedback_arrays(model.feedback))
     return CompiledSpatialModel(packed=packed, n_state=13 + 2 * model.body.n_elastic)
 
 

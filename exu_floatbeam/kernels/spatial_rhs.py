@@ -17,7 +17,8 @@ from numba import njit
 from .rotations import coefficients, exp_into, rotation_of
 from .spatial_loads import FRAME, MODAL, NODAL, SECTION, feedback_into
 
-__all__ = ["FRAME", "SECTION", "MODAL", "NODAL", "spatial_rhs", "spatial_work_size"]
+__all__ = ["FRAME", "SECTION", "MODAL", "NODAL", "spatial_rhs", "spatial_work_size", "exudyn_feedback",
+           "exact_strain_beyond_linear"]
 INLINE = dict(cache=True, error_model="numpy", inline="always")
 
 
@@ -290,3 +291,43 @@ def spatial_work_size(m):
     int
     """
     return 27 + 13 * m + 114 + 7 * m + 16
+
+
+@njit(cache=True, error_model="numpy")
+def exudyn_feedback(t, q, q_t, body, feedback, work, out):
+    """Add the feedback's generalized forces in the coordinates of an Exudyn Lie-group FFRF body to ``out``.
+
+    Parameters
+    ----------
+    t : float
+    q, q_t : ndarray, shape (6 + m,)
+        ``(d, rotation vector, q)`` and ``(v, omega, q_dot)``: the Lie-group node's coordinates are the rotation
+        vector, its velocity coordinates the body-frame angular velocity, and the generalized forces on them the
+        body-frame moments (the velocity coordinates of :mod:`~exu_floatbeam.model.spatial_body`).
+    body : SpatialBodyArrays
+    feedback : SpatialFeedbackArrays
+    work : ndarray, shape (>= spatial_work_size(m),)
+    out : ndarray, shape (6 + m,)
+    """
+    r = work[0:9].reshape((3, 3))
+    exp_into(q[3], q[4], q[5], r)
+    m = q.shape[0] - 6
+    feedback_into(t, q[0:3], r, q[6:6 + m], q_t[0:3], q_t[3:6], q_t[6:6 + m], body, feedback, work[9:], out)
+
+
+@njit(cache=True, error_model="numpy")
+def exact_strain_beyond_linear(q, elastic, out, scratch):
+    """Add ``force(q) + Kbar q`` of the exact strains (the part beyond the object's reduced stiffness) to ``out[6:]``.
+
+    Parameters
+    ----------
+    q : ndarray, shape (6 + m,)
+        The Exudyn object's coordinates (the modal ones from index 6).
+    elastic : SpatialElasticArrays
+    out : ndarray, shape (6 + m,)
+    scratch : ndarray, shape (3, 3)
+    """
+    modal = q[6:]
+    _exact_strain(modal, elastic, out[6:], scratch)
+    for n in range(elastic.k_v.shape[0]):
+        out[6 + elastic.k_i[n]] += elastic.k_v[n] * modal[elastic.k_j[n]]

@@ -149,6 +149,11 @@ class SpatialBody:
         return self.layout.size
 
     @property
+    def n_coordinates(self) -> int:
+        """``6 + m``: the coordinates with the rotation as a rotation vector (as the Exudyn engine samples them)."""
+        return 6 + self.layout.size
+
+    @property
     def n_velocities(self) -> int:
         """Velocity coordinates ``6 + m``: ``(v, omega, q_dot)``."""
         return 6 + self.layout.size
