@@ -19,8 +19,8 @@ import numpy as np
 from .._validate import choice, instance, integer, positive
 from ..errors import FloatBeamError, ParameterError, SolverError
 from .body import FloatBeamItems, check_mbs
-from .spatial_body import SpatialFloatBeamItems
 from .options import ADAPTIVE_SOLVERS, DEFAULT_IMPLICIT_STEP, DEFAULT_TOLERANCE, FIXED_STEP_SOLVERS, IMPLICIT_SOLVERS
+from .spatial_body import SpatialFloatBeamItems
 from .user_functions import USER_FUNCTION_ERRORS, chain_pre_step
 
 
