@@ -114,3 +114,17 @@ def test_readme_contact_snippet_runs(tmp_path, monkeypatch):
     exec(compile(code, "README.md", "exec"), namespace)
     assert list(tmp_path.iterdir()) == []
     np.testing.assert_allclose(namespace["contact"].state(namespace["mbs"]).total_force, [0.0, 1.0], atol=1e-3)
+
+
+def test_helix_climber_example(tmp_path, monkeypatch, load_script, temp_folder_untouched):
+    """The spatial body in Exudyn follows the helix around the pipe: the head converges to the target, the body
+    deforms in both bending planes and stays near the pipe's surface."""
+    monkeypatch.chdir(tmp_path)
+    mod = load_script("examples", "helix_climber")
+    t, axes, errors = mod.main(["--t-end", "30"])
+    assert list(tmp_path.iterdir()) == []  # nothing written without --out
+    assert t[-1] == 30.0 and errors[0, 0] > 0.05 and errors[-1, 0] < 0.03 and errors[-1, 1] < 1e-3
+    radii = np.hypot(axes[-1][:, 0], axes[-1][:, 1])
+    assert np.abs(radii - mod.RADIUS).max() < 0.2 and np.ptp(axes[-1][:, 2]) > 0.1     # on the pipe, climbing
+    mod.main(["--t-end", "4", "--out", str(tmp_path / "out")])
+    assert (tmp_path / "out" / "helix_climber.png").stat().st_size > 1000
