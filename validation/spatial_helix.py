@@ -127,7 +127,6 @@ def _add_feedback(mbs, sc: fb.SpatialScenario, nodes, x1, roll_scale: float):
     damping[-1, 3:] = g.angular_velocity_gain * scale
     stiffness, damping = stiffness.reshape(-1), damping.reshape(-1)
     zero = _diagonal(np.zeros(6 * n))
-    head = nodes[-1]
 
     def force(mbs_, t, item, q, q_t):
         q, q_t = np.asarray(q), np.asarray(q_t)
