@@ -1,8 +1,9 @@
 """The spatial floating beam as an Exudyn ``ObjectFFRFreducedOrder``: :func:`add_spatial_float_beam`.
 
 The body is the standalone engine's :class:`~exu_floatbeam.model.spatial_body.SpatialBody`: its four-point
-section cloud at the Gauss-Lobatto stations (a quarter of the station mass each) and one massless node per
-station on the axis (where the station markers sit) are the mesh; the six fields of the spatial basis are the
+section cloud at the Gauss-Lobatto stations (a quarter of the station mass each) is the mesh (a station's axis
+point, where its marker sits, is the mean of its four points: their shapes are linear in X2 and X3; no
+massless axis nodes, which would cost the FFRF terms a fifth more); the six fields of the spatial basis are the
 mode vectors; the reduced stiffness is the elastic law's linear part (Kbar). Exudyn forms the FFRF inertia
 terms itself from the nodal masses and modes.
 
@@ -181,11 +182,12 @@ def add_spatial_body_trusted(mbs, body: SpatialBody, elastic: ElasticForce, posi
     mbs.SetNodeParameter(modal, "initialCoordinates_t", list(map(float, q0_t)))
     n_st = len(body.stations)
 
-    def _marker(node):
-        return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=[node],
-                                                            weightingFactors=[1.0]))
+    def _marker(nodes):
+        return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=obj, meshNodeNumbers=list(nodes),
+                                                            weightingFactors=[1.0 / len(nodes)] * len(nodes)))
 
-    stations = tuple(_marker(4 * n_st + j) for j in range(n_st))
+    # a station's axis point is the mean of its four section points (their shapes are linear in X2, X3)
+    stations = tuple(_marker([k * n_st + j for k in range(4)]) for j in range(n_st))
     forces = ForceComposer(mbs, obj, 6 + body.n_elastic)
     if not elastic.linear:
         compiled = _compiled_elastic(body, elastic)
@@ -199,7 +201,7 @@ def add_spatial_body_trusted(mbs, body: SpatialBody, elastic: ElasticForce, posi
     return SpatialFloatBeamItems(
         body=body, elastic=elastic, forces=forces, rigid_node=rigid, modal_node=modal, object=obj,
         rigid_marker=mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=rigid)), head_marker=stations[-1],
-        station_markers=stations, head_node_markers=tuple(_marker(k * n_st + n_st - 1) for k in range(4)))
+        station_markers=stations, head_node_markers=tuple(_marker([k * n_st + n_st - 1]) for k in range(4)))
 
 
 def _compiled_elastic(body: SpatialBody, elastic: ElasticForce):
@@ -213,14 +215,13 @@ def _compiled_elastic(body: SpatialBody, elastic: ElasticForce):
 
 def _add_object(mbs, body: SpatialBody, elastic: ElasticForce):
     """The FEM interface of the point cloud and the ObjectFFRFreducedOrder built from it (module docstring)."""
-    n_st, m = len(body.stations), body.n_elastic
-    axis = np.column_stack([body.stations - 1.0, np.zeros(n_st), np.zeros(n_st)])
-    positions = np.vstack([body.local_positions, axis])
+    m = body.n_elastic
+    positions = body.local_positions
     fem = FEMinterface()
     fem.nodes = {"Position": positions}
-    fem.massMatrix = sp.csr_matrix(sp.diags(np.repeat(np.concatenate([body.point_mass, np.zeros(n_st)]), 3)))
+    fem.massMatrix = sp.csr_matrix(sp.diags(np.repeat(body.point_mass, 3)))
     fem.stiffnessMatrix = sp.csr_matrix((3 * len(positions), 3 * len(positions)))   # the reduced one is set below
-    shapes = np.concatenate([body.shapes, body.axis_shapes])
+    shapes = body.shapes
     modes = np.zeros((3 * len(positions), m))
     for k in range(3):
         modes[k::3] = shapes[:, k, :]

@@ -17,6 +17,7 @@ from exu_floatbeam.errors import ParameterError
 from exu_floatbeam.exudyn_model import ExudynOptions, add_spatial_float_beam, add_spatial_path_following
 from exu_floatbeam.exudyn_model.solver import integrate
 from exu_floatbeam.exudyn_model.spatial_run import build_spatial_system
+from exu_floatbeam.model.rotations import exp_so3
 from exu_floatbeam.model.spatial_beam import SpatialBeamParameters
 from exu_floatbeam.model.spatial_fe import spatial_fe_frequencies
 from exu_floatbeam.model.spatial_modes import spatial_modal_basis
@@ -171,3 +172,18 @@ def test_the_embedded_arc_follows_in_exudyn():
     sc = spatial_scenario(substrate=curve, t_end=3.0, output_step=0.5, **TIGHT)
     a, b = fb.simulate(sc), fb.simulate(sc, "exudyn", tolerance=1e-11)
     assert np.linalg.norm(a.head - b.head, axis=1).max() < 1e-6 and np.abs(b.head[:, 2]).max() < 1e-12
+
+
+def test_the_station_markers_sit_on_the_deformed_axis():
+    """A station marker (the mean of the station's four section points) is the body's deformed axis point."""
+    sc = spatial_scenario(t_end=2.0, output_step=1.0, initial_rotation_offset=(0.05, 0.1, -0.05))
+    system = build_spatial_system(sc)
+    items, mbs = system.items, system.mbs
+    integrate(mbs, items, sc.output_times(), tolerance=1e-8)
+    c, _ = items.coordinates(mbs)
+    n = items.body.n_coordinates
+    axis = items.body.axis_points(c[:3], exp_so3(c[3:6]), c[6:n])
+    assert np.abs(c[6:]).max() > 1e-5                                        # deformed
+    markers = np.array([mbs.GetMarkerOutput(k, exu.OutputVariableType.Position) for k in items.station_markers])
+    assert np.abs(markers - axis).max() < 1e-12
+    assert items.head_marker == items.station_markers[-1]
