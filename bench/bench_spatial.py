@@ -5,7 +5,8 @@ the paper path in the plane z = 0 (``spatial_from_planar``: the same motion, the
 bending plane and torsion besides, 6n elastic coordinates and 13 + 12n states against 3n and 6 + 6n). So both
 integrators take about the same steps and the ratio is the cost of the larger model. Each engine runs with its
 defaults; the planar Exudyn engine also with the per-stage Python feedback (``closest_points="stage"``,
-``head_loads="python"``), the form the spatial engine has (one compiled call per stage, no C++-side feedback).
+``head_loads="python"``), the form the spatial engine has (one compiled call per stage, no C++-side feedback),
+and both without feedback (the free body: the cost of Exudyn's FFRF terms of the larger body alone).
 Interleaved runs, the least wall time of ``--repeat`` each, after a warm-up run (numba compilation). The helix
 case (``spatial_scenario``) is timed too, for scale.
 
@@ -55,6 +56,9 @@ def compare(n: int, t_end: float, repeat: int) -> list[str]:
         "exudyn": (lambda: fb.simulate(planar, "exudyn"), lambda: fb.simulate(spatial, "exudyn")),
         "exudyn, planar per-stage Python feedback": (lambda: fb.simulate(planar, "exudyn", **PLANAR_STAGE),
                                                      lambda: fb.simulate(spatial, "exudyn")),
+        "exudyn, free body (no feedback: Exudyn's FFRF terms alone)": (
+            lambda: fb.simulate(planar.replace(path_following=False), "exudyn"),
+            lambda: fb.simulate(spatial.replace(path_following=False), "exudyn")),
     }
     lines = []
     for name, (a, b) in runs.items():
