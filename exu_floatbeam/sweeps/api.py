@@ -42,7 +42,7 @@ def sweep(base, points: Iterable[Mapping], metrics=DEFAULT, *, out=None, executo
 
     Parameters
     ----------
-    base : Scenario or dict
+    base : Scenario, SpatialScenario or dict
         The scenario every point changes (or its ``to_dict()``).
     points : iterable of dict
         ``{dotted key: value}`` overrides per run, e.g. from :func:`grid`, :func:`latin_hypercube`,
@@ -163,16 +163,17 @@ def write_exports(store, *, parquet: bool = True) -> list:
 
 def _base_dict(base: Any) -> dict:
     from ..scenario import Scenario
+    from ..spatial_scenario import SpatialScenario, scenario_from_dict
 
-    if isinstance(base, Scenario):
+    if isinstance(base, (Scenario, SpatialScenario)):
         return base.to_dict()
     if isinstance(base, Mapping):
         try:
-            return Scenario.from_dict(plain(base)).to_dict()
+            return scenario_from_dict(plain(base)).to_dict()
         except (TypeError, ValueError) as err:
             raise ParameterError(f"base must be a Scenario or a Scenario.to_dict() dict; the dict given does not "
                                  f"build one: {err}") from err
-    raise ParameterError(f"base must be a Scenario (e.g. paper_scenario()) or its to_dict(), got "
+    raise ParameterError(f"base must be a Scenario (e.g. paper_scenario()), a SpatialScenario or its to_dict(), got "
                          f"{type(base).__name__}")
 
 

@@ -177,7 +177,7 @@ class ShapeGap:
 
         Parameters
         ----------
-        solution : Solution
+        solution : Solution or SpatialSolution
 
         Returns
         -------
@@ -187,7 +187,8 @@ class ShapeGap:
         from .. import analysis
 
         t = float(solution.t[-1]) if self.t is None else min(self.t, float(solution.t[-1]))
-        shape = analysis.shape_adaptation(solution, t)
+        spatial = hasattr(solution, "rotation_error")            # a SpatialSolution measures its own gaps
+        shape = solution.shape_adaptation(t) if spatial else analysis.shape_adaptation(solution, t)
         return {"shape_gap": float(shape.rms_gap_deformed), "shape_gap_rigid": float(shape.rms_gap_undeformed)}
 
 

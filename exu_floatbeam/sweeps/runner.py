@@ -82,8 +82,8 @@ def run_point(task: dict) -> dict:
         ``status`` ("ok" or "failed"), ``metrics`` (column -> float), ``error`` (one line, "" if ok),
         ``versions``, ``host``.
     """
-    from ..scenario import Scenario
     from ..simulation import simulate
+    from ..spatial_scenario import scenario_from_dict
 
     result = {"status": "ok", "metrics": {}, "error": "", "versions": "", "host": socket.gethostname()}
     try:
@@ -92,7 +92,7 @@ def run_point(task: dict) -> dict:
         if text not in _BASES:
             _BASES.clear()
             _BASES[text] = json.loads(text)
-        scenario = Scenario.from_dict(apply_point(_BASES[text], task["point"]))
+        scenario = scenario_from_dict(apply_point(_BASES[text], task["point"]))      # planar or spatial
         start = time.perf_counter()
         solution = simulate(scenario, task["engine"], **task["options"])
         elapsed = time.perf_counter() - start
