@@ -10,7 +10,7 @@ def test_a_sweep_runs_spatial_scenarios_in_both_engines():
     base = fb.spatial_scenario(t_end=3.0, output_step=0.5)
     points = fb.grid(**{"gains.shape_gain": [5.0, 20.0]})
     results = {engine: fb.sweep(base, points, engine=engine, progress=False) for engine in ("galerkin", "exudyn")}
-    for engine, result in results.items():
+    for result in results.values():
         assert list(result.data["status"]) == ["ok", "ok"], result.data["error"]
         assert result.meta["base"]["model"] == "spatial"
         gap = result.data["shape_gap"].astype(float)
