@@ -124,7 +124,7 @@ def test_the_exudyn_body_vibrates_at_the_finite_element_frequencies():
     for family in ("axial", "torsion", "bending_2", "bending_3"):
         expected = getattr(fe, family)
         nearest = np.array([np.abs(omega - f).min() / f for f in expected])
-        assert nearest.max() < 1e-8, (family, nearest)
+        assert nearest.max() < 1e-10, (family, nearest)
     assert not np.allclose(fe.bending_2, fe.bending_3) and not np.allclose(fe.torsion, fe.axial)
 
 
