@@ -14,8 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ..kernels.dispatch import model_work_size, rhs
 from ..kernels.jacobian import approximate_jacobian, covers
-from ..kernels.rhs import rhs, work_size
 
 OK, BUDGET, NON_FINITE, STEP_TOO_SMALL = 0, 1, 2, 3
 
@@ -60,7 +60,7 @@ def initial_step(model, t0, y0, f0, t_bound, rtol, atol, stats, order=7):
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound - t0)
     f1 = np.empty(n)
-    work = np.empty(work_size(model.body.h0.shape[0]))
+    work = np.empty(model_work_size(model))
     for i in range(n):
         shifted[i] = y0[i] + h0 * f0[i]
     rhs(model, t0 + h0, shifted, f1, work)
@@ -89,7 +89,7 @@ def jacobian(model, t, y, f0, out):
         Written in place; column j is ``(f(y + d_j e_j) - f0) / d_j``, ``d_j = sqrt(eps) max(1, |y_j|)``.
     """
     n = y.shape[0]
-    work = np.empty(work_size(model.body.h0.shape[0]))
+    work = np.empty(model_work_size(model))
     shifted, rate = np.empty(n), np.empty(n)
     for i in range(n):
         shifted[i] = y[i]
