@@ -28,7 +28,8 @@ from ..spatial_discretization import build_spatial_body, spatial_feedback_loads
 from ..spatial_results import SpatialSolution
 from ..spatial_scenario import SpatialScenario
 from ..variant_choices import OFF_ON
-from .options import IMPLICIT_SOLVERS, ExudynOptions
+from .accuracy import fitted_step
+from .options import DEFAULT_IMPLICIT_STEP, IMPLICIT_SOLVERS, ExudynOptions
 from .solver import integrate_trusted
 from .spatial_body import SpatialFloatBeamItems, add_spatial_body_trusted
 from .spatial_feedback import SpatialPathFollowingItems, add_spatial_feedback_trusted
@@ -140,9 +141,13 @@ def simulate_spatial(scenario: SpatialScenario, *, progress: Callable[[float], N
     system = build_spatial_system(scenario, options)
     method = options.solver_for(scenario.head_feedback)
     t_eval = scenario.output_times()
-    step = options.implicit_step if method in IMPLICIT_SOLVERS else options.max_step
+    # the spatial loads are not held: a fixed implicit step (the planar engine's default unless given), the
+    # explicit solvers at the scenario's tolerance in this engine's terms (ExudynOptions.explicit_tolerance)
+    implicit_step = options.implicit_step or fitted_step(DEFAULT_IMPLICIT_STEP, scenario.output_step)
+    tolerance = options.explicit_tolerance(scenario)
+    step = implicit_step if method in IMPLICIT_SOLVERS else options.max_step
     start = time.perf_counter()
-    states = integrate_trusted(system.mbs, system.items, t_eval, options.tolerance, step, method,
+    states = integrate_trusted(system.mbs, system.items, t_eval, tolerance, step, method,
                                options.max_steps_per_interval, progress=progress,
                                breakpoints=scenario.breakpoint_times())
     wall = time.perf_counter() - start
@@ -152,8 +157,8 @@ def simulate_spatial(scenario: SpatialScenario, *, progress: Callable[[float], N
                                        coordinates[:, 6:]])
     details = {"max_step": options.max_step, "compiled_loads": bool(system.following and system.following.compiled)}
     if method in IMPLICIT_SOLVERS:
-        details["implicit_step"] = options.implicit_step
+        details["implicit_step"] = implicit_step
     info = RunInfo(engine="exudyn", deformation=scenario.deformation.name, method=method, rtol=0.0,
-                   atol=0.0 if method in IMPLICIT_SOLVERS else options.tolerance, wall_time=wall,
+                   atol=0.0 if method in IMPLICIT_SOLVERS else tolerance, wall_time=wall,
                    versions=package_versions(), details=details)
     return SpatialSolution.from_coordinates(scenario, t_eval, with_quaternion, velocities, info)

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from .elastic import ElasticForce, ElasticLaw, LinearElasticForce
+from .elastic import ElasticForce, ElasticLaw, LinearElasticForce, strain_points
 from .quadrature import piecewise_gauss_legendre
 from .rotations import exp_so3, left_jacobian, tangent_coefficients
 from .spatial_basis import FIELDS
@@ -41,12 +41,14 @@ class SpatialExactStrainForce(ElasticForce):
     ----------
     body : SpatialBody
     n_quadrature : int, optional
-        Gauss-Legendre points (default ``64 + 16 n_modes``) on each piece between the basis' kinks.
+        Gauss-Legendre points on each piece between the basis' kinks (default: the planar law's
+        :func:`~exu_floatbeam.model.elastic.strain_points`, so that on a planar motion the two laws are the same
+        quadrature).
     """
 
     def __init__(self, body: SpatialBody, n_quadrature: int | None = None):
         basis, lay = body.basis, body.layout
-        x, self.wq = piecewise_gauss_legendre(n_quadrature or 64 + 16 * basis.n_modes, basis.kinks())
+        x, self.wq = piecewise_gauss_legendre(n_quadrature or strain_points(basis.n_modes), basis.kinks())
         self.layout, self.stiffness = lay, body.stiffness
         self.fields = {name: (basis.field(name, x), basis.field(name, x, 1)) for name in FIELDS}
         beam = body.beam
