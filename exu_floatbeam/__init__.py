@@ -35,7 +35,7 @@ from .results import RunInfo, Solution
 from .scenario import Scenario, conforming_scenario, paper_scenario
 from .simulation import ENGINES, simulate
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
-from .sweeps import SweepResult, grid, halton, latin_hypercube, sobol, sweep
+from .sweeps import OptimizationResult, SweepResult, grid, halton, latin_hypercube, optimize, sobol, sweep
 
 __all__ = [
     "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario", "conforming_scenario",
@@ -46,5 +46,5 @@ __all__ = [
     "Solution", "RunInfo", "simulate", "ENGINES", "agreement", "Agreement",
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
     "OutputError", "sweep", "grid", "latin_hypercube", "sobol", "halton", "SweepResult", "Contact", "PlaneFrictionLaw",
-    "MuscleTorques", "MeanAxis",
+    "MuscleTorques", "MeanAxis", "optimize", "OptimizationResult",
 ]

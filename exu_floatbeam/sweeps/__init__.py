@@ -11,21 +11,23 @@ Modules: :mod:`.points` (grid, dotted overrides, run ids), :mod:`.sampling` (Lat
 Sobol and Halton samples from scipy.stats.qmc), :mod:`.metrics`, :mod:`.store` (one record
 file per finished run, the run folder), :mod:`.runner` (local pool, executors),
 :mod:`.progress`, :mod:`.result` (SweepResult, the CSV and Parquet exports),
-:mod:`.plotting`, :mod:`.spec` (the TOML spec of the CLI), :mod:`.cli`.
+:mod:`.plotting`, :mod:`.spec` (the TOML spec of the CLI), :mod:`.cli`, :mod:`.optimize` (CMA-ES over
+scenario parameters, one sweep per generation).
 """
 
-from ._errors import MissingDependencyError, SweepFileError, SweepInterrupted
+from ._errors import MissingDependencyError, OptimizationError, SweepFileError, SweepInterrupted
 from .api import sweep
 from .metrics import DEFAULT as DEFAULT_METRICS
 from .metrics import NAMED as NAMED_METRICS
 from .metrics import LatePositionError, Metric, PeakError, ShapeGap
 from .plotting import save_figure
+from .optimize import OptimizationResult, optimize
 from .points import grid, run_id
 from .result import SweepResult
 from .runner import LocalPool
 from .sampling import halton, latin_hypercube, sobol
 from .store import run_folder
 
-__all__ = ["sweep", "grid", "latin_hypercube", "sobol", "halton", "run_id", "run_folder", "SweepResult", "Metric",
+__all__ = ["sweep", "optimize", "OptimizationResult", "OptimizationError", "grid", "latin_hypercube", "sobol", "halton", "run_id", "run_folder", "SweepResult", "Metric",
            "PeakError", "LatePositionError", "ShapeGap", "DEFAULT_METRICS", "NAMED_METRICS", "LocalPool",
            "save_figure", "SweepFileError", "SweepInterrupted", "MissingDependencyError"]

@@ -16,6 +16,10 @@ class SweepInterrupted(FloatBeamError, RuntimeError):
     """The executor broke (e.g. a user's ProcessPoolExecutor lost a worker); the rows on disk are kept."""
 
 
+class OptimizationError(FloatBeamError, RuntimeError):
+    """An optimisation cannot go on: a run failed and no ``failed_value`` was given."""
+
+
 class MissingDependencyError(FloatBeamError, ImportError):
     """An optional package that this feature needs is not installed."""
 

@@ -215,7 +215,7 @@ def leaf_keys(data: Any, prefix: str = "") -> list[str]:
     list of str
     """
     keys = []
-    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else ()
+    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, (list, tuple)) else ()
     for k, v in items:
         key = f"{prefix}{k}"
         keys.append(key)
@@ -232,7 +232,7 @@ def _lookup(data: dict, key: str, *, what: str = "point key"):
         if isinstance(node, dict):
             found = part in node
             index = part
-        elif isinstance(node, list):
+        elif isinstance(node, (list, tuple)):      # to_dict() keeps some vectors as tuples
             found = part.isdigit() and int(part) < len(node)
             index = int(part) if found else part
         else:
