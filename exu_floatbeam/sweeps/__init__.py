@@ -20,14 +20,15 @@ from .api import sweep
 from .metrics import DEFAULT as DEFAULT_METRICS
 from .metrics import NAMED as NAMED_METRICS
 from .metrics import LatePositionError, Metric, PeakError, ShapeGap
-from .plotting import save_figure
 from .optimize import OptimizationResult, optimize
+from .plotting import save_figure
 from .points import grid, run_id
 from .result import SweepResult
 from .runner import LocalPool
 from .sampling import halton, latin_hypercube, sobol
 from .store import run_folder
 
-__all__ = ["sweep", "optimize", "OptimizationResult", "OptimizationError", "grid", "latin_hypercube", "sobol", "halton", "run_id", "run_folder", "SweepResult", "Metric",
+__all__ = ["sweep", "optimize", "OptimizationResult", "OptimizationError",
+           "grid", "latin_hypercube", "sobol", "halton", "run_id", "run_folder", "SweepResult", "Metric",
            "PeakError", "LatePositionError", "ShapeGap", "DEFAULT_METRICS", "NAMED_METRICS", "LocalPool",
            "save_figure", "SweepFileError", "SweepInterrupted", "MissingDependencyError"]
