@@ -244,6 +244,55 @@ def package_scenario(case: SnakeCase, choice: ModelChoice = ModelChoice()) -> fb
                        muscle_torques=muscle, rotation_damping=rotation_rate)
 
 
+def package_track(solution) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The sampled times, centre of mass and body points of a package run of the case, in SI units.
+
+    Parameters
+    ----------
+    solution : Solution
+        Of :func:`package_scenario`.
+
+    Returns
+    -------
+    t : ndarray, shape (T,)
+        [s].
+    com : ndarray, shape (T, 2)
+        [m].
+    nodes : ndarray, shape (T, 51, 2)
+        [m].
+    """
+    t, com = _package_com(solution)
+    x1 = np.linspace(0.0, 1.0, 51)
+    nodes = np.array([solution.centerline(s, x1) for s in solution.t]) * solution.scenario.beam.length_scale
+    return t, com, nodes
+
+
+def _package_com(solution) -> tuple[np.ndarray, np.ndarray]:
+    """Sampled times [s] and centre of mass [m] of a package run."""
+    beam, body = solution.scenario.beam, solution.body
+    zeta = np.array([solution.state_at(s) for s in solution.t])
+    com = np.array([z[:2] + rotation(z[2]) @ (body.first_moment + body.shape_sum @ z[3:]) for z in zeta])
+    return solution.t * beam.time_scale, com * (beam.length_scale / body.mass)
+
+
+def package_speed(solution) -> float:
+    """Forward speed of a package run of the case (:func:`gait_metrics`; the period from its muscle couples).
+
+    Parameters
+    ----------
+    solution : Solution
+        Of :func:`package_scenario`.
+
+    Returns
+    -------
+    float
+        [m/s].
+    """
+    t, com = _package_com(solution)               # the speed needs the COM only (the body points cost 3x the run)
+    period = solution.scenario.muscle_torques.period * solution.scenario.beam.time_scale
+    return gait_metrics(t, com, com[:, None, :], period)["speed"]
+
+
 def run_package(case: SnakeCase, choice: ModelChoice = ModelChoice(), snapshots: int = 8, repeats: int = 3) -> dict:
     """The case on the package's standalone engine (warmed up first: the kernels' compilation is not timed).
 
@@ -268,16 +317,10 @@ def run_package(case: SnakeCase, choice: ModelChoice = ModelChoice(), snapshots:
         solution = fb.simulate(scenario)
         walls.append(time.perf_counter() - start)
     wall = min(walls)
-    beam, body = scenario.beam, solution.body
-    t = solution.t * beam.time_scale
-    x1 = np.linspace(0.0, 1.0, 51)
-    zeta = np.array([solution.state_at(s) for s in solution.t])
-    com = np.array([z[:2] + rotation(z[2]) @ (body.first_moment + body.shape_sum @ z[3:]) for z in zeta])
-    com *= beam.length_scale / body.mass
-    nodes = np.array([solution.centerline(s, x1) for s in solution.t]) * beam.length_scale
+    t, com, nodes = package_track(solution)
     metrics = gait_metrics(t, com, nodes, case.period)
     com, nodes = _in_start_frame(com, nodes)
     picks = np.linspace(0, len(t) - 1, 400).astype(int)
     return {"wall_s": wall, "metrics": metrics, "track": {"time": t[picks].tolist(), "com": com[picks].tolist()},
-            "snapshots": _snapshots(t, nodes, case, snapshots), "n_coordinates": body.n_coordinates,
+            "snapshots": _snapshots(t, nodes, case, snapshots), "n_coordinates": solution.body.n_coordinates,
             "choice": asdict(choice), "details": dict(solution.info.details)}
