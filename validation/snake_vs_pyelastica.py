@@ -4,16 +4,17 @@ PyElastica 1.0.0's ``examples/ContinuumSnakeCase`` (a 3D Cosserat rod, 50 elemen
 dt = 1e-4 s) and the package's planar reduced model of the same rod and loads
 (:mod:`validation._lib.snake_case`: exact strains, ``Krylov(points=(0, 1))`` with n = 6, i.e. 43 coordinates,
 the package's MuscleTorques, PlaneFrictionLaw and rotation damping, its compiled Radau IIA loop at rtol 1e-3):
-the example's optimised gait at its period T = 2 s, and a sweep of the gait period with the friction
-coefficient held at the example's value. Per case: the forward speed of the centre of mass over periods 2 to 11,
-its relative difference, the body's lateral half-width, and both codes' wall times (PyElastica's ``integrate``
-call; the package's ``simulate`` with its kernels compiled beforehand).
+the example's optimised gait at its period T = 2 s, the gait ``fb.optimize`` found for the reduced model
+(``validation/snake_gait_optimisation.py``, the coefficients ``CMA_ES_B``) at the same period, and a sweep of
+the gait period with the friction coefficient held at the example's value. Per case: the forward speed of the
+centre of mass over periods 2 to 11, its relative difference, the body's lateral half-width, and both codes' wall
+times (PyElastica's ``integrate`` call; the package's ``simulate`` with its kernels compiled beforehand).
 
     .venv/bin/python -m validation.snake_vs_pyelastica [--fast] [--json PATH] [--out DIR | --publish]
 
-``--fast`` runs the periods >= 2 s only (T = 2, 3, 4 s; a few minutes), where the reduced model is >= 10x faster
-than PyElastica; the periods below cost the reduced model more steps per second of motion (its cost follows
-the number of periods, PyElastica's the simulated time). Writes ``snake_vs_pyelastica.md``, ``.json``
+``--fast`` runs the periods >= 2 s only (T = 2 s with both gaits, 3, 4 s; about 4 minutes), where the reduced
+model is >= 10x faster than PyElastica; the periods below cost the reduced model more steps per second of motion
+(its cost follows the number of periods, PyElastica's the simulated time). Writes ``snake_vs_pyelastica.md``, ``.json``
 (``{"cases": [{"name", "period", "speed_pyelastica", "speed_package", "rel_diff", "lateral_pyelastica",
 "lateral_package", "wall_pyelastica_s", "wall_package_s"}, ...]}``) and ``.png`` (COM tracks, body
 snapshots, speed against the period); ``--json PATH`` writes the JSON to PATH as well. Exit status 0 only when
@@ -32,16 +33,17 @@ import numpy as np
 
 from exu_floatbeam._io import atomic_write_text
 from validation._lib.publish import out_dir, parser, write_files
-from validation._lib.snake_case import ModelChoice, SnakeCase, run_package, run_pyelastica
+from validation._lib.snake_case import CMA_ES_B, ModelChoice, SnakeCase, run_package, run_pyelastica
 
 EXAMPLE_PERIOD = 2.0
 SWEEP = (1.0, 1.5, 2.5, 3.0, 4.0)          # s, with mu held at the example's value
 FAST_SWEEP = (3.0, 4.0)
 TOLERANCE = 0.05
 NAME = "snake_vs_pyelastica"
+OPTIMISED_HERE = "gait optimised by fb.optimize"
 
 
-def compare(period: float, name: str, choice: ModelChoice) -> dict:
+def compare(period: float, name: str, choice: ModelChoice, b_coeff: tuple | None = None) -> dict:
     """Both codes on the case of ``period`` (mu held); the JSON row and the tracks for the figure.
 
     Parameters
@@ -50,13 +52,15 @@ def compare(period: float, name: str, choice: ModelChoice) -> dict:
         Gait period T [s].
     name : str
     choice : ModelChoice
+    b_coeff : tuple of float, optional
+        The six couple coefficients [N m] (default the example's).
 
     Returns
     -------
     dict
         ``row`` (the JSON schema's fields) and ``runs`` (both codes' results).
     """
-    case = SnakeCase(period=period)
+    case = SnakeCase(period=period) if b_coeff is None else SnakeCase(period=period, b_coeff=tuple(b_coeff))
     peer = run_pyelastica(case)
     package = run_package(case, choice)
     speed_peer, speed_package = peer["metrics"]["speed"], package["metrics"]["speed"]
@@ -71,7 +75,7 @@ def compare(period: float, name: str, choice: ModelChoice) -> dict:
 
 
 def compute(fast: bool = False, choice: ModelChoice | None = None) -> list[dict]:
-    """The example's gait and the period sweep (``fast``: the periods >= 2 s only), both codes.
+    """The example's gait, the gait ``fb.optimize`` found and the period sweep (``fast``: periods >= 2 s), both codes.
 
     Parameters
     ----------
@@ -82,10 +86,11 @@ def compute(fast: bool = False, choice: ModelChoice | None = None) -> list[dict]
     Returns
     -------
     list of dict
-        Of :func:`compare`, the example first.
+        Of :func:`compare`, the example first, then the gait optimised here (both at T = 2 s).
     """
     choice = ModelChoice() if choice is None else choice
-    results = [compare(EXAMPLE_PERIOD, "optimised gait (example)", choice)]
+    results = [compare(EXAMPLE_PERIOD, "optimised gait (example)", choice),
+               compare(EXAMPLE_PERIOD, OPTIMISED_HERE, choice, CMA_ES_B)]
     return results + [compare(period, f"period sweep T = {period:g} s", choice)
                       for period in (FAST_SWEEP if fast else SWEEP)]
 
@@ -142,7 +147,7 @@ def figure(results: list[dict]) -> bytes:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    example = next(r for r in results if r["row"]["period"] == EXAMPLE_PERIOD)
+    example = results[0]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
     styles = {"pyelastica": ("C0", "PyElastica"), "package": ("C3", "exu_floatbeam")}
     for code, (color, label) in styles.items():
@@ -158,7 +163,7 @@ def figure(results: list[dict]) -> bytes:
     for ax in axes[:2]:
         ax.set_aspect("equal", adjustable="datalim")
         ax.legend()
-    rows = sorted((r["row"] for r in results), key=lambda row: row["period"])
+    rows = sorted((r["row"] for r in results if r["row"]["name"] != OPTIMISED_HERE), key=lambda row: row["period"])
     periods = [r["period"] for r in rows]
     axes[2].plot(periods, [r["speed_pyelastica"] for r in rows], "o-", color="C0", label="PyElastica")
     axes[2].plot(periods, [r["speed_package"] for r in rows], "s--", color="C3", label="exu_floatbeam")

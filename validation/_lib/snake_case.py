@@ -31,6 +31,9 @@ from exu_floatbeam.model.body import rotation
 
 GRAVITY = 9.80665                                               # m/s^2
 OPTIMISED_B = (3.4e-3, 3.3e-3, 4.2e-3, 2.6e-3, 3.6e-3, 3.5e-3)  # N m, the example's spline coefficients
+# N m, the coefficients fb.optimize found for the package's model at T = 2 s (validation/snake_gait_optimisation.py:
+# CMA-ES from a flat start, 96 evaluations, seed 1; validation/out/snake_gait_optimisation.json), rounded to 1e-7 N m
+CMA_ES_B = (1.7342e-3, 3.5923e-3, 4.9654e-3, 4.2922e-3, 0.9831e-3, 4.8901e-3)
 
 
 @dataclass(frozen=True)
