@@ -189,7 +189,9 @@ def optimize(base, parameters: Mapping, objective: Callable, *, x0: Mapping | No
         Seed (>= 1) of the strategy's random numbers; the same seed asks for the same points (resume).
     out : str or Path, optional
         The CSV export of the evaluations (their records in the run folder beside it, see :func:`sweep`), and
-        ``<stem>.optimize.json`` with the generations and the best point. None: nothing on disk, no resume.
+        ``<stem>.optimize.json`` with the generations and the best point. None: nothing on disk, no resume. One
+        ``out`` holds the evaluations of one objective (the run folder checks the base scenario, the engine and
+        the parameter keys, not the objective's code).
     executor : concurrent.futures.Executor, optional
         Where the runs go (dask's ``Client.get_executor()``, ``mpi4py.futures.MPIPoolExecutor()``); None: a local
         pool of ``workers`` processes per generation.
