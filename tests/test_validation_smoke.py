@@ -180,3 +180,18 @@ def test_the_docs_cite_every_validation_script_and_no_other():
     scripts = {p.stem for p in VALIDATION.glob("*.py") if not p.name.startswith("_")}
     assert cited - scripts == set(), "commands in the docs name scripts that do not exist"
     assert scripts - cited == set(), "scripts that no page of docs/ (or the README) cites"
+
+
+def test_snake_gait_optimisation_fast(load_script, tmp_path, monkeypatch):
+    pytest.importorskip("cma")
+    mod = load_script("validation", "snake_gait_optimisation")
+    monkeypatch.setattr(mod, "FAST_GENERATIONS", 1)          # one generation of 8 runs (about 10 s)
+    r = mod.compute(fast=True, runs=tmp_path)
+    assert r["evaluations"] == 8 and r["replayed"] == 0 and len(r["generations"]) == 1
+    assert all(0.0 <= b <= mod.B_MAX * (1 + 1e-12) for b in r["coefficients"]["optimised"])
+    # PyElastica's case: 0.0277 m/s with its coefficients, 0.0268 m/s flat; the best of 8 lies in their range
+    assert r["speed"]["published"] == pytest.approx(0.0277, rel=0.02)
+    assert 0.02 < r["speed"]["optimised"] < 0.04
+    again = mod.compute(fast=True, runs=tmp_path)             # the same seed: every evaluation replayed
+    assert again["replayed"] == 8 and again["coefficients"]["optimised"] == r["coefficients"]["optimised"]
+    assert "| optimised here |" in mod.markdown(r) and len(mod.figure(r)) > 1000
