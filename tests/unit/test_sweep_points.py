@@ -66,3 +66,16 @@ def test_run_id_depends_on_the_values_only():
     assert len(a) == 16 and int(a, 16) >= 0
     with pytest.raises(ParameterError, match="finite"):
         run_id({"speed": float("nan")})
+
+
+def test_a_key_reaches_an_entry_of_a_tuple_field():
+    """Scenario.to_dict() keeps some vectors as tuples (the muscle couples' coefficients): keys index them too."""
+    muscle = fb.MuscleTorques(coefficients=(1e-4, 2e-4, 3e-4, 4e-4), period=10.0)
+    base = fb.Scenario(deformation="dynamic", path_following=False, muscle_torques=muscle).to_dict()
+    assert isinstance(base["muscle_torques"]["coefficients"], tuple)
+    assert resolve(base, "muscle_torques.coefficients.2") == 3e-4
+    assert "muscle_torques.coefficients.3" in leaf_keys(base)
+    changed = apply_point(base, {"muscle_torques.coefficients.1": 5e-4})
+    assert fb.Scenario.from_dict(changed).muscle_torques.coefficients == (1e-4, 5e-4, 3e-4, 4e-4)
+    with pytest.raises(ParameterError, match="unknown point key 'muscle_torques.coefficients.4'"):
+        resolve(base, "muscle_torques.coefficients.4")
