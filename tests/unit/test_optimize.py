@@ -109,3 +109,16 @@ def test_without_cma_the_error_names_the_extra(base, monkeypatch):
     monkeypatch.setitem(sys.modules, "cma", None)          # import cma raises ImportError
     with pytest.raises(MissingDependencyError, match=r"pip install exu_floatbeam\[optimize\]"):
         fb.optimize(base, BOUNDS, quadratic, max_evaluations=4, workers=1)
+
+
+def test_an_executor_evaluates_the_same_generations_as_the_local_pool(base):
+    import concurrent.futures as cf
+    import multiprocessing as mp
+
+    local = fb.optimize(base, BOUNDS, quadratic, max_generations=2, popsize=4, seed=7, workers=2)
+    with cf.ProcessPoolExecutor(2, mp_context=mp.get_context("fork")) as executor:
+        remote = fb.optimize(base, BOUNDS, quadratic, max_generations=2, popsize=4, seed=7, executor=executor)
+    assert remote.points == local.points            # the same seed asks for the same points
+    np.testing.assert_allclose(remote.values, local.values, rtol=1e-9)
+    with cf.ThreadPoolExecutor(1) as threads, pytest.raises(ParameterError, match="applies to the local pool only"):
+        fb.optimize(base, BOUNDS, quadratic, max_generations=1, executor=threads, workers=2)
