@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_text
-from .._validate import finite_float, integer
+from .._validate import finite_float, instance, integer
 from ..errors import ParameterError
 from ._errors import OptimizationError, require
 from .api import _base_dict
@@ -131,8 +131,8 @@ def _start(base: dict, keys: list[str], low: np.ndarray, high: np.ndarray, x0: A
     return np.array(start)
 
 
-def _check_settings(objective, sigma0, max_evaluations, max_generations, popsize, seed, failed_value,
-                    cma_options) -> dict:
+def _check_settings(objective, sigma0, max_evaluations, max_generations, popsize, seed, failed_value, cma_options,
+                    resume, progress) -> dict:
     """Check the strategy's settings; return cma's options."""
     if not callable(objective):
         raise ParameterError(f"objective must be a callable objective(solution) -> float defined at module level, "
@@ -149,6 +149,8 @@ def _check_settings(objective, sigma0, max_evaluations, max_generations, popsize
         options["popsize"] = integer("popsize", popsize, 2)
     if failed_value is not None:
         finite_float("failed_value", failed_value)
+    for name, flag in (("resume", resume), ("progress", progress)):
+        instance(name, flag, bool, "bool (True or False)")
     if cma_options is not None:
         if not isinstance(cma_options, Mapping):
             raise ParameterError(f"cma_options must be a dict of cma options, got {cma_options!r}")
@@ -229,7 +231,7 @@ def optimize(base, parameters: Mapping, objective: Callable, *, x0: Mapping | No
     base = _base_dict(base)
     keys, low, high = _check_parameters(base, parameters)
     options = _check_settings(objective, sigma0, max_evaluations, max_generations, popsize, seed, failed_value,
-                              cma_options)
+                              cma_options, resume, progress)
     start = _start(base, keys, low, high, x0)
     if out is not None:
         out = check_out(out)

@@ -96,6 +96,7 @@ def test_a_failed_run_raises_or_takes_the_penalty(base):
     ({"seed": 0}, "seed"),
     ({"x0": {"speed": 1.0}}, "not among the parameters"),
     ({"cma_options": {"bounds": [0, 2]}}, "must not set"),
+    ({"progress": "yes"}, "progress"),
     ({"objective": lambda solution: 1.0}, "cannot be sent to worker processes"),
 ])
 def test_bad_inputs_raise_clear_errors(base, kwargs, message):
