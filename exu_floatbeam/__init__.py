@@ -40,7 +40,7 @@ from .simulation import ENGINES, simulate
 from .spatial_results import SpatialSolution
 from .spatial_scenario import SpatialScenario, spatial_scenario
 from .substrate import CircularArc, Curve, PaperPath, SplineCurve, StraightLine
-from .sweeps import SweepResult, grid, halton, latin_hypercube, sobol, sweep
+from .sweeps import OptimizationResult, SweepResult, grid, halton, latin_hypercube, optimize, sobol, sweep
 
 __all__ = [
     "BeamParameters", "ControlGains", "Scenario", "paper_beam", "paper_scenario", "conforming_scenario",
@@ -52,4 +52,5 @@ __all__ = [
     "FloatBeamError", "ParameterError", "ParameterTypeError", "CurveError", "SolverError", "SolutionFileError",
     "OutputError", "sweep", "grid", "latin_hypercube", "sobol", "halton", "SweepResult", "Contact", "PlaneFrictionLaw",
     "MuscleTorques", "MeanAxis", "spatial_scenario", "SpatialScenario", "SpatialSolution", "SpatialBeamParameters",
+    "optimize", "OptimizationResult",
 ]
