@@ -33,7 +33,6 @@ for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import warnings  # noqa: E402
 
-
 import exu_floatbeam as fb  # noqa: E402
 from exu_floatbeam.exudyn_model import build_system  # noqa: E402
 from exu_floatbeam.exudyn_model.options import IMPLICIT_SOLVERS  # noqa: E402

@@ -30,9 +30,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import exu_floatbeam as fb
+from exu_floatbeam.discretization import discrete_model
 from exu_floatbeam.model.loads.body_forces import Gravity, PlaneFrictionLaw
 from exu_floatbeam.model.loads.contact import Contact
-from exu_floatbeam.discretization import discrete_model
 from validation._lib.publish import table_main
 
 K, R, G = 1e4, 0.05, 1.0

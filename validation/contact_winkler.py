@@ -31,11 +31,11 @@ from scipy.linalg import expm
 from scipy.optimize import fsolve
 
 import exu_floatbeam as fb
+from exu_floatbeam.discretization import discrete_model
 from exu_floatbeam.model.attachment import Attachment
-from exu_floatbeam.model.loads.contact import Contact
 from exu_floatbeam.model.body import axis_shape_rows
 from exu_floatbeam.model.loads import BodyLoad
-from exu_floatbeam.discretization import discrete_model
+from exu_floatbeam.model.loads.contact import Contact
 from validation._lib.publish import table_main
 
 K, P, G, R = 100.0, 0.1, 1.0, 0.05
