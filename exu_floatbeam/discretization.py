@@ -257,7 +257,7 @@ def feedback_loads(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
                          head_feedback=scenario.head_feedback, shape_feedback=scenario.shape_feedback,
                          gap=np.array(scenario.gap), orientation_target=scenario.orientation_target,
                          curvature_feedforward=scenario.curvature_feedforward,
-                         spring_reaction=scenario.spring_reaction)
+                         spring_reaction=scenario.spring_reaction, head_ramp=scenario.head_ramp)
 
 
 def discrete_model(scenario: Scenario, body: FloatingBody | None = None,

@@ -134,6 +134,11 @@ class Scenario:
         Initial global velocity of the whole body (a rigid translation).
     path_following : bool
         False: no feedback loads (10a)-(10c) (a body left to gravity, contact and friction).
+    head_ramp : float
+        A band-limited start: the head loads (10a), (10b) ramp in smoothly from zero over this time
+        (:func:`~exu_floatbeam.model.control.head_ramp`), so that a start off the path does not hit the body
+        with a step that excites its whole spectrum; 0 (default): the paper's PD from t = 0. The standalone
+        engine only (the Exudyn engine refuses it).
     """
 
     beam: BeamParameters = field(default_factory=paper_beam)
@@ -165,6 +170,7 @@ class Scenario:
     modal_damping: float = 0.0
     initial_velocity: tuple[float, float] = (0.0, 0.0)
     path_following: bool = True
+    head_ramp: float = 0.0
 
     def __post_init__(self) -> None:
         _validate.instance("beam", self.beam, BeamParameters)
@@ -222,6 +228,7 @@ class Scenario:
                 _validate.instance(name, value, cls, f"{cls.__name__}, a dict of its fields or None")
         object.__setattr__(self, "modal_damping", _validate.nonnegative("modal_damping", self.modal_damping))
         object.__setattr__(self, "initial_velocity", vector2("initial_velocity", self.initial_velocity))
+        object.__setattr__(self, "head_ramp", _validate.nonnegative("head_ramp", self.head_ramp))
         if not isinstance(self.path_following, bool):
             raise ParameterTypeError(f"path_following must be True or False, got {self.path_following!r}")
         if (self.contact is not None or self.plane_friction is not None or self.gravity > 0.0
@@ -355,6 +362,8 @@ class Scenario:
         for key in ("contact", "plane_friction"):
             if d[key] is not None:
                 d[key] = d[key].to_dict()
+        if not self.head_ramp:          # off: the dict (and any key made of it) of a scenario before the field
+            del d["head_ramp"]
         return d
 
     @classmethod

@@ -16,7 +16,7 @@ OFF_ON = ("off", "on")
 VARIANT_OBJECT_FIELDS = ("deformation", "head_feedback", "shape_feedback", "basis", "elastic", "orientation_target")
 # the fields that switch a part of the model on or off (a gain or a law, 0 or None when off)
 ON_OFF_FIELDS = ("curvature_feedforward", "spring_reaction", "gravity", "contact", "plane_friction",
-                 "modal_damping", "path_following")
+                 "modal_damping", "path_following", "head_ramp")
 VARIANT_FIELDS = VARIANT_OBJECT_FIELDS + ON_OFF_FIELDS
 
 
@@ -26,7 +26,7 @@ def _is_on(scenario, field: str) -> bool:
         return value is not None
     if field in ("spring_reaction", "path_following"):
         return bool(value)
-    return value != 0.0            # curvature_feedforward, gravity, modal_damping: a gain, 0 is off
+    return value != 0.0            # curvature_feedforward, gravity, modal_damping, head_ramp: 0 is off
 
 
 def choice_name(variant) -> str:

@@ -35,12 +35,14 @@ SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "plane_friction": ON_OFF,
     "modal_damping": ON_OFF,
     "path_following": ON_OFF,
+    "head_ramp": ("off",),
 }
 
 # the fields whose every variant the engine takes through the family's protocol (no adapter per variant)
 BY_PROTOCOL = frozenset({"basis", "elastic", "orientation_target"})
 
-_WHY_NOT = {"deformation": "the FFRF object carries the modal inertia; use engine='galerkin' for 'quasi_static'"}
+_WHY_NOT = {"deformation": "the FFRF object carries the modal inertia; use engine='galerkin' for 'quasi_static'",
+            "head_ramp": "its head loads are not ramped; use engine='galerkin' for a ramped start"}
 
 
 def check_supported(field: str, choice) -> str:

@@ -60,6 +60,7 @@ SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "plane_friction": OFF_ON,
     "modal_damping": OFF_ON,
     "path_following": OFF_ON,
+    "head_ramp": OFF_ON,
 }
 """The choices of each Scenario field the standalone solver runs (:mod:`exu_floatbeam.variant_choices`; the
 user-defined variants of a family through the family's interface)."""

@@ -245,3 +245,22 @@ def project_many(kind, p, points, out):
     """
     for i in range(points.shape[0]):
         out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4] = closest(kind, p, points[i, 0], points[i, 1])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def curvature(kind, p, s):
+    """Signed curvature per unit arc length at ``s`` (:meth:`~exu_floatbeam.substrate.Curve.curvature`).
+
+    Parameters
+    ----------
+    kind : int
+    p : ndarray, shape (8,)
+    s : float
+
+    Returns
+    -------
+    float
+        ``dtheta_eta/ds / |eta'(s)|``, zero on the extensions.
+    """
+    _, _, dx, dy, _, rate = frame(kind, p, s)
+    return rate / math.hypot(dx, dy)

@@ -2,9 +2,10 @@
 
 :data:`COMPILED_VARIANTS` declares, per Scenario field, the choices the kernels cover: both deformation
 variants, the frame and section head feedback, the modal and nodal shape feedback, any basis (the body is
-arrays), the linear and the exact-strain elastic laws, the paper's orientation target, gravity, modal damping
-and plane friction (:mod:`~exu_floatbeam.kernels.body_loads`), with or without path following; not the
-mean-axis target, the curvature feedforward, the springs' reaction or contact. :func:`unsupported` names what a
+arrays), the linear and the exact-strain elastic laws, the paper's and the mean-axis orientation targets
+(:mod:`~exu_floatbeam.kernels.targets`, with its acceleration feedforward), the curvature feedforward and the
+springs' reaction, gravity, modal damping and plane friction (:mod:`~exu_floatbeam.kernels.body_loads`), with
+or without path following; not contact. :func:`unsupported` names what a
 model asks beyond that (also a substrate without a closed form, :func:`~exu_floatbeam.kernels.curves.curve_spec`,
 and a body load of another type); the standalone solver keeps the numpy reference path for it, with a
 :class:`~exu_floatbeam.errors.PerformanceWarning` naming it once per process. :func:`compile_model` packs a covered
@@ -23,6 +24,7 @@ from ..errors import ParameterError, PerformanceWarning
 from ..model.loads.feedback import FeedbackLoads
 from ..variant_choices import USER_DEFINED, choice_name, first_unsupported
 from . import rhs as kernels
+from . import targets
 from .body_loads import COMPILED_LOADS, LoadArrays, load_arrays
 from .curves import curve_spec
 
@@ -34,6 +36,7 @@ DEFORMATION_KINDS = {"quasi_static": kernels.QUASI_STATIC, "dynamic": kernels.DY
 HEAD_KINDS = {"frame": kernels.FRAME, "section": kernels.SECTION}
 SHAPE_KINDS = {"modal": kernels.MODAL, "nodal": kernels.NODAL}
 EXACT_STRAIN = {"linear": False, "exact_strain": True}
+TARGET_KINDS = {"head_tangent": targets.HEAD_TANGENT, "mean_axis": targets.MEAN_AXIS}
 
 COMPILED_VARIANTS: dict[str, tuple[str, ...]] = {
     "deformation": tuple(DEFORMATION_KINDS),
@@ -41,14 +44,15 @@ COMPILED_VARIANTS: dict[str, tuple[str, ...]] = {
     "shape_feedback": tuple(SHAPE_KINDS),
     "basis": ("free_free", "curvature", "attachment", "krylov", "custom", USER_DEFINED),
     "elastic": tuple(EXACT_STRAIN),
-    "orientation_target": ("head_tangent",),
-    "curvature_feedforward": ("off",),
-    "spring_reaction": ("off",),
+    "orientation_target": tuple(TARGET_KINDS),
+    "curvature_feedforward": ("off", "on"),
+    "spring_reaction": ("off", "on"),
     "gravity": ("off", "on"),
     "contact": ("off",),
     "plane_friction": ("off", "on"),
     "modal_damping": ("off", "on"),
     "path_following": ("on", "off"),
+    "head_ramp": ("off", "on"),
 }
 
 
@@ -151,6 +155,14 @@ class FeedbackLaw(NamedTuple):
         The gap vector g in body-frame components.
     path_following : bool
         False: no feedback loads on the dynamic deformation (``Scenario.path_following``).
+    target : int
+        The orientation target, :data:`~exu_floatbeam.kernels.targets.HEAD_TANGENT` or ``MEAN_AXIS``.
+    acceleration_feedforward : float
+        The target's acceleration feedforward gain (0: off).
+    curvature_feedforward, spring_reaction : bool
+        The conforming terms of the modal shape feedback (:mod:`~exu_floatbeam.model.conform`) on.
+    head_ramp : float
+        The head loads' ramp time (0: off; :func:`~exu_floatbeam.model.control.head_ramp`).
     """
 
     head: int
@@ -165,6 +177,11 @@ class FeedbackLaw(NamedTuple):
     gap1: float
     gap2: float
     path_following: bool
+    target: int
+    acceleration_feedforward: float
+    curvature_feedforward: bool
+    spring_reaction: bool
+    head_ramp: float
 
 
 class FeedbackArrays(NamedTuple):
@@ -181,6 +198,15 @@ class FeedbackArrays(NamedTuple):
         X_i - 1, the stations from the head.
     modal_rows : ndarray, shape (n_w,), int64
         The w-amplitudes' rows in q.
+    conform_moment : ndarray, shape (N, n_psi)
+        The curvature feedforward's ``k_ff alpha1 alpha2 diag(l) psibar'`` (placeholder when off).
+    conform_psi_rows : ndarray, shape (n_psi,), int64
+        The psi-amplitudes' rows in q.
+    arc_nodes, arc_cumulative : ndarray, shape (K,)
+        The mean-axis target's arc-length table (:class:`~exu_floatbeam.model.target.ArcLength`; placeholders for
+        the head tangent).
+    arc_ends : ndarray, shape (2,)
+        ``|eta'|`` at the curve's start and end.
     """
 
     law: FeedbackLaw
@@ -189,6 +215,11 @@ class FeedbackArrays(NamedTuple):
     modal_w_weighted: np.ndarray
     modal_offsets: np.ndarray
     modal_rows: np.ndarray
+    conform_moment: np.ndarray
+    conform_psi_rows: np.ndarray
+    arc_nodes: np.ndarray
+    arc_cumulative: np.ndarray
+    arc_ends: np.ndarray
 
 
 class StaticArrays(NamedTuple):
@@ -340,6 +371,24 @@ def _elastic_arrays(model: DiscreteModel) -> ElasticArrays:
                          alpha2=0.0)
 
 
+def _target_arrays(fb: FeedbackLoads) -> dict:
+    """The orientation target's fields of :class:`FeedbackArrays` (the mean axis: the reference's own table)."""
+    if TARGET_KINDS[fb.orientation.name] == targets.MEAN_AXIS:
+        arc = fb._commanded.arc
+        return dict(arc_nodes=_c(arc.nodes), arc_cumulative=_c(arc.cumulative),
+                    arc_ends=_c([arc.start_speed, arc.end_speed]))
+    return dict(arc_nodes=np.zeros(2), arc_cumulative=np.zeros(2), arc_ends=np.ones(2))
+
+
+def _conform_arrays(fb: FeedbackLoads) -> dict:
+    """The curvature feedforward's fields of :class:`FeedbackArrays`."""
+    load = fb.shape_load
+    if fb.curvature_feedforward > 0.0:
+        return dict(conform_moment=_c(load.moment_weighted),
+                    conform_psi_rows=_c(np.arange(fb.body.n_elastic)[load.psi_rows], np.int64))
+    return dict(conform_moment=np.zeros((1, 1)), conform_psi_rows=np.zeros(1, np.int64))
+
+
 def _feedback_arrays(model: DiscreteModel) -> FeedbackArrays:
     fb, b = model.feedback, model.body
     g, curve, shape = fb.gains, curve_spec(fb.substrate), fb.shape.name
@@ -347,15 +396,20 @@ def _feedback_arrays(model: DiscreteModel) -> FeedbackArrays:
                       position_gain=float(g.position_gain), velocity_gain=float(g.velocity_gain),
                       angle_gain=float(g.angle_gain), angular_velocity_gain=float(g.angular_velocity_gain),
                       shape_gain=float(g.shape_gain), speed=float(fb.speed), gap1=float(fb.gap[0]),
-                      gap2=float(fb.gap[1]), path_following=bool(model.scenario.path_following))
+                      gap2=float(fb.gap[1]), path_following=bool(model.scenario.path_following),
+                      target=int(TARGET_KINDS[fb.orientation.name]),
+                      acceleration_feedforward=float(fb.orientation.acceleration_feedforward),
+                      curvature_feedforward=bool(fb.curvature_feedforward > 0.0),
+                      spring_reaction=bool(fb.spring_reaction), head_ramp=float(fb.head_ramp))
+    extra = {**_target_arrays(fb), **_conform_arrays(fb)}
     if SHAPE_KINDS[shape] == kernels.MODAL:
         load = fb.shape_load
         return FeedbackArrays(law=law, curve=_c(curve.parameters), modal_w=_c(load.w_stations),
                               modal_w_weighted=_c(load.w_weighted), modal_offsets=_c(load.p_local),
-                              modal_rows=_c(np.arange(b.n_elastic)[load.rows], np.int64))
+                              modal_rows=_c(np.arange(b.n_elastic)[load.rows], np.int64), **extra)
     return FeedbackArrays(law=law, curve=_c(curve.parameters), modal_w=np.zeros((1, 1)),
                           modal_w_weighted=np.zeros((1, 1)), modal_offsets=np.zeros(1),
-                          modal_rows=np.zeros(1, np.int64))
+                          modal_rows=np.zeros(1, np.int64), **extra)
 
 
 def compile_model(model: DiscreteModel) -> CompiledModel:

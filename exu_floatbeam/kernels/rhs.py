@@ -23,7 +23,8 @@ import math
 from numba import njit
 
 from .body_loads import add_body_loads
-from .curves import closest, frame
+from .curves import closest, curvature
+from .targets import commanded_pose, rigid_feedforward
 
 FRAME, SECTION = 0, 1          # head kinds
 MODAL, NODAL = 0, 1            # shape kinds
@@ -53,11 +54,13 @@ def _section_state(zeta, zeta_dot, shape, rot, cos, sin):
 
 
 @njit(**INLINE)
-def _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, out):
-    """Adds the generalized forces of (10a), (10b) to ``out``."""
+def _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, stations, weights, nodes, cumulative, arc_ends, mass,
+                inertia0, fm, out):
+    """Adds the generalized forces of (10a), (10b) (and the target's acceleration feedforward) to ``out``."""
     kd, kbd, kt, kbt = law.position_gain, law.velocity_gain, law.angle_gain, law.angular_velocity_gain
-    speed, g1, g2 = law.speed, law.gap1, law.gap2
-    x, y, dx, dy, angle, rate = frame(law.curve_kind, curve, speed * t)
+    g1, g2 = law.gap1, law.gap2
+    x, y, tvx, tvy, angle, rate, ax, ay, alpha = commanded_pose(law.target, law.curve_kind, curve, t, law.speed,
+                                                                stations, weights, nodes, cumulative, arc_ends)
     theta, theta_dot = zeta[2], zeta_dot[2]
     cos, sin = math.cos(theta), math.sin(theta)
     gx, gy = cos * g1 - sin * g2, sin * g1 + cos * g2          # A g
@@ -68,9 +71,17 @@ def _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, out):
     else:
         px, py, vx, vy, meas, meas_rate, jlx, jly = zeta[0], zeta[1], zeta_dot[0], zeta_dot[1], theta, theta_dot, \
             0.0, 0.0
-    fx = kd * (x - px - gx) + kbd * (speed * dx - vx - grx)
-    fy = kd * (y - py - gy) + kbd * (speed * dy - vy - gry)
-    torque = kt * (angle - meas) + kbt * (speed * rate - meas_rate)
+    fx = kd * (x - px - gx) + kbd * (tvx - vx - grx)
+    fy = kd * (y - py - gy) + kbd * (tvy - vy - gry)
+    torque = kt * (angle - meas) + kbt * (rate - meas_rate)
+    if law.acceleration_feedforward > 0.0:
+        ff1, ff2, ff_torque = rigid_feedforward(law.acceleration_feedforward, mass, inertia0, fm, angle, rate, ax, ay,
+                                                alpha)
+        fx, fy, torque = fx + ff1, fy + ff2, torque + ff_torque
+    if law.head_ramp > 0.0 and t < law.head_ramp:      # a band-limited start: model.control.head_ramp
+        x = max(t, 0.0) / law.head_ramp
+        factor = x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+        fx, fy, torque = factor * fx, factor * fy, factor * torque
     out[0] += fx
     out[1] += fy
     if section:       # the force at the head axis point, the torque on the section angle
@@ -83,19 +94,32 @@ def _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, out):
 
 
 @njit(**INLINE)
-def _modal_shape(zeta, law, curve, w, ww, p_local, rows, out):
-    """Adds the modal (10c) on the w-rows to ``out``."""
+def _modal_shape(zeta, law, curve, w, ww, p_local, rows, moment, psi_rows, weights, feedforward, reaction, out):
+    """Adds the modal (10c) on the w-rows to ``out``; with ``feedforward`` the curvature feedforward on the
+    psi-rows, with ``reaction`` the springs' line load on the frame rows (:mod:`~exu_floatbeam.model.conform`)."""
     kb, g2 = law.shape_gain, law.gap2
     cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+    total = lever = 0.0
     for i in range(p_local.shape[0]):
         px, py = zeta[0] + p_local[i] * cos, zeta[1] + p_local[i] * sin
-        _, fx, fy, _, _ = closest(law.curve_kind, curve, px, py)
+        s_bar, fx, fy, _, _ = closest(law.curve_kind, curve, px, py)
         wi = 0.0
         for j in range(rows.shape[0]):
             wi += w[i, j] * zeta[3 + rows[j]]
         load = kb * (((fx - px) * -sin + (fy - py) * cos) - g2 - wi)
         for j in range(rows.shape[0]):
             out[3 + rows[j]] += ww[i, j] * load
+        if feedforward:
+            kappa = curvature(law.curve_kind, curve, s_bar)
+            for j in range(psi_rows.shape[0]):
+                out[3 + psi_rows[j]] += moment[i, j] * kappa
+        if reaction:
+            total += weights[i] * load
+            lever += weights[i] * load * p_local[i]
+    if reaction:
+        out[0] += -sin * total
+        out[1] += cos * total
+        out[2] += lever
 
 
 @njit(**INLINE)
@@ -122,14 +146,17 @@ def _nodal_shape(zeta, law, curve, axis, stations, weights, out):
 
 
 @njit(**INLINE)
-def _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, axis, stations, weights, out):
+def _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, moment, psi_rows, axis, stations,
+              weights, nodes, cumulative, arc_ends, mass, inertia0, fm, out):
     """All feedback generalized forces into ``out`` (overwritten)."""
     for i in range(out.shape[0]):
         out[i] = 0.0
-    _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, out)
-    if law.shape_gain != 0.0:
+    _head_loads(t, zeta, zeta_dot, law, curve, shape, rot, stations, weights, nodes, cumulative, arc_ends, mass,
+                inertia0, fm, out)
+    if law.shape_gain != 0.0 or law.curvature_feedforward:
         if law.shape == MODAL:
-            _modal_shape(zeta, law, curve, w, ww, p_local, rows, out)
+            _modal_shape(zeta, law, curve, w, ww, p_local, rows, moment, psi_rows, weights, law.curvature_feedforward,
+                         law.spring_reaction, out)
         else:
             _nodal_shape(zeta, law, curve, axis, stations, weights, out)
 
@@ -147,9 +174,10 @@ def feedback_loads(t, zeta, zeta_dot, body, feedback, out):
     out : ndarray, shape (3+m,)
         Overwritten.
     """
-    _feedback(t, zeta, zeta_dot, feedback.law, feedback.curve, body.head_shape, body.head_rotation,
-              feedback.modal_w, feedback.modal_w_weighted, feedback.modal_offsets, feedback.modal_rows,
-              body.axis_shapes, body.stations, body.weights, out)
+    f, b = feedback, body
+    _feedback(t, zeta, zeta_dot, f.law, f.curve, b.head_shape, b.head_rotation, f.modal_w, f.modal_w_weighted,
+              f.modal_offsets, f.modal_rows, f.conform_moment, f.conform_psi_rows, b.axis_shapes, b.stations,
+              b.weights, f.arc_nodes, f.arc_cumulative, f.arc_ends, b.mass, b.inertia0, b.first_moment, out)
 
 
 @njit(**INLINE)
@@ -244,17 +272,19 @@ def accelerations(theta, q, force, body, out, work):
 
 
 @njit(**INLINE)
-def _static(rigid, law, curve, w, ww, p_local, rows, lu, piv, q, work):
+def _static(rigid, law, curve, w, ww, p_local, rows, moment, psi_rows, weights, lu, piv, q, work):
     """The quasi-static amplitudes into ``q`` (see :func:`static_deformation`)."""
     for i in range(q.shape[0]):
         q[i] = 0.0
-    if law.shape_gain != 0.0:
+    if law.shape_gain != 0.0 or law.curvature_feedforward:
         n = 3 + q.shape[0]
         zeta, out = work[:n], work[n:2 * n]
         for i in range(n):
             zeta[i] = rigid[i] if i < 3 else 0.0
             out[i] = 0.0
-        _modal_shape(zeta, law, curve, w, ww, p_local, rows, out)   # W^T diag(l) kb (gap - g2) at b = 0
+        # W^T diag(l) kb (gap - g2) at b = 0, and the curvature feedforward
+        _modal_shape(zeta, law, curve, w, ww, p_local, rows, moment, psi_rows, weights, law.curvature_feedforward,
+                     False, out)
         for i in range(q.shape[0]):
             q[i] = out[3 + i]
     for i in range(q.shape[0]):                   # P L U q = rest (LAPACK getrs, no transpose)
@@ -271,12 +301,13 @@ def _static(rigid, law, curve, w, ww, p_local, rows, lu, piv, q, work):
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST)
-def static_deformation(rigid, feedback, static, q, work):
+def static_deformation(rigid, body, feedback, static, q, work):
     """The quasi-static amplitudes at the frame pose ``rigid`` (:meth:`QuasiStaticDeformation.deformation`).
 
     Parameters
     ----------
     rigid : ndarray, shape (>= 3,)
+    body : BodyArrays
     feedback : FeedbackArrays
     static : StaticArrays
     q : ndarray, shape (m,)
@@ -285,8 +316,8 @@ def static_deformation(rigid, feedback, static, q, work):
         Scratch space.
     """
     f = feedback
-    _static(rigid, f.law, f.curve, f.modal_w, f.modal_w_weighted, f.modal_offsets, f.modal_rows, static.lu,
-            static.pivots, q, work)
+    _static(rigid, f.law, f.curve, f.modal_w, f.modal_w_weighted, f.modal_offsets, f.modal_rows, f.conform_moment,
+            f.conform_psi_rows, body.weights, static.lu, static.pivots, q, work)
 
 
 @njit(**INLINE)
@@ -339,6 +370,8 @@ def rhs(model, t, y, out, work):
     shape, rot = b.head_shape, b.head_rotation
     law, curve = f.law, f.curve
     w, ww, p_local, rows = f.modal_w, f.modal_w_weighted, f.modal_offsets, f.modal_rows
+    moment, psi_rows = f.conform_moment, f.conform_psi_rows
+    nodes, cumulative, arc_ends = f.arc_nodes, f.arc_cumulative, f.arc_ends
     m = mff.shape[0]
     if model.kind == DYNAMIC:
         nc = 3 + m
@@ -346,8 +379,8 @@ def rhs(model, t, y, out, work):
         q, q_dot = zeta[3:], zeta_dot[3:]
         force = work[:nc]
         if law.path_following:
-            _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, b.axis_shapes, b.stations,
-                      b.weights, force)
+            _feedback(t, zeta, zeta_dot, law, curve, shape, rot, w, ww, p_local, rows, moment, psi_rows, b.axis_shapes,
+                      b.stations, b.weights, nodes, cumulative, arc_ends, b.mass, b.inertia0, fm, force)
         else:
             for i in range(nc):
                 force[i] = 0.0
@@ -371,7 +404,8 @@ def rhs(model, t, y, out, work):
                        b.shape_sum_inv_t, b.schur_translation_inv, out[nc:], work[nc:])
         return
     q = work[:m]
-    _static(y, law, curve, w, ww, p_local, rows, model.static.lu, model.static.pivots, q, work[m:])
+    _static(y, law, curve, w, ww, p_local, rows, moment, psi_rows, b.weights, model.static.lu, model.static.pivots,
+            q, work[m:])
     cos, sin = math.cos(y[2]), math.sin(y[2])
     cx, cy, inertia = fm[0], fm[1], b.inertia0
     for j in range(m):
@@ -386,7 +420,17 @@ def rhs(model, t, y, out, work):
     force = work[m:m + 3]
     for i in range(3):
         force[i] = 0.0
-    _head_loads(t, y[:3], y[3:], law, curve, shape, rot, force)
+    _head_loads(t, y[:3], y[3:], law, curve, shape, rot, b.stations, b.weights, nodes, cumulative, arc_ends, b.mass,
+                b.inertia0, fm, force)
+    if law.spring_reaction:        # the springs' line load at the static deformation, on the frame rows
+        n = 3 + m
+        zeta, reaction = work[m + 3:m + 3 + n], work[m + 3 + n:m + 3 + 2 * n]
+        for i in range(n):
+            zeta[i] = y[i] if i < 3 else q[i - 3]
+            reaction[i] = 0.0
+        _modal_shape(zeta, law, curve, w, ww, p_local, rows, moment, psi_rows, b.weights, False, True, reaction)
+        for i in range(3):
+            force[i] += reaction[i]
     f0, f1, f2 = force[0] + w2 * cgx, force[1] + w2 * cgy, force[2]
     mass, a0, a1 = b.mass, -cgy, cgx                                # A J c
     theta_ddot = (f2 - (a0 * f0 + a1 * f1) / mass) / (inertia - (a0 * a0 + a1 * a1) / mass)

@@ -84,6 +84,29 @@ def target_state(substrate: Curve, speed: float, t: float) -> Target:
                   angular_velocity=speed * f.angle_rate)
 
 
+def head_ramp(t: float, duration: float) -> float:
+    """The factor of the head loads (10a), (10b) during a band-limited start (``Scenario.head_ramp``).
+
+    ``10 x^3 - 15 x^4 + 6 x^5`` with ``x = t / duration`` clipped to [0, 1]: from 0 at t = 0 to 1 at
+    ``t = duration`` with zero first and second derivatives at both ends, so that the head PD's start does not
+    step (its spectrum falls like ``omega^-4`` beyond ``1 / duration``). ``duration = 0``: 1 (the paper's step).
+
+    Parameters
+    ----------
+    t : float
+    duration : float
+        >= 0.
+
+    Returns
+    -------
+    float
+    """
+    if duration <= 0.0 or t >= duration:
+        return 1.0
+    x = max(t, 0.0) / duration
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+
+
 def head_force(gains: ControlGains, target: Target, position, velocity, gap=(0.0, 0.0), gap_rate=(0.0, 0.0)):
     """PD head force (10a), global components.
 

@@ -334,12 +334,13 @@ def test_the_declarations_are_the_engines_knowledge():
     assert set(packing.HEAD_KINDS) == set(COMPILED_VARIANTS["head_feedback"])
     assert set(packing.SHAPE_KINDS) == set(COMPILED_VARIANTS["shape_feedback"])
     assert set(packing.EXACT_STRAIN) == set(COMPILED_VARIANTS["elastic"])
+    assert set(packing.TARGET_KINDS) == set(COMPILED_VARIANTS["orientation_target"])
 
 
 @pytest.mark.parametrize("change,reason", [
-    (dict(orientation_target="mean_axis"), "orientation_target='mean_axis'"),
-    (dict(deformation="dynamic", spring_reaction=True), "spring_reaction='on'"),
-    (dict(curvature_feedforward=0.5), "curvature_feedforward='on'"),
+    (dict(deformation="dynamic", contact=fb.Contact(stiffness=1e3)), "contact='on'"),
+    (dict(substrate=fb.SplineCurve(np.column_stack([np.linspace(0, 6, 13), 0.3 * np.sin(np.linspace(0, 6, 13))]))),
+     "the substrate SplineCurve"),
 ])
 def test_what_the_declaration_leaves_out_runs_on_numpy(change, reason):
     sc = fb.paper_scenario(t_end=1.0, **change)

@@ -91,6 +91,8 @@ CASES = {
     ("modal_damping", "on"): dict(modal_damping=0.03),
     ("path_following", "on"): dict(path_following=True),
     ("path_following", "off"): dict(path_following=False, gravity=0.4),
+    ("head_ramp", "off"): dict(head_ramp=0.0),
+    ("head_ramp", "on"): dict(head_ramp=40.0),      # the random times lie inside the ramp
 }
 """Scenario changes of BASE for each (field, choice); None: a user's own class of that family, which the
 kernels cannot compile and which tests/unit/test_galerkin.py and the exudyn tests exercise."""
@@ -194,6 +196,27 @@ def test_a_compiled_run_equals_the_numpy_run():
     np.testing.assert_allclose(fast.modal, slow.modal, rtol=0, atol=1e-7 * np.abs(slow.modal).max())
 
 
-def test_mean_axis_with_feedforward_is_named():
-    scenario = fb.paper_scenario(**{**BASE, "orientation_target": MeanAxis(acceleration_feedforward=1.0)})
-    _falls_back(scenario, "mean_axis")
+@pytest.mark.parametrize("name", ["PaperPath", "StraightLine", "CircularArc"])
+@pytest.mark.parametrize("deformation", ["dynamic", "quasi_static"])
+def test_the_mean_axis_target_with_its_feedforward_agrees(name, deformation):
+    """The chord pose (with the rigid inverse dynamics of its accelerations) on every closed-form curve."""
+    scenario = fb.paper_scenario(**{**BASE, "substrate": SUBSTRATES[name][0], "deformation": deformation,
+                                    "orientation_target": MeanAxis(acceleration_feedforward=0.8)})
+    _rhs_agree(scenario)
+
+
+@pytest.mark.parametrize("name", ["PaperPath", "CircularArc"])
+@pytest.mark.parametrize("deformation", ["dynamic", "quasi_static"])
+def test_the_conforming_terms_together_agree(name, deformation):
+    """Curvature feedforward and the springs' reaction at once (curved substrates), both deformations."""
+    scenario = fb.paper_scenario(**{**BASE, "substrate": SUBSTRATES[name][0], "deformation": deformation,
+                                    "shape_feedback": "modal", "curvature_feedforward": 0.7,
+                                    "spring_reaction": True})
+    _rhs_agree(scenario)
+
+
+def test_the_curvature_feedforward_without_springs_agrees():
+    """``shape_gain = 0``: the feedforward alone still loads the psi-rows (both paths)."""
+    scenario = fb.paper_scenario(**{**BASE, "shape_feedback": "modal", "curvature_feedforward": 0.7,
+                                    "gains": fb.ControlGains(shape_gain=0.0)})
+    _rhs_agree(scenario)

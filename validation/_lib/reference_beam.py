@@ -56,7 +56,7 @@ from scipy.sparse import csr_matrix
 from exu_floatbeam._validate import integer as check_int
 from exu_floatbeam._validate import positive as check_positive
 from exu_floatbeam.errors import ParameterError, SolverError
-from exu_floatbeam.model.control import head_force, head_torque, spring_forces, target_state
+from exu_floatbeam.model.control import head_force, head_ramp, head_torque, spring_forces, target_state
 from exu_floatbeam.parameters import BeamParameters
 from exu_floatbeam.scenario import Scenario
 
@@ -255,8 +255,9 @@ def _feedback_functions(scenario: Scenario, reference: np.ndarray, weights: np.n
         if gains.shape_gain != 0.0:
             load[:, :2] = spring_forces(gains, substrate, state[:, :2], weights)     # (10c), nodal
         target = target_state(substrate, speed, t)
-        load[-1, :2] += head_force(gains, target, state[-1, :2], rate[-1, :2])     # (10a), g = 0
-        load[-1, 2] += head_torque(gains, target, state[-1, 2], rate[-1, 2])       # (10b)
+        ramp = head_ramp(t, scenario.head_ramp)                                     # 1 unless a ramped start
+        load[-1, :2] += ramp * head_force(gains, target, state[-1, :2], rate[-1, :2])     # (10a), g = 0
+        load[-1, 2] += ramp * head_torque(gains, target, state[-1, 2], rate[-1, 2])       # (10b)
         return load.reshape(-1) + stiffness * q + damping * q_t
 
     def jacobian(mbs, t, item_index, q, q_t, f_ode2, f_ode2_t):

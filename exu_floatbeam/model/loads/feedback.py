@@ -20,7 +20,7 @@ from ...parameters import ControlGains
 from ...substrate import Curve
 from ..body import FloatingBody, J, rotation
 from ..conform import ConformingModalLoad
-from ..control import Target, head_force, head_torque
+from ..control import Target, head_force, head_ramp, head_torque
 from ..head import FrameHead, HeadFeedback, HeadMeasurement
 from ..shape import ModalShape, ShapeFeedback
 from ..target import HeadTangent, OrientationTarget
@@ -82,6 +82,9 @@ class FeedbackLoads:
         0 (default): off. Needs the modal shape feedback (:func:`conforming_terms`).
     spring_reaction : bool
         The modal spring line load acts on the frame rows too (:mod:`~exu_floatbeam.model.conform`).
+    head_ramp : float
+        Time >= 0 over which the head loads are ramped in (:func:`~exu_floatbeam.model.control.head_ramp`);
+        0 (default): the paper's PD from t = 0.
 
     Attributes
     ----------
@@ -97,13 +100,14 @@ class FeedbackLoads:
     def __init__(self, body: FloatingBody, substrate: Curve, gains: ControlGains, speed: float, *,
                  head_feedback: HeadFeedback | None = None, shape_feedback: ShapeFeedback | None = None,
                  gap=(0.0, 0.0), orientation_target: OrientationTarget | None = None,
-                 curvature_feedforward: float = 0.0, spring_reaction: bool = False):
+                 curvature_feedforward: float = 0.0, spring_reaction: bool = False, head_ramp: float = 0.0):
         self.body, self.substrate, self.gains, self.speed = body, substrate, gains, float(speed)
         self.head = FrameHead() if head_feedback is None else head_feedback
         self.shape = ModalShape() if shape_feedback is None else shape_feedback
         self.gap = np.array(gap, dtype=float)
         self.orientation = HeadTangent() if orientation_target is None else orientation_target
         self.curvature_feedforward, self.spring_reaction = float(curvature_feedforward), spring_reaction
+        self.head_ramp = float(head_ramp)
         if self.conforming:
             self.shape_load = ConformingModalLoad(body, gains, self.gap, substrate, self.curvature_feedforward,
                                                   spring_reaction)
@@ -176,6 +180,9 @@ class FeedbackLoads:
         if self.orientation.acceleration_feedforward > 0.0:
             ff = self.feedforward(target)
             force, torque = force + ff[:2], torque + ff[2]
+        if self.head_ramp > 0.0:
+            factor = head_ramp(t, self.head_ramp)
+            force, torque = factor * force, factor * torque
         return force, torque
 
     def feedforward(self, target: Target) -> np.ndarray:
