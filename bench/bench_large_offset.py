@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 import exu_floatbeam as fb
+from exu_floatbeam.model.attachment import Krylov
 
 HERE = Path(__file__).resolve().parent
 if str(HERE) not in sys.path:
@@ -37,6 +38,11 @@ import bench_vs_pyelastica as peer  # noqa: E402  (the reference machinery)
 START = (0.2, 0.3)          # head offset along the normal, angle offset [rad]
 SETTLED = 5.0               # the window after the start transient
 POINT_NAMES = ("tail", "middle", "head")
+BASES = {"krylov": "krylov",                                  # the package's: head load fields, order 2
+         "krylov+tail": Krylov(points=(1.0, 0.0)),             # Krylov fields of loads at the head and the tail
+         "krylov+tail+middle": Krylov(points=(1.0, 0.5, 0.0)),
+         "krylov-order3": Krylov(order=3)}
+"""The bases ``--basis`` names (all with ``elastic="exact_strain"``)."""
 
 
 def large_case(head_ramp: float = 0.0, **changes) -> fb.Scenario:
@@ -91,7 +97,7 @@ def run(ramp: float, basis: str, n: int, rtol: float, atol: float, ref) -> dict:
     -------
     dict
     """
-    sc = large_case(ramp, basis=basis, elastic="exact_strain", n_modes=n, rtol=rtol, atol=atol)
+    sc = large_case(ramp, basis=BASES[basis], elastic="exact_strain", n_modes=n, rtol=rtol, atol=atol)
     fb.simulate(sc.replace(t_end=1.0))
     start = time.perf_counter()
     sol = fb.simulate(sc)
@@ -105,7 +111,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--ramps", type=float, nargs="+", default=[0.0, 0.5, 1.0, 2.0], help="head_ramp times")
     p.add_argument("--n", type=int, nargs="+", default=[4, 8, 12, 16], help="n_modes")
-    p.add_argument("--basis", nargs="+", default=["krylov"], help="bases (with elastic='exact_strain')")
+    p.add_argument("--basis", nargs="+", default=["krylov"], choices=sorted(BASES),
+                   help="bases (with elastic='exact_strain'), see BASES")
     p.add_argument("--rtol", type=float, default=1e-6)
     p.add_argument("--atol", type=float, default=1e-8)
     p.add_argument("--cache-dir", type=Path, default=None, help="reference cache (default: the user cache)")

@@ -29,7 +29,7 @@ SWITCHED_ON = {"curvature_feedforward": dict(curvature_feedforward=1.0), "spring
                "gravity": dict(gravity=0.1), "contact": dict(contact=fb.Contact(radius=0.1), substrate=LINE,
                                                              initial_head_offset=(0.0, 0.2)),
                "plane_friction": dict(plane_friction=fb.PlaneFrictionLaw()), "modal_damping": dict(modal_damping=0.01),
-               "path_following": dict(path_following=True)}
+               "path_following": dict(path_following=True), "head_ramp": dict(head_ramp=1.0)}
 SWITCHED_OFF = {"path_following": dict(path_following=False)}
 
 

@@ -240,11 +240,19 @@ def _feedback_functions(scenario: Scenario, reference: np.ndarray, weights: np.n
     net load is the physical one, and Exudyn's Newton matrix gets ``K``, ``D``
     (the exact head PD part and an isotropic spring stiffness ``kb l_i``). The
     Jacobian user function returns zero (no numerical differentiation of the
-    Python call).
+    Python call), except during a ramped start (``scenario.head_ramp``), where
+    the head PD acts at the fraction r(t) of the ``K``, ``D`` entries: it then
+    returns ``-(1 - r) (K_h fODE2 + D_h fODE2_t)`` on the head node's rows, so
+    that Newton's matrix is the true one (with the full ``D_h`` of the stiff
+    head rate terms and r near 0 the modified Newton iteration stalls).
     """
     gains, substrate, speed = scenario.gains, scenario.substrate, scenario.speed
     n_nodes = len(weights)
     zero = _diagonal(np.zeros(3 * n_nodes))
+    head_stiffness = np.zeros(3 * n_nodes)
+    head_damping = np.zeros(3 * n_nodes)
+    head_stiffness[-3:] = (gains.position_gain, gains.position_gain, gains.angle_gain)
+    head_damping[-3:] = (gains.velocity_gain, gains.velocity_gain, gains.angular_velocity_gain)
 
     def force(mbs, t, item_index, q, q_t):
         q = np.asarray(q)
@@ -261,7 +269,10 @@ def _feedback_functions(scenario: Scenario, reference: np.ndarray, weights: np.n
         return load.reshape(-1) + stiffness * q + damping * q_t
 
     def jacobian(mbs, t, item_index, q, q_t, f_ode2, f_ode2_t):
-        return zero
+        ramp = head_ramp(t, scenario.head_ramp)
+        if ramp == 1.0:
+            return zero
+        return _diagonal(-(1.0 - ramp) * (f_ode2 * head_stiffness + f_ode2_t * head_damping))
 
     return force, jacobian
 
