@@ -12,6 +12,8 @@ reference is computed once (about 2 minutes on 2 cores) and cached.
     python bench/bench_large_offset.py                          # the step start and head_ramp 0.5, 1, 2
     python bench/bench_large_offset.py --ramps 0 1 --n 4 8      # a subset
     python bench/bench_large_offset.py --rtol 1e-3 --atol 1e-5  # other tolerances (default 1e-6, 1e-8)
+    python bench/bench_large_offset.py --basis krylov+tail      # another basis (BASES)
+    python bench/bench_large_offset.py --check-reference        # also the 64-element mesh against the 128
 
 Prints one markdown table: ramp, basis, n, coordinates, the error over all t (and where), over t >= 5, and the
 wall time of the run (warm; the machine may be shared).
@@ -116,6 +118,8 @@ def main(argv=None) -> int:
     p.add_argument("--rtol", type=float, default=1e-6)
     p.add_argument("--atol", type=float, default=1e-8)
     p.add_argument("--cache-dir", type=Path, default=None, help="reference cache (default: the user cache)")
+    p.add_argument("--check-reference", action="store_true",
+                   help="also print the 64-element mesh's distance to the 128-element reference per ramp")
     args = p.parse_args(argv)
     if any(r < 0.0 for r in args.ramps):
         p.error(f"--ramps must be >= 0, got {args.ramps}")
@@ -124,6 +128,10 @@ def main(argv=None) -> int:
     print("|---|---|---|---|---|---|---|")
     for ramp in args.ramps:
         ref = peer.reference(large_case(ramp), 128, cache)
+        if args.check_reference:
+            e = errors(peer.reference(large_case(ramp), 64, cache).points, ref)
+            print(f"| {ramp:g} | the 64-element reference | | {e['all']:.2e} | t = {e['t']:g}, {e['point']} | "
+                  f"{e['settled']:.2e} | |", flush=True)
         for basis in args.basis:
             for n in args.n:
                 r = run(ramp, basis, n, args.rtol, args.atol, ref)

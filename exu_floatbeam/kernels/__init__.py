@@ -8,8 +8,9 @@ Modules: :mod:`~exu_floatbeam.kernels.rhs` (the right-hand sides of both deforma
 :mod:`~exu_floatbeam.kernels.packing` (a :class:`~exu_floatbeam.discretization.DiscreteModel` packed into the
 named tuples the kernels take, :data:`COMPILED_VARIANTS` and :func:`unsupported`),
 :mod:`~exu_floatbeam.kernels.body_loads` (gravity, modal damping and plane friction in the right-hand side, and
-how to add a compiled load), :mod:`~exu_floatbeam.kernels.curves` (closest points and frames of the closed-form
-curves) and :mod:`~exu_floatbeam.kernels.plane_friction` (the plane friction's generalized force).
+how to add a compiled load), :mod:`~exu_floatbeam.kernels.curves` (closest points, frames and curvatures of the
+closed-form curves), :mod:`~exu_floatbeam.kernels.targets` (the orientation targets' commanded pose and its
+acceleration feedforward) and :mod:`~exu_floatbeam.kernels.plane_friction` (the plane friction's generalized force).
 """
 
 from .packing import COMPILED_VARIANTS, CompiledModel, compile_model, compiled_for, unsupported

@@ -2,7 +2,9 @@
 
 The same equations as the numpy reference (:class:`~exu_floatbeam.model.body.FloatingBody`,
 :class:`~exu_floatbeam.model.loads.feedback.FeedbackLoads`, the head and shape variants of
-:mod:`~exu_floatbeam.model.head` and :mod:`~exu_floatbeam.model.shape`, the elastic laws of
+:mod:`~exu_floatbeam.model.head` and :mod:`~exu_floatbeam.model.shape`, the orientation targets
+(:mod:`~exu_floatbeam.kernels.targets`), the conforming terms of :mod:`~exu_floatbeam.model.conform`, the ramped
+start (:func:`~exu_floatbeam.model.control.head_ramp`), the elastic laws of
 :mod:`~exu_floatbeam.model.elastic` and the quasi-static solve of :mod:`~exu_floatbeam.model.quasi_static`),
 written as loops over the small arrays (no allocation of temporaries beyond a few vectors of length m).
 
