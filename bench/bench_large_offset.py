@@ -43,7 +43,8 @@ POINT_NAMES = ("tail", "middle", "head")
 BASES = {"krylov": "krylov",                                  # the package's: head load fields, order 2
          "krylov+tail": Krylov(points=(1.0, 0.0)),             # Krylov fields of loads at the head and the tail
          "krylov+tail+middle": Krylov(points=(1.0, 0.5, 0.0)),
-         "krylov-order3": Krylov(order=3)}
+         "krylov-order3": Krylov(order=3),
+         "attachment": "attachment", "free_free": "free_free"}
 """The bases ``--basis`` names (all with ``elastic="exact_strain"``)."""
 
 
