@@ -295,12 +295,16 @@ def test_quasi_static_deformation_balances_the_conforming_loads():
                                atol=1e-15)
 
 
-def test_compiled_kernels_name_what_they_do_not_cover():
-    assert unsupported(discrete_model(fb.paper_scenario(orientation_target="mean_axis"))) == \
-        "orientation_target='mean_axis'"
-    assert unsupported(discrete_model(fb.paper_scenario(spring_reaction=True))) == "spring_reaction='on'"
-    with pytest.raises(fb.ParameterError, match="no compiled form|compiled"):
-        fb.simulate(fb.paper_scenario(spring_reaction=True, t_end=1.0), backend="compiled")
+def test_the_conforming_controller_runs_compiled_equal_to_numpy():
+    """Mean-axis target with its feedforward, curvature feedforward and the springs' reaction: compiled kernels."""
+    from exu_floatbeam.scenario import CONFORMING_CHOICES
+    sc = fb.paper_scenario(**{**CONFORMING_CHOICES, "t_end": 20.0, "rtol": 1e-10, "atol": 1e-12})
+    assert unsupported(discrete_model(sc)) is None
+    fast, slow = fb.simulate(sc, backend="compiled"), fb.simulate(sc, backend="numpy")
+    assert fast.info.details["backend"] == "compiled" and slow.info.details["backend"] == "numpy"
+    # two integrators (compiled Radau, scipy BDF) at rtol 1e-10 on positions of order 10
+    np.testing.assert_allclose(fast.head, slow.head, rtol=0, atol=1e-7)
+    np.testing.assert_allclose(fast.modal, slow.modal, rtol=0, atol=1e-6 * np.abs(slow.modal).max())
 
 
 def test_frozen_closed_form_refuses_the_conforming_terms():
