@@ -101,8 +101,9 @@ def test_a_scenario_names_its_choices_for_the_engines_declarations():
     assert paper == {"deformation": "quasi_static", "head_feedback": "frame", "shape_feedback": "modal",
                      "basis": "free_free", "elastic": "linear", "orientation_target": "head_tangent",
                      "curvature_feedforward": "off", "spring_reaction": "off", "gravity": "off", "contact": "off",
-                     "plane_friction": "off", "modal_damping": "off", "path_following": "on"}
+                     "plane_friction": "off", "modal_damping": "off", "path_following": "on", "head_ramp": "off"}
     conforming = fb.conforming_scenario(deformation="dynamic", gravity=0.5).variant_choices()
     assert (conforming["basis"], conforming["orientation_target"], conforming["gravity"]) == \
         ("curvature", "mean_axis", "on")
     assert conforming["curvature_feedforward"] == conforming["spring_reaction"] == "on"
+    assert fb.paper_scenario(head_ramp=0.5).variant_choices()["head_ramp"] == "on"
