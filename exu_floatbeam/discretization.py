@@ -19,16 +19,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import instance
-from .errors import ParameterError
+from .errors import ParameterError, SolverError
 from .model.body import FloatingBody, assemble_body
 from .model.elastic import ElasticForce
 from .model.loads.base import BodyLoad
 from .model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
 from .model.loads.contact import SubstrateContact
 from .model.loads.feedback import FeedbackLoads
+from .model.loads.muscle import MuscleCouple, RotationDamping
 from .model.quasi_static import QuasiStaticDeformation
 from .scenario import Scenario
 from .variant_choices import USER_DEFINED, choice_name
+
+# The standalone solver's default budget (GalerkinOptions.max_evaluations_per_interval) and the fewest right-hand
+# sides a step of each of its methods takes (DOP853: 12 stages, RK45: 6; an implicit step at least one).
+DEFAULT_EVALUATIONS_PER_INTERVAL = 50_000
+_EVALUATIONS_PER_STEP = {"DOP853": 12, "RK45": 6}
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -225,8 +232,8 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
     Returns
     -------
     tuple of BodyLoad
-        Gravity, substrate contact (on ``scenario.contact.geometry``), plane friction and modal damping,
-        those the scenario asks for, in this order.
+        Gravity, substrate contact (on ``scenario.contact.geometry``), plane friction, modal damping, muscle
+        couples and rotation damping, those the scenario asks for, in this order.
     """
     loads: list[BodyLoad] = []
     if scenario.gravity > 0.0:
@@ -237,6 +244,10 @@ def scenario_loads(scenario: Scenario, body: FloatingBody) -> tuple[BodyLoad, ..
         loads.append(PlaneFriction(body, scenario.plane_friction))
     if scenario.modal_damping > 0.0:
         loads.append(ModalDamping(body, scenario.modal_damping))
+    if scenario.muscle_torques is not None:
+        loads.append(MuscleCouple(body, scenario.muscle_torques))
+    if scenario.rotation_damping > 0.0:
+        loads.append(RotationDamping(body, scenario.rotation_damping))
     return tuple(loads)
 
 
@@ -261,7 +272,8 @@ def feedback_loads(scenario: Scenario, body: FloatingBody) -> FeedbackLoads:
 
 
 def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
-                   loads: tuple[BodyLoad, ...] = ()) -> DiscreteModel:
+                   loads: tuple[BodyLoad, ...] = (), *,
+                   max_evaluations_per_interval: int = DEFAULT_EVALUATIONS_PER_INTERVAL) -> DiscreteModel:
     """Everything an engine needs of ``scenario`` (the body rebuilt unless given).
 
     Parameters
@@ -271,12 +283,16 @@ def discrete_model(scenario: Scenario, body: FloatingBody | None = None,
         A body already built for ``scenario`` (:func:`build_body`).
     loads : tuple of BodyLoad
         Loads beyond the feedback and those the scenario asks for (:func:`scenario_loads`).
+    max_evaluations_per_interval : int
+        The standalone solver's budget of right-hand sides per output interval: a contact or plane friction
+        whose stable step needs more is refused before anything is built (:func:`check_stiff_steps`).
 
     Returns
     -------
     DiscreteModel
     """
     instance("scenario", scenario, Scenario)
+    check_stiff_steps(scenario, max_evaluations_per_interval)
     body = _body(scenario) if body is None else instance("body", body, FloatingBody)
     elastic = bound_elastic(scenario, body)
     feedback = feedback_loads(scenario, body)
@@ -316,6 +332,57 @@ def stiff_step(scenario: Scenario) -> float | None:
     if scenario.plane_friction is not None:
         steps.append(scenario.plane_friction.stable_step())
     return min(steps) if steps else None
+
+
+def check_stiff_steps(scenario: Scenario, max_evaluations_per_interval: int = DEFAULT_EVALUATIONS_PER_INTERVAL
+                      ) -> None:
+    """Refuse up front a run whose contact or plane friction needs more steps per output interval than the budget.
+
+    The standalone solver limits its steps to :func:`stiff_step`; with ``output_step / h`` steps of at least
+    the method's stages each, a run beyond the budget would stop with the budget's error after spending it.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    max_evaluations_per_interval : int
+        Right-hand sides allowed per output interval.
+
+    Raises
+    ------
+    SolverError
+        Naming the stiffness (or friction), the step it needs, the steps per output interval and what fits.
+    """
+    step = stiff_step(scenario)
+    if step is None:
+        return
+    method = scenario.integrator
+    if method == "auto":
+        method = "Radau" if scenario.head_feedback.stiff else "DOP853"
+    per_step = _EVALUATIONS_PER_STEP.get(method, 1)
+    steps = scenario.output_step / step
+    if steps * per_step <= max_evaluations_per_interval:
+        return
+    fits = per_step * scenario.output_step / max_evaluations_per_interval     # the smallest step the budget allows
+    causes = []
+    contact = scenario.contact
+    if contact is not None:
+        zeta = contact.damping_ratio
+        k_max = (2.8 / (fits * (zeta + np.sqrt(1.0 + zeta ** 2)))) ** 2
+        if contact.stiffness > k_max:
+            causes.append(f"Contact(stiffness={contact.stiffness:g}) (at most {k_max:.3g} fits)")
+        rate = contact.friction * max(scenario.gravity, 0.0) / contact.regularization_velocity
+        if rate * fits > 2.8:
+            v_min = fits * rate / 2.8 * contact.regularization_velocity
+            causes.append(f"friction={contact.friction:g} with regularization_velocity="
+                          f"{contact.regularization_velocity:g} (at least {v_min:.3g} fits)")
+    if scenario.plane_friction is not None and scenario.plane_friction.stable_step() < fits:
+        causes.append("the plane friction's regularization")
+    raise SolverError(
+        f"{' and '.join(causes) or 'the contact'} makes the motion stiff: an explicit solver needs steps below "
+        f"h = {step:.3g}, {steps:.3g} steps per output interval of {scenario.output_step:g} ({method}: "
+        f"{steps * per_step:.3g} right-hand sides, more than the budget of {max_evaluations_per_interval}); "
+        f"refused before the run (docs/contact.md): lower the stiffness, raise regularization_velocity, or a "
+        f"smaller output_step with a larger budget")
 
 
 def contact_step_hint(scenario: Scenario) -> str:

@@ -26,6 +26,7 @@ from .model.head import HeadFeedback
 from .model.loads.body_forces import PlaneFrictionLaw, gravity_vector
 from .model.loads.contact import Contact
 from .model.loads.feedback import conforming_terms
+from .model.loads.muscle import MuscleTorques
 from .model.shape import ShapeFeedback
 from .model.target import MeanAxis, OrientationTarget
 from .parameters import BeamParameters, ControlGains, paper_beam
@@ -33,7 +34,11 @@ from .substrate import Curve, PaperPath, curve_from_dict
 from .variant_choices import variant_choices
 
 INTEGRATORS = ("auto", "DOP853", "RK45", "Radau", "BDF", "LSODA")
-MAX_MODES = 64
+# Modes per field. Above the cut-off frequency 1/sqrt(alpha2) the free-free modes' w- and psi-parts, which the
+# basis moves with separate amplitudes, nearly repeat each other: for the paper's beam the FFRF mass matrix is
+# singular beyond 27 modes (model/body.py refuses it), and beyond 16 its conditioning stalls the dynamic runs'
+# integrators (DOP853 and Radau exceed their budget within t = 1); 16 runs in both deformations and every basis.
+MAX_MODES = 16
 MAX_OUTPUT_TIMES = 5_000_000
 MIN_RTOL = 100 * float(np.finfo(float).eps)
 
@@ -58,7 +63,8 @@ class Scenario:
     gains : ControlGains
         Feedback gains.
     n_modes : int
-        Modes per field (u, w, psi) of the basis.
+        Modes per field (u, w, psi) of the basis, 1 to ``MAX_MODES`` = 16 (a beam stubbier than the paper's
+        allows fewer: the body's error names the n that works).
     deformation : {"quasi_static", "dynamic"} or Deformation
         ``"dynamic"`` integrates eq. (9); ``"quasi_static"`` drops the
         deformation inertia (paper Sec. 5).
@@ -74,8 +80,8 @@ class Scenario:
         needs (:func:`exu_floatbeam.galerkin.tolerances.default_tolerances`: rtol 1e-3 and atol
         ``1e-5 min(1, (4/n)^2)`` for the implicit dynamic runs, rtol 1e-6 and atol 1e-8 for the explicit ones,
         rtol 1e-8 and atol 1e-10 for the quasi-static deformation;
-        docs/performance.md), recorded in ``Solution.info.rtol`` and ``atol``. The Exudyn engine takes its
-        tolerances from :class:`~exu_floatbeam.exudyn_model.ExudynOptions`.
+        docs/performance.md), recorded in ``Solution.info.rtol`` and ``atol``. The Exudyn engine honours them in
+        its own terms, None being its default (:mod:`exu_floatbeam.exudyn_model.options`).
     integrator : str
         ``scipy.integrate.solve_ivp`` method of the standalone solver, or
         ``"auto"``: DOP853 for ``dynamic`` (undamped elastic modes); for
@@ -130,6 +136,12 @@ class Scenario:
         (:class:`~exu_floatbeam.model.loads.body_forces.PlaneFrictionLaw`); None: none.
     modal_damping : float
         Damping ratio of every elastic mode (0: undamped, the paper's model).
+    muscle_torques : MuscleTorques, dict or None
+        A travelling wave of active internal couples (:class:`~exu_floatbeam.model.loads.muscle.MuscleTorques`,
+        a continuum snake's muscles); None: none.
+    rotation_damping : float
+        Rate c >= 0 of a torque density -alpha2 c phi_dot on the section rotations
+        (:class:`~exu_floatbeam.model.loads.muscle.RotationDamping`, PyElastica's damper); 0: none.
     initial_velocity : (float, float)
         Initial global velocity of the whole body (a rigid translation).
     path_following : bool
@@ -168,6 +180,8 @@ class Scenario:
     contact: Contact | None = None
     plane_friction: PlaneFrictionLaw | None = None
     modal_damping: float = 0.0
+    muscle_torques: MuscleTorques | None = None
+    rotation_damping: float = 0.0
     initial_velocity: tuple[float, float] = (0.0, 0.0)
     path_following: bool = True
     head_ramp: float = 0.0
@@ -176,7 +190,10 @@ class Scenario:
         _validate.instance("beam", self.beam, BeamParameters)
         _validate.instance("substrate", self.substrate, Curve, "substrate Curve")
         _validate.instance("gains", self.gains, ControlGains)
-        integer("n_modes", self.n_modes, 1, MAX_MODES)
+        if integer("n_modes", self.n_modes, 1) > MAX_MODES:
+            raise ParameterError(f"n_modes must be <= {MAX_MODES} (beyond it the free-free modes' w- and psi-parts "
+                                 f"nearly repeat each other: the body's mass matrix becomes singular and the "
+                                 f"dynamic runs stall), got {self.n_modes!r}")
         for name, family in _VARIANT_FIELDS.items():
             object.__setattr__(self, name, family.resolve(name, getattr(self, name)))
         object.__setattr__(self, "basis", resolve_basis(self.basis))
@@ -220,20 +237,22 @@ class Scenario:
         gravity_vector(self.gravity, self.gravity_direction)
         object.__setattr__(self, "gravity", float(self.gravity))
         object.__setattr__(self, "gravity_direction", vector2("gravity_direction", self.gravity_direction))
-        for name, cls in (("contact", Contact), ("plane_friction", PlaneFrictionLaw)):
+        for name, cls in (("contact", Contact), ("plane_friction", PlaneFrictionLaw),
+                          ("muscle_torques", MuscleTorques)):
             value = getattr(self, name)
             if isinstance(value, dict):
                 object.__setattr__(self, name, cls.from_dict(value))
             elif value is not None:
                 _validate.instance(name, value, cls, f"{cls.__name__}, a dict of its fields or None")
         object.__setattr__(self, "modal_damping", _validate.nonnegative("modal_damping", self.modal_damping))
+        object.__setattr__(self, "rotation_damping", _validate.nonnegative("rotation_damping",
+                                                                           self.rotation_damping))
         object.__setattr__(self, "initial_velocity", vector2("initial_velocity", self.initial_velocity))
         object.__setattr__(self, "head_ramp", _validate.nonnegative("head_ramp", self.head_ramp))
         if not isinstance(self.path_following, bool):
             raise ParameterTypeError(f"path_following must be True or False, got {self.path_following!r}")
-        if (self.contact is not None or self.plane_friction is not None or self.gravity > 0.0
-                or self.modal_damping > 0.0) and not self.deformation.inertia:
-            raise ParameterError(f"gravity, contact, plane friction and modal damping need deformation='dynamic', "
+        if self.environment_loads() and not self.deformation.inertia:
+            raise ParameterError(f"{', '.join(self.environment_loads())} need deformation='dynamic', "
                                  f"got deformation={self.deformation.name!r}")
 
     def environment_loads(self) -> tuple[str, ...]:
@@ -244,7 +263,9 @@ class Scenario:
         tuple of str
         """
         names = [("gravity", self.gravity > 0.0), ("substrate contact", self.contact is not None),
-                 ("plane friction", self.plane_friction is not None), ("modal damping", self.modal_damping > 0.0)]
+                 ("plane friction", self.plane_friction is not None), ("modal damping", self.modal_damping > 0.0),
+                 ("muscle couples", self.muscle_torques is not None),
+                 ("rotation damping", self.rotation_damping > 0.0)]
         return tuple(n for n, on in names if on)
 
     def controller_options(self) -> dict:
@@ -267,7 +288,7 @@ class Scenario:
         (:data:`exu_floatbeam.exudyn_model.SUPPORTED_VARIANTS`): the variant's name for ``deformation``,
         ``head_feedback``, ``shape_feedback``, ``basis``, ``elastic`` and ``orientation_target``; ``"on"`` or
         ``"off"`` for ``curvature_feedforward``, ``spring_reaction``, ``gravity``, ``contact``,
-        ``plane_friction``, ``modal_damping`` and ``path_following``.
+        ``plane_friction``, ``modal_damping``, ``muscle_torques``, ``rotation_damping`` and ``path_following``.
 
         Returns
         -------
@@ -359,7 +380,7 @@ class Scenario:
         d["initial_head_offset"] = list(self.initial_head_offset)
         for key in ("gravity_direction", "initial_velocity"):
             d[key] = list(d[key])
-        for key in ("contact", "plane_friction"):
+        for key in ("contact", "plane_friction", "muscle_torques"):
             if d[key] is not None:
                 d[key] = d[key].to_dict()
         if not self.head_ramp:          # off: the dict (and any key made of it) of a scenario before the field

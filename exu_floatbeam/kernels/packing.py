@@ -4,12 +4,13 @@
 variants, the frame and section head feedback, the modal and nodal shape feedback, any basis (the body is
 arrays), the linear and the exact-strain elastic laws, the paper's and the mean-axis orientation targets
 (:mod:`~exu_floatbeam.kernels.targets`, with its acceleration feedforward), the curvature feedforward and the
-springs' reaction, gravity, modal damping and plane friction (:mod:`~exu_floatbeam.kernels.body_loads`), with
-or without path following; not contact. :func:`unsupported` names what a
-model asks beyond that (also a substrate without a closed form, :func:`~exu_floatbeam.kernels.curves.curve_spec`,
-and a body load of another type); the standalone solver keeps the numpy reference path for it, with a
-:class:`~exu_floatbeam.errors.PerformanceWarning` naming it once per process. :func:`compile_model` packs a covered
-:class:`~exu_floatbeam.discretization.DiscreteModel` into the named tuples below (:class:`PackedModel`).
+springs' reaction, the ramped start, gravity, modal damping, plane friction, muscle couples and rotation damping
+(:mod:`~exu_floatbeam.kernels.body_loads`), with or without path following; not contact.
+:func:`unsupported` names what a model asks beyond that (also a substrate without a closed form,
+:func:`~exu_floatbeam.kernels.curves.curve_spec`, and a body load of another type); the standalone solver keeps
+the numpy reference path for it, with a :class:`~exu_floatbeam.errors.PerformanceWarning` naming it once per
+process. :func:`compile_model` packs a covered :class:`~exu_floatbeam.discretization.DiscreteModel` into the named
+tuples below (:class:`PackedModel`).
 """
 
 from __future__ import annotations
@@ -51,6 +52,8 @@ COMPILED_VARIANTS: dict[str, tuple[str, ...]] = {
     "contact": ("off",),
     "plane_friction": ("off", "on"),
     "modal_damping": ("off", "on"),
+    "muscle_torques": ("off", "on"),
+    "rotation_damping": ("off", "on"),
     "path_following": ("on", "off"),
     "head_ramp": ("off", "on"),
 }

@@ -50,7 +50,7 @@ from .._validate import instance, integer
 from ..errors import ParameterError
 from ..parameters import BeamParameters
 from .basis import Basis, FieldLayout
-from .modes import modal_basis
+from .modes import ModalBasis, modal_basis, too_many_modes
 from .quadrature import gauss_lobatto
 
 J = np.array([[0.0, -1.0], [1.0, 0.0]])    # rotation by +90 degrees
@@ -429,7 +429,7 @@ def make_body(beam: BeamParameters, n_modes: int | Basis, *, n_stations: int | N
     if isinstance(n_modes, Basis):
         basis = n_modes.check(beam)
     else:
-        basis = modal_basis(beam, integer("n_modes", n_modes, 1))
+        basis = modal_basis(beam, n_modes)
     n_st = basis.default_station_count() if n_stations is None else integer("n_stations", n_stations, 3, 100_000)
     return assemble_body(beam, basis, n_st)
 
@@ -452,11 +452,14 @@ def assemble_body(beam: BeamParameters, basis: Basis, n_stations: int) -> Floati
     """
     n_st = n_stations
     body = _point_cloud(beam, basis, n_st)
-    condition = np.linalg.cond(body.mass_matrix(0.0, np.zeros(body.layout.size)))
+    mass = body.mass_matrix(0.0, np.zeros(body.layout.size))
+    condition = np.linalg.cond(mass)
     if not condition < _MAX_MASS_CONDITION:
+        if isinstance(basis, ModalBasis):
+            raise ParameterError(too_many_modes(basis, mass, condition, _MAX_MASS_CONDITION))
         raise ParameterError(f"the basis makes the FFRF mass matrix singular (condition number {condition:.3g} "
                              f"with {n_st} stations): its fields repeat a rigid motion or each other, or the "
-                             f"stations are too few for its fields")
+                             f"stations are too few for its fields; lower n_modes")
     return body
 
 
