@@ -62,6 +62,7 @@ SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "muscle_torques": OFF_ON,
     "rotation_damping": OFF_ON,
     "path_following": OFF_ON,
+    "head_ramp": OFF_ON,
 }
 """The choices of each Scenario field the standalone solver runs (:mod:`exu_floatbeam.variant_choices`; the
 user-defined variants of a family through the family's interface)."""

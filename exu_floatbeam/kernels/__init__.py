@@ -9,8 +9,10 @@ Modules: :mod:`~exu_floatbeam.kernels.rhs` (the right-hand sides of both deforma
 named tuples the kernels take, :data:`COMPILED_VARIANTS` and :func:`unsupported`),
 :mod:`~exu_floatbeam.kernels.body_loads` (gravity, modal damping, plane friction, muscle couples and rotation
 damping in the right-hand side, and how to add a compiled load), :mod:`~exu_floatbeam.kernels.curves` (closest
-points and frames of the closed-form curves), :mod:`~exu_floatbeam.kernels.plane_friction` (the plane friction's
-generalized force) and :mod:`~exu_floatbeam.kernels.jacobian` (the approximate Jacobian of the implicit loop).
+points, frames and curvatures of the closed-form curves), :mod:`~exu_floatbeam.kernels.targets` (the orientation
+targets' commanded pose and its acceleration feedforward), :mod:`~exu_floatbeam.kernels.plane_friction` (the plane
+friction's generalized force) and :mod:`~exu_floatbeam.kernels.jacobian` (the approximate Jacobian of the implicit
+loop).
 """
 
 from .packing import COMPILED_VARIANTS, CompiledModel, compile_model, compiled_for, unsupported

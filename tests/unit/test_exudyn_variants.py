@@ -30,7 +30,8 @@ SWITCHED_ON = {"curvature_feedforward": dict(curvature_feedforward=1.0), "spring
                                                              initial_head_offset=(0.0, 0.2)),
                "plane_friction": dict(plane_friction=fb.PlaneFrictionLaw()), "modal_damping": dict(modal_damping=0.01),
                "muscle_torques": dict(muscle_torques=fb.MuscleTorques(period=2.0)),
-               "rotation_damping": dict(rotation_damping=1.0), "path_following": dict(path_following=True)}
+               "rotation_damping": dict(rotation_damping=1.0), "path_following": dict(path_following=True),
+               "head_ramp": dict(head_ramp=1.0)}
 SWITCHED_OFF = {"path_following": dict(path_following=False)}
 
 
