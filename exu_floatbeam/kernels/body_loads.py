@@ -1,8 +1,8 @@
 """The body loads beyond the feedback in the compiled right-hand side: gravity, modal damping, plane friction,
-muscle couples and rotation damping.
+muscle couples, rotation damping and the substrate contact on the exact closed-form curves.
 
-The same laws as :mod:`exu_floatbeam.model.loads.body_forces` and :mod:`exu_floatbeam.model.loads.muscle` (the
-tested references), added to the generalized
+The same laws as :mod:`exu_floatbeam.model.loads.body_forces`, :mod:`exu_floatbeam.model.loads.muscle` and
+:mod:`exu_floatbeam.model.loads.contact` (the tested references), added to the generalized
 force of :func:`exu_floatbeam.kernels.rhs.rhs` for the dynamic deformation. They enter the kernels as one named
 tuple, :class:`LoadArrays`, a slot of :class:`~exu_floatbeam.kernels.packing.PackedModel`; a load the scenario
 does not ask for is off (its flag False, its arrays placeholders of shape (1,) or (1, 1)).
@@ -28,9 +28,12 @@ import numpy as np
 from numba import njit
 
 from ..model.loads.body_forces import Gravity, ModalDamping, PlaneFriction
+from ..model.loads.contact import SubstrateContact
 from ..model.loads.muscle import MuscleCouple, RotationDamping
 from ..model.stations import station_psi
+from .curves import curve_spec
 from .plane_friction import add_plane_friction
+from .substrate_contact import add_contact
 
 FAST = {"reassoc", "contract", "nsz", "arcp"}
 INLINE = dict(cache=True, error_model="numpy", inline="always", fastmath=FAST)
@@ -61,6 +64,13 @@ class LoadArrays(NamedTuple):
     rotation_on : bool
     rotation : ndarray, shape (1 + m, 1 + m)
         The rotation damping matrix D on (theta, q) (:class:`~exu_floatbeam.model.loads.muscle.RotationDamping`).
+    contact_on : bool
+    contact_kind : int
+    contact_curve : ndarray, shape (8,)
+        The contact substrate's :class:`~exu_floatbeam.kernels.curves.CurveSpec`.
+    contact : ndarray, shape (6,)
+        R, the side's sign (+1 left, -1 right), k, c, mu and the regularization velocity
+        (:class:`~exu_floatbeam.model.loads.contact.Contact`).
     """
 
     gravity_on: bool
@@ -76,11 +86,47 @@ class LoadArrays(NamedTuple):
     muscle_cos: np.ndarray
     rotation_on: bool
     rotation: np.ndarray
+    contact_on: bool
+    contact_kind: int
+    contact_curve: np.ndarray
+    contact: np.ndarray
 
 
-COMPILED_LOADS = (Gravity, ModalDamping, PlaneFriction, MuscleCouple, RotationDamping)
+COMPILED_LOADS = (Gravity, ModalDamping, PlaneFriction, MuscleCouple, RotationDamping, SubstrateContact)
 """The :class:`~exu_floatbeam.model.loads.base.BodyLoad` types the kernels evaluate (exact types: a user's
-subclass keeps its own ``generalized_force`` on the numpy path)."""
+subclass keeps its own ``generalized_force`` on the numpy path; :func:`uncovered_part` names what of such a load
+they do not cover)."""
+
+
+def uncovered_part(load) -> str | None:
+    """What of a load of :data:`COMPILED_LOADS` the kernels do not cover (``None``: all of it).
+
+    Parameters
+    ----------
+    load : BodyLoad
+
+    Returns
+    -------
+    str or None
+        The substrate contact on facets (``"contact geometry='facets'"``) or on a substrate without a closed form
+        (``"the contact substrate SplineCurve"``).
+    """
+    if type(load) is SubstrateContact:
+        if load.geometry != "exact":
+            return f"contact geometry={load.geometry!r}"
+        if curve_spec(load.substrate) is None:
+            return f"the contact substrate {type(load.substrate).__name__}"
+    return None
+
+
+def _contact_fields(contact) -> dict:
+    """The substrate contact's fields of :class:`LoadArrays` (placeholders when off)."""
+    if contact is None:
+        return dict(contact_on=False, contact_kind=0, contact_curve=np.zeros(8), contact=np.zeros(6))
+    spec, law = curve_spec(contact.substrate), contact.contact
+    return dict(contact_on=True, contact_kind=int(spec.kind), contact_curve=np.ascontiguousarray(spec.parameters),
+                contact=np.array([contact.radius, contact.side_sign, law.stiffness, law.damping_per_length(),
+                                  law.friction, law.regularization_velocity]))
 
 
 def load_arrays(loads, body) -> LoadArrays:
@@ -97,7 +143,7 @@ def load_arrays(loads, body) -> LoadArrays:
     LoadArrays
     """
     by_type = {type(load): load for load in loads}
-    gravity, damping, friction, muscle, rotation = (by_type.get(cls) for cls in COMPILED_LOADS)
+    gravity, damping, friction, muscle, rotation, contact = (by_type.get(cls) for cls in COMPILED_LOADS)
     none2, none1 = np.zeros((1, 1)), np.zeros(1)
     law = None if friction is None else friction.law
     wave = None if muscle is None else muscle.law
@@ -115,7 +161,8 @@ def load_arrays(loads, body) -> LoadArrays:
         muscle_sin=none1 if muscle is None else np.ascontiguousarray(muscle.sin_force, dtype=float),
         muscle_cos=none1 if muscle is None else np.ascontiguousarray(muscle.cos_force, dtype=float),
         rotation_on=rotation is not None,
-        rotation=none2 if rotation is None else np.ascontiguousarray(rotation.matrix, dtype=float))
+        rotation=none2 if rotation is None else np.ascontiguousarray(rotation.matrix, dtype=float),
+        **_contact_fields(contact))
 
 
 @njit(**INLINE)
@@ -171,8 +218,8 @@ def _rotation_damping(zeta_dot, rotation, force):
 
 @njit(**INLINE)
 def add_body_loads(t, zeta, zeta_dot, gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi,
-                   muscle_on, muscle, muscle_sin, muscle_cos, rotation_on, rotation, mass, first_moment, shape_sum,
-                   axis_shapes, stations, weights, force):
+                   muscle_on, muscle, muscle_sin, muscle_cos, rotation_on, rotation, contact_on, contact_kind,
+                   contact_curve, contact, mass, first_moment, shape_sum, axis_shapes, stations, weights, force):
     """Adds the generalized forces of the loads that are on to ``force`` (shape (3 + m,)).
 
     Parameters
@@ -180,7 +227,7 @@ def add_body_loads(t, zeta, zeta_dot, gravity_on, gravity, damping_on, damping, 
     t : float
     zeta, zeta_dot : ndarray, shape (3 + m,)
     gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi, muscle_on, muscle, muscle_sin,
-    muscle_cos, rotation_on, rotation
+    muscle_cos, rotation_on, rotation, contact_on, contact_kind, contact_curve, contact
         The fields of :class:`LoadArrays`.
     mass : float
     first_moment : ndarray, shape (2,)
@@ -202,3 +249,6 @@ def add_body_loads(t, zeta, zeta_dot, gravity_on, gravity, damping_on, damping, 
         _muscle_couples(t, muscle, muscle_sin, muscle_cos, force)
     if rotation_on:
         _rotation_damping(zeta_dot, rotation, force)
+    if contact_on:
+        add_contact(zeta, zeta_dot, stations, axis_shapes, weights, contact_kind, contact_curve, contact[0],
+                    contact[1], contact[2], contact[3], contact[4], contact[5], force)

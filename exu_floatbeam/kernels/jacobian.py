@@ -34,7 +34,8 @@ FAST = {"reassoc", "contract", "nsz", "arcp"}
 
 @njit(cache=True, error_model="numpy")
 def covers(model) -> bool:
-    """Whether :func:`approximate_jacobian` covers ``model`` (dynamic, no path-following feedback).
+    """Whether :func:`approximate_jacobian` covers ``model`` (dynamic, no path-following feedback, no contact:
+    the contact's stiffness and damping are not in its tangent).
 
     Parameters
     ----------
@@ -44,7 +45,7 @@ def covers(model) -> bool:
     -------
     bool
     """
-    return model.kind == DYNAMIC and not model.feedback.law.path_following
+    return model.kind == DYNAMIC and not model.feedback.law.path_following and not model.loads.contact_on
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST)

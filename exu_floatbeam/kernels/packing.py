@@ -4,10 +4,11 @@
 variants, the frame and section head feedback, the modal and nodal shape feedback, any basis (the body is
 arrays), the linear and the exact-strain elastic laws, the paper's and the mean-axis orientation targets
 (:mod:`~exu_floatbeam.kernels.targets`, with its acceleration feedforward), the curvature feedforward and the
-springs' reaction, the ramped start, gravity, modal damping, plane friction, muscle couples and rotation damping
-(:mod:`~exu_floatbeam.kernels.body_loads`), with or without path following; not contact.
+springs' reaction, the ramped start, gravity, modal damping, plane friction, muscle couples, rotation damping and
+the substrate contact (:mod:`~exu_floatbeam.kernels.body_loads`), with or without path following.
 :func:`unsupported` names what a model asks beyond that (also a substrate without a closed form,
-:func:`~exu_floatbeam.kernels.curves.curve_spec`, and a body load of another type); the standalone solver keeps
+:func:`~exu_floatbeam.kernels.curves.curve_spec`, the contact on facets, ``Contact(geometry="facets")``, and a
+body load of another type); the standalone solver keeps
 the numpy reference path for it, with a :class:`~exu_floatbeam.errors.PerformanceWarning` naming it once per
 process. :func:`compile_model` packs a covered :class:`~exu_floatbeam.discretization.DiscreteModel` into the named
 tuples below (:class:`PackedModel`).
@@ -26,7 +27,7 @@ from ..model.loads.feedback import FeedbackLoads
 from ..variant_choices import USER_DEFINED, choice_name, first_unsupported
 from . import rhs as kernels
 from . import targets
-from .body_loads import COMPILED_LOADS, LoadArrays, load_arrays
+from .body_loads import COMPILED_LOADS, LoadArrays, load_arrays, uncovered_part
 from .curves import curve_spec
 
 if TYPE_CHECKING:
@@ -49,7 +50,7 @@ COMPILED_VARIANTS: dict[str, tuple[str, ...]] = {
     "curvature_feedforward": ("off", "on"),
     "spring_reaction": ("off", "on"),
     "gravity": ("off", "on"),
-    "contact": ("off",),
+    "contact": ("off", "on"),
     "plane_friction": ("off", "on"),
     "modal_damping": ("off", "on"),
     "muscle_torques": ("off", "on"),
@@ -282,6 +283,9 @@ def unsupported(model: DiscreteModel) -> str | None:
         if type(load) not in COMPILED_LOADS:
             owner = "the user-defined body load" if choice_name(load) == USER_DEFINED else "the body load"
             return f"{owner} {type(load).__name__} ({load.name!r})"
+        part = uncovered_part(load)
+        if part is not None:
+            return part
     if type(fb) is not FeedbackLoads:
         return f"the feedback {type(fb).__name__}"
     if fb.projector is not fb.substrate:

@@ -238,3 +238,28 @@ def test_the_curvature_feedforward_without_springs_agrees():
     scenario = fb.paper_scenario(**{**BASE, "shape_feedback": "modal", "curvature_feedforward": 0.7,
                                     "gains": fb.ControlGains(shape_gain=0.0)})
     _rhs_agree(scenario)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+@pytest.mark.parametrize("name", ["PaperPath", "StraightLine", "CircularArc"])
+def test_the_contact_on_every_closed_form_curve_agrees(name, side):
+    """The substrate contact with damping and friction on the exact curves, on either side, the body starting in
+    the contact layer (the random states put some stations in contact and some out)."""
+    offset = 0.02 if side == "left" else -0.02
+    contact = fb.Contact(stiffness=2e3, damping_ratio=0.3, friction=0.4, regularization_velocity=1e-2, radius=0.03,
+                         side=side)
+    scenario = fb.paper_scenario(**{**BASE, "substrate": SUBSTRATES[name][0], "contact": contact, "gravity": 0.5,
+                                    "gap": (0.0, offset), "initial_head_offset": (0.0, offset)})
+    _rhs_agree(scenario)
+    model = GalerkinModel(scenario, options=GalerkinOptions(backend="numpy"))
+    y0 = model.initial_state()
+    nc = len(y0) // 2
+    (load,) = [ld for ld in model.model.loads if type(ld).__name__ == "SubstrateContact"]
+    active = load.state(y0[:nc], y0[nc:]).active
+    assert active.any(), "the test's start has no station in contact"
+
+
+def test_the_contact_on_facets_runs_on_numpy_with_a_warning_naming_it():
+    contact = fb.Contact(stiffness=1e3, geometry="facets", segment_length=0.05)
+    _falls_back(fb.paper_scenario(**{**BASE, "contact": contact, "gravity": 0.5, "initial_head_offset": (0.0, 0.3)}),
+                "contact geometry='facets'")
