@@ -1,9 +1,11 @@
 """Cost of contact and friction: the laws per evaluation, and whole runs with and without contact.
 
-Per call (34 stations, n = 4): the contact law on the exact curve and on facets (the standalone solver's
-right-hand side), the plane friction compiled (numba) and in numpy. Whole runs: the paper's path, dynamic,
-n = 2, t in [0, 20], the head PD only, without and with gravity and contact (k = 1e3, mu = 0.2, facets 0.05),
-in both engines.
+Per call (34 stations, n = 4): the contact law on the exact curve and on facets in numpy, the plane friction
+compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2) with and without the
+contact law. Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD only, without and with
+gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve, Exudyn on facets 0.05), in both
+engines; then the standalone engine's ratio contact run / the run without contact and the contact run's speed-up
+compiled / numpy (each the minimum of three warm runs, timed in this process).
 
     .venv/bin/python bench/bench_contact.py
 """
@@ -17,6 +19,8 @@ import timeit
 import numpy as np
 
 import exu_floatbeam as fb
+from exu_floatbeam.galerkin import GalerkinModel
+from exu_floatbeam.kernels import rhs as kernels
 from exu_floatbeam.kernels.plane_friction import compiled_load
 from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.loads.body_forces import PlaneFriction, PlaneFrictionLaw
@@ -28,6 +32,40 @@ R = 0.05
 def per_call_us(function, number=500) -> float:
     function()
     return min(timeit.repeat(function, number=number, repeat=5)) / number * 1e6
+
+
+def wall_s(scenario, repeat=3, **options) -> float:
+    """The minimum over ``repeat`` warm runs of the standalone engine's wall time [s]."""
+    fb.simulate(scenario, **options)
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fb.simulate(scenario, **options)
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def compiled_rhs_us(scenario) -> float:
+    """The compiled right-hand side of ``scenario`` per call [us], at its start lowered into the contact layer."""
+    model = GalerkinModel(scenario)
+    assert model.backend == "compiled", model.backend
+    y = model.initial_state()
+    y[1] -= 0.5 * R                                   # the stations half a radius into the layer
+    out, work = np.empty(len(y)), np.empty(model.compiled.work_size)
+    packed = model.compiled.packed
+    return per_call_us(lambda: kernels.rhs(packed, 0.3, y, out, work), number=5000)
+
+
+def standalone_ratios(base, with_contact) -> None:
+    """Print the standalone engine's contact run against the run without contact, and compiled against numpy."""
+    free, compiled = wall_s(base), wall_s(with_contact)
+    numpy = wall_s(with_contact, repeat=1, backend="numpy")
+    print(f"standalone, compiled rhs: {compiled_rhs_us(base):6.2f} us without contact, "
+          f"{compiled_rhs_us(with_contact):6.2f} us with gravity + contact")
+    print(f"standalone, t in [0, 20] (min of warm runs): no contact {free:.3f} s, gravity + contact compiled "
+          f"{compiled:.3f} s, numpy {numpy:.3f} s")
+    print(f"standalone: contact run / run without contact = {compiled / free:.2f}x; "
+          f"contact run numpy / compiled = {numpy / compiled:.1f}x")
 
 
 def main() -> None:
@@ -56,6 +94,7 @@ def main() -> None:
             start = time.perf_counter()
             fb.simulate(sc, engine)
             print(f"{name:18s} {engine:8s}: {time.perf_counter() - start:6.2f} s for t in [0, 20]")
+    standalone_ratios(runs["no contact"], runs["gravity + contact"])
 
 
 if __name__ == "__main__":

@@ -263,3 +263,18 @@ def test_the_contact_on_facets_runs_on_numpy_with_a_warning_naming_it():
     contact = fb.Contact(stiffness=1e3, geometry="facets", segment_length=0.05)
     _falls_back(fb.paper_scenario(**{**BASE, "contact": contact, "gravity": 0.5, "initial_head_offset": (0.0, 0.3)}),
                 "contact geometry='facets'")
+
+
+def test_a_compiled_contact_run_equals_the_numpy_run():
+    """Integrated: the body falls under gravity onto the paper's path and slides with friction, both paths."""
+    radius = 0.05
+    scenario = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=3.0, gains=fb.ControlGains(shape_gain=0.0),
+                                 gap=(0.0, -radius), initial_head_offset=(0.0, radius), gravity=1.0,
+                                 contact=fb.Contact(stiffness=1e3, radius=radius, friction=0.2), rtol=1e-9,
+                                 atol=1e-11)
+    fast, slow = fb.simulate(scenario), fb.simulate(scenario, backend="numpy")
+    assert fast.info.details["backend"] == "compiled" and slow.info.details["backend"] == "numpy"
+    force = slow.outputs["contact_total_force"]
+    assert np.abs(force[-1]).max() > 0.1                    # in contact at the end (the weight is carried)
+    np.testing.assert_allclose(fast.head, slow.head, rtol=0, atol=1e-7)
+    np.testing.assert_allclose(fast.outputs["contact_total_force"], force, rtol=0, atol=1e-6 * np.abs(force).max())
