@@ -11,7 +11,8 @@ named tuples the kernels take, :data:`COMPILED_VARIANTS` and :func:`unsupported`
 damping in the right-hand side, and how to add a compiled load), :mod:`~exu_floatbeam.kernels.curves` (closest
 points, frames and curvatures of the closed-form curves), :mod:`~exu_floatbeam.kernels.targets` (the orientation
 targets' commanded pose and its acceleration feedforward), :mod:`~exu_floatbeam.kernels.plane_friction` (the plane
-friction's generalized force) and :mod:`~exu_floatbeam.kernels.jacobian` (the approximate Jacobian of the implicit
+friction's generalized force), :mod:`~exu_floatbeam.kernels.substrate_contact` (the substrate contact on the exact
+closed-form curves) and :mod:`~exu_floatbeam.kernels.jacobian` (the approximate Jacobian of the implicit
 loop).
 """
 
