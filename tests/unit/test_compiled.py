@@ -338,7 +338,8 @@ def test_the_declarations_are_the_engines_knowledge():
 
 
 @pytest.mark.parametrize("change,reason", [
-    (dict(deformation="dynamic", contact=fb.Contact(stiffness=1e3), initial_head_offset=(0.0, 0.3)), "contact='on'"),
+    (dict(deformation="dynamic", contact=fb.Contact(stiffness=1e3, geometry="facets"), initial_head_offset=(0.0, 0.3)),
+     "contact geometry='facets'"),
     (dict(substrate=fb.SplineCurve(np.column_stack([np.linspace(0, 6, 13), 0.3 * np.sin(np.linspace(0, 6, 13))]))),
      "the substrate SplineCurve"),
 ])
