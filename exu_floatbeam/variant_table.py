@@ -35,7 +35,8 @@ Which choice of each `Scenario` field each engine runs. Generated from the engin
 `exu_floatbeam.exudyn_model.SUPPORTED_VARIANTS`) by `python -m exu_floatbeam.variant_table --write docs/variants.md`;
 do not edit by hand (`tests/unit/test_variant_table.py` fails when this page is stale). "user-defined" is a
 variant class of your own (a subclass of the family's base); the standalone engine runs what its compiled kernels
-do not cover on the numpy path.
+do not cover on the numpy path, with a `PerformanceWarning` naming it: besides the "no" below, a substrate without
+a closed form (`SplineCurve`, a user's `Curve`) and the contact on facets (`Contact(geometry="facets")`).
 """
 
 
