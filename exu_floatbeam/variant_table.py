@@ -36,7 +36,7 @@ Which choice of each `Scenario` field each engine runs. Generated from the engin
 do not edit by hand (`tests/unit/test_variant_table.py` fails when this page is stale). "user-defined" is a
 variant class of your own (a subclass of the family's base); the standalone engine runs what its compiled kernels
 do not cover on the numpy path, with a `PerformanceWarning` naming it: besides the "no" below, a substrate without
-a closed form (`SplineCurve`, a user's `Curve`) and the contact on facets (`Contact(geometry="facets")`).
+a closed form (`SplineCurve`, a user's `Curve`).
 """
 
 

@@ -12,7 +12,7 @@ damping in the right-hand side, and how to add a compiled load), :mod:`~exu_floa
 points, frames and curvatures of the closed-form curves), :mod:`~exu_floatbeam.kernels.targets` (the orientation
 targets' commanded pose and its acceleration feedforward), :mod:`~exu_floatbeam.kernels.plane_friction` (the plane
 friction's generalized force), :mod:`~exu_floatbeam.kernels.substrate_contact` (the substrate contact on the exact
-closed-form curves) and :mod:`~exu_floatbeam.kernels.jacobian` (the approximate Jacobian of the implicit
+closed-form curves and on facets) and :mod:`~exu_floatbeam.kernels.jacobian` (the approximate Jacobian of the implicit
 loop).
 """
 

@@ -33,7 +33,7 @@ from ..model.loads.muscle import MuscleCouple, RotationDamping
 from ..model.stations import station_psi
 from .curves import curve_spec
 from .plane_friction import add_plane_friction
-from .substrate_contact import add_contact
+from .substrate_contact import FACETS, add_contact, add_facet_contact
 
 FAST = {"reassoc", "contract", "nsz", "arcp"}
 INLINE = dict(cache=True, error_model="numpy", inline="always", fastmath=FAST)
@@ -66,11 +66,16 @@ class LoadArrays(NamedTuple):
         The rotation damping matrix D on (theta, q) (:class:`~exu_floatbeam.model.loads.muscle.RotationDamping`).
     contact_on : bool
     contact_kind : int
+        The contact substrate's :class:`~exu_floatbeam.kernels.curves.CurveSpec` kind, or
+        :data:`~exu_floatbeam.kernels.substrate_contact.FACETS` for the facet geometry.
     contact_curve : ndarray, shape (8,)
-        The contact substrate's :class:`~exu_floatbeam.kernels.curves.CurveSpec`.
-    contact : ndarray, shape (6,)
-        R, the side's sign (+1 left, -1 right), k, c, mu and the regularization velocity
-        (:class:`~exu_floatbeam.model.loads.contact.Contact`).
+        The contact substrate's :class:`~exu_floatbeam.kernels.curves.CurveSpec` parameters (exact geometry).
+    contact_vertices : ndarray, shape (K + 1, 2)
+        The facets' vertices (facet geometry; placeholder of shape (2, 2) otherwise).
+    contact : ndarray, shape (7,)
+        R, the side's sign (+1 left, -1 right), k, c, mu, the regularization velocity
+        (:class:`~exu_floatbeam.model.loads.contact.Contact`) and the facets searched on either side of the
+        nearest.
     """
 
     gravity_on: bool
@@ -89,6 +94,7 @@ class LoadArrays(NamedTuple):
     contact_on: bool
     contact_kind: int
     contact_curve: np.ndarray
+    contact_vertices: np.ndarray
     contact: np.ndarray
 
 
@@ -108,12 +114,10 @@ def uncovered_part(load) -> str | None:
     Returns
     -------
     str or None
-        The substrate contact on facets (``"contact geometry='facets'"``) or on a substrate without a closed form
+        The substrate contact on the exact geometry of a substrate without a closed form
         (``"the contact substrate SplineCurve"``).
     """
-    if type(load) is SubstrateContact:
-        if load.geometry != "exact":
-            return f"contact geometry={load.geometry!r}"
+    if type(load) is SubstrateContact and load.facets is None:
         if curve_spec(load.substrate) is None:
             return f"the contact substrate {type(load.substrate).__name__}"
     return None
@@ -122,11 +126,18 @@ def uncovered_part(load) -> str | None:
 def _contact_fields(contact) -> dict:
     """The substrate contact's fields of :class:`LoadArrays` (placeholders when off)."""
     if contact is None:
-        return dict(contact_on=False, contact_kind=0, contact_curve=np.zeros(8), contact=np.zeros(6))
-    spec, law = curve_spec(contact.substrate), contact.contact
+        return dict(contact_on=False, contact_kind=0, contact_curve=np.zeros(8), contact_vertices=np.zeros((2, 2)),
+                    contact=np.zeros(7))
+    law, facets = contact.contact, contact.facets
+    values = [contact.radius, contact.side_sign, law.stiffness, law.damping_per_length(), law.friction,
+              law.regularization_velocity, 0.0]
+    if facets is not None:
+        values[6] = math.ceil(contact.radius / facets.segment_length) + 2     # as facet_contacts' window
+        return dict(contact_on=True, contact_kind=FACETS, contact_curve=np.zeros(8),
+                    contact_vertices=np.ascontiguousarray(facets.vertices, dtype=float), contact=np.array(values))
+    spec = curve_spec(contact.substrate)
     return dict(contact_on=True, contact_kind=int(spec.kind), contact_curve=np.ascontiguousarray(spec.parameters),
-                contact=np.array([contact.radius, contact.side_sign, law.stiffness, law.damping_per_length(),
-                                  law.friction, law.regularization_velocity]))
+                contact_vertices=np.zeros((2, 2)), contact=np.array(values))
 
 
 def load_arrays(loads, body) -> LoadArrays:
@@ -219,7 +230,8 @@ def _rotation_damping(zeta_dot, rotation, force):
 @njit(**INLINE)
 def add_body_loads(t, zeta, zeta_dot, gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi,
                    muscle_on, muscle, muscle_sin, muscle_cos, rotation_on, rotation, contact_on, contact_kind,
-                   contact_curve, contact, mass, first_moment, shape_sum, axis_shapes, stations, weights, force):
+                   contact_curve, contact_vertices, contact, mass, first_moment, shape_sum, axis_shapes, stations,
+                   weights, force):
     """Adds the generalized forces of the loads that are on to ``force`` (shape (3 + m,)).
 
     Parameters
@@ -227,7 +239,7 @@ def add_body_loads(t, zeta, zeta_dot, gravity_on, gravity, damping_on, damping, 
     t : float
     zeta, zeta_dot : ndarray, shape (3 + m,)
     gravity_on, gravity, damping_on, damping, friction_on, friction, friction_psi, muscle_on, muscle, muscle_sin,
-    muscle_cos, rotation_on, rotation, contact_on, contact_kind, contact_curve, contact
+    muscle_cos, rotation_on, rotation, contact_on, contact_kind, contact_curve, contact_vertices, contact
         The fields of :class:`LoadArrays`.
     mass : float
     first_moment : ndarray, shape (2,)
@@ -249,6 +261,9 @@ def add_body_loads(t, zeta, zeta_dot, gravity_on, gravity, damping_on, damping, 
         _muscle_couples(t, muscle, muscle_sin, muscle_cos, force)
     if rotation_on:
         _rotation_damping(zeta_dot, rotation, force)
-    if contact_on:
+    if contact_on and contact_kind == FACETS:
+        add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, contact_vertices, int(contact[6]),
+                          contact[0], contact[1], contact[2], contact[3], contact[4], contact[5], force)
+    elif contact_on:
         add_contact(zeta, zeta_dot, stations, axis_shapes, weights, contact_kind, contact_curve, contact[0],
                     contact[1], contact[2], contact[3], contact[4], contact[5], force)

@@ -5,10 +5,9 @@ variants, the frame and section head feedback, the modal and nodal shape feedbac
 arrays), the linear and the exact-strain elastic laws, the paper's and the mean-axis orientation targets
 (:mod:`~exu_floatbeam.kernels.targets`, with its acceleration feedforward), the curvature feedforward and the
 springs' reaction, the ramped start, gravity, modal damping, plane friction, muscle couples, rotation damping and
-the substrate contact (:mod:`~exu_floatbeam.kernels.body_loads`), with or without path following.
-:func:`unsupported` names what a model asks beyond that (also a substrate without a closed form,
-:func:`~exu_floatbeam.kernels.curves.curve_spec`, the contact on facets, ``Contact(geometry="facets")``, and a
-body load of another type); the standalone solver keeps
+the substrate contact on the exact curve or on facets (:mod:`~exu_floatbeam.kernels.body_loads`), with or without
+path following. :func:`unsupported` names what a model asks beyond that (also a substrate without a closed form,
+:func:`~exu_floatbeam.kernels.curves.curve_spec`, and a body load of another type); the standalone solver keeps
 the numpy reference path for it, with a :class:`~exu_floatbeam.errors.PerformanceWarning` naming it once per
 process. :func:`compile_model` packs a covered :class:`~exu_floatbeam.discretization.DiscreteModel` into the named
 tuples below (:class:`PackedModel`).

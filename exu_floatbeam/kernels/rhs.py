@@ -389,7 +389,8 @@ def rhs(model, t, y, out, work):
         ld = model.loads
         add_body_loads(t, zeta, zeta_dot, ld.gravity_on, ld.gravity, ld.damping_on, ld.damping, ld.friction_on,
                        ld.friction, ld.friction_psi, ld.muscle_on, ld.muscle, ld.muscle_sin, ld.muscle_cos,
-                       ld.rotation_on, ld.rotation, ld.contact_on, ld.contact_kind, ld.contact_curve, ld.contact,
+                       ld.rotation_on, ld.rotation, ld.contact_on, ld.contact_kind, ld.contact_curve,
+                       ld.contact_vertices, ld.contact,
                        b.mass, fm, sbar, b.axis_shapes, b.stations, b.weights, force)
         _quadratic_velocity(zeta[2], q, zeta_dot[2], q_dot, fm, sbar, mff, h0, b.gyro, force)
         if e.exact_strain:

@@ -1,20 +1,24 @@
-"""The substrate contact's generalized force as one compiled loop (numba), on the exact closed-form curves.
+"""The substrate contact's generalized force as one compiled loop (numba), on the exact curves and on facets.
 
 The law of :mod:`exu_floatbeam.model.loads.contact` (the tested reference) with ``geometry="exact"``: per
 station, the closest point of the curve (:func:`~exu_floatbeam.kernels.curves.closest`), the signed distance
 along the side normal, and where ``0 < distance < R`` the penalty normal force with its damping and the
 regularized Coulomb friction, summed into the generalized force with the station kinematics of
 :mod:`exu_floatbeam.model.stations`. :func:`add_contact` is inlined into the standalone solver's right-hand side
-(:mod:`exu_floatbeam.kernels.body_loads`). The facet geometry (``geometry="facets"``) stays on the numpy path.
+(:mod:`exu_floatbeam.kernels.body_loads`). :func:`add_facet_contact` is the same law on the facets
+(``geometry="facets"``, :mod:`exu_floatbeam.model.loads.facets`), for any substrate.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from .curves import closest
+
+FACETS = -1     # the contact's curve kind for the facet geometry (the closed-form kinds are curves.PAPER, ...)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -68,6 +72,103 @@ def add_contact(zeta, zeta_dot, stations, axis_shapes, weights, curve_kind, curv
         tx, ty = vx - vn * nx, vy - vn * ny
         scale = -friction * p / max(math.hypot(tx, ty), v_reg)
         gx, gy = p * nx + scale * tx, p * ny + scale * ty
+        bx, by = c * gx + s * gy, -s * gx + c * gy                      # A^T F
+        out[0] += gx
+        out[1] += gy
+        out[2] += ux * by - uy * bx
+        for k in range(m):
+            out[3 + k] += axis_shapes[j, 0, k] * bx + axis_shapes[j, 1, k] * by
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _facet_test(vertices, i, px, py, radius, side_sign):
+    """(near, inside, t, distance, diff x, diff y, side x, side y) of the point against facet i
+    (:func:`~exu_floatbeam.model.loads.facets.facet_contacts`)."""
+    ax, ay = vertices[i, 0], vertices[i, 1]
+    ex, ey = vertices[i + 1, 0] - ax, vertices[i + 1, 1] - ay
+    length2 = ex * ex + ey * ey
+    t_raw = ((px - ax) * ex + (py - ay) * ey) / length2
+    t = min(max(t_raw, 0.0), 1.0)
+    dx, dy = px - ax - t * ex, py - ay - t * ey
+    dist = math.sqrt(dx * dx + dy * dy)
+    length = math.sqrt(length2)
+    sx, sy = -side_sign * ey / length, side_sign * ex / length
+    near = dist < radius and dx * sx + dy * sy > 0.0
+    return near, near and t_raw > 0.0 and t_raw < 1.0, t_raw, dist, dx, dy, sx, sy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, reach, radius, side_sign, stiffness,
+                      damping, friction, v_reg, out):  # pragma: no cover (compiled)
+    """Adds the substrate contact's generalized force on facets (``geometry="facets"``) to ``out``.
+
+    The contacts of :func:`~exu_floatbeam.model.loads.facets.facet_contacts`: the facets within ``reach`` of the
+    one whose midpoint is nearest (a search over all of them), full inside a facet, half at a vertex unless a
+    neighbour sharing it is a full contact.
+
+    Parameters
+    ----------
+    zeta, zeta_dot, stations, axis_shapes, weights
+        As :func:`add_contact`.
+    vertices : ndarray, shape (K + 1, 2)
+        The facets' vertices (:class:`~exu_floatbeam.model.loads.facets.Facets`).
+    reach : int
+        Facets searched on either side of the nearest.
+    radius, side_sign, stiffness, damping, friction, v_reg : float
+        As :func:`add_contact`.
+    out : ndarray, shape (3 + m,)
+        Added to.
+    """
+    m = zeta.shape[0] - 3
+    n_facets = vertices.shape[0] - 1
+    width = min(2 * reach + 1, n_facets)
+    c, s = math.cos(zeta[2]), math.sin(zeta[2])
+    omega = zeta_dot[2]
+    for j in range(stations.shape[0]):
+        ux, uy, rx, ry = stations[j] - 1.0, 0.0, 0.0, 0.0
+        for k in range(m):
+            ux += axis_shapes[j, 0, k] * zeta[3 + k]
+            uy += axis_shapes[j, 1, k] * zeta[3 + k]
+            rx += axis_shapes[j, 0, k] * zeta_dot[3 + k]
+            ry += axis_shapes[j, 1, k] * zeta_dot[3 + k]
+        rx -= omega * uy
+        ry += omega * ux
+        px, py = zeta[0] + c * ux - s * uy, zeta[1] + s * ux + c * uy
+        vx = zeta_dot[0] + c * rx - s * ry
+        vy = zeta_dot[1] + s * rx + c * ry
+        nearest, best = 0, np.inf
+        for i in range(n_facets):
+            mx = 0.5 * (vertices[i, 0] + vertices[i + 1, 0]) - px
+            my = 0.5 * (vertices[i, 1] + vertices[i + 1, 1]) - py
+            d2 = mx * mx + my * my
+            if d2 < best:
+                nearest, best = i, d2
+        first = min(max(nearest - reach, 0), n_facets - width)
+        gx, gy = 0.0, 0.0
+        for w in range(width):
+            i = first + w
+            near, inside, t_raw, dist, dx, dy, sx, sy = _facet_test(vertices, i, px, py, radius, side_sign)
+            if not near:
+                continue
+            factor = 1.0
+            if not inside:
+                factor = 0.5
+                if t_raw <= 0.0 and w > 0 and _facet_test(vertices, i - 1, px, py, radius, side_sign)[1]:
+                    continue
+                if t_raw >= 1.0 and w < width - 1 and _facet_test(vertices, i + 1, px, py, radius, side_sign)[1]:
+                    continue
+            if dist > 0.0:
+                nx, ny = dx / dist, dy / dist
+            else:
+                nx, ny = sx, sy
+            vn = vx * nx + vy * ny
+            p = -factor * (stiffness * weights[j] * (dist - radius) + damping * weights[j] * vn)
+            tx, ty = vx - vn * nx, vy - vn * ny
+            scale = -friction * p / max(math.hypot(tx, ty), v_reg)
+            gx += p * nx + scale * tx
+            gy += p * ny + scale * ty
+        if gx == 0.0 and gy == 0.0:
+            continue
         bx, by = c * gx + s * gy, -s * gx + c * gy                      # A^T F
         out[0] += gx
         out[1] += gy

@@ -338,8 +338,9 @@ def test_the_declarations_are_the_engines_knowledge():
 
 
 @pytest.mark.parametrize("change,reason", [
-    (dict(deformation="dynamic", contact=fb.Contact(stiffness=1e3, geometry="facets"), initial_head_offset=(0.0, 0.3)),
-     "contact geometry='facets'"),
+    (dict(deformation="dynamic", contact=fb.Contact(stiffness=1e3), initial_head_offset=(0.0, 0.3),
+          substrate=fb.SplineCurve(np.column_stack([np.linspace(0, 6, 13), 0.3 * np.sin(np.linspace(0, 6, 13))]))),
+     "the contact substrate SplineCurve"),
     (dict(substrate=fb.SplineCurve(np.column_stack([np.linspace(0, 6, 13), 0.3 * np.sin(np.linspace(0, 6, 13))]))),
      "the substrate SplineCurve"),
 ])

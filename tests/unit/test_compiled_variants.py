@@ -19,7 +19,9 @@ from exu_floatbeam.kernels import COMPILED_VARIANTS
 from exu_floatbeam.model.basis import BasisFamily
 from exu_floatbeam.model.elastic import ElasticLaw, LinearElasticForce
 from exu_floatbeam.model.loads import BodyLoad
+from exu_floatbeam.model.loads.facets import facet_contacts
 from exu_floatbeam.model.modes import modal_basis
+from exu_floatbeam.model.stations import station_motion
 from exu_floatbeam.model.target import MeanAxis
 from exu_floatbeam.variant_choices import USER_DEFINED
 
@@ -259,10 +261,29 @@ def test_the_contact_on_every_closed_form_curve_agrees(name, side):
     assert active.any(), "the test's start has no station in contact"
 
 
-def test_the_contact_on_facets_runs_on_numpy_with_a_warning_naming_it():
-    contact = fb.Contact(stiffness=1e3, geometry="facets", segment_length=0.05)
-    _falls_back(fb.paper_scenario(**{**BASE, "contact": contact, "gravity": 0.5, "initial_head_offset": (0.0, 0.3)}),
-                "contact geometry='facets'")
+@pytest.mark.parametrize("side", ["left", "right"])
+@pytest.mark.parametrize("name", ["PaperPath", "CircularArc"])
+def test_the_contact_on_facets_agrees(name, side):
+    """The facet geometry (full contacts inside facets, half ones at vertices: facets shorter than R) on a
+    curved substrate, either side."""
+    offset = 0.02 if side == "left" else -0.02
+    contact = fb.Contact(stiffness=2e3, damping_ratio=0.3, friction=0.4, regularization_velocity=1e-2, radius=0.03,
+                         side=side, geometry="facets", segment_length=0.02)
+    scenario = fb.paper_scenario(**{**BASE, "substrate": SUBSTRATES[name][0], "contact": contact, "gravity": 0.5,
+                                    "gap": (0.0, offset), "initial_head_offset": (0.0, offset)})
+    _rhs_agree(scenario)
+    model = GalerkinModel(scenario, options=GalerkinOptions(backend="numpy"))
+    y0 = model.initial_state()
+    nc = len(y0) // 2
+    (load,) = [ld for ld in model.model.loads if type(ld).__name__ == "SubstrateContact"]
+    rng = np.random.default_rng(21)                                    # the states of _rhs_agree
+    factors = []
+    for _ in range(10):
+        y = y0 + np.concatenate([1e-2 * rng.standard_normal(3), 2e-2 * rng.standard_normal(len(y0) - 3)])
+        rng.uniform(0.0, 30.0)
+        points, _, _ = station_motion(load.body, y[:nc], y[nc:])
+        factors.extend(facet_contacts(load.facets, points, load.side_sign, load.radius)[3])
+    assert 0.5 in factors and 1.0 in factors, "the states do not reach both kinds of facet contact"
 
 
 def test_a_compiled_contact_run_equals_the_numpy_run():
