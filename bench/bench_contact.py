@@ -2,16 +2,18 @@
 
 Per call (34 stations, n = 4): the contact law on the exact curve and on facets in numpy, the plane friction
 compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2) with and without the
-contact law. Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD only, without and with
-gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve, Exudyn on facets 0.05), in both
+contact law (exact curve and facets). Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD
+only, without and with gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve, Exudyn on facets 0.05), in both
 engines; then the standalone engine's ratio contact run / the run without contact and the contact run's speed-up
-compiled / numpy (each the minimum of three warm runs, timed in this process).
+compiled / numpy, on the exact curve and on facets 0.05 (the compiled runs the minimum of three warm runs, timed in
+this process).
 
     .venv/bin/python bench/bench_contact.py
 """
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 import timeit
@@ -57,15 +59,17 @@ def compiled_rhs_us(scenario) -> float:
 
 
 def standalone_ratios(base, with_contact) -> None:
-    """Print the standalone engine's contact run against the run without contact, and compiled against numpy."""
-    free, compiled = wall_s(base), wall_s(with_contact)
-    numpy = wall_s(with_contact, repeat=1, backend="numpy")
-    print(f"standalone, compiled rhs: {compiled_rhs_us(base):6.2f} us without contact, "
-          f"{compiled_rhs_us(with_contact):6.2f} us with gravity + contact")
-    print(f"standalone, t in [0, 20] (min of warm runs): no contact {free:.3f} s, gravity + contact compiled "
-          f"{compiled:.3f} s, numpy {numpy:.3f} s")
-    print(f"standalone: contact run / run without contact = {compiled / free:.2f}x; "
-          f"contact run numpy / compiled = {numpy / compiled:.1f}x")
+    """Print the standalone engine's contact runs (exact curve, facets) against the run without contact, and
+    compiled against numpy."""
+    free = wall_s(base)
+    print(f"standalone, compiled rhs without contact: {compiled_rhs_us(base):6.2f} us; t in [0, 20] (min of warm "
+          f"runs): {free:.3f} s")
+    for geometry in ("exact", "facets"):
+        sc = with_contact.replace(contact=dataclasses.replace(with_contact.contact, geometry=geometry))
+        compiled, numpy = wall_s(sc), wall_s(sc, repeat=1, backend="numpy")
+        print(f"standalone, gravity + contact ({geometry}): compiled rhs {compiled_rhs_us(sc):6.2f} us; run "
+              f"compiled {compiled:.3f} s, numpy {numpy:.3f} s: contact run / run without contact = "
+              f"{compiled / free:.2f}x, numpy / compiled = {numpy / compiled:.1f}x")
 
 
 def main() -> None:
