@@ -4,9 +4,9 @@ Per call (34 stations, n = 4): the contact law on the exact curve and on facets 
 compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2) with and without the
 contact law (exact curve and facets). Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD
 only, without and with gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve,
-Exudyn on facets 0.05), in both engines; then the standalone engine's ratio contact run / the run without contact and the contact run's speed-up
-compiled / numpy, on the exact curve and on facets 0.05 (the compiled runs the minimum of three warm runs, timed in
-this process).
+Exudyn on facets 0.05), in both engines; then the standalone engine's ratio contact run / the run without
+contact and the contact run's speed-up compiled / numpy, on the exact curve and on facets 0.05 (the compiled
+runs the minimum of three warm runs, timed in this process).
 
     .venv/bin/python bench/bench_contact.py
 """
