@@ -169,6 +169,57 @@ def loads_for_backend(backend: str, loads: tuple) -> tuple:
     return compiled_loads(loads)
 
 
+
+def scipy_segments(fun, y0, t_eval: np.ndarray, cuts, method: str, *, rtol, atol, jac=None,
+                   max_step: float = np.inf) -> np.ndarray:
+    """``solve_ivp`` from ``t_eval[0]`` through ``t_eval``, restarted at each time of ``cuts`` (both engines'
+    scipy path: the substrate's breakpoints, where the rates jump).
+
+    Parameters
+    ----------
+    fun : callable
+        ``fun(t, y)``, the state's rate.
+    y0 : ndarray, shape (n_state,)
+    t_eval : ndarray, shape (T,)
+        Increasing output times (nondimensional).
+    cuts : sequence of float
+        Restart times strictly inside ``(t_eval[0], t_eval[-1])``, increasing.
+    method : str
+        ``solve_ivp``'s method.
+    rtol, atol : float or ndarray
+    jac : callable, optional
+        ``jac(t, y)`` for the implicit methods.
+    max_step : float
+
+    Returns
+    -------
+    ndarray, shape (T, n_state)
+
+    Raises
+    ------
+    SolverError
+        Where ``solve_ivp`` fails, naming the time it reached.
+    """
+    t0, t1 = float(t_eval[0]), float(t_eval[-1])
+    edges = [t0, *cuts, t1]
+    extra = {} if jac is None else {"jac": jac}
+    out = np.empty((len(t_eval), len(y0)))
+    out[0] = y0
+    y = np.asarray(y0, dtype=float)
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        inside = (t_eval > lo) & (t_eval <= hi)
+        seg_t = t_eval[inside]
+        if seg_t.size == 0 or seg_t[-1] < hi:
+            seg_t = np.append(seg_t, hi)  # the next segment restarts from the exact end state
+        sol = solve_ivp(fun, (lo, hi), y, method=method, t_eval=seg_t, rtol=rtol, atol=atol, max_step=max_step,
+                        **extra)
+        if sol.status != 0:
+            reached = sol.t[-1] if len(sol.t) else lo     # solve_ivp's t is a list when it fails
+            raise SolverError(f"{method} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
+        out[inside] = sol.y.T[:np.count_nonzero(inside)]
+        y = sol.y[:, -1]
+    return out
+
 class GalerkinModel:
     """Right-hand side and helpers of one scenario (both deformation variants).
 
@@ -344,29 +395,14 @@ class GalerkinModel:
         cuts = [tb for tb in sc.breakpoint_times() if t0 < tb < t1]
         if self.compiled is not None and self.integrator in COMPILED_LOOPS:
             return self._integrate_compiled(y0, t_eval, cuts, progress)
-        edges = [t0, *cuts, t1]
-        jac = {"jac": self.jacobian} if self.compiled is not None and self.integrator in IMPLICIT else {}
-        out = np.empty((len(t_eval), len(y0)))
-        out[0] = y0
-        y = np.asarray(y0, dtype=float)
+        jac = self.jacobian if self.compiled is not None and self.integrator in IMPLICIT else None
         self._progress = progress
         self._budget.start(t0)
         try:
-            for lo, hi in zip(edges[:-1], edges[1:]):
-                inside = (t_eval > lo) & (t_eval <= hi)
-                seg_t = t_eval[inside]
-                if seg_t.size == 0 or seg_t[-1] < hi:
-                    seg_t = np.append(seg_t, hi)  # the next segment restarts from the exact end state
-                sol = solve_ivp(self.rhs, (lo, hi), y, method=self.integrator, t_eval=seg_t,
-                                rtol=self.rtol, atol=self.atol, max_step=self.max_step, **jac)
-                if sol.status != 0:
-                    reached = sol.t[-1] if len(sol.t) else lo     # solve_ivp's t is a list when it fails
-                    raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
-                out[inside] = sol.y.T[:np.count_nonzero(inside)]
-                y = sol.y[:, -1]
+            return scipy_segments(self.rhs, y0, t_eval, cuts, self.integrator, rtol=self.rtol, atol=self.atol,
+                                  jac=jac, max_step=self.max_step)
         finally:
             self._progress = None
-        return out
 
     def _past(self, t_break: float) -> float:
         """The first float time whose path parameter lies beyond the breakpoint passed at ``t_break``."""

@@ -19,7 +19,6 @@ import time
 from collections.abc import Callable
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .._validate import instance
 from ..errors import ParameterError, SolverError
@@ -30,7 +29,7 @@ from ..spatial_results import SpatialSolution
 from ..spatial_scenario import SpatialScenario
 from ..variant_choices import OFF_ON
 from .budget import Budget
-from .engine import IMPLICIT, GalerkinOptions
+from .engine import IMPLICIT, GalerkinOptions, scipy_segments
 
 # the compiled step loops the spatial state can use: DOP853. The compiled Radau loop solves its Newton systems at
 # half size, which needs a state (x, x_dot) whose first half's rate is its second half; the spatial state's
@@ -251,29 +250,13 @@ class SpatialGalerkinModel:
         cuts = [tb for tb in sc.breakpoint_times() if t0 < tb < t1]
         if self.compiled is not None and self.integrator in SPATIAL_COMPILED_LOOPS:
             return self._integrate_compiled(y0, t_eval, cuts, progress)
-        edges = [t0, *cuts, t1]
-        jac = {"jac": self.jacobian} if self.compiled is not None and self.integrator in IMPLICIT else {}
-        out = np.empty((len(t_eval), len(y0)))
-        out[0] = y0
-        y = np.asarray(y0, dtype=float)
+        jac = self.jacobian if self.compiled is not None and self.integrator in IMPLICIT else None
         self._progress = progress
         self._budget.start(t0)
         try:
-            for lo, hi in zip(edges[:-1], edges[1:]):
-                inside = (t_eval > lo) & (t_eval <= hi)
-                seg_t = t_eval[inside]
-                if seg_t.size == 0 or seg_t[-1] < hi:
-                    seg_t = np.append(seg_t, hi)
-                sol = solve_ivp(self.rhs, (lo, hi), y, method=self.integrator, t_eval=seg_t, rtol=sc.rtol,
-                                atol=sc.atol, **jac)
-                if sol.status != 0:
-                    reached = sol.t[-1] if len(sol.t) else lo
-                    raise SolverError(f"{self.integrator} failed at t = {reached:.6g} (of {t1:.6g}): {sol.message}")
-                out[inside] = sol.y.T[:np.count_nonzero(inside)]
-                y = sol.y[:, -1]
+            return scipy_segments(self.rhs, y0, t_eval, cuts, self.integrator, rtol=sc.rtol, atol=sc.atol, jac=jac)
         finally:
             self._progress = None
-        return out
 
     def _integrate_compiled(self, y0, t_eval, cuts, progress):
         from . import compiled_loops
