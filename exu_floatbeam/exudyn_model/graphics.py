@@ -6,8 +6,9 @@ An Exudyn user who calls ``exu.StartRenderer()`` or ``mbs.SolutionViewer()`` see
   draws the strip between the rows X2 = -r and X2 = +r (r = sqrt(alpha2), where the body's mass points sit) as
   triangles through the body's cloud points at the coordinates being shown (also when a solution file is
   replayed: they follow the stored coordinates). The ``ObjectFFRFreducedOrder`` itself draws nothing: triangles
-  on its mesh would need a mesh node per cloud point, and Exudyn's FFRF object pays for every mesh node at every
-  residual (+15 % run time for the paper run), while the user function runs only when the viewer draws;
+  on its mesh would need a mesh node per cloud point besides the nodes markers use, while the user function
+  keeps the mesh to those and runs only when the viewer draws (``bench/bench_exudyn_mesh.py``: the extra nodes
+  would cost about 1 % of a run);
 * the substrate (:func:`add_substrate_graphics`): a polyline on a ground object, drawn once;
 * the head's target (:func:`add_target_graphics`): a marker at eta(speed t) on a ground object whose graphics
   user function reads the time being shown.
