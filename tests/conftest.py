@@ -37,7 +37,12 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.slow)
             seen |= entries
     whole = not config.args or [Path(a).resolve() for a in config.args] == [ROOT / "tests"]
-    stale = sorted(slow - seen)
+    collected_files = {item.nodeid.split("::", 1)[0] for item in items}
+    # an entry is stale when its file is gone, or when its file was collected without it; a file skipped as a
+    # whole (an optional extra that is not installed, e.g. PyElastica) yields no items and is not stale
+    stale = sorted(entry for entry in slow - seen
+                   if not (ROOT / entry.split("::", 1)[0]).is_file()
+                   or entry.split("::", 1)[0] in collected_files)
     if whole and stale and not config.getoption("keyword") and not config.getoption("markexpr", default=""):
         raise pytest.UsageError(f"tests/slow_tests.txt names tests that do not exist (renamed or removed?): "
                                 f"{stale[:5]}{' ...' if len(stale) > 5 else ''}")
