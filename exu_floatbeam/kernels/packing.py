@@ -308,6 +308,9 @@ class CompiledModel:
     packed: PackedModel
     n_state: int
 
+    def __post_init__(self):
+        object.__setattr__(self, "packed", read_only(self.packed))
+
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         """The state's rate (the compiled twin of the standalone solver's ``rows.rhs``).
 
@@ -351,6 +354,33 @@ class CompiledModel:
 
 def _c(a, dtype=float):
     return np.ascontiguousarray(a, dtype=dtype)
+
+
+def read_only(packed):
+    """``packed`` (a named tuple of arrays, scalars and named tuples) with every array a read-only view.
+
+    Numba types a read-only array apart from a writeable one, and a named tuple by its fields' types: a model whose
+    arrays come from the body cache (read-only) and one built from a user's basis (writeable) would each compile
+    every kernel (minutes). Packing every array read-only gives all models one type (the kernels only read them).
+
+    Parameters
+    ----------
+    packed : NamedTuple
+
+    Returns
+    -------
+    NamedTuple
+        Of the same type; arrays already read-only are kept, others are viewed (not copied).
+    """
+    fields = {}
+    for name, value in zip(packed._fields, packed):
+        if isinstance(value, np.ndarray) and value.flags.writeable:
+            value = value.view()
+            value.flags.writeable = False
+        elif isinstance(value, tuple) and hasattr(value, "_fields"):
+            value = read_only(value)
+        fields[name] = value
+    return type(packed)(**fields)
 
 
 def _body_arrays(model: DiscreteModel) -> BodyArrays:

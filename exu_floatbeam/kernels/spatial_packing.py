@@ -17,6 +17,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..model.spatial_elastic import SpatialExactStrainForce
 from . import spatial_rhs as kernels
+from .packing import read_only
 from .space_curves import space_curve_spec
 
 if TYPE_CHECKING:
@@ -333,6 +334,9 @@ class CompiledSpatialModel:
 
     packed: SpatialPackedModel
     n_state: int
+
+    def __post_init__(self):
+        object.__setattr__(self, "packed", read_only(self.packed))
 
     @property
     def work_size(self) -> int:

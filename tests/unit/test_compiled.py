@@ -361,3 +361,21 @@ def test_an_undeclared_deformation_is_refused_by_name():
 
     with pytest.raises(ParameterError, match=r"does not run the user-defined deformation _Mine"):
         GalerkinModel(fb.paper_scenario(deformation=_Mine(), t_end=1.0))
+
+
+def _writeable_copy(packed):
+    """``packed`` with every array a fresh writeable copy (as a model built outside the body cache has)."""
+    return type(packed)(*(v.copy() if isinstance(v, np.ndarray) else
+                          _writeable_copy(v) if hasattr(v, "_fields") else v for v in packed))
+
+
+def test_models_from_writeable_and_cached_arrays_share_one_numba_type():
+    # numba types read-only and writeable arrays apart: without one canonical form every user basis (or a test's
+    # modified array) would compile all the kernels again (minutes on two cores)
+    from numba import typeof
+    model = GalerkinModel(fb.paper_scenario(deformation="dynamic", t_end=1.0))
+    packed = model.compiled.packed
+    fresh = type(model.compiled)(_writeable_copy(packed), model.compiled.n_state)
+    assert typeof(fresh.packed) == typeof(packed)
+    assert all(not v.flags.writeable for v in fresh.packed.body if isinstance(v, np.ndarray))
+    assert _writeable_copy(packed).body.h0.flags.writeable          # the copy was writeable before packing
