@@ -117,7 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", help="JSON file of Scenario fields (missing fields take their defaults)")
     run.add_argument("--engine", choices=("galerkin", "exudyn"), default="galerkin")
     run.add_argument("--out", required=True, help="the Solution file to write (.npz)")
-    sub.add_parser("warm-up", help="compile the standalone solver's numba kernels once (make runs it after "
+    sub.add_parser("warm-up", help="compile both engines' numba kernels once (make runs it after "
                                    "installing; later runs load them in about a second)")
     return parser
 
@@ -141,8 +141,10 @@ def main(argv=None) -> int:
         from .sweeps.cli import run as run_sweep
         return run_sweep(args)
     if args.command == "warm-up":
+        from .exudyn_model.warm_up import warm_up as warm_up_exudyn
         from .galerkin.warm_up import warm_up
         warm_up()
+        warm_up_exudyn()
         return 0
     if args.command == "run":
         try:

@@ -53,7 +53,8 @@ def warm_up(scenarios=None, *, announce: Callable[[str], None] | None = None) ->
     Parameters
     ----------
     scenarios : iterable of Scenario, optional
-        Default: the paper's quasi-static run (Radau) and its dynamic form (DOP853).
+        Default: the paper's quasi-static run (Radau), its dynamic form (DOP853) and the spatial model's default
+        scenario.
     announce : callable, optional
         ``announce(line)`` before a compilation that the disk cache cannot spare, and after it with the time it
         took; default: print to stderr.
@@ -66,7 +67,8 @@ def warm_up(scenarios=None, *, announce: Callable[[str], None] | None = None) ->
     from .engine import COMPILED_LOOPS, GalerkinModel
 
     say = announce or (lambda line: print(line, file=sys.stderr, flush=True))
-    if scenarios is None:
+    default = scenarios is None
+    if default:
         scenarios = (paper_scenario(t_end=1.0), paper_scenario(deformation="dynamic", t_end=1.0))
     start, told = time.perf_counter(), False
     for scenario in scenarios:
@@ -81,6 +83,10 @@ def warm_up(scenarios=None, *, announce: Callable[[str], None] | None = None) ->
             say("compiling kernels (once) ...")
             told = True
         model.integrate(model.initial_state(), np.array([0.0, 1e-6]))
+    if default:
+        from ..spatial_scenario import spatial_scenario
+        from .spatial_engine import simulate_spatial
+        simulate_spatial(spatial_scenario(t_end=0.02, output_step=0.01))     # the spatial right-hand side
     spent = time.perf_counter() - start
     if told:
         say(f"compiled the kernels in {spent:.0f} s (cached: later runs load them in about a second)")
