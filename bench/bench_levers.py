@@ -56,8 +56,8 @@ def closed_forms() -> None:
     for n in (16, 34):
         x = np.linspace(2.0, 3.0, n)
         pts = np.column_stack([x, 5.0 - 0.5 * x])
-        print(f"closest points of {n} points: closed form {per_call(lambda: path.project(pts)):.1f} us, "
-              f"general search {per_call(lambda: Curve.project(path, pts)):.1f} us")
+        print(f"closest points of {n} points: closed form {per_call(lambda pts=pts: path.project(pts)):.1f} us, "
+              f"general search {per_call(lambda pts=pts: Curve.project(path, pts)):.1f} us")
 
 
 def empty_user_function(t_end=500.0, repeat=3) -> None:
@@ -77,8 +77,8 @@ def empty_user_function(t_end=500.0, repeat=3) -> None:
             mbs.SolveDynamic(simulation_settings(t_end, max_step=0.02, solver="RK67"))
             runs.append(time.perf_counter() - start)
         times[name] = min(runs)
-    print(f"fixed-step RK67 h = 0.02, t in [0, {t_end:g}], best of {repeat}: no user function {times['none']:.3f} s; an empty "
-          f"forceUserFunction {times['empty'] / times['none']:.2f}x; with one np.asarray of q "
+    print(f"fixed-step RK67 h = 0.02, t in [0, {t_end:g}], best of {repeat}: no user function {times['none']:.3f} s; "
+          f"an empty forceUserFunction {times['empty'] / times['none']:.2f}x; with one np.asarray of q "
           f"{times['asarray'] / times['none']:.2f}x")
 
 
@@ -90,7 +90,7 @@ def evaluations(t_end=100.0) -> None:
         count = [0]
         shape_loads = following.feedback.shape_loads
 
-        def counted(zeta):
+        def counted(zeta, count=count, shape_loads=shape_loads):
             count[0] += 1
             return shape_loads(zeta)
 
@@ -163,7 +163,8 @@ mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.DOPRI5)
 def rigid_body_through_minus_one(timeout=30.0) -> None:
     """A plain Exudyn rigid body whose coordinate passes -1.0 slowly (rate 1e-3), DOPRI5, bare SolveDynamic."""
     cases = (("rotZ", 5, 0.0, -0.99, 1e-12), ("x", 0, 0.0, -0.99, 1e-12), ("rotZ", 5, 0.0, -0.99, 1e-10),
-             ("rotZ, angle in the reference coordinates", 5, -0.99, 0.0, 1e-12), ("rotZ through -0.5", 5, 0.0, -0.49, 1e-12))
+             ("rotZ, angle in the reference coordinates", 5, -0.99, 0.0, 1e-12),
+             ("rotZ through -0.5", 5, 0.0, -0.49, 1e-12))
     for name, index, reference, initial, tol in cases:
         try:
             r = subprocess.run([sys.executable, "-c", RIGID_BODY_CROSSING, str(index), str(reference), str(initial),
@@ -200,8 +201,7 @@ def integrators(t_end=50.0) -> None:
 
 def dominant_error(model, y0, t_eval) -> None:
     """Which state component sets DOP853's step: the largest scaled 5th-order error estimate of each attempt."""
-    from scipy.integrate import solve_ivp
-    from scipy.integrate import DOP853
+    from scipy.integrate import DOP853, solve_ivp
 
     counts = np.zeros(len(y0), dtype=int)
 
@@ -271,7 +271,8 @@ def modulated_coordinates(model, y0, t_eval, ref) -> None:
     print(f"standalone n = 4, t in [0, {t_eval[-1]:g}], DOP853 rtol {sc.rtol:g} on modulated modal coordinates "
           f"(Lawson): {model.n_rhs} right-hand sides, {took:.2f} s; head error "
           f"{np.abs(y[:, :2] - ref[:, :2]).max():.1e}, theta {np.abs(y[:, 2] - ref[:, 2]).max():.1e}, modal "
-          f"{np.abs(y[:, 3:nc] - ref[:, 3:nc]).max():.1e}, modal rates {np.abs(y[:, nc + 3:] - ref[:, nc + 3:]).max():.1e}",
+          f"{np.abs(y[:, 3:nc] - ref[:, 3:nc]).max():.1e}, "
+          f"modal rates {np.abs(y[:, nc + 3:] - ref[:, nc + 3:]).max():.1e}",
           flush=True)
 
 

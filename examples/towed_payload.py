@@ -48,7 +48,8 @@ def build_and_run(t_end: float = 60.0):
     payload_marker = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=payload))
     mbs.AddObject(eii.ObjectConnectorSpringDamper(markerNumbers=[robot.station_markers[0], payload_marker],
                                                   referenceLength=0.5, stiffness=2.0, damping=1.0))
-    payload_sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=payload, outputVariableType=exu.OutputVariableType.Position,
+    payload_sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=payload,
+                                                  outputVariableType=exu.OutputVariableType.Position,
                                                   storeInternal=True, writeToFile=False))
     mbs.Assemble()
 

@@ -57,7 +57,7 @@ def test_two_robots_example_each_robot_follows_as_if_alone(tmp_path, monkeypatch
     mod = load_script("examples", "two_robots")
     tracks, _ = mod.main(["--t-end", "10"])
     assert list(tmp_path.iterdir()) == []
-    for name, (path, items, track) in tracks.items():
+    for name, (path, _items, track) in tracks.items():
         assert track[-1, 0] == 10.0
         alone = fb.simulate(fb.paper_scenario(deformation="dynamic", n_modes=mod.N_MODES, t_end=10.0, substrate=path,
                                               speed=mod.SPEED, rtol=1e-10, atol=1e-12))

@@ -4,7 +4,8 @@
     python bench/exudyn_limits/symbolic_vector.py --one N  # the bare reproduction (N >= 8 aborts this process)
 
 Measured with exudyn 1.13.6: N = 7 records; N = 8 and N = 20 abort ("free(): invalid pointer", SIGABRT: exit
-code -6 from subprocess, 134 from a shell; N = 20 segfaulted, SIGSEGV, in an earlier run). A symbolic force of any FFRF body (7 or more coordinates: 6 rigid plus the modes)
+code -6 from subprocess, 134 from a shell; N = 20 segfaulted, SIGSEGV, in an earlier run). A symbolic force of any
+FFRF body (7 or more coordinates: 6 rigid plus the modes)
 needs such a Vector, so symbolic user functions cannot carry the package's loads.
 """
 

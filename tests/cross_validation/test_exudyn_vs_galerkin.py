@@ -67,7 +67,9 @@ def test_free_spin_with_modal_excitation_agrees():
                            angular_velocity=0.8, modal_coordinates=q0, modal_velocities=q0_t)
     mbs.Assemble()
     ex = integrate(mbs, items, t, tolerance=1e-12)
-    model = GalerkinModel(fb.Scenario(beam=beam, gains=fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0, shape_gain=0.0), n_modes=n, deformation="dynamic",
+    no_gains = fb.ControlGains(position_gain=0.0, velocity_gain=0.0, angle_gain=0.0, angular_velocity_gain=0.0,
+                               shape_gain=0.0)
+    model = GalerkinModel(fb.Scenario(beam=beam, gains=no_gains, n_modes=n, deformation="dynamic",
                                       **TIGHT))
     y0 = np.concatenate([[0.3, -0.2, 0.4], q0, [0.05, -0.02, 0.8], q0_t])
     ref = model.integrate(y0, t)
@@ -103,7 +105,8 @@ def test_engine_default_keeps_the_shape_feedback_on_the_cxx_side(shape):
     largest_peak = np.abs(exact.modal).max()
     assert agree.head < 1e-8 and agree.theta < 1e-8, agree
     assert 0.0 < agree.modal_absolute < 1e-5 * largest_peak, (agree, largest_peak)
-    with pytest.raises(fb.ParameterError, match="closest_points must be one of 'auto', 'hold', 'stage', 'step', got 'x'"):
+    with pytest.raises(fb.ParameterError,
+                       match="closest_points must be one of 'auto', 'hold', 'stage', 'step', got 'x'"):
         exudyn_simulate(sc.replace(t_end=0.5), closest_points="x")
 
 
@@ -114,7 +117,8 @@ def test_engine_default_keeps_the_shape_feedback_on_the_cxx_side(shape):
 ], ids=["paper-kink", "line", "arc"])
 def test_symbolic_head_loads_equal_python_ones(substrate, t_end):
     """The C++ (symbolic) head force and torque are the Python ones: the same run to round-off."""
-    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=t_end, substrate=substrate, initial_head_offset=(0.0, 0.1),
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=t_end, substrate=substrate,
+                           initial_head_offset=(0.0, 0.1),
                            initial_angle_offset=0.1)
     python = exudyn_simulate(sc, tolerance=1e-10, head_loads="python")
     symbolic = exudyn_simulate(sc, tolerance=1e-10, head_loads="symbolic")

@@ -86,7 +86,8 @@ def test_engine_both_cross_checks_the_same_model(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(paper_module, "simulate", recording)
     assert cli.main(["paper", "--mode", "dynamic", "--engine", "both", "--out", str(tmp_path / "out")]) == 0
     assert calls == [("galerkin", 1e-10, None), ("exudyn", 1e-10, "hold")]
-    assert {"crosscheck.png", "crosscheck.json", "solution_exudyn.npz"} <= {p.name for p in (tmp_path / "out").iterdir()}
+    written = {p.name for p in (tmp_path / "out").iterdir()}
+    assert {"crosscheck.png", "crosscheck.json", "solution_exudyn.npz"} <= written
     captured = capsys.readouterr()
     assert "cross-check galerkin vs exudyn: max |d head|" in captured.out
     assert "(bounds 1e-6, 1e-6, 1e-5: within)" in captured.out and "run times: galerkin" in captured.out

@@ -65,7 +65,8 @@ def test_bad_input():
         fb.simulate(fb.paper_scenario(), "exudyn")
     with pytest.raises(fb.ParameterError, match="engine must be one of"):
         fb.simulate(fb.paper_scenario(), "ansys")
-    with pytest.raises(fb.ParameterError, match="solver must be one of 'auto', 'DOPRI5', 'ODE23', 'GeneralizedAlpha', got 'RK4'"):
+    with pytest.raises(fb.ParameterError,
+                       match="solver must be one of 'auto', 'DOPRI5', 'ODE23', 'GeneralizedAlpha', got 'RK4'"):
         exudyn_simulate(fb.paper_scenario(deformation="dynamic", t_end=1.0), solver="RK4")
 
 
