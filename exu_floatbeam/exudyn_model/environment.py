@@ -8,13 +8,22 @@
 * :func:`add_plane_friction`: the anisotropic law as one compiled
   contribution to the object's ``forceUserFunction``, or held with the body's other loads where they are
   (:mod:`~exu_floatbeam.exudyn_model.held_loads`);
-* :func:`add_substrate_contact`, :func:`add_contact`: GeneralContact spheres on the stations, the substrate
-  as triangles (below);
+* :func:`add_substrate_contact`, :func:`add_contact`: held with the body's other loads where they are (the
+  compiled law on the contact's geometry, :class:`HeldContact`), or GeneralContact spheres on the stations, the
+  substrate as triangles (below; ``form="general_contact"``, and wherever the loads are not held);
 * :func:`add_body_load`: a :class:`~exu_floatbeam.model.loads.BodyLoad` through the adapter of its type
   (:data:`LOAD_ADAPTERS`: the four above), or else as a generic ``forceUserFunction`` contribution
   (:class:`BodyLoadForce`), e.g. a user's own load.
 
-Contact: :func:`add_substrate_contact` puts one sphere of radius R on every station
+Held contact (``form="held"``, the default where the body's loads are held): the law of
+:class:`~exu_floatbeam.model.loads.contact.SubstrateContact` on the ``Contact.geometry`` asked (the exact curve,
+or facets; a substrate without a closed form on its facets, as GeneralContact sees it), compiled with its analytic
+tangent (:func:`~exu_floatbeam.kernels.substrate_contact.station_contact`) in the held loads'
+``ObjectGenericODE2`` (:mod:`~exu_floatbeam.exudyn_model.held_loads`): no Python at Newton's iterations, and the
+standalone engine's law exactly.
+
+GeneralContact (``form="general_contact"``; contact with other Exudyn bodies of a user's scene needs it):
+:func:`add_substrate_contact` puts one sphere of radius R on every station
 marker (``MarkerSuperElementPosition`` of the station's axis point) and the
 substrate's facets (:class:`~exu_floatbeam.model.loads.facets.Facets`), extruded in
 z to a strip of triangles with normals toward the body, on a ground
@@ -50,7 +59,9 @@ import exudyn.graphics as gfx
 import exudyn.itemInterface as eii
 import numpy as np
 
-from .._validate import instance, nonnegative
+from .._validate import choice, instance, nonnegative
+from ..errors import ParameterError
+from ..kernels.curves import curve_spec
 from ..model.loads.base import BodyLoad
 from ..model.loads.body_forces import (
     Gravity,
@@ -64,6 +75,7 @@ from ..model.loads.contact import Contact, ContactState, SubstrateContact
 from ..substrate import Curve
 from .body import PLANE, FloatBeamItems, check_items
 from .graphics import SUBSTRATE_COLOR, shows_body
+from .options import CONTACT_FORMS
 
 STRIP_HALF_WIDTH = 1.0        # z extent of the triangle strip, beyond any contact radius used
 TRIANGLE_STIFFNESS_FACTOR = 1e3
@@ -289,6 +301,34 @@ class ContactItems:
         return np.concatenate([local[[0, 1, 5]], local[6:]])
 
 
+@dataclass(frozen=True, eq=False)
+class HeldContact:
+    """A substrate contact held with the body's other loads (module docstring).
+
+    Attributes
+    ----------
+    law : SubstrateContact
+        The law held (its ``geometry``: "exact" or "facets").
+    items : FloatBeamItems
+    """
+
+    law: SubstrateContact
+    items: FloatBeamItems
+
+    def state(self, mbs) -> ContactState:
+        """The contact forces per station at the current state of ``mbs`` (after a run: at its end).
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+
+        Returns
+        -------
+        ContactState
+        """
+        return self.law.state(*self.items.coordinates(mbs))
+
+
 def strip_triangles(vertices: np.ndarray, side_sign: float, half_width: float = STRIP_HALF_WIDTH):
     """The facets extruded in z: points and triangles with normals toward the body's side.
 
@@ -323,8 +363,8 @@ def strip_triangles(vertices: np.ndarray, side_sign: float, half_width: float = 
 def add_substrate_contact(mbs, items: FloatBeamItems, substrate: Curve, *, side: str = "left",
                           stiffness: float = 1e4, damping_ratio: float = 0.5, friction: float = 0.0,
                           regularization_velocity: float = 1e-3, segment_length: float | None = None,
-                          radius: float | None = None) -> ContactItems:
-    """Add unilateral contact and friction between the body's stations and ``substrate`` (GeneralContact).
+                          radius: float | None = None, form: str = "auto") -> ContactItems | HeldContact:
+    """Add unilateral contact and friction between the body's stations and ``substrate`` (on its facets).
 
     Every argument is checked before anything is added; a body takes contact once.
 
@@ -348,18 +388,21 @@ def add_substrate_contact(mbs, items: FloatBeamItems, substrate: Curve, *, side:
         Facet length (default: sagitta 1e-5 on the most curved part); at most the substrate's length.
     radius : float, optional
         Contact radius R about the axis; default the half-thickness sqrt(3 alpha2).
+    form : {"auto", "held", "general_contact"}
+        As for :func:`add_contact`.
 
     Returns
     -------
-    ContactItems
+    ContactItems or HeldContact
     """
     contact = Contact(stiffness=stiffness, damping_ratio=damping_ratio, friction=friction,
                       regularization_velocity=regularization_velocity, radius=radius, side=side,
                       segment_length=segment_length, geometry="facets")
-    return add_contact(mbs, items, substrate, contact)
+    return add_contact(mbs, items, substrate, contact, form=form)
 
 
-def add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) -> ContactItems:
+def add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact,
+                form: str = "auto") -> ContactItems | HeldContact:
     """:func:`add_substrate_contact` with the settings as a :class:`~exu_floatbeam.model.loads.contact.Contact`.
 
     Parameters
@@ -368,19 +411,46 @@ def add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) 
     items : FloatBeamItems
     substrate : Curve
     contact : Contact
-        Its ``geometry`` is ignored: Exudyn always sees the facets.
+        Held, on its ``geometry`` (a substrate without a closed form: its facets); GeneralContact always sees the
+        facets.
+    form : {"auto", "held", "general_contact"}
+        "held": with the body's held loads (they must be held: ``add_path_following(..., loads="held")`` or
+        :func:`~exu_floatbeam.exudyn_model.held_loads.held_loads_of` first); "general_contact": Exudyn's
+        GeneralContact (for contact with other Exudyn bodies); "auto": "held" where the body's loads are held.
 
     Returns
     -------
-    ContactItems
+    ContactItems or HeldContact
     """
     check_items(mbs, items)
     instance("substrate", substrate, Curve, "substrate Curve")
     instance("contact", contact, Contact)
-    return _add_contact(mbs, items, substrate, contact)
+    return _add_contact(mbs, items, substrate, contact, form)
 
 
-def _add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) -> ContactItems:
+def _add_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact,
+                 form: str = "auto") -> ContactItems | HeldContact:
+    choice("form", form, CONTACT_FORMS)
+    if form == "held" and items.forces.held is None:
+        raise ParameterError("form='held' holds the contact with the body's loads, but this body's loads are not "
+                             "held: add the path following with loads='held' (the implicit solver) first, or use "
+                             "form='general_contact'")
+    if form != "general_contact" and items.forces.held is not None:
+        return _hold_contact(mbs, items, substrate, contact)
+    return _add_general_contact(mbs, items, substrate, contact)
+
+
+def _hold_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) -> HeldContact:
+    """The contact into the body's held loads, on its geometry (facets where the curve has no closed form)."""
+    geometry = contact.geometry if curve_spec(substrate) is not None else "facets"
+    law = SubstrateContact(items.body, substrate, contact, geometry=geometry)
+    law.check_start(_initial_zeta(mbs, items))
+    items.forces.claim("substrate contact")
+    items.forces.held.add_contact(law)
+    return HeldContact(law=law, items=items)
+
+
+def _add_general_contact(mbs, items: FloatBeamItems, substrate: Curve, contact: Contact) -> ContactItems:
     law = SubstrateContact(items.body, substrate, contact, geometry="facets")
     law.check_start(_initial_zeta(mbs, items))
     items.forces.claim("substrate contact")
@@ -475,7 +545,7 @@ def add_body_load(mbs, items: FloatBeamItems, load: BodyLoad):
     return add_load_trusted(mbs, items, instance("load", load, BodyLoad))
 
 
-def add_load_trusted(mbs, items: FloatBeamItems, load: BodyLoad):
+def add_load_trusted(mbs, items: FloatBeamItems, load: BodyLoad, contact: str = "auto"):
     """:func:`add_body_load` that trusts its arguments (the engine's own path, a Scenario's loads).
 
     Parameters
@@ -484,9 +554,13 @@ def add_load_trusted(mbs, items: FloatBeamItems, load: BodyLoad):
     items : FloatBeamItems
     load : BodyLoad
         On ``items.body``.
+    contact : {"auto", "held", "general_contact"}
+        The form of a :class:`~exu_floatbeam.model.loads.contact.SubstrateContact` (:func:`add_contact`).
 
     Returns
     -------
     object
     """
+    if type(load) is SubstrateContact:
+        return _add_contact(mbs, items, load.substrate, load.contact, contact)
     return LOAD_ADAPTERS.get(type(load), _add_force)(mbs, items, load)

@@ -2,7 +2,9 @@
 
 For the implicit solver (generalized-alpha): every load the package computes itself -- the exact-strain law's
 part beyond the reduced stiffness, the head feedback (10a), (10b), the shape feedback (10c) with its conforming
-terms, the plane friction -- goes into one ``ObjectGenericODE2`` on the body's rigid and modal nodes as
+terms, the plane friction, the substrate contact (its penalty and regularized friction, on the exact curve or the
+facets: :func:`~exu_floatbeam.kernels.substrate_contact.station_contact`) -- goes into one ``ObjectGenericODE2``
+on the body's rigid and modal nodes as
 
     forceVector = f0 - Jq zeta0 - Jv zeta_dot0,   stiffnessMatrix = -Jq,   dampingMatrix = -Jv,
 
@@ -22,9 +24,10 @@ post-Newton user function, at the converged state of step n+1 (:meth:`HeldLoads.
   the per-iteration laws fell from 5.0e-5 to 1.9e-5 without the check, the corrections at tolerance 1e-3 from
   192 to 22 in 300 steps; with the plane friction from 1.6e-5 to 1.0e-6.
 
-Gravity stays Exudyn's ``LoadMassProportional``, modal damping the object's damping matrix, contact its
-GeneralContact (C++ already). A user's elastic law or :class:`~exu_floatbeam.model.loads.BodyLoad` has no
-compiled Jacobian: it stays an exact per-iteration contribution to the object's ``forceUserFunction``
+Gravity stays Exudyn's ``LoadMassProportional``, modal damping the object's damping matrix; the contact can
+instead be Exudyn's GeneralContact (``ExudynOptions.contact="general_contact"``, for contact with other Exudyn
+bodies; slower, docs/performance.md). A user's elastic law or :class:`~exu_floatbeam.model.loads.BodyLoad` has
+no compiled Jacobian: it stays an exact per-iteration contribution to the object's ``forceUserFunction``
 (:attr:`HeldLoads.per_iteration` names them): a hold with finite-difference Jacobians would call the law 2n + 1
 times per step (n = 3 + m), more than the 4-8 calls per step of the per-iteration form.
 """
@@ -42,6 +45,7 @@ from ..kernels.held_inputs import HeldEvaluator
 from ..kernels.hold_step import check_step, finish_step, gather_state, hand_over, hold_error
 from ..model.elastic import ExactStrainForce, LinearElasticForce
 from ..model.loads.body_forces import PlaneFriction
+from ..model.loads.contact import SubstrateContact
 from .body import PLANE, FloatBeamItems
 from .user_functions import chain_post_newton, check_finite_state
 
@@ -62,7 +66,7 @@ class HeldLoads:
     """The held loads of one body (module docstring): its ``ObjectGenericODE2`` and the post-Newton refresh.
 
     Built by :func:`add_held_loads` (or the engine); parts are added before ``Assemble``
-    (:meth:`set_feedback`, :meth:`add_friction`).
+    (:meth:`set_feedback`, :meth:`add_friction`, :meth:`add_contact`).
 
     Parameters
     ----------
@@ -102,7 +106,7 @@ class HeldLoads:
         self.elastic = items.elastic if type(items.elastic) in HELD_ELASTIC else None
         if self.elastic is not None and "elastic law" in items.forces.names():
             items.forces.remove("elastic law")                 # now held
-        self.feedback, self.friction = None, None
+        self.feedback, self.friction, self.contact = None, None, None
         self.generic = mbs.AddObject(eii.ObjectGenericODE2(
             nodeNumbers=[items.rigid_node, items.modal_node], massMatrix=exu.MatrixContainer(),
             stiffnessMatrix=exu.MatrixContainer(self.stiffness), dampingMatrix=exu.MatrixContainer(self.damping),
@@ -148,10 +152,23 @@ class HeldLoads:
         self.friction = load
         self._repack()
 
+    def add_contact(self, load: SubstrateContact) -> None:
+        """Hold the substrate contact ``load`` (on facets, or on the exact geometry of a closed-form curve).
+
+        Parameters
+        ----------
+        load : SubstrateContact
+        """
+        if self.contact is not None:
+            raise ParameterError("this body already holds a substrate contact; adding a second would sum the loads")
+        self.contact = load
+        self._repack()
+
     def _repack(self) -> None:
         self._last_jv[:] = np.nan
         self.evaluator = HeldEvaluator(self.items.body, self.elastic if self.elastic is not None else
-                                       LinearElasticForce(self.items.elastic.stiffness), self.feedback, self.friction)
+                                       LinearElasticForce(self.items.elastic.stiffness), self.feedback, self.friction,
+                                       self.contact)
         self.prepare(0.0, *_initial_state(self.mbs, self.items))
 
     def prepare(self, t: float, coordinates: np.ndarray, velocities: np.ndarray) -> None:
@@ -317,7 +334,8 @@ class HeldLoads:
         """
         return {"hold_check_tolerance": self.tolerance, "hold_steps": self.steps, "hold_corrections":
                 self.corrections, "hold_max_error": self.max_error, "hold_python_seconds": self.python_time,
-                "per_iteration_loads": list(self.per_iteration)}
+                "per_iteration_loads": list(self.per_iteration),
+                "held_contact": None if self.contact is None else self.contact.geometry}
 
 
 def held_loads_of(mbs, items: FloatBeamItems, tolerance: float) -> HeldLoads:

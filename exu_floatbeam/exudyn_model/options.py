@@ -44,6 +44,10 @@ ACCURACY_PER_RTOL = 1e4
 # How the loads, the head loads (10a), (10b) and the shape feedback's closest points are implemented
 # (add_path_following documents each)
 LOADS = ("auto", "held", "per_iteration")
+# How the substrate contact is implemented (exudyn_model.environment.add_contact): held with the package's loads
+# (compiled law and tangent, one Python call per step) or Exudyn's GeneralContact (C++; for contact with other
+# Exudyn bodies in a user's scene)
+CONTACT_FORMS = ("auto", "held", "general_contact")
 HEAD_LOADS = ("auto", "python", "symbolic")
 CLOSEST_POINTS = ("auto", "hold", "stage", "step")
 
@@ -82,6 +86,11 @@ class ExudynOptions:
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
     check_tolerance : float
         The held loads' post-Newton check (generalized forces, nondimensional).
+    contact : {"auto", "held", "general_contact"}
+        The substrate contact: "held" with the package's other loads (the compiled law of the scenario's
+        ``Contact.geometry`` and its analytic tangent; a substrate without a closed form on its facets), or
+        "general_contact" (Exudyn's GeneralContact spheres on the stations against the facets, C++, always on
+        facets). "auto": "held" where the loads are held (the implicit solver), "general_contact" otherwise.
     max_steps_per_interval : int
         See :func:`integrate`.
     """
@@ -97,6 +106,7 @@ class ExudynOptions:
     newton_tolerance: float | None = None
     hold_tolerance: float = HOLD_TOLERANCE
     check_tolerance: float = CHECK_TOLERANCE
+    contact: str = "auto"
     max_steps_per_interval: int = 20_000
 
     def __post_init__(self):
@@ -109,6 +119,7 @@ class ExudynOptions:
         choice("head_loads", self.head_loads, HEAD_LOADS)
         choice("solver", self.solver, SOLVERS)
         choice("loads", self.loads, LOADS)
+        choice("contact", self.contact, CONTACT_FORMS)
         integer("max_steps_per_interval", self.max_steps_per_interval, 1)
 
     def solver_for(self, head_feedback) -> str:
@@ -211,3 +222,26 @@ class ExudynOptions:
                                      f"{self.closest_points!r}, head_loads={self.head_loads!r}")
             return "per_iteration"
         return "held" if implicit and not chosen else "forms"
+
+    def contact_for(self, loads: str) -> str:
+        """How the substrate contact is implemented when the loads are ``loads`` ("auto" resolved): "held" or
+        "general_contact".
+
+        Parameters
+        ----------
+        loads : str
+            :meth:`loads_for`'s answer.
+
+        Returns
+        -------
+        str
+        """
+        from ..errors import ParameterError
+
+        if self.contact == "held" and loads != "held":
+            raise ParameterError(f"contact='held' holds the contact with the package's loads, which needs them held "
+                                 f"(solver='GeneralizedAlpha', loads 'auto' or 'held'), got loads {loads!r}; use "
+                                 f"contact='general_contact' or 'auto'")
+        if self.contact == "auto":
+            return "held" if loads == "held" else "general_contact"
+        return self.contact

@@ -120,7 +120,8 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
             closest, how = ("stage", "python") if mode == "per_iteration" else (options.closest_points,
                                                                                  options.head_loads)
             following = add_feedback_trusted(mbs, items, feedback, closest, how, options.hold_tolerance)
-    added = tuple(add_load_trusted(mbs, items, load) for load in scenario_loads(scenario, body))
+    contact = options.contact_for(mode)
+    added = tuple(add_load_trusted(mbs, items, load, contact) for load in scenario_loads(scenario, body))
     if held is not None and held.per_iteration:
         warnings.warn(f"Exudyn engine: {', '.join(held.per_iteration)} stay Python at every Newton iteration (no "
                       f"compiled Jacobian to hold them with); the package's own loads are held", stacklevel=3)

@@ -40,6 +40,11 @@ SUPPORTED_VARIANTS: dict[str, tuple[str, ...]] = {
     "head_ramp": ("off",),
 }
 
+# how the engine implements a part beyond the choice of the Scenario field (ExudynOptions names the option):
+# contact "on" is held with the package's loads (the compiled law of Contact.geometry, one Python call per step;
+# the implicit solver) or Exudyn's GeneralContact on facets (the explicit solvers, or asked: contact="general_contact")
+IMPLEMENTATIONS: dict[str, tuple[str, ...]] = {"contact": ("held", "general_contact")}
+
 # the fields whose every variant the engine takes through the family's protocol (no adapter per variant)
 BY_PROTOCOL = frozenset({"basis", "elastic", "orientation_target"})
 

@@ -1,10 +1,10 @@
 """The held loads of one body packed for :mod:`~exu_floatbeam.kernels.linearized_loads`, and the inputs the kernel
 does not compute itself.
 
-:func:`held_arrays` packs a body's elastic law, feedback and plane friction; :class:`HeldEvaluator` evaluates them
-(with or without their Jacobians) at a state, filling first what the kernel takes as arrays where it has no closed
-form: the commanded pose of an orientation target other than the paper's, or on a curve without a closed form
-(``FeedbackLoads.target``, and its feedforward), and the closest points on such a curve (numpy:
+:func:`held_arrays` packs a body's elastic law, feedback, plane friction and substrate contact; :class:`HeldEvaluator`
+evaluates them (with or without their Jacobians) at a state, filling first what the kernel takes as arrays where it
+has no closed form: the commanded pose of an orientation target other than the paper's, or on a curve without a
+closed form (``FeedbackLoads.target``, and its feedforward), and the closest points on such a curve (numpy:
 :meth:`~exu_floatbeam.substrate.Curve.closest`, the curvature from the curve's derivatives, its slope by central
 differences that do not straddle a curvature jump).
 """
@@ -16,6 +16,7 @@ import numpy as np
 from ..model.elastic import ExactStrainForce
 from ..model.stations import station_psi
 from ..model.target import HeadTangent
+from .body_loads import _contact_fields as contact_fields  # the standalone kernels' packing of the law
 from .curves import curve_spec
 from .hold_step import flatten, held_loads_flat, shift_head, target_at
 from .linearized_loads import (
@@ -67,7 +68,7 @@ def elastic_arrays(body, elastic_force) -> ElasticArrays:
                          alpha2=0.0)
 
 
-def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays:
+def held_arrays(body, elastic_force, feedback=None, friction=None, contact=None) -> HeldArrays:
     """Pack the loads of one body for :func:`held_loads`.
 
     Parameters
@@ -78,6 +79,8 @@ def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays
     feedback : FeedbackLoads, optional
         The path following (None: no head or shape feedback).
     friction : PlaneFriction, optional
+    contact : SubstrateContact, optional
+        On facets, or on the exact geometry of a closed-form curve.
 
     Returns
     -------
@@ -113,6 +116,7 @@ def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays
     nodal_sum = np.einsum("i,ikm->km", spring, body.axis_shapes)
     nodal_gram = np.einsum("i,ikm,ikn->mn", spring, body.axis_shapes, body.axis_shapes)
     fl = None if friction is None else friction.law
+    touch = contact_fields(contact)
     law = HeldLaw(
         head=head, shape=shape, curve_kind=kind,
         position_gain=float(gains.position_gain) if gains else 0.0,
@@ -126,12 +130,15 @@ def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays
         exact_strain=type(elastic_force) is ExactStrainForce, friction=fl is not None,
         forward=float(fl.forward) if fl else 0.0, backward=float(fl.backward) if fl else 0.0,
         lateral=float(fl.lateral) if fl else 0.0, friction_gravity=float(fl.gravity) if fl else 0.0,
-        regularization_velocity=float(fl.regularization_velocity) if fl else 1.0)
+        regularization_velocity=float(fl.regularization_velocity) if fl else 1.0,
+        contact=bool(touch["contact_on"]), contact_kind=int(touch["contact_kind"]))
     return HeldArrays(law=law, curve=curve, elastic=elastic_arrays(body, elastic_force), stations=_c(body.stations),
                       weights=_c(body.weights), axis_shapes=_c(body.axis_shapes), head_shape=_c(body.head_shape),
                       head_rotation=_c(body.head_rotation), modal_w=w, modal_w_weighted=ww, modal_rows=w_rows,
                       modal_stiffness=stiffness, moment_weighted=moment, psi_rows=psi_rows,
-                      station_psi=_c(station_psi(body)), nodal_shape_sum=_c(nodal_sum), nodal_gram=_c(nodal_gram))
+                      station_psi=_c(station_psi(body)), nodal_shape_sum=_c(nodal_sum), nodal_gram=_c(nodal_gram),
+                      contact=_c(touch["contact"]), contact_curve=_c(touch["contact_curve"]),
+                      contact_vertices=_c(touch["contact_vertices"]))
 
 
 def project_on(substrate, points: np.ndarray, projection: np.ndarray, slope: bool) -> None:
@@ -187,6 +194,7 @@ class HeldEvaluator:
     elastic_force : ElasticForce
     feedback : FeedbackLoads, optional
     friction : PlaneFriction, optional
+    contact : SubstrateContact, optional
 
     Attributes
     ----------
@@ -206,9 +214,9 @@ class HeldEvaluator:
         Scratch space of the kernels.
     """
 
-    def __init__(self, body, elastic_force, feedback=None, friction=None):
+    def __init__(self, body, elastic_force, feedback=None, friction=None, contact=None):
         self.body, self.feedback = body, feedback
-        self.arrays = held_arrays(body, elastic_force, feedback, friction)
+        self.arrays = held_arrays(body, elastic_force, feedback, friction, contact)
         n, n_st = body.n_coordinates, len(body.stations)
         self.force, self.jq, self.jv = np.zeros(n), np.zeros((n, n)), np.zeros((n, n))
         self._no_jacobian = np.zeros((0, 0))

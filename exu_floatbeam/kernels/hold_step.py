@@ -99,11 +99,13 @@ _LAW_INTS = ("head", "shape", "curve_kind", "target_in_kernel", "projection_in_k
 _LAW_FLOATS = ("position_gain", "velocity_gain", "angle_gain", "angular_velocity_gain", "shape_gain", "speed", "gap1",
                "gap2", "forward", "backward", "lateral", "friction_gravity", "regularization_velocity")
 _ELASTIC_INTS = ("u_start", "n_u", "w_start", "n_w", "psi_start", "n_psi")
+_CONTACT_INTS = ("contact", "contact_kind")
 _ARRAYS = ("curve", "stations", "weights", "axis_shapes", "head_shape", "head_rotation", "modal_w", "modal_w_weighted",
            "modal_rows", "modal_stiffness", "moment_weighted", "psi_rows", "station_psi", "nodal_shape_sum",
            "nodal_gram")
 _ELASTIC_ARRAYS = ("stiffness", "du", "dw", "psi", "dpsi", "weights")
-_HEADER = len(_LAW_INTS) + len(_ELASTIC_INTS)
+_CONTACT_ARRAYS = ("contact", "contact_curve", "contact_vertices")
+_HEADER = len(_LAW_INTS) + len(_ELASTIC_INTS) + len(_CONTACT_INTS)
 
 
 def flatten(model: HeldArrays) -> tuple[np.ndarray, np.ndarray]:
@@ -119,9 +121,11 @@ def flatten(model: HeldArrays) -> tuple[np.ndarray, np.ndarray]:
     floats : ndarray, float64
     """
     law, e = model.law, model.elastic
-    ints = [int(getattr(law, name)) for name in _LAW_INTS] + [int(getattr(e, name)) for name in _ELASTIC_INTS]
+    ints = [int(getattr(law, name)) for name in _LAW_INTS] + [int(getattr(e, name)) for name in _ELASTIC_INTS] + \
+        [int(getattr(law, name)) for name in _CONTACT_INTS]
     floats = [float(getattr(law, name)) for name in _LAW_FLOATS] + [float(e.alpha1), float(e.alpha2)]
-    arrays = [getattr(model, name) for name in _ARRAYS] + [getattr(e, name) for name in _ELASTIC_ARRAYS]
+    arrays = [getattr(model, name) for name in _ARRAYS] + [getattr(e, name) for name in _ELASTIC_ARRAYS] + \
+        [getattr(model, name) for name in _CONTACT_ARRAYS]
     table, chunks, offset = [], [], len(floats)
     for a in arrays:
         a = np.asarray(a, dtype=float)
@@ -176,7 +180,7 @@ def _model_of(ints, floats):
                   target_in_kernel=ints[3] != 0, projection_in_kernel=ints[4] != 0,
                   curvature_feedforward=ints[5] != 0, spring_reaction=ints[6] != 0, exact_strain=ints[7] != 0,
                   friction=ints[8] != 0, forward=g[8], backward=g[9], lateral=g[10], friction_gravity=g[11],
-                  regularization_velocity=g[12])
+                  regularization_velocity=g[12], contact=ints[15] != 0, contact_kind=ints[16])
     elastic = ElasticArrays(exact_strain=ints[7] != 0, stiffness=_view2(floats, ints, 15), u_start=ints[9],
                             n_u=ints[10], w_start=ints[11], n_w=ints[12], psi_start=ints[13], n_psi=ints[14],
                             du=_view2(floats, ints, 16), dw=_view2(floats, ints, 17), psi=_view2(floats, ints, 18),
@@ -189,7 +193,8 @@ def _model_of(ints, floats):
                       modal_rows=_rows_of(_view1(floats, ints, 8)), modal_stiffness=_view2(floats, ints, 9),
                       moment_weighted=_view2(floats, ints, 10), psi_rows=_rows_of(_view1(floats, ints, 11)),
                       station_psi=_view2(floats, ints, 12), nodal_shape_sum=_view2(floats, ints, 13),
-                      nodal_gram=_view2(floats, ints, 14))
+                      nodal_gram=_view2(floats, ints, 14), contact=_view1(floats, ints, 21),
+                      contact_curve=_view1(floats, ints, 22), contact_vertices=_view2(floats, ints, 23))
 
 
 @njit(cache=True, error_model="numpy")

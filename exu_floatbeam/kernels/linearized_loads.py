@@ -2,7 +2,8 @@
 
 One call gives the generalized forces ``f`` of every load the package computes itself (the nonlinear part of the
 exact-strain law beyond ``Kbar q``, the head feedback (10a), (10b) at the frame or the head section, the modal
-shape feedback (10c) with its conforming terms or the nodal springs, the anisotropic plane friction) and, on
+shape feedback (10c) with its conforming terms or the nodal springs, the anisotropic plane friction, the substrate
+contact on the exact curve or on facets) and, on
 request, their Jacobians ``Jq = df/dzeta`` and ``Jv = df/dzeta_dot``, analytic (tests/unit/test_linearized_loads.py
 checks them against central differences and the forces against the numpy reference laws). The Exudyn engine hands
 ``f + Jq (zeta - zeta0) + Jv (zeta_dot - zeta_dot0)`` to one ``ObjectGenericODE2``
@@ -33,14 +34,16 @@ from numba import njit
 from .curves import PAPER, closest, frame
 from .packing import ElasticArrays
 from .rhs import FRAME, INLINE, MODAL, NODAL, SECTION, _exact_strain_force, _section_state
+from .substrate_contact import station_contact
 
 NONE = -1                 # no head feedback / shape feedback (and no closed-form curve)
-HEAD, SHAPE, FRICTION, ELASTIC = 1, 2, 4, 8   # the parts of held_loads (a bit mask)
-ALL_PARTS = HEAD | SHAPE | FRICTION | ELASTIC
+HEAD, SHAPE, FRICTION, ELASTIC, CONTACT = 1, 2, 4, 8, 16   # the parts of held_loads (a bit mask)
+ALL_PARTS = HEAD | SHAPE | FRICTION | ELASTIC | CONTACT
 TARGET_SIZE = 9           # x, y, vx, vy, angle, rate, feedforward (F1, F2, tau)
 PROJECTION_COLUMNS = 8    # s, foot x, foot y, unit tangent x, y, curvature, |eta'|, d curvature / ds
 __all__ = ["HeldLaw", "HeldArrays", "held_loads", "shape_points", "NONE", "FRAME", "SECTION", "MODAL", "NODAL",
-           "TARGET_SIZE", "PROJECTION_COLUMNS", "work_rows", "HEAD", "SHAPE", "FRICTION", "ELASTIC", "ALL_PARTS"]
+           "TARGET_SIZE", "PROJECTION_COLUMNS", "work_rows", "HEAD", "SHAPE", "FRICTION", "ELASTIC", "CONTACT",
+           "ALL_PARTS"]
 
 
 class HeldLaw(NamedTuple):
@@ -64,6 +67,10 @@ class HeldLaw(NamedTuple):
         The exact-strain law's nonlinear part; the plane friction.
     forward, backward, lateral, friction_gravity, regularization_velocity : float
         The plane friction's law.
+    contact : bool
+        The substrate contact (its numbers in :attr:`HeldArrays.contact`).
+    contact_kind : int
+        The contact substrate's closed-form curve kind, or :data:`~exu_floatbeam.kernels.substrate_contact.FACETS`.
     """
 
     head: int
@@ -88,6 +95,8 @@ class HeldLaw(NamedTuple):
     lateral: float
     friction_gravity: float
     regularization_velocity: float
+    contact: bool
+    contact_kind: int
 
 
 class HeldArrays(NamedTuple):
@@ -119,6 +128,13 @@ class HeldArrays(NamedTuple):
         ``sum kb l_i S_i`` of the stations' axis shapes (nodal springs).
     nodal_gram : ndarray, shape (m, m)
         ``sum kb l_i S_i^T S_i``.
+    contact : ndarray, shape (7,)
+        The substrate contact's R, side sign, k, c (per unit length), mu, v_reg and the facets searched on either
+        side of the nearest (:func:`~exu_floatbeam.kernels.body_loads.load_arrays`' layout).
+    contact_curve : ndarray, shape (8,)
+        The contact substrate's closed-form parameters (exact geometry).
+    contact_vertices : ndarray, shape (K + 1, 2)
+        Its facets' vertices (facet geometry).
     """
 
     law: HeldLaw
@@ -138,10 +154,14 @@ class HeldArrays(NamedTuple):
     station_psi: np.ndarray
     nodal_shape_sum: np.ndarray
     nodal_gram: np.ndarray
+    contact: np.ndarray
+    contact_curve: np.ndarray
+    contact_vertices: np.ndarray
 
 
 def work_rows(n_stations: int) -> int:
-    """Rows of the work matrices :func:`held_loads` takes (two per point force: the stations twice, the head).
+    """Rows of the work matrices :func:`held_loads` takes (two per point force: the stations three times -- shape
+    feedback, friction, contact --, the head).
 
     Parameters
     ----------
@@ -151,7 +171,7 @@ def work_rows(n_stations: int) -> int:
     -------
     int
     """
-    return 2 * (2 * n_stations + 1)
+    return 2 * (3 * n_stations + 1)
 
 
 @njit(**INLINE)
@@ -495,6 +515,41 @@ def _friction(zeta, zeta_dot, law, stations, weights, axis, psi_rows, f, jq, row
 
 
 @njit(**INLINE)
+def _contact(zeta, zeta_dot, model, f, jq, rows, vrows, cq, cv, r0):
+    """The substrate contact at the stations' axis points (:func:`~exu_floatbeam.kernels.substrate_contact.
+    station_contact`, its tangent through the point rows); returns the work rows used so far (two per station in
+    contact)."""
+    n = zeta.shape[0]
+    with_jacobian = jq.shape[0] == n
+    c = model.contact
+    radius, side_sign, stiffness, damping, mu, v_reg, reach = c[0], c[1], c[2], c[3], c[4], c[5], int(c[6] + 0.5)
+    kind, stations, weights, axis = model.law.contact_kind, model.stations, model.weights, model.axis_shapes
+    cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
+    out = np.empty(10)
+    r = r0
+    for i in range(stations.shape[0]):
+        ux, uy = _local(zeta, stations[i], axis[i])
+        aux, auy = _point_rows(zeta_dot, ux, uy, axis[i], cos, sin, rows, vrows, r)
+        vx = vy = 0.0
+        for j in range(n):
+            vx += rows[r, j] * zeta_dot[j]
+            vy += rows[r + 1, j] * zeta_dot[j]
+        if not station_contact(zeta[0] + aux, zeta[1] + auy, vx, vy, kind, model.contact_curve, model.contact_vertices,
+                               reach, radius, side_sign, stiffness * weights[i], damping * weights[i], mu, v_reg, out):
+            continue
+        _apply_point_force(out[0], out[1], aux, auy, rows, r, f, jq, with_jacobian)
+        if with_jacobian:       # dF/dzeta = dF/dp P + dF/dv dv/dzeta, dF/dzeta_dot = dF/dv P
+            for j in range(n):
+                a, b, va, vb = rows[r, j], rows[r + 1, j], vrows[r, j], vrows[r + 1, j]
+                cq[r, j] = out[2] * a + out[3] * b + out[6] * va + out[7] * vb
+                cq[r + 1, j] = out[4] * a + out[5] * b + out[8] * va + out[9] * vb
+                cv[r, j] = out[6] * a + out[7] * b
+                cv[r + 1, j] = out[8] * a + out[9] * b
+        r += 2
+    return r
+
+
+@njit(**INLINE)
 def _exact_strain_hessian(q, u0, nu, w0, nw, p0, npsi, du, dw, pp, dpp, wq, a1, a2, jq):
     """``jq[3:, 3:] -= d^2 U / dq^2`` of the exact strains (:func:`~exu_floatbeam.kernels.rhs._exact_strain_force`)."""
     nq = wq.shape[0]
@@ -574,7 +629,8 @@ def held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, 
     rows, vrows, cq, cv : ndarray, shape (work_rows(N), n)
         Scratch space.
     parts : int
-        The parts to evaluate, a bit mask of :data:`HEAD`, :data:`SHAPE`, :data:`FRICTION`, :data:`ELASTIC`.
+        The parts to evaluate, a bit mask of :data:`HEAD`, :data:`SHAPE`, :data:`FRICTION`, :data:`ELASTIC`,
+        :data:`CONTACT`.
     """
     law = model.law
     n = zeta.shape[0]
@@ -605,9 +661,12 @@ def held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, 
     if law.friction and parts & FRICTION:
         used = _friction(zeta, zeta_dot, law, model.stations, model.weights, model.axis_shapes, model.station_psi,
                          f, jq, rows, vrows, cq, cv, used)
+    if law.contact and parts & CONTACT:
+        used = _contact(zeta, zeta_dot, model, f, jq, rows, vrows, cq, cv, used)
     if law.exact_strain and parts & ELASTIC:
         _elastic(zeta[3:], model.elastic, f, jq, with_jacobian)
     if with_jacobian and used:
         jq += rows[:used].T @ cq[:used]
-        if (law.friction and parts & FRICTION) or (law.head == SECTION and parts & HEAD):
+        if (law.friction and parts & FRICTION) or (law.head == SECTION and parts & HEAD) or \
+                (law.contact and parts & CONTACT):
             jv += rows[:used].T @ cv[:used]

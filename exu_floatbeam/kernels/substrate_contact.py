@@ -6,7 +6,16 @@ along the side normal, and where ``0 < distance < R`` the penalty normal force w
 regularized Coulomb friction, summed into the generalized force with the station kinematics of
 :mod:`exu_floatbeam.model.stations`. :func:`add_contact` is inlined into the standalone solver's right-hand side
 (:mod:`exu_floatbeam.kernels.body_loads`). :func:`add_facet_contact` is the same law on the facets
-(``geometry="facets"``, :mod:`exu_floatbeam.model.loads.facets`), for any substrate.
+(``geometry="facets"``, :mod:`exu_floatbeam.model.loads.facets`), for any substrate. :func:`station_contact` is
+the law at one station with its tangent (``dF/dp``, ``dF/dv``), on either geometry, for the Exudyn engine's held
+loads (:mod:`exu_floatbeam.kernels.linearized_loads`).
+
+The tangent of one contact (distance ``d``, unit normal ``n``, ``N = dn/dp``, symmetric): ``d d / dp = n^T``;
+on the exact curve ``N = -sigma kappa t t^T / (1 - sigma kappa d)`` (``sigma`` the side sign, ``kappa`` the
+curvature per arc length at the foot, ``t`` the unit tangent), on a facet ``N = 0`` where the foot is inside it
+and ``(I - n n^T) / d`` at a vertex. With ``p = -(K (d - R) + C v_n)``, ``v_t = v - v_n n`` and ``F = p n + s v_t``,
+``s = -mu p / max(|v_t|, v_reg)``: ``dp/dp = -K n^T - C v^T N``, ``dp/dv = -C n^T``, ``dv_t/dp = -n v^T N -
+v_n N``, ``dv_t/dv = I - n n^T``, and beyond the regularization ``s`` also changes with ``|v_t|``.
 """
 
 from __future__ import annotations
@@ -16,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .curves import closest
+from .curves import closest, curvature
 
 FACETS = -1     # the contact's curve kind for the facet geometry (the closed-form kinds are curves.PAPER, ...)
 
@@ -175,3 +184,114 @@ def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, 
         out[2] += ux * by - uy * bx
         for k in range(m):
             out[3 + k] += axis_shapes[j, 0, k] * bx + axis_shapes[j, 1, k] * by
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _tangent(vx, vy, nx, ny, nxx, nxy, nyy, dist, radius, stiff, damp, mu, v_reg):
+    """One contact's force and its Jacobians (module docstring): ``(fx, fy, dF/dp (4, row-major), dF/dv (4))``."""
+    vn = vx * nx + vy * ny
+    p = -(stiff * (dist - radius) + damp * vn)
+    tx, ty = vx - vn * nx, vy - vn * ny
+    sliding = math.hypot(tx, ty)
+    bound = max(sliding, v_reg)
+    scale = -mu * p / bound
+    ax, ay = vx * nxx + vy * nxy, vx * nxy + vy * nyy          # v^T N: d v_n / dp
+    ppx, ppy = -stiff * nx - damp * ax, -stiff * ny - damp * ay  # dp/dp
+    pvx, pvy = -damp * nx, -damp * ny                           # dp/dv
+    spx, spy = -mu / bound * ppx, -mu / bound * ppy             # d scale / dp, dv at a fixed |v_t| bound
+    svx, svy = -mu / bound * pvx, -mu / bound * pvy
+    if sliding > v_reg:                                         # scale = -mu p / |v_t|
+        w = mu * p / (sliding * sliding * sliding)
+        spx -= w * vn * (tx * nxx + ty * nxy)                   # d|v_t|/dp = -v_n v_t^T N / |v_t|
+        spy -= w * vn * (tx * nxy + ty * nyy)
+        svx += w * tx                                           # d|v_t|/dv = v_t^T / |v_t|
+        svy += w * ty
+    pxx = nx * ppx + p * nxx + tx * spx - scale * (nx * ax + vn * nxx)
+    pxy = nx * ppy + p * nxy + tx * spy - scale * (nx * ay + vn * nxy)
+    pyx = ny * ppx + p * nxy + ty * spx - scale * (ny * ax + vn * nxy)
+    pyy = ny * ppy + p * nyy + ty * spy - scale * (ny * ay + vn * nyy)
+    vxx = nx * pvx + tx * svx + scale * (1.0 - nx * nx)
+    vxy = nx * pvy + tx * svy - scale * nx * ny
+    vyx = ny * pvx + ty * svx - scale * ny * nx
+    vyy = ny * pvy + ty * svy + scale * (1.0 - ny * ny)
+    return p * nx + scale * tx, p * ny + scale * ty, pxx, pxy, pyx, pyy, vxx, vxy, vyx, vyy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def station_contact(px, py, vx, vy, kind, curve, vertices, reach, radius, side_sign, stiff, damp, friction, v_reg,
+                    out):  # pragma: no cover (compiled)
+    """The contact force on one station and its Jacobians, on the exact curve or the facets (module docstring).
+
+    Parameters
+    ----------
+    px, py, vx, vy : float
+        The station's axis point and its velocity.
+    kind : int
+        The curve's closed-form kind, or :data:`FACETS`.
+    curve : ndarray, shape (8,)
+        The closed-form curve's parameters (exact geometry).
+    vertices : ndarray, shape (K + 1, 2)
+        The facets' vertices (facet geometry).
+    reach : int
+        Facets searched on either side of the nearest (as :func:`add_facet_contact`).
+    radius, side_sign : float
+    stiff, damp : float
+        The station's k w_j and c w_j.
+    friction, v_reg : float
+    out : ndarray, shape (10,)
+        Written: ``(Fx, Fy, dF/dp row-major (4), dF/dv row-major (4))``; all zero out of contact.
+
+    Returns
+    -------
+    bool
+        The station is in contact.
+    """
+    out[:] = 0.0
+    if kind != FACETS:
+        s, fx, fy, dx, dy = closest(kind, curve, px, py)
+        length = math.hypot(dx, dy)
+        tx, ty = dx / length, dy / length
+        nx, ny = -side_sign * ty, side_sign * tx
+        distance = (px - fx) * nx + (py - fy) * ny
+        if not (distance > 0.0 and distance < radius):
+            return False
+        kappa = curvature(kind, curve, s)
+        g = -side_sign * kappa / (1.0 - side_sign * kappa * distance)
+        values = _tangent(vx, vy, nx, ny, g * tx * tx, g * tx * ty, g * ty * ty, distance, radius, stiff, damp,
+                          friction, v_reg)
+        for k in range(10):
+            out[k] = values[k]
+        return True
+    n_facets = vertices.shape[0] - 1
+    width = min(2 * reach + 1, n_facets)
+    nearest, best = 0, np.inf
+    for i in range(n_facets):
+        mx = 0.5 * (vertices[i, 0] + vertices[i + 1, 0]) - px
+        my = 0.5 * (vertices[i, 1] + vertices[i + 1, 1]) - py
+        d2 = mx * mx + my * my
+        if d2 < best:
+            nearest, best = i, d2
+    first = min(max(nearest - reach, 0), n_facets - width)
+    active = False
+    for w in range(width):
+        i = first + w
+        near, inside, t_raw, dist, dx, dy, sx, sy = _facet_test(vertices, i, px, py, radius, side_sign)
+        if not near:
+            continue
+        factor = 1.0
+        if not inside:
+            factor = 0.5
+            if t_raw <= 0.0 and w > 0 and _facet_test(vertices, i - 1, px, py, radius, side_sign)[1]:
+                continue
+            if t_raw >= 1.0 and w < width - 1 and _facet_test(vertices, i + 1, px, py, radius, side_sign)[1]:
+                continue
+        nx, ny = (dx / dist, dy / dist) if dist > 0.0 else (sx, sy)
+        nxx = nxy = nyy = 0.0
+        if not inside and dist > 0.0:                 # at a vertex the normal turns with the point
+            nxx, nxy, nyy = (1.0 - nx * nx) / dist, -nx * ny / dist, (1.0 - ny * ny) / dist
+        values = _tangent(vx, vy, nx, ny, nxx, nxy, nyy, dist, radius, factor * stiff, factor * damp, friction,
+                          v_reg)
+        for k in range(10):
+            out[k] += values[k]
+        active = True
+    return active

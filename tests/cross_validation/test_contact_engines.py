@@ -79,3 +79,37 @@ def test_path_following_over_a_curved_substrate_under_gravity_with_contact():
     galerkin, exudyn = _both(sc)
     _close(galerkin, exudyn)
     assert np.abs(galerkin.outputs["contact_normal_force"]).max() > 0.0
+
+
+def _resting_on_the_path(geometry, **kwargs):
+    """Path following over the paper's path resting on it under gravity, section head and nodal springs: the
+    implicit solver, whose loads -- the contact among them -- are held (bench/bench_exudyn_variants.py's row)."""
+    contact = Contact(stiffness=1e3, radius=R, friction=0.2, segment_length=0.05, geometry=geometry)
+    return fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=2.0, output_step=0.25, gravity=1.0,
+                             head_feedback="section", shape_feedback="nodal", gains=fb.ControlGains(shape_gain=0.0),
+                             gap=(0.0, -R), contact=contact, initial_head_offset=(0.0, R), **kwargs)
+
+
+@pytest.mark.parametrize("geometry", ["exact", "facets"])
+def test_held_contact_is_the_standalone_law_and_general_contact_stays_available(geometry):
+    """Held (the default with the implicit solver) the contact is the standalone engine's law on its geometry:
+    at h = 0.01 the engines are 1.0e-5 apart (measured), the step's error; GeneralContact (asked for) sees facets
+    and its spheres: 1.6e-4 (measured)."""
+    sc = _resting_on_the_path(geometry)
+    standalone = fb.simulate(sc)
+    held = fb.simulate(sc, "exudyn", implicit_step=0.01)
+    general = fb.simulate(sc, "exudyn", implicit_step=0.01, contact="general_contact")
+    assert held.info.details["held_contact"] == geometry and general.info.details["held_contact"] is None
+    assert held.info.details["per_iteration_loads"] == []
+    assert _close(standalone, held, bound=3e-5) < 0.2 * _close(standalone, general, bound=1e-3)
+    force = standalone.outputs["contact_total_force"]
+    assert np.linalg.norm(force, axis=1).max() > 0.3         # part of the body's weight (1) rests on the path
+    np.testing.assert_allclose(held.outputs["contact_total_force"], force, rtol=0, atol=1e-3 * np.abs(force).max())
+
+
+def test_the_contact_form_is_checked():
+    sc = _resting_on_the_path("exact")
+    with pytest.raises(fb.ParameterError, match="contact must be one of 'auto', 'held', 'general_contact'"):
+        fb.simulate(sc, "exudyn", contact="spheres")
+    with pytest.raises(fb.ParameterError, match="contact='held' .* needs them held"):
+        fb.simulate(sc.replace(head_feedback="frame"), "exudyn", contact="held")

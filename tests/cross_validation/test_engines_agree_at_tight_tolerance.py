@@ -7,6 +7,8 @@ where the plane friction's kinks (the sliding velocity through zero) cut general
 there the extrapolation stops at its smallest step with the accuracy not met, says so (a warning and
 ``accuracy_met`` False) and its estimate bounds the engines' difference.
 
+The contact variant (held in Exudyn) runs from rest on the path (its own test below).
+
 Shortened runs (n = 1, t in [0, 2]; the conforming ones t in [0, 0.5]: the standalone engine runs them on its
 numpy path, 20 s per time unit at rtol 1e-10); the variants are those of bench/bench_exudyn_variants.py."""
 import warnings
@@ -72,3 +74,28 @@ def test_the_engines_agree_at_rtol_1e10_at_their_defaults(variant, start):
         return
     assert d["accuracy_met"] and d["accuracy_estimate"] <= d["accuracy_requested"], d
     assert difference <= BOUND, (variant, agree)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("geometry", ["exact", "facets"])
+def test_the_engines_agree_in_contact_at_rtol_1e10(geometry):
+    """The contact variant (section head, nodal springs, gravity, contact with friction, resting on the paper's
+    path: bench/bench_exudyn_variants.py's row) at rtol 1e-10, the contact held in Exudyn (the standalone law):
+    measured 2.0e-7 (exact curve) and 8.7e-7 (facets 0.05), Exudyn's estimate 4.1e-8 / 6.8e-7 (met). A start
+    dropped onto the path instead (the offsets above plus R) lands with an impact whose force jumps (the contact
+    damping), cutting generalized-alpha's order: from the small offset the estimate 2.9e-6 was not met, said so,
+    and the engines were 6.1e-6 apart (docs/performance.md); not asserted here."""
+    radius = 0.05
+    contact = fb.Contact(stiffness=1e3, radius=radius, friction=0.2, segment_length=0.05, geometry=geometry)
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=2.0, output_step=0.25, gravity=1.0,
+                           head_feedback="section", shape_feedback="nodal", gains=fb.ControlGains(shape_gain=0.0),
+                           gap=(0.0, -radius), contact=contact, initial_head_offset=(0.0, radius), rtol=1e-10,
+                           atol=1e-12)
+    standalone = fb.simulate(sc)
+    exudyn = fb.simulate(sc, "exudyn")
+    d = exudyn.info.details
+    assert exudyn.info.method == "GeneralizedAlpha" and d["held_contact"] == geometry, d
+    assert np.abs(standalone.outputs["contact_normal_force"]).max() > 0.0
+    assert d["accuracy_met"] and d["accuracy_estimate"] <= d["accuracy_requested"], d
+    agree = fb.agreement(standalone, exudyn)
+    assert max(agree.head, agree.theta, agree.modal_absolute) <= BOUND, agree

@@ -59,6 +59,26 @@ def test_the_accurate_variant_calls_python_once_per_step():
     assert held.corrections < steps and 0.0 < held.max_error <= held.tolerance
 
 
+@pytest.mark.parametrize("geometry", ["exact", "facets"])
+def test_held_contact_calls_python_once_per_step(geometry):
+    """The substrate contact held with the accurate variant's loads: no GeneralContact, no user function but the
+    post-Newton one, one call per step beyond the check's repeats (measured in 200 steps: 2 on the exact curve,
+    27 on facets, whose corners kink the law)."""
+    contact = fb.Contact(stiffness=1e3, radius=0.05, friction=0.2, segment_length=0.05, geometry=geometry)
+    sc = _accurate(0.05, 0.0, gravity=1.0, gap=(0.0, -0.05), contact=contact, gains=fb.ControlGains(shape_gain=0.0))
+    system = build_system(sc, implicit_step=0.01)
+    held = system.held
+    assert held is not None and held.per_iteration == () and held.contact is system.loads[-1].law
+    assert held.contact.geometry == geometry
+    assert system.mbs.NumberOfGeneralContacts() == 0 and _python_functions(system.mbs) == []
+    USER_FUNCTION_CALLS.clear()
+    integrate_trusted(system.mbs, system.items, sc.output_times(), 0.0, 0.01, "GeneralizedAlpha", 20_000, held=held)
+    steps = round(sc.t_end / 0.01)
+    assert held.steps == steps and held.calls == steps + held.corrections and held.corrections < 0.25 * steps
+    assert sum(USER_FUNCTION_CALLS.values()) == held.calls == USER_FUNCTION_CALLS["post-Newton"]
+    assert system.loads[-1].state(system.mbs).active.any()         # it rests on the path at the end
+
+
 @pytest.mark.parametrize("offset, angle, bound", [(0.02, 0.03, 5e-7), (0.2, 0.3, 1e-5)], ids=["small", "large"])
 def test_the_hold_error_against_the_per_iteration_laws_is_bounded(offset, angle, bound):
     """Measured (n = 2, h = 0.01, t in [0, 2], Newton converged to 1e-11 so that its own error does not hide the

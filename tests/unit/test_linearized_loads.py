@@ -8,6 +8,7 @@ import exu_floatbeam as fb
 from exu_floatbeam.discretization import discrete_model
 from exu_floatbeam.kernels.held_inputs import HeldEvaluator, curvature_slope
 from exu_floatbeam.model.loads.body_forces import PlaneFriction
+from exu_floatbeam.model.loads.contact import Contact, SubstrateContact
 
 SPLINE = fb.SplineCurve([(0.0, 0.0), (1.5, 0.4), (3.0, 0.2), (4.5, 0.9), (6.0, 0.5)])
 CASES = {
@@ -104,3 +105,64 @@ def test_moving_an_evaluation_in_time_is_evaluating_at_the_other_time(case):
     assert np.abs(held.force - moved_from).max() > 1e-6          # the target moved
     for shifted, expected in zip((held.force, held.jq, held.jv), direct):
         np.testing.assert_allclose(shifted, expected, rtol=0, atol=1e-12 * max(1.0, np.abs(expected).max()))
+
+
+CONTACT_CASES = {
+    "line": (fb.StraightLine(start=(0.0, 0.0), end=(10.0, -3.0)), "exact"),
+    "paper": (fb.PaperPath(), "exact"),
+    "arc-inside": (fb.CircularArc((0.0, -3.0), 3.0, 1.2, 1.5), "exact"),
+    "arc-right": (fb.CircularArc((0.0, -3.0), 3.0, 1.2, 1.5), "exact", "right"),
+    "paper-facets": (fb.PaperPath(), "facets"),
+}
+
+
+def _contact_case(case, n_modes=2):
+    substrate, geometry, *side = CONTACT_CASES[case]
+    side = side[0] if side else "left"
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=n_modes)
+    model = discrete_model(sc)
+    contact = Contact(stiffness=1e3, radius=0.05, friction=0.3, damping_ratio=0.4, side=side, geometry=geometry,
+                      segment_length=0.05 if geometry == "facets" else None)
+    load = SubstrateContact(model.body, substrate, contact)
+    return model, load, HeldEvaluator(model.body, model.elastic, contact=load)
+
+
+def _contact_state(substrate, load, seed, speed):
+    """The body along the substrate's tangent at the middle of its length, the head 0.6 R off it on its side, turned
+    away from it by 0.03 (the tail out of contact), slightly bent."""
+    rng = np.random.default_rng(seed)
+    s0 = 0.5 * (substrate.s_start + substrate.s_end) if np.isfinite(substrate.s_end) else 3.0
+    frame = substrate.frame(s0)
+    tangent = np.array([np.cos(frame.angle), np.sin(frame.angle)])
+    normal = load.side_sign * np.array([-tangent[1], tangent[0]])
+    head = frame.position + 0.5 * tangent + 0.6 * load.radius * normal
+    n = load.body.n_coordinates
+    zeta = np.concatenate([head, [frame.angle - 0.03 * load.side_sign], 1e-3 * rng.standard_normal(n - 3)])
+    return zeta, speed * rng.standard_normal(n)
+
+
+@pytest.mark.parametrize("speed", [0.2, 1e-4], ids=["sliding", "sticking"])
+@pytest.mark.parametrize("case", sorted(CONTACT_CASES))
+def test_the_held_contact_is_the_reference_law_and_its_tangent_the_forward_differences(case, speed):
+    """The contact's force equals the numpy law (exact curve or facets), its Jacobians (penalty stiffness and
+    damping, the regularized friction's tangent, beyond and within v_reg) the forward differences of the force,
+    entry by entry within 1e-5 of the largest entry (the differences' own error at h = 1e-8 is ~1e-7 of it)."""
+    model, load, held = _contact_case(case)
+    substrate = CONTACT_CASES[case][0]
+    for seed in (0, 1):
+        zeta, zeta_dot = _contact_state(substrate, load, seed, speed)
+        state = load.state(zeta, zeta_dot)
+        assert state.active.sum() >= 3, (case, state.active.sum())
+        f = held.evaluate(0.0, zeta, zeta_dot, jacobian=True).copy()
+        jq, jv = held.jq.copy(), held.jv.copy()
+        ref = load.generalized_force(0.0, zeta, zeta_dot)
+        assert np.abs(f - ref).max() <= 1e-11 * np.abs(ref).max(), case
+        n, h = len(zeta), 1e-8
+        nq, nv = np.empty((n, n)), np.empty((n, n))
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = h
+            nq[:, j] = (held.evaluate(0.0, zeta + e, zeta_dot, False) - f) / h
+            nv[:, j] = (held.evaluate(0.0, zeta, zeta_dot + e, False) - f) / h
+        assert np.abs(jq - nq).max() <= 1e-5 * np.abs(nq).max(), (case, np.abs(jq - nq).max(), np.abs(nq).max())
+        assert np.abs(jv - nv).max() <= 1e-5 * np.abs(nv).max(), (case, np.abs(jv - nv).max(), np.abs(nv).max())
