@@ -6,7 +6,10 @@ contact law (exact curve and facets). Whole runs: the paper's path, dynamic, n =
 only, without and with gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve,
 Exudyn on facets 0.05), in both engines; then the standalone engine's ratio contact run / the run without
 contact and the contact run's speed-up compiled / numpy, on the exact curve and on facets 0.05 (the compiled
-runs the minimum of three warm runs, timed in this process).
+runs the minimum of three warm runs, timed in this process). Last the Exudyn engine where its loads are held (the
+same scenarios with ``solver="GeneralizedAlpha"`` at its default step h = 0.01): the run without contact, the
+contact held (exact curve, facets 0.05) and Exudyn's GeneralContact (``contact="general_contact"``), the minimum
+of three warm runs each, and their ratios to the run without contact (goal of issue 23: <= 2x).
 
     .venv/bin/python bench/bench_contact.py
 """
@@ -21,6 +24,7 @@ import timeit
 import numpy as np
 
 import exu_floatbeam as fb
+from exu_floatbeam.exudyn_model.options import DEFAULT_IMPLICIT_STEP
 from exu_floatbeam.galerkin import GalerkinModel
 from exu_floatbeam.kernels import rhs as kernels
 from exu_floatbeam.kernels.plane_friction import compiled_load
@@ -36,13 +40,13 @@ def per_call_us(function, number=500) -> float:
     return min(timeit.repeat(function, number=number, repeat=5)) / number * 1e6
 
 
-def wall_s(scenario, repeat=3, **options) -> float:
-    """The minimum over ``repeat`` warm runs of the standalone engine's wall time [s]."""
-    fb.simulate(scenario, **options)
+def wall_s(scenario, repeat=3, engine="galerkin", **options) -> float:
+    """The minimum over ``repeat`` warm runs of an engine's wall time [s] (the standalone engine's by default)."""
+    fb.simulate(scenario, engine, **options)
     times = []
     for _ in range(repeat):
         start = time.perf_counter()
-        fb.simulate(scenario, **options)
+        fb.simulate(scenario, engine, **options)
         times.append(time.perf_counter() - start)
     return min(times)
 
@@ -72,6 +76,20 @@ def standalone_ratios(base, with_contact) -> None:
               f"{compiled / free:.2f}x, numpy / compiled = {numpy / compiled:.1f}x")
 
 
+def exudyn_ratios(base, with_contact, repeat=3) -> None:
+    """Print the Exudyn engine's held runs (implicit solver, h = 0.01): contact held on the exact curve and on
+    facets, and GeneralContact, against the run without contact."""
+    implicit = dict(solver="GeneralizedAlpha", implicit_step=DEFAULT_IMPLICIT_STEP)
+    free = wall_s(base, repeat, engine="exudyn", **implicit)
+    print(f"exudyn (GeneralizedAlpha, h = {DEFAULT_IMPLICIT_STEP:g}, held loads) without contact: {free:.3f} s")
+    runs = {f"held, {g}": (dataclasses.replace(with_contact.contact, geometry=g), "held") for g in ("exact", "facets")}
+    runs["GeneralContact (facets)"] = (with_contact.contact, "general_contact")
+    for name, (contact, form) in runs.items():
+        wall = wall_s(with_contact.replace(contact=contact), repeat, engine="exudyn", contact=form, **implicit)
+        print(f"exudyn, gravity + contact {name:24s}: {wall:.3f} s: contact run / run without contact = "
+              f"{wall / free:.2f}x")
+
+
 def main() -> None:
     print(f"machine load (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     beam = fb.paper_beam()
@@ -99,6 +117,8 @@ def main() -> None:
             fb.simulate(sc, engine)
             print(f"{name:18s} {engine:8s}: {time.perf_counter() - start:6.2f} s for t in [0, 20]")
     standalone_ratios(runs["no contact"], runs["gravity + contact"])
+    exudyn_ratios(runs["no contact"], runs["gravity + contact"])
+    print(f"machine load (1 min): {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":
