@@ -182,3 +182,38 @@ def test_a_users_scene_holds_its_loads():
     assert items.forces.held.steps == 100                     # its first step repeated: the hold was for t = 0
     # the same to Newton's tolerance (the first step's Newton path differs)
     np.testing.assert_allclose(items.coordinates(mbs)[0], _coordinates(engine)[-1], rtol=0, atol=1e-5)
+
+
+def test_a_users_scene_holds_its_contact_and_keeps_general_contact_on_request():
+    """add_substrate_contact after add_path_following(loads='held'): held on facets (a SplineCurve has no closed
+    form), or GeneralContact when asked; form='held' needs held loads; a bad form is named."""
+    from exu_floatbeam.exudyn_model import add_substrate_contact
+    from exu_floatbeam.exudyn_model.environment import ContactItems, HeldContact
+
+    spline = fb.SplineCurve([(0.0, 0.0), (1.5, 0.1), (3.0, 0.0), (4.5, 0.1), (6.0, 0.0)])
+    beam = fb.paper_beam()
+
+    def scene(held):
+        mbs = exu.SystemContainer().AddSystem()
+        frame = spline.frame(1.0)
+        normal = np.array([-np.sin(frame.angle), np.cos(frame.angle)])
+        items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=frame.position + 0.05 * normal,
+                               angle=frame.angle)
+        if held:
+            add_path_following(mbs, items, spline, fb.ControlGains(shape_gain=0.0), 0.1, head_feedback="section",
+                               shape_feedback="nodal", gap=(0.0, -0.05), loads="held")
+        return mbs, items
+
+    mbs, items = scene(held=True)
+    contact = add_substrate_contact(mbs, items, spline, stiffness=1e3, radius=0.05, friction=0.2)
+    assert isinstance(contact, HeldContact) and contact.law.geometry == "facets"
+    assert items.forces.held.contact is contact.law and mbs.NumberOfGeneralContacts() == 0
+    mbs, items = scene(held=True)
+    general = add_substrate_contact(mbs, items, spline, stiffness=1e3, radius=0.05, form="general_contact")
+    assert isinstance(general, ContactItems) and items.forces.held.contact is None
+    assert mbs.NumberOfGeneralContacts() == 1
+    mbs, items = scene(held=False)
+    with pytest.raises(fb.ParameterError, match="form='held' .* loads are not held"):
+        add_substrate_contact(mbs, items, spline, radius=0.05, form="held")
+    with pytest.raises(fb.ParameterError, match="form must be one of 'auto', 'held', 'general_contact', got 'x'"):
+        add_substrate_contact(mbs, items, spline, radius=0.05, form="x")
