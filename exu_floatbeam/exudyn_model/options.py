@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .._validate import choice, integer, positive
+from .supported import IMPLEMENTATIONS
 
 ADAPTIVE_SOLVERS = ("DOPRI5", "ODE23")
 IMPLICIT_SOLVERS = ("GeneralizedAlpha",)
@@ -47,7 +48,7 @@ LOADS = ("auto", "held", "per_iteration")
 # How the substrate contact is implemented (exudyn_model.environment.add_contact): held with the package's loads
 # (compiled law and tangent, one Python call per step) or Exudyn's GeneralContact (C++; for contact with other
 # Exudyn bodies in a user's scene)
-CONTACT_FORMS = ("auto", "held", "general_contact")
+CONTACT_FORMS = ("auto",) + IMPLEMENTATIONS["contact"]
 HEAD_LOADS = ("auto", "python", "symbolic")
 CLOSEST_POINTS = ("auto", "hold", "stage", "step")
 
