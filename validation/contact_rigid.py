@@ -38,7 +38,7 @@ from validation._lib.publish import table_main
 K, R, G = 1e4, 0.05, 1.0
 VREG = 1e-3
 ENGINES = ("galerkin", "exudyn")
-EXUDYN = {"tolerance": 1e-12, "max_step": 0.01}
+EXUDYN = {"solver": "DOPRI5", "tolerance": 1e-12, "max_step": 0.01}     # GeneralContact (as validated)
 
 
 def base(substrate, **fields) -> fb.Scenario:
@@ -223,7 +223,7 @@ def exudyn_integrated_balance(zeta: float, friction: float, horizontal: float) -
 
     from exu_floatbeam.exudyn_model import build_system, integrate
     sol, _ = drop(zeta, "galerkin", horizontal=horizontal, friction=friction)
-    system = build_system(sol.scenario)
+    system = build_system(sol.scenario, solver=EXUDYN["solver"])
     mbs, robot = system.mbs, system.items
     law = next(item.law for item in system.loads if hasattr(item, "law"))
     node = mbs.AddNode(eii.NodeGenericODE1(referenceCoordinates=[0.0], initialCoordinates=[0.0],

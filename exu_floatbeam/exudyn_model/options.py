@@ -69,7 +69,10 @@ class ExudynOptions:
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
     solver : {"auto", "DOPRI5", "ODE23", "GeneralizedAlpha"}
         See :func:`integrate`. "auto": "GeneralizedAlpha" for a stiff head feedback
-        (``HeadFeedback.stiff``, the section PD with its pole near -1e4), "DOPRI5" otherwise.
+        (``HeadFeedback.stiff``, the section PD with its pole near -1e4) and for substrate contact (held with the
+        other loads: on the paper's path, head PD, n = 2, t in [0, 20], 1.4 s against 45 s for DOPRI5 with
+        GeneralContact, and 3e-6 from the standalone engine's converged run; ``bench/bench_contact.py``),
+        "DOPRI5" otherwise.
     loads : {"auto", "held", "per_iteration"}
         "held": the package's loads held to first order per step in one C++ item, one Python call per step
         (:mod:`~exu_floatbeam.exudyn_model.held_loads`; the implicit solver only). "per_iteration": every load's
@@ -123,12 +126,14 @@ class ExudynOptions:
         choice("contact", self.contact, CONTACT_FORMS)
         integer("max_steps_per_interval", self.max_steps_per_interval, 1)
 
-    def solver_for(self, head_feedback) -> str:
+    def solver_for(self, head_feedback, contact: bool = False) -> str:
         """The solver to use for ``head_feedback`` ("auto" resolved).
 
         Parameters
         ----------
         head_feedback : HeadFeedback
+        contact : bool
+            Whether the scene has substrate contact.
 
         Returns
         -------
@@ -136,7 +141,7 @@ class ExudynOptions:
         """
         if self.solver != "auto":
             return self.solver
-        return IMPLICIT_SOLVERS[0] if head_feedback.stiff else "DOPRI5"
+        return IMPLICIT_SOLVERS[0] if head_feedback.stiff or contact else "DOPRI5"
 
     def explicit_tolerance(self, scenario) -> float:
         """The explicit solvers' absolute tolerance for ``scenario`` (module docstring).

@@ -101,7 +101,7 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
     instance("scenario", scenario, Scenario)
     options = _options(options, kwargs)
     check_scenario(scenario)
-    method = options.solver_for(scenario.head_feedback)
+    method = options.solver_for(scenario.head_feedback, scenario.contact is not None)
     mode = options.loads_for(method)
     body = build_body(scenario)
     container = exu.SystemContainer()
@@ -205,7 +205,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     """
     instance("scenario", scenario, Scenario)
     opts = _options(options, kwargs)
-    method = opts.solver_for(scenario.head_feedback)
+    method = opts.solver_for(scenario.head_feedback, scenario.contact is not None)
     t_eval = scenario.output_times()
     details: dict = {}
     if method not in IMPLICIT_SOLVERS:

@@ -18,7 +18,7 @@ from exu_floatbeam.model.loads.contact import Contact
 pytest.importorskip("exudyn")
 
 R = 0.05
-EXUDYN = {"tolerance": 1e-11, "max_step": 0.01}
+EXUDYN = {"solver": "DOPRI5", "tolerance": 1e-11, "max_step": 0.01}   # GeneralContact (the implicit default holds it)
 SAME_MODEL = 1e-8
 
 
@@ -112,4 +112,12 @@ def test_the_contact_form_is_checked():
     with pytest.raises(fb.ParameterError, match="contact must be one of 'auto', 'held', 'general_contact'"):
         fb.simulate(sc, "exudyn", contact="spheres")
     with pytest.raises(fb.ParameterError, match="contact='held' .* needs them held"):
-        fb.simulate(sc.replace(head_feedback="frame"), "exudyn", contact="held")
+        fb.simulate(sc.replace(head_feedback="frame"), "exudyn", contact="held", solver="DOPRI5")
+
+
+def test_a_contact_scene_takes_the_implicit_solver_and_holds_its_contact_by_default():
+    # the frame head alone would run DOPRI5, where the contact is GeneralContact's (30x slower, bench_contact)
+    sc = _resting_on_the_path("exact").replace(head_feedback="frame", shape_feedback="modal", t_end=0.5)
+    solution = fb.simulate(sc, "exudyn")
+    assert solution.info.details["held_contact"] == "exact"
+    assert _close(fb.simulate(sc), solution, bound=1e-4) > 0.0

@@ -31,10 +31,10 @@ def _incline(friction: float) -> fb.Scenario:
 
 @pytest.mark.slow
 def test_a_contact_run_with_friction_prints_no_exudyn_warning_and_friction_acts(capfd):
-    rough = fb.simulate(_incline(0.2), "exudyn", tolerance=1e-11, max_step=0.01)
+    rough = fb.simulate(_incline(0.2), "exudyn", solver="DOPRI5", tolerance=1e-11, max_step=0.01)   # GeneralContact
     out = capfd.readouterr()
     assert WARNING not in out.out + out.err
-    smooth = fb.simulate(_incline(0.0), "exudyn", tolerance=1e-11, max_step=0.01)
+    smooth = fb.simulate(_incline(0.0), "exudyn", solver="DOPRI5", tolerance=1e-11, max_step=0.01)
     standalone = fb.simulate(_incline(0.2))
     # friction slows the slide down the incline (0.2 < tan 0.3): the rough body ends 0.09 behind the smooth one
     assert np.linalg.norm(smooth.head[-1] - rough.head[-1]) > 0.05
