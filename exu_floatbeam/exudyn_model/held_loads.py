@@ -251,9 +251,9 @@ class HeldLoads:
         where = self._where(mbs)
         # one evaluation with the Jacobians: the check here, and the expansion of the repeated or the next step
         if ev.compiled:
-            error = check_step(t, coordinates, velocities, where, self._ltg, self.index, ev.ints, ev.floats, ev.target,
-                               ev.points, ev.projection, ev.force, ev.jq, ev.jv, ev.work, self.force, self.stiffness,
-                               self.damping, self._defect, zeta, zeta_dot)
+            error = check_step(t, coordinates, velocities, where, self._ltg, self.index, ev.ints, ev.floats,
+                               ev.target_model, ev.target, ev.points, ev.projection, ev.force, ev.jq, ev.jv, ev.work,
+                               self.force, self.stiffness, self.damping, self._defect, zeta, zeta_dot)
             if error != error:
                 check_finite_state(coordinates[where] + velocities[where], t)
         else:
@@ -283,9 +283,9 @@ class HeldLoads:
         else:
             self._added[:] = 0.0
         if ev.compiled:
-            changed = finish_step(t_next, zeta, zeta_dot, ev.ints, ev.floats, ev.target, ev.target_next, ev.force,
-                                  ev.jq, ev.jv, self._added, self.index, self.force, self.stiffness, self.damping,
-                                  self._last_jv, ev.work[0])
+            changed = finish_step(t_next, zeta, zeta_dot, ev.ints, ev.floats, ev.target_model, ev.target,
+                                  ev.target_next, ev.force, ev.jq, ev.jv, self._added, self.index, self.force,
+                                  self.stiffness, self.damping, self._last_jv, ev.work[0])
             self._set(t_next, changed)
         else:
             ev.shift_time(t, t_next, zeta, zeta_dot)

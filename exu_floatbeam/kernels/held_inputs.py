@@ -3,8 +3,8 @@ does not compute itself.
 
 :func:`held_arrays` packs a body's elastic law, feedback and plane friction; :class:`HeldEvaluator` evaluates them
 (with or without their Jacobians) at a state, filling first what the kernel takes as arrays where it has no closed
-form: the commanded pose of an orientation target other than the paper's, or on a curve without a closed form
-(``FeedbackLoads.target``, and its feedforward), and the closest points on such a curve (numpy:
+form: the commanded pose of an orientation target other than the paper's and the mean axis, or on a curve without a closed
+form (``FeedbackLoads.target``, and its feedforward), and the closest points on such a curve (numpy:
 :meth:`~exu_floatbeam.substrate.Curve.closest`, the curvature from the curve's derivatives, its slope by central
 differences that do not straddle a curvature jump).
 """
@@ -15,9 +15,18 @@ import numpy as np
 
 from ..model.elastic import ExactStrainForce
 from ..model.stations import station_psi
-from ..model.target import HeadTangent
+from ..model.target import HeadTangent, MeanAxis
 from .curves import curve_spec
-from .hold_step import flatten, held_loads_flat, shift_head, target_at
+from .hold_step import (
+    TARGET_COMPILED,
+    fill_target,
+    flatten,
+    held_loads_flat,
+    mean_axis_target,
+    no_target,
+    pack_target,
+    shift_head,
+)
 from .linearized_loads import (
     ALL_PARTS,
     FRAME,
@@ -134,6 +143,31 @@ def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays
                       station_psi=_c(station_psi(body)), nodal_shape_sum=_c(nodal_sum), nodal_gram=_c(nodal_gram))
 
 
+def held_target(body, feedback=None) -> np.ndarray:
+    """The compiled target's array (:func:`~exu_floatbeam.kernels.hold_step.pack_target`) of a mean-axis target on
+    a closed-form curve; :func:`~exu_floatbeam.kernels.hold_step.no_target`'s for any other.
+
+    Parameters
+    ----------
+    body : FloatingBody
+    feedback : FeedbackLoads, optional
+
+    Returns
+    -------
+    ndarray, float64
+    """
+    if feedback is None or type(feedback.orientation) is not MeanAxis:
+        return no_target()
+    spec = curve_spec(feedback.substrate)
+    if spec is None:
+        return no_target()
+    arc = feedback._commanded.arc            # the reference's own table: both pair the stations alike
+    return pack_target(int(spec.kind), _c(spec.parameters), float(feedback.speed),
+                       float(feedback.orientation.acceleration_feedforward), float(body.mass), float(body.inertia0),
+                       _c(body.first_moment), _c(body.stations), _c(body.weights), _c(arc.nodes), _c(arc.cumulative),
+                       _c([arc.start_speed, arc.end_speed]))
+
+
 def project_on(substrate, points: np.ndarray, projection: np.ndarray, slope: bool) -> None:
     """The closest points of ``points`` on any curve, as the kernel's projection rows (numpy).
 
@@ -192,7 +226,8 @@ class HeldEvaluator:
     ----------
     arrays : HeldArrays
     compiled : bool
-        Target and closest points are the kernel's own: a step's work is two compiled calls
+        Target (the paper's or the mean axis) and closest points are the kernel's own: a step's work is two compiled
+        calls
         (:func:`~exu_floatbeam.kernels.hold_step.check_step`, :func:`~exu_floatbeam.kernels.hold_step.finish_step`).
     force, jq, jv : ndarray, shapes (n,), (n, n), (n, n)
         The last evaluation (the Jacobians: the last one that asked for them).
@@ -202,6 +237,8 @@ class HeldEvaluator:
         The shape feedback's points and closest points of the last evaluation.
     ints, floats : ndarray
         :func:`~exu_floatbeam.kernels.hold_step.flatten` of :attr:`arrays`.
+    target_model : ndarray
+        :func:`held_target`: the compiled mean-axis target's array, or a placeholder.
     work : ndarray, shape (4, work_rows(N), n)
         Scratch space of the kernels.
     """
@@ -219,7 +256,9 @@ class HeldEvaluator:
         self._targets = (np.zeros(TARGET_SIZE), np.zeros(TARGET_SIZE))
         self.target_next = np.zeros(TARGET_SIZE)
         law = self.arrays.law
-        self._python_target = feedback is not None and not law.target_in_kernel
+        self.target_model = held_target(body, feedback)
+        self._compiled_mean_axis = self.target_model[0] == TARGET_COMPILED
+        self._python_target = feedback is not None and not (law.target_in_kernel or self._compiled_mean_axis)
         self._python_projection = law.shape != NONE and not law.projection_in_kernel
         self._slope = law.curvature_feedforward
         self._target_times: dict = {}       # the last commanded poses by time (a Python target is costly)
@@ -241,6 +280,8 @@ class HeldEvaluator:
         """
         if self._python_target:
             self._fill_target(t)
+        elif self._compiled_mean_axis:
+            mean_axis_target(t, self.target_model, self.target)
         if self._python_projection:
             shape_points(zeta, self.arrays.law.shape, self.arrays.stations, self.arrays.axis_shapes, self.points)
             project_on(self.feedback.substrate, self.points, self.projection, self._slope)
@@ -268,7 +309,7 @@ class HeldEvaluator:
             if self._python_target:
                 self._fill_target(t, target)
             else:
-                target_at(t, self.ints, self.floats, target)
+                fill_target(t, self.ints, self.floats, self.target_model, target)
         shift_head(zeta, zeta_dot, self.ints, self.floats, before, after, self.force, self.jq, self.work[0])
 
     def _fill_target(self, t: float, out: np.ndarray | None = None) -> None:

@@ -45,10 +45,23 @@ def _python_functions(mbs):
     return found
 
 
-def test_the_accurate_variant_calls_python_once_per_step():
-    sc = _accurate(0.2, 0.3)
+CONFORMING_SECTION = dict(orientation_target=fb.MeanAxis(acceleration_feedforward=1.0), curvature_feedforward=1.0,
+                          spring_reaction=True, head_feedback="section")
+
+
+def _conforming_section(offset, angle, n=2, t_end=2.0):
+    return fb.paper_scenario(deformation="dynamic", n_modes=n, t_end=t_end, output_step=0.25,
+                             initial_head_offset=(0.0, offset), initial_angle_offset=angle,
+                             **CONFORMING_SECTION).replace(basis="curvature")
+
+
+@pytest.mark.parametrize("make", [_accurate, _conforming_section], ids=["accurate", "conforming-section"])
+def test_the_accurate_variant_calls_python_once_per_step(make):
+    """Also the conforming controller on the section head: its mean-axis target and feedforward are compiled."""
+    sc = make(0.2, 0.3)
     system = build_system(sc, implicit_step=0.01)
     assert system.held is not None and system.held.per_iteration == ()
+    assert system.held.evaluator.compiled                    # target and closest points in the kernel's one call
     assert _python_functions(system.mbs) == []             # no forceUserFunction, no load user function
     USER_FUNCTION_CALLS.clear()
     integrate_trusted(system.mbs, system.items, sc.output_times(), 0.0, 0.01, "GeneralizedAlpha", 20_000,

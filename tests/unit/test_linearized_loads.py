@@ -1,12 +1,15 @@
 """The held loads' kernel (exu_floatbeam/kernels/linearized_loads.py): its forces are the numpy reference laws', its
-Jacobians the central differences of its forces, for every variant it covers (closed-form curves in the kernel, the
-others and the mean-axis target through the Python inputs)."""
+Jacobians the central differences of its forces, for every variant it covers (closed-form curves and the mean-axis
+target on them in the kernel, the others through the Python inputs); the compiled mean-axis target is the Python
+one."""
 import numpy as np
 import pytest
 
 import exu_floatbeam as fb
 from exu_floatbeam.discretization import discrete_model
 from exu_floatbeam.kernels.held_inputs import HeldEvaluator, curvature_slope
+from exu_floatbeam.kernels.hold_step import mean_axis_target
+from exu_floatbeam.kernels.linearized_loads import TARGET_SIZE
 from exu_floatbeam.model.loads.body_forces import PlaneFriction
 
 SPLINE = fb.SplineCurve([(0.0, 0.0), (1.5, 0.4), (3.0, 0.2), (4.5, 0.9), (6.0, 0.5)])
@@ -22,6 +25,8 @@ CASES = {
                                   plane_friction=fb.PlaneFrictionLaw(forward=0.1, backward=0.3, lateral=0.5)),
     "spline-conforming": dict(substrate=SPLINE, orientation_target="mean_axis", curvature_feedforward=1.0,
                               spring_reaction=True, n_modes=1, speed=0.3),
+    "arc-mean-axis-feedforward": dict(substrate=fb.CircularArc((0.0, -3.0), 3.0, 1.2, 1.5), head_feedback="section",
+                                      orientation_target=fb.MeanAxis(acceleration_feedforward=0.7), n_modes=1),
     "arc-section-nodal": dict(substrate=fb.CircularArc((0.0, -3.0), 3.0, 1.2, 1.5), head_feedback="section",
                               shape_feedback="nodal", n_modes=1),
 }
@@ -104,3 +109,29 @@ def test_moving_an_evaluation_in_time_is_evaluating_at_the_other_time(case):
     assert np.abs(held.force - moved_from).max() > 1e-6          # the target moved
     for shifted, expected in zip((held.force, held.jq, held.jv), direct):
         np.testing.assert_allclose(shifted, expected, rtol=0, atol=1e-12 * max(1.0, np.abs(expected).max()))
+
+
+@pytest.mark.parametrize("case", ["conforming", "feedforward", "arc-mean-axis-feedforward"])
+def test_the_compiled_mean_axis_target_is_the_python_one(case):
+    """On a closed-form curve the held path's mean-axis target and feedforward are compiled (no Python per step);
+    they are the reference's (model/target.py, FeedbackLoads.feedforward), from behind the curve's start (the
+    stations on its start tangent) through the paper path's kink to beyond its end."""
+    model, held, _ = _model(case)
+    assert held.compiled and not held._python_target
+    speed, end = model.scenario.speed, model.feedback.substrate.s_end
+    compiled, python = np.empty(TARGET_SIZE), np.empty(TARGET_SIZE)
+    largest_feedforward = 0.0
+    for t in np.concatenate([[0.0, 0.37], np.linspace(0.5, 1.2 * end / speed, 23)]):
+        mean_axis_target(float(t), held.target_model, compiled)
+        held._fill_target(float(t), python)
+        for group in ([0, 1, 4], [2, 3, 5], [6, 7, 8]):      # pose, rates, feedforward: each to its own scale
+            scale = max(np.abs(python[group]).max(), 1e-9)
+            assert np.abs(compiled[group] - python[group]).max() <= 1e-10 * scale, (case, t, compiled - python)
+        largest_feedforward = max(largest_feedforward, np.abs(python[6:]).max())
+    feedforward = model.feedback.orientation.acceleration_feedforward > 0.0
+    assert (largest_feedforward > 1e-6) == feedforward          # the feedforward, where on, is not trivial
+
+
+def test_a_mean_axis_target_on_a_curve_without_closed_form_stays_python():
+    _, held, _ = _model("spline-conforming")
+    assert held._python_target and not held.compiled
