@@ -1,9 +1,10 @@
 """The held loads of one body packed for :mod:`~exu_floatbeam.kernels.linearized_loads`, and the inputs the kernel
 does not compute itself.
 
-:func:`held_arrays` packs a body's elastic law, feedback and plane friction; :class:`HeldEvaluator` evaluates them
-(with or without their Jacobians) at a state, filling first what the kernel takes as arrays where it has no closed
-form: the commanded pose of an orientation target other than the paper's and the mean axis, or on a curve without a closed
+:func:`held_arrays` packs a body's elastic law, feedback and plane friction, :func:`held_target` a mean-axis target
+on a closed-form curve (compiled, :func:`~exu_floatbeam.kernels.hold_step.mean_axis_target`); :class:`HeldEvaluator`
+evaluates them (with or without their Jacobians) at a state, filling first what the kernel takes as arrays where it
+has no closed form: the commanded pose of an orientation target other than these, or on a curve without a closed
 form (``FeedbackLoads.target``, and its feedforward), and the closest points on such a curve (numpy:
 :meth:`~exu_floatbeam.substrate.Curve.closest`, the curvature from the curve's derivatives, its slope by central
 differences that do not straddle a curvature jump).
