@@ -2,7 +2,7 @@
 does not compute itself.
 
 :func:`held_arrays` packs a body's elastic law, feedback and plane friction, :func:`held_target` a mean-axis target
-on a closed-form curve (compiled, :func:`~exu_floatbeam.kernels.hold_step.mean_axis_target`); :class:`HeldEvaluator`
+on a closed-form curve (compiled, :func:`~exu_floatbeam.kernels.targets.mean_axis_target`); :class:`HeldEvaluator`
 evaluates them (with or without their Jacobians) at a state, filling first what the kernel takes as arrays where it
 has no closed form: the commanded pose of an orientation target other than these, or on a curve without a closed
 form (``FeedbackLoads.target``, and its feedforward), and the closest points on such a curve (numpy:
@@ -18,16 +18,7 @@ from ..model.elastic import ExactStrainForce
 from ..model.stations import station_psi
 from ..model.target import HeadTangent, MeanAxis
 from .curves import curve_spec
-from .hold_step import (
-    TARGET_COMPILED,
-    fill_target,
-    flatten,
-    held_loads_flat,
-    mean_axis_target,
-    no_target,
-    pack_target,
-    shift_head,
-)
+from .hold_step import fill_target, flatten, held_loads_flat, shift_head
 from .linearized_loads import (
     ALL_PARTS,
     FRAME,
@@ -43,6 +34,7 @@ from .linearized_loads import (
     work_rows,
 )
 from .packing import ElasticArrays
+from .targets import TARGET_COMPILED, mean_axis_target, no_target, pack_mean_axis
 
 CURVATURE_STEP = 1e-6       # the central difference of the curvature on curves without a closed form
 
@@ -145,8 +137,8 @@ def held_arrays(body, elastic_force, feedback=None, friction=None) -> HeldArrays
 
 
 def held_target(body, feedback=None) -> np.ndarray:
-    """The compiled target's array (:func:`~exu_floatbeam.kernels.hold_step.pack_target`) of a mean-axis target on
-    a closed-form curve; :func:`~exu_floatbeam.kernels.hold_step.no_target`'s for any other.
+    """The compiled target's array (:func:`~exu_floatbeam.kernels.targets.pack_mean_axis`) of a mean-axis target
+    on a closed-form curve; :func:`~exu_floatbeam.kernels.targets.no_target`'s for any other.
 
     Parameters
     ----------
@@ -163,7 +155,7 @@ def held_target(body, feedback=None) -> np.ndarray:
     if spec is None:
         return no_target()
     arc = feedback._commanded.arc            # the reference's own table: both pair the stations alike
-    return pack_target(int(spec.kind), _c(spec.parameters), float(feedback.speed),
+    return pack_mean_axis(int(spec.kind), _c(spec.parameters), float(feedback.speed),
                        float(feedback.orientation.acceleration_feedforward), float(body.mass), float(body.inertia0),
                        _c(body.first_moment), _c(body.stations), _c(body.weights), _c(arc.nodes), _c(arc.cumulative),
                        _c([arc.start_speed, arc.end_speed]))

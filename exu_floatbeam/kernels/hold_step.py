@@ -6,8 +6,9 @@ of arrays costs ~12 us to pass from Python at every call, two arrays ~0.3 us); :
 :func:`~exu_floatbeam.kernels.linearized_loads.held_loads` from them; :func:`shift_head` moves an evaluation to
 another commanded pose (the only time dependence); :func:`hold_error` compares the loads with the hold at a state;
 :func:`scatter` and :func:`hand_over` write the hold's ``ObjectGenericODE2`` data in Exudyn's coordinates.
-A mean-axis orientation target on a closed-form curve is the kernel's too: :func:`pack_target` packs it (its own flat
-array, ``target_model``), :func:`fill_target` fills the commanded pose and its acceleration feedforward from it.
+A mean-axis orientation target on a closed-form curve is the kernel's too: its own flat array ``target_model``
+(:func:`~exu_floatbeam.kernels.targets.pack_mean_axis`), from which :func:`fill_target` fills the commanded pose and
+its acceleration feedforward.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from .linearized_loads import (
 )
 from .packing import ElasticArrays
 from .rhs import INLINE
-from .targets import MEAN_AXIS, commanded_pose, rigid_feedforward
+from .targets import TARGET_COMPILED, TARGET_KIND, mean_axis_target
 
 
 @njit(cache=True, error_model="numpy")
@@ -236,96 +237,6 @@ def target_at(t, ints, floats, target):
     target[6] = target[7] = target[8] = 0.0
 
 
-# The mean-axis target as one flat array (target_model): a header of scalars, the curve's parameters, then the
-# stations, their weights and the arc-length table. Its first entry says whose target it is: TARGET_COMPILED (this
-# array's) or TARGET_OTHER (the paper's target_at, or the caller's).
-TARGET_OTHER, TARGET_COMPILED = 0.0, 1.0
-_T_KIND, _T_CURVE, _T_SPEED, _T_GAIN, _T_MASS, _T_INERTIA, _T_MOMENT, _T_ENDS, _T_SIZES, _T_PARAMETERS = (
-    0, 1, 2, 3, 4, 5, 6, 8, 10, 12)
-_T_ARRAYS = _T_PARAMETERS + 8
-
-
-def pack_target(curve_kind: int, curve: np.ndarray, speed: float, gain: float, mass: float, inertia0: float,
-                first_moment: np.ndarray, stations: np.ndarray, weights: np.ndarray, nodes: np.ndarray,
-                cumulative: np.ndarray, arc_ends: np.ndarray) -> np.ndarray:
-    """The mean-axis target as the flat array :func:`fill_target` takes.
-
-    Parameters
-    ----------
-    curve_kind : int
-        The :class:`~exu_floatbeam.kernels.curves.CurveSpec` kind (a closed-form curve).
-    curve : ndarray, shape (8,)
-        Its parameters.
-    speed : float
-        The target's speed along the curve (nondimensional).
-    gain : float
-        The acceleration feedforward's gain ``k`` (0: off).
-    mass, inertia0 : float
-        The undeformed body's mass and polar moment about the frame origin (nondimensional).
-    first_moment : ndarray, shape (2,)
-        Its first moment I1.
-    stations, weights : ndarray, shape (N,)
-        The body's stations and weights (the chord's pairing).
-    nodes, cumulative : ndarray, shape (K,)
-        The reference's arc-length table (:class:`~exu_floatbeam.model.target.ArcLength`).
-    arc_ends : ndarray, shape (2,)
-        ``|eta'|`` at the curve's start and end.
-
-    Returns
-    -------
-    ndarray, float64
-    """
-    header = np.zeros(_T_PARAMETERS)
-    header[_T_KIND], header[_T_CURVE], header[_T_SPEED], header[_T_GAIN] = TARGET_COMPILED, curve_kind, speed, gain
-    header[_T_MASS], header[_T_INERTIA] = mass, inertia0
-    header[_T_MOMENT:_T_MOMENT + 2], header[_T_ENDS:_T_ENDS + 2] = first_moment, arc_ends
-    header[_T_SIZES], header[_T_SIZES + 1] = len(stations), len(nodes)
-    parts = [header, curve, stations, weights, nodes, cumulative]
-    return np.ascontiguousarray(np.concatenate([np.asarray(a, dtype=float).ravel() for a in parts]))
-
-
-def no_target() -> np.ndarray:
-    """The ``target_model`` of a model whose target is not :func:`pack_target`'s (the paper's, or the caller's).
-
-    Returns
-    -------
-    ndarray, shape (_T_ARRAYS,)
-    """
-    out = np.zeros(_T_ARRAYS)
-    out[_T_KIND] = TARGET_OTHER
-    return out
-
-
-@njit(cache=True, error_model="numpy")
-def mean_axis_target(t, target_model, target):
-    """The mean-axis commanded pose at ``t`` and its acceleration feedforward into ``target`` (as
-    :func:`held_loads` reads it: position, velocity, angle, rate, feedforward force (global) and torque).
-
-    Parameters
-    ----------
-    t : float
-    target_model : ndarray
-        :func:`pack_target`'s array.
-    target : ndarray, shape (TARGET_SIZE,)
-        Written in place.
-    """
-    g = target_model
-    n, k = int(g[_T_SIZES] + 0.5), int(g[_T_SIZES + 1] + 0.5)
-    curve = g[_T_PARAMETERS:_T_ARRAYS]
-    stations, weights = g[_T_ARRAYS:_T_ARRAYS + n], g[_T_ARRAYS + n:_T_ARRAYS + 2 * n]
-    nodes, cumulative = g[_T_ARRAYS + 2 * n:_T_ARRAYS + 2 * n + k], g[_T_ARRAYS + 2 * n + k:_T_ARRAYS + 2 * n + 2 * k]
-    x, y, vx, vy, angle, rate, ax, ay, alpha = commanded_pose(MEAN_AXIS, int(g[_T_CURVE] + 0.5), curve, t,
-                                                              g[_T_SPEED], stations, weights, nodes, cumulative,
-                                                              g[_T_ENDS:_T_ENDS + 2])
-    target[0], target[1], target[2], target[3], target[4], target[5] = x, y, vx, vy, angle, rate
-    gain = g[_T_GAIN]
-    if gain > 0.0:
-        target[6], target[7], target[8] = rigid_feedforward(gain, g[_T_MASS], g[_T_INERTIA],
-                                                            g[_T_MOMENT:_T_MOMENT + 2], angle, rate, ax, ay, alpha)
-    else:
-        target[6] = target[7] = target[8] = 0.0
-
-
 @njit(cache=True, error_model="numpy")
 def fill_target(t, ints, floats, target_model, target):
     """The kernel's commanded pose at ``t`` into ``target``: the mean axis of ``target_model``, or the paper's
@@ -337,14 +248,15 @@ def fill_target(t, ints, floats, target_model, target):
     ints, floats : ndarray
         :func:`flatten` of the model.
     target_model : ndarray
-        :func:`pack_target`'s array or :func:`no_target`'s.
+        :func:`~exu_floatbeam.kernels.targets.pack_mean_axis`'s array (the mean axis), or
+        :func:`~exu_floatbeam.kernels.targets.no_target`'s.
     target : ndarray, shape (TARGET_SIZE,)
 
     Returns
     -------
     bool
     """
-    if target_model[_T_KIND] == TARGET_COMPILED:
+    if target_model[TARGET_KIND] == TARGET_COMPILED:
         mean_axis_target(t, target_model, target)
         return True
     if ints[3] != 0:
@@ -470,7 +382,8 @@ def check_step(t, coordinates, velocities, where, ltg, index, ints, floats, targ
     ints, floats : ndarray
         :func:`flatten` of the model (``target_in_kernel`` and ``projection_in_kernel`` where they apply).
     target_model : ndarray
-        :func:`pack_target`'s array (a mean-axis target) or :func:`no_target`'s.
+        :func:`~exu_floatbeam.kernels.targets.pack_mean_axis`'s array (the mean axis), or
+        :func:`~exu_floatbeam.kernels.targets.no_target`'s.
     target, points, projection, f, jq, jv, work
         As for :func:`held_loads_flat`.
     force, stiffness, damping, defect
@@ -484,7 +397,7 @@ def check_step(t, coordinates, velocities, where, ltg, index, ints, floats, targ
     """
     if not gather_state(coordinates, velocities, where, zeta, zeta_dot):
         return np.nan
-    if target_model[_T_KIND] == TARGET_COMPILED:
+    if target_model[TARGET_KIND] == TARGET_COMPILED:
         mean_axis_target(t, target_model, target)
     model = _model_of(ints, floats)
     held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, work[0], work[1], work[2], work[3],
@@ -505,7 +418,8 @@ def finish_step(t_next, zeta, zeta_dot, ints, floats, target_model, target, targ
     zeta, zeta_dot : ndarray, shape (n,)
     ints, floats : ndarray
     target_model : ndarray
-        :func:`pack_target`'s array or :func:`no_target`'s.
+        :func:`~exu_floatbeam.kernels.targets.pack_mean_axis`'s array (the mean axis), or
+        :func:`~exu_floatbeam.kernels.targets.no_target`'s.
     target : ndarray, shape (TARGET_SIZE,)
         The commanded pose of the evaluation.
     target_next : ndarray, shape (TARGET_SIZE,)

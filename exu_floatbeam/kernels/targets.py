@@ -12,7 +12,9 @@ time:
 
 :func:`commanded_pose` returns ``(x, y, vx, vy, angle, rate, ax, ay, alpha)`` (accelerations zero for the
 head tangent, which provides none); :func:`rigid_feedforward` the acceleration feedforward of
-:meth:`~exu_floatbeam.model.loads.feedback.FeedbackLoads.feedforward`.
+:meth:`~exu_floatbeam.model.loads.feedback.FeedbackLoads.feedforward`. For the Exudyn engine's held loads the mean
+axis also comes as one flat array (:func:`pack_mean_axis`), evaluated with its feedforward by
+:func:`mean_axis_target`.
 """
 
 import math
@@ -234,3 +236,97 @@ def rigid_feedforward(gain, mass, inertia0, first_moment, angle, rate, ax, ay, a
     jx, jy, w2 = -cy, cx, rate * rate
     return (gain * (mass * ax + jx * alpha - w2 * cx), gain * (mass * ay + jy * alpha - w2 * cy),
             gain * (jx * ax + jy * ay + inertia0 * alpha))
+
+
+# The mean-axis target as one flat array (target_model): a header of scalars, the curve's parameters, then the
+# stations, their weights and the arc-length table. Its first entry says whose target it is: TARGET_COMPILED (this
+# array's) or TARGET_OTHER (the paper's, or one the caller fills).
+TARGET_OTHER, TARGET_COMPILED = 0.0, 1.0
+TARGET_KIND = 0           # where the array says which it is
+_T_CURVE, _T_SPEED, _T_GAIN, _T_MASS, _T_INERTIA, _T_MOMENT, _T_ENDS, _T_SIZES, _T_PARAMETERS = (
+    1, 2, 3, 4, 5, 6, 8, 10, 12)
+_T_ARRAYS = _T_PARAMETERS + 8
+
+
+def pack_mean_axis(curve_kind: int, curve: np.ndarray, speed: float, gain: float, mass: float, inertia0: float,
+                   first_moment: np.ndarray, stations: np.ndarray, weights: np.ndarray, nodes: np.ndarray,
+                   cumulative: np.ndarray, arc_ends: np.ndarray) -> np.ndarray:
+    """The mean-axis target as one flat array (what :func:`mean_axis_target` and the held loads'
+    :func:`~exu_floatbeam.kernels.hold_step.fill_target` take).
+
+    Parameters
+    ----------
+    curve_kind : int
+        The :class:`~exu_floatbeam.kernels.curves.CurveSpec` kind (a closed-form curve).
+    curve : ndarray, shape (8,)
+        Its parameters.
+    speed : float
+        The target's speed along the curve (nondimensional).
+    gain : float
+        The acceleration feedforward's gain ``k`` (0: off).
+    mass, inertia0 : float
+        The undeformed body's mass and polar moment about the frame origin (nondimensional).
+    first_moment : ndarray, shape (2,)
+        Its first moment I1.
+    stations, weights : ndarray, shape (N,)
+        The body's stations and weights (the chord's pairing).
+    nodes, cumulative : ndarray, shape (K,)
+        The reference's arc-length table (:class:`~exu_floatbeam.model.target.ArcLength`).
+    arc_ends : ndarray, shape (2,)
+        ``|eta'|`` at the curve's start and end.
+
+    Returns
+    -------
+    ndarray, float64
+    """
+    header = np.zeros(_T_PARAMETERS)
+    header[TARGET_KIND], header[_T_CURVE], header[_T_SPEED], header[_T_GAIN] = TARGET_COMPILED, curve_kind, speed, gain
+    header[_T_MASS], header[_T_INERTIA] = mass, inertia0
+    header[_T_MOMENT:_T_MOMENT + 2], header[_T_ENDS:_T_ENDS + 2] = first_moment, arc_ends
+    header[_T_SIZES], header[_T_SIZES + 1] = len(stations), len(nodes)
+    parts = [header, curve, stations, weights, nodes, cumulative]
+    return np.ascontiguousarray(np.concatenate([np.asarray(a, dtype=float).ravel() for a in parts]))
+
+
+def no_target() -> np.ndarray:
+    """The flat array of a target that is not :func:`pack_mean_axis`'s (the paper's, or the caller's).
+
+    Returns
+    -------
+    ndarray, shape (20,)
+        Zeros: the header and curve part of :func:`pack_mean_axis`'s, no stations.
+    """
+    out = np.zeros(_T_ARRAYS)
+    out[TARGET_KIND] = TARGET_OTHER
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def mean_axis_target(t, target_model, target):
+    """The mean-axis commanded pose at ``t`` and its acceleration feedforward into ``target`` (as the held loads'
+    :func:`~exu_floatbeam.kernels.linearized_loads.held_loads` reads it: position, velocity, angle, rate,
+    feedforward force (global) and torque).
+
+    Parameters
+    ----------
+    t : float
+    target_model : ndarray
+        :func:`pack_mean_axis`'s array.
+    target : ndarray, shape (9,)
+        Written in place.
+    """
+    g = target_model
+    n, k = int(g[_T_SIZES] + 0.5), int(g[_T_SIZES + 1] + 0.5)
+    curve = g[_T_PARAMETERS:_T_ARRAYS]
+    stations, weights = g[_T_ARRAYS:_T_ARRAYS + n], g[_T_ARRAYS + n:_T_ARRAYS + 2 * n]
+    nodes, cumulative = g[_T_ARRAYS + 2 * n:_T_ARRAYS + 2 * n + k], g[_T_ARRAYS + 2 * n + k:_T_ARRAYS + 2 * n + 2 * k]
+    x, y, vx, vy, angle, rate, ax, ay, alpha = commanded_pose(MEAN_AXIS, int(g[_T_CURVE] + 0.5), curve, t,
+                                                              g[_T_SPEED], stations, weights, nodes, cumulative,
+                                                              g[_T_ENDS:_T_ENDS + 2])
+    target[0], target[1], target[2], target[3], target[4], target[5] = x, y, vx, vy, angle, rate
+    gain = g[_T_GAIN]
+    if gain > 0.0:
+        target[6], target[7], target[8] = rigid_feedforward(gain, g[_T_MASS], g[_T_INERTIA],
+                                                            g[_T_MOMENT:_T_MOMENT + 2], angle, rate, ax, ay, alpha)
+    else:
+        target[6] = target[7] = target[8] = 0.0

@@ -8,8 +8,8 @@ import pytest
 import exu_floatbeam as fb
 from exu_floatbeam.discretization import discrete_model
 from exu_floatbeam.kernels.held_inputs import HeldEvaluator, curvature_slope
-from exu_floatbeam.kernels.hold_step import mean_axis_target
 from exu_floatbeam.kernels.linearized_loads import TARGET_SIZE
+from exu_floatbeam.kernels.targets import mean_axis_target
 from exu_floatbeam.model.loads.body_forces import PlaneFriction
 
 SPLINE = fb.SplineCurve([(0.0, 0.0), (1.5, 0.4), (3.0, 0.2), (4.5, 0.9), (6.0, 0.5)])
