@@ -34,7 +34,7 @@ from .linearized_loads import (
     work_rows,
 )
 from .packing import ElasticArrays
-from .targets import TARGET_COMPILED, mean_axis_target, no_target, pack_mean_axis
+from .targets import TARGET_COMPILED, TARGET_KIND, mean_axis_target, no_target, pack_mean_axis
 
 CURVATURE_STEP = 1e-6       # the central difference of the curvature on curves without a closed form
 
@@ -156,9 +156,9 @@ def held_target(body, feedback=None) -> np.ndarray:
         return no_target()
     arc = feedback._commanded.arc            # the reference's own table: both pair the stations alike
     return pack_mean_axis(int(spec.kind), _c(spec.parameters), float(feedback.speed),
-                       float(feedback.orientation.acceleration_feedforward), float(body.mass), float(body.inertia0),
-                       _c(body.first_moment), _c(body.stations), _c(body.weights), _c(arc.nodes), _c(arc.cumulative),
-                       _c([arc.start_speed, arc.end_speed]))
+                          float(feedback.orientation.acceleration_feedforward), float(body.mass),
+                          float(body.inertia0), _c(body.first_moment), _c(body.stations), _c(body.weights),
+                          _c(arc.nodes), _c(arc.cumulative), _c([arc.start_speed, arc.end_speed]))
 
 
 def project_on(substrate, points: np.ndarray, projection: np.ndarray, slope: bool) -> None:
@@ -250,7 +250,7 @@ class HeldEvaluator:
         self.target_next = np.zeros(TARGET_SIZE)
         law = self.arrays.law
         self.target_model = held_target(body, feedback)
-        self._compiled_mean_axis = self.target_model[0] == TARGET_COMPILED
+        self._compiled_mean_axis = self.target_model[TARGET_KIND] == TARGET_COMPILED
         self._python_target = feedback is not None and not (law.target_in_kernel or self._compiled_mean_axis)
         self._python_projection = law.shape != NONE and not law.projection_in_kernel
         self._slope = law.curvature_feedforward
