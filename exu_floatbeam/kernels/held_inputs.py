@@ -1,10 +1,12 @@
 """The held loads of one body packed for :mod:`~exu_floatbeam.kernels.linearized_loads`, and the inputs the kernel
 does not compute itself.
 
-:func:`held_arrays` packs a body's elastic law, feedback, plane friction and substrate contact; :class:`HeldEvaluator`
-evaluates them (with or without their Jacobians) at a state, filling first what the kernel takes as arrays where it
-has no closed form: the commanded pose of an orientation target other than the paper's, or on a curve without a
-closed form (``FeedbackLoads.target``, and its feedforward), and the closest points on such a curve (numpy:
+:func:`held_arrays` packs a body's elastic law, feedback, plane friction and substrate contact, :func:`held_target` a
+mean-axis target on a closed-form curve (compiled, :func:`~exu_floatbeam.kernels.targets.mean_axis_target`);
+:class:`HeldEvaluator` evaluates them (with or without their Jacobians) at a state, filling first what the kernel
+takes as arrays where it has no closed form: the commanded pose of an orientation target other than these, or on
+a curve without a closed form (``FeedbackLoads.target``, and its feedforward), and the closest points on such a
+curve (numpy:
 :meth:`~exu_floatbeam.substrate.Curve.closest`, the curvature from the curve's derivatives, its slope by central
 differences that do not straddle a curvature jump).
 """
@@ -15,10 +17,10 @@ import numpy as np
 
 from ..model.elastic import ExactStrainForce
 from ..model.stations import station_psi
-from ..model.target import HeadTangent
+from ..model.target import HeadTangent, MeanAxis
 from .body_loads import _contact_fields as contact_fields  # the standalone kernels' packing of the law
 from .curves import curve_spec
-from .hold_step import flatten, held_loads_flat, shift_head, target_at
+from .hold_step import fill_target, flatten, held_loads_flat, shift_head
 from .linearized_loads import (
     ALL_PARTS,
     FRAME,
@@ -34,6 +36,7 @@ from .linearized_loads import (
     work_rows,
 )
 from .packing import ElasticArrays
+from .targets import TARGET_COMPILED, TARGET_KIND, mean_axis_target, no_target, pack_mean_axis
 
 CURVATURE_STEP = 1e-6       # the central difference of the curvature on curves without a closed form
 
@@ -141,6 +144,31 @@ def held_arrays(body, elastic_force, feedback=None, friction=None, contact=None)
                       contact_vertices=_c(touch["contact_vertices"]))
 
 
+def held_target(body, feedback=None) -> np.ndarray:
+    """The compiled target's array (:func:`~exu_floatbeam.kernels.targets.pack_mean_axis`) of a mean-axis target
+    on a closed-form curve; :func:`~exu_floatbeam.kernels.targets.no_target`'s for any other.
+
+    Parameters
+    ----------
+    body : FloatingBody
+    feedback : FeedbackLoads, optional
+
+    Returns
+    -------
+    ndarray, float64
+    """
+    if feedback is None or type(feedback.orientation) is not MeanAxis:
+        return no_target()
+    spec = curve_spec(feedback.substrate)
+    if spec is None:
+        return no_target()
+    arc = feedback._commanded.arc            # the reference's own table: both pair the stations alike
+    return pack_mean_axis(int(spec.kind), _c(spec.parameters), float(feedback.speed),
+                          float(feedback.orientation.acceleration_feedforward), float(body.mass),
+                          float(body.inertia0), _c(body.first_moment), _c(body.stations), _c(body.weights),
+                          _c(arc.nodes), _c(arc.cumulative), _c([arc.start_speed, arc.end_speed]))
+
+
 def project_on(substrate, points: np.ndarray, projection: np.ndarray, slope: bool) -> None:
     """The closest points of ``points`` on any curve, as the kernel's projection rows (numpy).
 
@@ -200,7 +228,8 @@ class HeldEvaluator:
     ----------
     arrays : HeldArrays
     compiled : bool
-        Target and closest points are the kernel's own: a step's work is two compiled calls
+        Target (the paper's or the mean axis) and closest points are the kernel's own: a step's work is two compiled
+        calls
         (:func:`~exu_floatbeam.kernels.hold_step.check_step`, :func:`~exu_floatbeam.kernels.hold_step.finish_step`).
     force, jq, jv : ndarray, shapes (n,), (n, n), (n, n)
         The last evaluation (the Jacobians: the last one that asked for them).
@@ -210,6 +239,8 @@ class HeldEvaluator:
         The shape feedback's points and closest points of the last evaluation.
     ints, floats : ndarray
         :func:`~exu_floatbeam.kernels.hold_step.flatten` of :attr:`arrays`.
+    target_model : ndarray
+        :func:`held_target`: the compiled mean-axis target's array, or a placeholder.
     work : ndarray, shape (4, work_rows(N), n)
         Scratch space of the kernels.
     """
@@ -227,7 +258,9 @@ class HeldEvaluator:
         self._targets = (np.zeros(TARGET_SIZE), np.zeros(TARGET_SIZE))
         self.target_next = np.zeros(TARGET_SIZE)
         law = self.arrays.law
-        self._python_target = feedback is not None and not law.target_in_kernel
+        self.target_model = held_target(body, feedback)
+        self._compiled_mean_axis = self.target_model[TARGET_KIND] == TARGET_COMPILED
+        self._python_target = feedback is not None and not (law.target_in_kernel or self._compiled_mean_axis)
         self._python_projection = law.shape != NONE and not law.projection_in_kernel
         self._slope = law.curvature_feedforward
         self._target_times: dict = {}       # the last commanded poses by time (a Python target is costly)
@@ -249,6 +282,8 @@ class HeldEvaluator:
         """
         if self._python_target:
             self._fill_target(t)
+        elif self._compiled_mean_axis:
+            mean_axis_target(t, self.target_model, self.target)
         if self._python_projection:
             shape_points(zeta, self.arrays.law.shape, self.arrays.stations, self.arrays.axis_shapes, self.points)
             project_on(self.feedback.substrate, self.points, self.projection, self._slope)
@@ -276,7 +311,7 @@ class HeldEvaluator:
             if self._python_target:
                 self._fill_target(t, target)
             else:
-                target_at(t, self.ints, self.floats, target)
+                fill_target(t, self.ints, self.floats, self.target_model, target)
         shift_head(zeta, zeta_dot, self.ints, self.floats, before, after, self.force, self.jq, self.work[0])
 
     def _fill_target(self, t: float, out: np.ndarray | None = None) -> None:

@@ -6,6 +6,9 @@ of arrays costs ~12 us to pass from Python at every call, two arrays ~0.3 us); :
 :func:`~exu_floatbeam.kernels.linearized_loads.held_loads` from them; :func:`shift_head` moves an evaluation to
 another commanded pose (the only time dependence); :func:`hold_error` compares the loads with the hold at a state;
 :func:`scatter` and :func:`hand_over` write the hold's ``ObjectGenericODE2`` data in Exudyn's coordinates.
+A mean-axis orientation target on a closed-form curve is the kernel's too: its own flat array ``target_model``
+(:func:`~exu_floatbeam.kernels.targets.pack_mean_axis`), from which :func:`fill_target` fills the commanded pose and
+its acceleration feedforward.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from .linearized_loads import (
 )
 from .packing import ElasticArrays
 from .rhs import INLINE
+from .targets import TARGET_COMPILED, TARGET_KIND, mean_axis_target
 
 
 @njit(cache=True, error_model="numpy")
@@ -239,6 +243,34 @@ def target_at(t, ints, floats, target):
 
 
 @njit(cache=True, error_model="numpy")
+def fill_target(t, ints, floats, target_model, target):
+    """The kernel's commanded pose at ``t`` into ``target``: the mean axis of ``target_model``, or the paper's
+    (:func:`target_at`); False (``target`` untouched) when the target is the caller's.
+
+    Parameters
+    ----------
+    t : float
+    ints, floats : ndarray
+        :func:`flatten` of the model.
+    target_model : ndarray
+        :func:`~exu_floatbeam.kernels.targets.pack_mean_axis`'s array (the mean axis), or
+        :func:`~exu_floatbeam.kernels.targets.no_target`'s.
+    target : ndarray, shape (TARGET_SIZE,)
+
+    Returns
+    -------
+    bool
+    """
+    if target_model[TARGET_KIND] == TARGET_COMPILED:
+        mean_axis_target(t, target_model, target)
+        return True
+    if ints[3] != 0:
+        target_at(t, ints, floats, target)
+        return True
+    return False
+
+
+@njit(cache=True, error_model="numpy")
 def shift_head(zeta, zeta_dot, ints, floats, target_from, target_to, f, jq, rows):
     """Move an evaluation of :func:`held_loads` (with Jacobians) from one commanded pose to another.
 
@@ -339,10 +371,11 @@ def hand_over(zeta, zeta_dot, f, jq, jv, added, index, force, stiffness, damping
 
 
 @njit(cache=True, error_model="numpy")
-def check_step(t, coordinates, velocities, where, ltg, index, ints, floats, target, points, projection, f, jq, jv,
-               work, force, stiffness, damping, defect, zeta, zeta_dot):
+def check_step(t, coordinates, velocities, where, ltg, index, ints, floats, target_model, target, points, projection,
+               f, jq, jv, work, force, stiffness, damping, defect, zeta, zeta_dot):
     """One post-Newton check in one call: the state from the system's vectors, the loads and their Jacobians there
-    (the kernel's own target and closest points), and the hold's error (NaN for a non-finite state).
+    (the kernel's own target -- the paper's or the mean axis -- and closest points), and the hold's error (NaN for
+    a non-finite state).
 
     Parameters
     ----------
@@ -353,6 +386,9 @@ def check_step(t, coordinates, velocities, where, ltg, index, ints, floats, targ
         As for :func:`gather_state` and :func:`hold_error`.
     ints, floats : ndarray
         :func:`flatten` of the model (``target_in_kernel`` and ``projection_in_kernel`` where they apply).
+    target_model : ndarray
+        :func:`~exu_floatbeam.kernels.targets.pack_mean_axis`'s array (the mean axis), or
+        :func:`~exu_floatbeam.kernels.targets.no_target`'s.
     target, points, projection, f, jq, jv, work
         As for :func:`held_loads_flat`.
     force, stiffness, damping, defect
@@ -366,6 +402,8 @@ def check_step(t, coordinates, velocities, where, ltg, index, ints, floats, targ
     """
     if not gather_state(coordinates, velocities, where, zeta, zeta_dot):
         return np.nan
+    if target_model[TARGET_KIND] == TARGET_COMPILED:
+        mean_axis_target(t, target_model, target)
     model = _model_of(ints, floats)
     held_loads(t, zeta, zeta_dot, model, target, points, projection, f, jq, jv, work[0], work[1], work[2], work[3],
                ALL_PARTS)
@@ -373,8 +411,8 @@ def check_step(t, coordinates, velocities, where, ltg, index, ints, floats, targ
 
 
 @njit(cache=True, error_model="numpy")
-def finish_step(t_next, zeta, zeta_dot, ints, floats, target, target_next, f, jq, jv, added, index, force,
-                stiffness, damping, last_jv, rows):
+def finish_step(t_next, zeta, zeta_dot, ints, floats, target_model, target, target_next, f, jq, jv, added, index,
+                force, stiffness, damping, last_jv, rows):
     """The next step's hold from an accepted check in one call: the evaluation moved to ``t_next``
     (:func:`shift_head`, the kernel's target there unless ``target_next`` was filled), the extrapolated defect
     added, the data handed over (:func:`hand_over`); True when the damping changed.
@@ -384,10 +422,13 @@ def finish_step(t_next, zeta, zeta_dot, ints, floats, target, target_next, f, jq
     t_next : float
     zeta, zeta_dot : ndarray, shape (n,)
     ints, floats : ndarray
+    target_model : ndarray
+        :func:`~exu_floatbeam.kernels.targets.pack_mean_axis`'s array (the mean axis), or
+        :func:`~exu_floatbeam.kernels.targets.no_target`'s.
     target : ndarray, shape (TARGET_SIZE,)
         The commanded pose of the evaluation.
     target_next : ndarray, shape (TARGET_SIZE,)
-        The one at ``t_next``: filled here when the model's target is the kernel's.
+        The one at ``t_next``: filled here when the model's target is the kernel's (:func:`fill_target`).
     f, jq, jv, added, index, force, stiffness, damping, last_jv
         As for :func:`hand_over`.
     rows : ndarray, shape (>= 4, n)
@@ -397,7 +438,6 @@ def finish_step(t_next, zeta, zeta_dot, ints, floats, target, target_next, f, jq
     -------
     bool
     """
-    if ints[3] != 0:
-        target_at(t_next, ints, floats, target_next)
+    fill_target(t_next, ints, floats, target_model, target_next)
     shift_head(zeta, zeta_dot, ints, floats, target, target_next, f, jq, rows)
     return hand_over(zeta, zeta_dot, f, jq, jv, added, index, force, stiffness, damping, last_jv)
