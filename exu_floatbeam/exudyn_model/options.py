@@ -71,8 +71,9 @@ class ExudynOptions:
         See :func:`integrate`. "auto": "GeneralizedAlpha" for a stiff head feedback
         (``HeadFeedback.stiff``, the section PD with its pole near -1e4) and for substrate contact (held with the
         other loads: on the paper's path, head PD, n = 2, t in [0, 20], 1.4 s against 45 s for DOPRI5 with
-        GeneralContact, and 3e-6 from the standalone engine's converged run; ``bench/bench_contact.py``),
-        "DOPRI5" otherwise.
+        GeneralContact, and 3e-6 from the standalone engine's converged run; ``bench/bench_contact.py``) and for
+        the mean-axis orientation target (its target compiled into the held step: 0.18 s against 24 s on DOPRI5,
+        n = 2, t in [0, 10], 5e-6 from the standalone engine), "DOPRI5" otherwise.
     loads : {"auto", "held", "per_iteration"}
         "held": the package's loads held to first order per step in one C++ item, one Python call per step
         (:mod:`~exu_floatbeam.exudyn_model.held_loads`; the implicit solver only). "per_iteration": every load's
@@ -126,7 +127,7 @@ class ExudynOptions:
         choice("contact", self.contact, CONTACT_FORMS)
         integer("max_steps_per_interval", self.max_steps_per_interval, 1)
 
-    def solver_for(self, head_feedback, contact: bool = False) -> str:
+    def solver_for(self, head_feedback, *, contact: bool = False, mean_axis: bool = False) -> str:
         """The solver to use for ``head_feedback`` ("auto" resolved).
 
         Parameters
@@ -134,6 +135,8 @@ class ExudynOptions:
         head_feedback : HeadFeedback
         contact : bool
             Whether the scene has substrate contact.
+        mean_axis : bool
+            Whether the orientation target is the mean axis.
 
         Returns
         -------
@@ -141,7 +144,7 @@ class ExudynOptions:
         """
         if self.solver != "auto":
             return self.solver
-        return IMPLICIT_SOLVERS[0] if head_feedback.stiff or contact else "DOPRI5"
+        return IMPLICIT_SOLVERS[0] if head_feedback.stiff or contact or mean_axis else "DOPRI5"
 
     def explicit_tolerance(self, scenario) -> float:
         """The explicit solvers' absolute tolerance for ``scenario`` (module docstring).

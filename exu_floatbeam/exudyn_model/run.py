@@ -80,6 +80,11 @@ class ExudynSystem:
         return load_outputs([r for r in reporters if r is not None], zeta, zeta_dot)
 
 
+def _solver_facts(scenario: Scenario) -> dict:
+    """What of ``scenario`` chooses the Exudyn solver besides its head feedback (ExudynOptions.solver_for)."""
+    return dict(contact=scenario.contact is not None, mean_axis=scenario.orientation_target.name == "mean_axis")
+
+
 def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, path_following: bool = True,
                  **kwargs) -> ExudynSystem:
     """The floating beam of ``scenario`` with its path following in a new, assembled Exudyn system.
@@ -101,7 +106,7 @@ def build_system(scenario: Scenario, options: ExudynOptions | None = None, *, pa
     instance("scenario", scenario, Scenario)
     options = _options(options, kwargs)
     check_scenario(scenario)
-    method = options.solver_for(scenario.head_feedback, scenario.contact is not None)
+    method = options.solver_for(scenario.head_feedback, **_solver_facts(scenario))
     mode = options.loads_for(method)
     body = build_body(scenario)
     container = exu.SystemContainer()
@@ -205,7 +210,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     """
     instance("scenario", scenario, Scenario)
     opts = _options(options, kwargs)
-    method = opts.solver_for(scenario.head_feedback, scenario.contact is not None)
+    method = opts.solver_for(scenario.head_feedback, **_solver_facts(scenario))
     t_eval = scenario.output_times()
     details: dict = {}
     if method not in IMPLICIT_SOLVERS:

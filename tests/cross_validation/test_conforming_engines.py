@@ -6,6 +6,7 @@ import pytest
 import exu_floatbeam as fb
 
 TIGHT = dict(rtol=1e-11, atol=1e-12)
+PER_STAGE = dict(solver="DOPRI5", tolerance=1e-11)     # the loads per stage (the implicit default holds them)
 CONFORMING = dict(orientation_target="mean_axis", curvature_feedforward=1.0, spring_reaction=True,
                   basis="curvature")
 
@@ -14,7 +15,7 @@ def test_best_combination_agrees():
     sc = fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=3.0, initial_head_offset=(0.0, 0.2),
                            initial_angle_offset=0.3, **CONFORMING, **TIGHT)
     a = fb.simulate(sc)
-    b = fb.simulate(sc, "exudyn", tolerance=1e-11)
+    b = fb.simulate(sc, "exudyn", **PER_STAGE)
     assert b.info.details["closest_points"] == "stage" and b.info.details["head_loads"] == "python"
     agree = fb.agreement(a, b)
     assert agree.within(head=1e-6, theta=1e-6, modal=1e-5), agree
@@ -27,7 +28,7 @@ def test_acceleration_feedforward_agrees():
                                 **TIGHT)
     assert sc.orientation_target.acceleration_feedforward == 1.0
     a = fb.simulate(sc)
-    b = fb.simulate(sc, "exudyn", tolerance=1e-11)
+    b = fb.simulate(sc, "exudyn", **PER_STAGE)
     assert b.info.details["head_loads"] == "python"
     agree = fb.agreement(a, b)
     assert agree.within(head=1e-6, theta=1e-6, modal=1e-5), agree
@@ -40,7 +41,7 @@ def test_mean_axis_on_a_spline_agrees():
     sc = fb.paper_scenario(substrate=curve, deformation="dynamic", n_modes=1, t_end=2.0, speed=0.3,
                            orientation_target="mean_axis", spring_reaction=True, **TIGHT)
     a = fb.simulate(sc)
-    b = fb.simulate(sc, "exudyn", tolerance=1e-11)
+    b = fb.simulate(sc, "exudyn", **PER_STAGE)
     agree = fb.agreement(a, b)
     assert agree.within(head=1e-6, theta=1e-6, modal=1e-5), agree
 
@@ -53,4 +54,4 @@ def test_mean_axis_on_a_spline_agrees():
 def test_exudyn_refuses_what_it_has_no_form_of(options, match):
     sc = fb.paper_scenario(deformation="dynamic", t_end=1.0, **CONFORMING)
     with pytest.raises(fb.ParameterError, match=match):
-        fb.simulate(sc, "exudyn", **options)
+        fb.simulate(sc, "exudyn", solver="DOPRI5", **options)

@@ -24,6 +24,8 @@ def test_the_solver_follows_the_head_feedback_unless_chosen():
     # substrate contact: the implicit solver, where the contact is held with the other loads
     assert options.solver_for(FrameHead(), contact=True) == "GeneralizedAlpha"
     assert ExudynOptions(solver="DOPRI5").solver_for(FrameHead(), contact=True) == "DOPRI5"
+    # the mean-axis target: compiled into the held step, per stage in Python on DOPRI5
+    assert options.solver_for(FrameHead(), mean_axis=True) == "GeneralizedAlpha"
     # no tolerances in the scenario: the engine's own defaults (a fixed implicit step, its explicit tolerance)
     default = fb.paper_scenario(deformation="dynamic", t_end=1.0, head_feedback="section", **OFFSET)
     assert default.rtol is None and default.atol is None
