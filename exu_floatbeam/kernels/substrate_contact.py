@@ -103,8 +103,8 @@ def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, 
     """Adds the substrate contact's generalized force on facets (``geometry="facets"``) to ``out``.
 
     The contacts of :func:`~exu_floatbeam.model.loads.facets.facet_contacts`: the facets within ``reach`` of the
-    one whose midpoint is nearest (a search over all of them), full inside a facet, half at a vertex unless a
-    neighbour sharing it is a full contact.
+    one whose midpoint is nearest (:func:`nearest_facet`, started from the previous station's), full inside a
+    facet, half at a vertex unless a neighbour sharing it is a full contact.
 
     Parameters
     ----------
@@ -124,6 +124,8 @@ def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, 
     width = min(2 * reach + 1, n_facets)
     c, s = math.cos(zeta[2]), math.sin(zeta[2])
     omega = zeta_dot[2]
+    spacing = midpoint_spacing(vertices)
+    nearest = -1                                   # the previous station's nearest facet: the next one's guess
     for j in range(stations.shape[0]):
         ux, uy, rx, ry = stations[j] - 1.0, 0.0, 0.0, 0.0
         for k in range(m):
@@ -136,13 +138,7 @@ def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, 
         px, py = zeta[0] + c * ux - s * uy, zeta[1] + s * ux + c * uy
         vx = zeta_dot[0] + c * rx - s * ry
         vy = zeta_dot[1] + s * rx + c * ry
-        nearest, best = 0, np.inf
-        for i in range(n_facets):
-            mx = 0.5 * (vertices[i, 0] + vertices[i + 1, 0]) - px
-            my = 0.5 * (vertices[i, 1] + vertices[i + 1, 1]) - py
-            d2 = mx * mx + my * my
-            if d2 < best:
-                nearest, best = i, d2
+        nearest = nearest_facet(vertices, px, py, nearest, spacing)
         first = min(max(nearest - reach, 0), n_facets - width)
         gx, gy = 0.0, 0.0
         for w in range(width):
@@ -175,3 +171,79 @@ def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, 
         out[2] += ux * by - uy * bx
         for k in range(m):
             out[3 + k] += axis_shapes[j, 0, k] * bx + axis_shapes[j, 1, k] * by
+
+
+@njit(cache=True, error_model="numpy")
+def midpoint_spacing(vertices):  # pragma: no cover (compiled)
+    """An upper bound of the distance between the midpoints of two neighbouring facets: the longest facet.
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (K + 1, 2)
+
+    Returns
+    -------
+    float
+        ``max_i |v_(i+1) - v_i|``, enlarged by a relative 1e-9 against rounding (:func:`nearest_facet`'s bound).
+    """
+    longest = 0.0
+    for i in range(vertices.shape[0] - 1):
+        ex, ey = vertices[i + 1, 0] - vertices[i, 0], vertices[i + 1, 1] - vertices[i, 1]
+        longest = max(longest, ex * ex + ey * ey)
+    return math.sqrt(longest) * (1.0 + 1e-9)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _midpoint_distance2(vertices, i, px, py):
+    """The squared distance of the point to facet i's midpoint (the reference's expression)."""
+    mx = 0.5 * (vertices[i, 0] + vertices[i + 1, 0]) - px
+    my = 0.5 * (vertices[i, 1] + vertices[i + 1, 1]) - py
+    return mx * mx + my * my
+
+
+CHUNK = 16      # facets per block of nearest_facet's search
+
+
+@njit(cache=True, error_model="numpy")
+def nearest_facet(vertices, px, py, guess, spacing):  # pragma: no cover (compiled)
+    """The facet whose midpoint is nearest to the point (the first of equals), without testing every facet.
+
+    The midpoints of facets i and i' lie at most ``|i - i'| spacing`` apart, so a block of :data:`CHUNK` facets
+    whose first midpoint lies farther than ``bound + (CHUNK - 1) spacing`` holds no facet nearer than ``bound``,
+    the distance of a midpoint known (the facet ``guess``: the previous station's nearest; without one, the
+    best of the blocks' first facets). The search tests each block's first facet and searches in full, in index
+    order, only the blocks that pass; those hold every facet as near as the nearest, so its answer is the full
+    search's (``argmin``, first of equals).
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (K + 1, 2)
+    px, py : float
+        The point.
+    guess : int
+        A facet expected near the answer, or -1 for none.
+    spacing : float
+        :func:`midpoint_spacing` of ``vertices``.
+
+    Returns
+    -------
+    int
+    """
+    n_facets = vertices.shape[0] - 1
+    if guess >= 0:
+        bound2 = _midpoint_distance2(vertices, min(guess, n_facets - 1), px, py)
+    else:
+        bound2 = np.inf
+        for i in range(0, n_facets, CHUNK):
+            bound2 = min(bound2, _midpoint_distance2(vertices, i, px, py))
+    reach = (math.sqrt(bound2) + (CHUNK - 1) * spacing) * (1.0 + 1e-12)
+    reach2 = reach * reach * (1.0 + 1e-12)
+    nearest, best = 0, np.inf
+    for first in range(0, n_facets, CHUNK):
+        if _midpoint_distance2(vertices, first, px, py) > reach2:
+            continue
+        for i in range(first, min(first + CHUNK, n_facets)):
+            d2 = _midpoint_distance2(vertices, i, px, py)
+            if d2 < best:
+                nearest, best = i, d2
+    return nearest
