@@ -216,3 +216,32 @@ def test_the_command_line_runs_a_contact_scenario_from_json(tmp_path, capsys):
     assert main(["run", str(spec), "--out", str(tmp_path / "run2.npz")]) == 2
     assert "is not a JSON file of Scenario fields" in capsys.readouterr().err
 
+
+
+@pytest.mark.parametrize("geometry", ["exact", "facets"])
+def test_the_outputs_at_all_times_at_once_are_the_states_at_each(body, geometry):
+    """The Solution's contact outputs (one evaluation of the stacked stations of all output times) equal the
+    per-state law, on a curved substrate with states in contact, out of it and at facet vertices."""
+    load = SubstrateContact(body, fb.PaperPath(), Contact(stiffness=K, radius=R, friction=0.4, geometry=geometry,
+                                                          segment_length=0.02))
+    rng = np.random.default_rng(8)
+    times = 9
+    zeta = np.zeros((times, body.n_coordinates))
+    path = fb.PaperPath()
+    zeta[:, 0] = np.linspace(0.5 * path.kink, path.kink + 3.0, times)          # on the arch and past the kink
+    zeta[:, 1] = path.position(zeta[:, 0] - 0.5)[:, 1] + R * rng.uniform(0.3, 1.3, times)
+    zeta[:, 2] = path.angle(zeta[:, 0] - 0.5)
+    zeta[:, 3:] = 0.01 * rng.normal(size=(times, body.n_elastic))
+    zeta_dot = rng.normal(size=(times, body.n_coordinates))
+    out = load.outputs(zeta, zeta_dot)
+    states = [load.state(z, zd) for z, zd in zip(zeta, zeta_dot)]
+    assert any(s.active.any() for s in states) and not all(s.active.all() for s in states)
+    scale = max(np.abs(s.force).max() for s in states)
+    for i, s in enumerate(states):
+        np.testing.assert_allclose(out["contact_normal_force"][i], s.normal_force, rtol=0, atol=1e-13 * scale)
+        np.testing.assert_allclose(out["contact_force"][i], s.force, rtol=0, atol=1e-13 * scale)
+        np.testing.assert_allclose(out["contact_total_force"][i], s.total_force, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_array_equal(np.isinf(out["contact_gap"][i]), ~s.active)
+        np.testing.assert_allclose(out["contact_gap"][i][s.active], s.gap[s.active], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(out["contact_energy"][i], s.energy, rtol=1e-12, atol=1e-300)
+        np.testing.assert_allclose(out["contact_dissipation"][i], s.dissipation, rtol=1e-12, atol=1e-14 * scale)

@@ -223,34 +223,43 @@ class SubstrateContact(BodyLoad):
         rows = np.flatnonzero((signed > 0.0) & (signed < self.radius))
         return rows, signed[rows], normal[rows], np.ones(len(rows))
 
-    def _evaluate(self, zeta, zeta_dot):
-        points, velocities, local = station_motion(self.body, zeta, zeta_dot)
-        n = len(points)
+    def _law(self, points, velocities):
+        """The law at stations stacked from any number of states, (P, 2) each (station j of a state at row
+        ``P_state N + j``): per station its normal force, normal and friction parts of the force, gap; per
+        contact its station row, energy density and dissipation."""
+        n, total = len(self.body.stations), len(points)
         rows, distance, normal, factor = self._contacts(points)
+        station = rows % n
         gap_c = distance - self.radius
         v = velocities[rows]
         vn = np.sum(normal * v, axis=1)
-        p = -factor * (self.stiffness[rows] * gap_c + self.damping[rows] * vn)
+        p = -factor * (self.stiffness[station] * gap_c + self.damping[station] * vn)
         tangential = v - vn[:, None] * normal
         speed = np.linalg.norm(tangential, axis=1)
         friction_c = (-self.contact.friction * p / np.maximum(speed, self.contact.regularization_velocity))[:, None] \
             * tangential
-        normal_force = np.bincount(rows, p, minlength=n)
-        normal_part = np.zeros((n, 2))
-        friction = np.zeros((n, 2))
+        normal_force = np.bincount(rows, p, minlength=total)
+        normal_part = np.zeros((total, 2))
+        friction = np.zeros((total, 2))
         np.add.at(normal_part, rows, p[:, None] * normal)
         np.add.at(friction, rows, friction_c)
-        gap = np.full(n, np.inf)
+        gap = np.full(total, np.inf)
         np.minimum.at(gap, rows, gap_c)
+        energy = 0.5 * factor * self.stiffness[station] * gap_c ** 2
+        loss = factor * self.damping[station] * vn ** 2 - np.sum(friction_c * tangential, axis=1)
+        return rows, normal_force, normal_part, friction, gap, energy, loss
+
+    def _evaluate(self, zeta, zeta_dot):
+        points, velocities, local = station_motion(self.body, zeta, zeta_dot)
+        n = len(points)
+        rows, normal_force, normal_part, friction, gap, energy, loss = self._law(points, velocities)
         direction = np.zeros((n, 2))
         lengths = np.linalg.norm(normal_part, axis=1)
         hit = lengths > 0.0
         direction[hit] = normal_part[hit] / lengths[hit, None]
-        energy = 0.5 * float(np.sum(factor * self.stiffness[rows] * gap_c ** 2))
-        loss = float(np.sum(factor * self.damping[rows] * vn ** 2) - np.sum(friction_c * tangential))
         state = ContactState(gap=gap, active=np.bincount(rows, minlength=n) > 0, normal=direction,
                              normal_force=normal_force, friction_force=friction, force=normal_part + friction,
-                             energy=energy, dissipation=loss)
+                             energy=float(np.sum(energy)), dissipation=float(np.sum(loss)))
         return state, local
 
     def generalized_force(self, t, zeta, zeta_dot):
@@ -291,11 +300,16 @@ class SubstrateContact(BodyLoad):
             ``contact_normal_force`` (T, N), ``contact_force`` (T, N, 2), ``contact_total_force`` (T, 2),
             ``contact_gap`` (T, N), ``contact_energy`` (T,), ``contact_dissipation`` (T,).
         """
-        states = [self.state(z, zd) for z, zd in zip(zeta, np.nan_to_num(zeta_dot))]
-        return {"contact_normal_force": np.array([s.normal_force for s in states]),
-                "contact_force": np.array([s.force for s in states]),
-                "contact_total_force": np.array([s.total_force for s in states]),
-                "contact_gap": np.array([s.gap for s in states]),
-                "contact_energy": np.array([s.energy for s in states]),
-                "contact_dissipation": np.array([s.dissipation for s in states])}
+        n_times, n = len(zeta), len(self.body.stations)
+        motion = [station_motion(self.body, z, zd) for z, zd in zip(zeta, np.nan_to_num(zeta_dot))]
+        points = np.concatenate([m[0] for m in motion]).reshape(n_times * n, 2)
+        velocities = np.concatenate([m[1] for m in motion]).reshape(n_times * n, 2)
+        rows, normal_force, normal_part, friction, gap, energy, loss = self._law(points, velocities)  # all at once
+        force = (normal_part + friction).reshape(n_times, n, 2)
+        return {"contact_normal_force": normal_force.reshape(n_times, n),
+                "contact_force": force,
+                "contact_total_force": force.sum(axis=1),
+                "contact_gap": gap.reshape(n_times, n),
+                "contact_energy": np.bincount(rows // n, energy, minlength=n_times),
+                "contact_dissipation": np.bincount(rows // n, loss, minlength=n_times)}
 
