@@ -5,8 +5,9 @@ compiled (numba) and in numpy; the standalone solver's compiled right-hand side 
 contact law (exact curve and facets). Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD
 only, without and with gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve,
 Exudyn on facets 0.05), in both engines; then the standalone engine's ratio contact run / the run without
-contact and the contact run's speed-up compiled / numpy, on the exact curve and on facets 0.05 (the compiled
-runs the minimum of three warm runs, timed in this process).
+contact, on the exact curve and on facets 0.05 (the minimum of five warm runs, two on facets, the two runs
+alternated in this process), with the integrator's counters and the contact run's deviation from a tight run,
+and the contact run's speed-up compiled / numpy.
 
     .venv/bin/python bench/bench_contact.py
 """
@@ -58,18 +59,52 @@ def compiled_rhs_us(scenario) -> float:
     return per_call_us(lambda: kernels.rhs(packed, 0.3, y, out, work), number=5000)
 
 
-def standalone_ratios(base, with_contact) -> None:
-    """Print the standalone engine's contact runs (exact curve, facets) against the run without contact, and
-    compiled against numpy."""
-    free = wall_s(base)
-    print(f"standalone, compiled rhs without contact: {compiled_rhs_us(base):6.2f} us; t in [0, 20] (min of warm "
-          f"runs): {free:.3f} s")
+def _interleaved(scenarios: dict, repeat: int) -> dict:
+    """The minimum wall time [s] of each warm standalone run, the runs alternated ``repeat`` times (a load that
+    drifts meets all of them), with the last Solution of each."""
+    for sc in scenarios.values():
+        fb.simulate(sc)
+    best, solutions = dict.fromkeys(scenarios, np.inf), {}
+    for _ in range(repeat):
+        for name, sc in scenarios.items():
+            start = time.perf_counter()
+            solutions[name] = fb.simulate(sc)
+            best[name] = min(best[name], time.perf_counter() - start)
+    return {name: (best[name], solutions[name]) for name in scenarios}
+
+
+def _counters(solution) -> str:
+    d = solution.info.details
+    return (f"{solution.info.method} rtol {solution.info.rtol:g}: {d['n_rhs']} rhs, {d['steps']} steps, "
+            f"{d['rejected']} rejected, integration {solution.info.wall_time:.3f} s")
+
+
+def _deviation(solution, reference) -> str:
+    """The largest deviation over the output times from ``reference`` (head position, tracking errors)."""
+    head = np.abs(solution.head - reference.head).max()
+    tracking = np.abs(solution.tracking_error - reference.tracking_error).max()
+    return f"head {head:.1e}, tracking errors {tracking:.1e}"
+
+
+def standalone_ratios(base, with_contact, repeat=5) -> None:
+    """Print the standalone engine's contact runs (exact curve, facets) against the run without contact, timed
+    alternately in this process (the minimum of ``repeat`` warm runs; facets: of 2), their counters and their
+    deviation from a tight run (DOP853, rtol 1e-11, atol 1e-13); then compiled against numpy."""
+    print(f"standalone, compiled rhs without contact: {compiled_rhs_us(base):6.2f} us")
+    for geometry in ("exact", "facets"):
+        sc = with_contact.replace(contact=dataclasses.replace(with_contact.contact, geometry=geometry))
+        runs = _interleaved({"free": base, "contact": sc}, repeat if geometry == "exact" else 2)
+        (free, free_sol), (compiled, sol) = runs["free"], runs["contact"]
+        reference = fb.simulate(sc.replace(integrator="DOP853", rtol=1e-11, atol=1e-13))
+        print(f"standalone, without contact: {free:.3f} s ({_counters(free_sol)})")
+        print(f"standalone, gravity + contact ({geometry}): compiled rhs {compiled_rhs_us(sc):6.2f} us; run "
+              f"{compiled:.3f} s ({_counters(sol)}): contact run / run without contact = {compiled / free:.2f}x; "
+              f"from a tight run: {_deviation(sol, reference)}")
     for geometry in ("exact", "facets"):
         sc = with_contact.replace(contact=dataclasses.replace(with_contact.contact, geometry=geometry))
         compiled, numpy = wall_s(sc), wall_s(sc, repeat=1, backend="numpy")
-        print(f"standalone, gravity + contact ({geometry}): compiled rhs {compiled_rhs_us(sc):6.2f} us; run "
-              f"compiled {compiled:.3f} s, numpy {numpy:.3f} s: contact run / run without contact = "
-              f"{compiled / free:.2f}x, numpy / compiled = {numpy / compiled:.1f}x")
+        print(f"standalone, gravity + contact ({geometry}): numpy {numpy:.2f} s, numpy / compiled = "
+              f"{numpy / compiled:.1f}x")
 
 
 def main() -> None:
