@@ -1,8 +1,8 @@
 """Cost of contact and friction: the laws per evaluation, and whole runs with and without contact.
 
 Per call (34 stations, n = 4): the contact law on the exact curve and on facets in numpy, the plane friction
-compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2) with and without the
-contact law (exact curve and facets). Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD
+compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2, in a compiled loop as
+the step loops call it) with and without the contact law (exact curve and facets). Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD
 only, without and with gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve,
 Exudyn on facets 0.05), in both engines; then the standalone engine's ratio contact run / the run without
 contact, on the exact curve and on facets 0.05 (the minimum of five warm runs, two on facets, the two runs
@@ -20,10 +20,11 @@ import time
 import timeit
 
 import numpy as np
+from numba import njit
 
 import exu_floatbeam as fb
 from exu_floatbeam.galerkin import GalerkinModel
-from exu_floatbeam.kernels import rhs as kernels
+from exu_floatbeam.kernels.dispatch import rhs
 from exu_floatbeam.kernels.plane_friction import compiled_load
 from exu_floatbeam.model.body import make_body
 from exu_floatbeam.model.loads.body_forces import PlaneFriction, PlaneFrictionLaw
@@ -48,15 +49,31 @@ def wall_s(scenario, repeat=3, **options) -> float:
     return min(times)
 
 
-def compiled_rhs_us(scenario) -> float:
-    """The compiled right-hand side of ``scenario`` per call [us], at its start lowered into the contact layer."""
+@njit(cache=True)
+def _rhs_loop(packed, y, out, work, count):
+    """``count`` right-hand sides in a compiled loop (as the step loops call them), the state nudged each time."""
+    for _ in range(count):
+        y[-1] += 1e-15
+        rhs(packed, 0.3, y, out, work)
+    return out[0]
+
+
+def compiled_rhs_us(scenario, count=20_000) -> float:
+    """The compiled right-hand side of ``scenario`` per call inside a compiled loop [us] (the minimum of five
+    loops), at its start lowered into the contact layer."""
     model = GalerkinModel(scenario)
     assert model.backend == "compiled", model.backend
     y = model.initial_state()
     y[1] -= 0.5 * R                                   # the stations half a radius into the layer
     out, work = np.empty(len(y)), np.empty(model.compiled.work_size)
     packed = model.compiled.packed
-    return per_call_us(lambda: kernels.rhs(packed, 0.3, y, out, work), number=5000)
+    _rhs_loop(packed, y.copy(), out, work, 10)
+    times = []
+    for _ in range(5):
+        start = time.perf_counter()
+        _rhs_loop(packed, y.copy(), out, work, count)
+        times.append(time.perf_counter() - start)
+    return min(times) / count * 1e6
 
 
 def _interleaved(scenarios: dict, repeat: int) -> dict:
@@ -88,13 +105,16 @@ def _deviation(solution, reference) -> str:
 
 def standalone_ratios(base, with_contact, repeat=5) -> None:
     """Print the standalone engine's contact runs (exact curve, facets) against the run without contact, timed
-    alternately in this process (the minimum of ``repeat`` warm runs; facets: of 2), their counters and their
+    alternately in this process (the minimum of ``repeat`` warm runs; facets: of 2; the run without contact: the
+    fastest in this process), their counters and their
     deviation from a tight run (DOP853, rtol 1e-11, atol 1e-13); then compiled against numpy."""
     print(f"standalone, compiled rhs without contact: {compiled_rhs_us(base):6.2f} us")
+    free = np.inf                      # the fastest run without contact of this process (the ratios' base)
     for geometry in ("exact", "facets"):
         sc = with_contact.replace(contact=dataclasses.replace(with_contact.contact, geometry=geometry))
         runs = _interleaved({"free": base, "contact": sc}, repeat if geometry == "exact" else 2)
-        (free, free_sol), (compiled, sol) = runs["free"], runs["contact"]
+        (free_now, free_sol), (compiled, sol) = runs["free"], runs["contact"]
+        free = min(free, free_now)
         reference = fb.simulate(sc.replace(integrator="DOP853", rtol=1e-11, atol=1e-13))
         print(f"standalone, without contact: {free:.3f} s ({_counters(free_sol)})")
         print(f"standalone, gravity + contact ({geometry}): compiled rhs {compiled_rhs_us(sc):6.2f} us; run "
