@@ -13,6 +13,8 @@ import exu_floatbeam as fb
 
 pytest.importorskip("numba")
 
+pytestmark = pytest.mark.slow      # the tight runs take about 10 s
+
 R = 0.05
 
 
