@@ -1,21 +1,24 @@
 """Cost of contact and friction: the laws per evaluation, and whole runs with and without contact.
 
 Per call (34 stations, n = 4): the contact law on the exact curve and on facets in numpy, the plane friction
-compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2, in a compiled loop as
-the step loops call it) with and without the contact law (exact curve and facets). Whole runs: the paper's path, dynamic, n = 2, t in [0, 20], the head PD
-only, without and with gravity and contact (k = 1e3, mu = 0.2; the standalone solver on the exact curve,
-Exudyn on facets 0.05), in both engines; then the standalone engine's ratio contact run / the run without
-contact, on the exact curve and on facets 0.05 (the minimum of five warm runs, two on facets, the two runs
-alternated in this process), with the integrator's counters and the contact run's deviation from a tight run,
-and the contact run's speed-up compiled / numpy.
+compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2, in a compiled loop as the
+step loops call it) with and without the contact law (exact curve and facets). Whole runs: the paper's path,
+dynamic, n = 2, t in [0, 20], the head PD only, without and with gravity and contact (k = 1e3, mu = 0.2; the
+standalone solver on the exact curve, Exudyn on facets 0.05), in both engines; then the standalone engine's ratio
+contact run / the run without contact, on the exact curve and on facets 0.05 (the minimum of five warm runs, two on
+facets, the two runs alternated in this process), with the integrator's counters and the contact run's deviation
+from a tight run, and the contact run's speed-up compiled / numpy. ``--routes``: the integrators tried for the
+contact run instead (right-hand sides, steps, deviation from a tight run; the times of single runs),
+docs/contact.md "Cost".
 
-    .venv/bin/python bench/bench_contact.py
+    .venv/bin/python bench/bench_contact.py [--routes]
 """
 
 from __future__ import annotations
 
 import dataclasses
 import os
+import sys
 import time
 import timeit
 
@@ -127,6 +130,31 @@ def standalone_ratios(base, with_contact, repeat=5) -> None:
               f"{numpy / compiled:.1f}x")
 
 
+ROUTES = (("DOP853", None, None), ("Radau", 1e-6, 1e-8), ("Radau", 1e-4, 1e-9), ("Radau", 1e-5, 1e-7),
+          ("Radau", 1e-4, 1e-6), ("Radau", 1e-3, 1e-5))
+
+
+def paper_contact_run():
+    """The bench's run with gravity and contact (as in :func:`main`)."""
+    return fb.paper_scenario(deformation="dynamic", n_modes=2, t_end=20.0, gains=fb.ControlGains(shape_gain=0.0),
+                             gap=(0.0, -R), initial_head_offset=(0.0, R), gravity=1.0,
+                             contact=Contact(stiffness=1e3, radius=R, friction=0.2, segment_length=0.05))
+
+
+def standalone_routes(with_contact) -> None:
+    """The integrators tried for the contact run (docs/contact.md, "Cost"): right-hand sides, steps and the
+    largest deviation from a tight run (DOP853, rtol 1e-11, atol 1e-13) of the head, the modal coordinates and
+    the tracking errors, on the exact curve and on facets (``--routes``)."""
+    for geometry in ("exact", "facets"):
+        sc = with_contact.replace(contact=dataclasses.replace(with_contact.contact, geometry=geometry))
+        tight = fb.simulate(sc.replace(integrator="DOP853", rtol=1e-11, atol=1e-13))
+        for integrator, rtol, atol in ROUTES:
+            run = fb.simulate(sc.replace(integrator=integrator, rtol=rtol, atol=atol))
+            modal = np.abs(run.modal - tight.modal).max()
+            print(f"{geometry:6s} {_counters(run)}, atol {run.info.atol:g}: {_deviation(run, tight)}, modal "
+                  f"{modal:.1e}")
+
+
 def main() -> None:
     print(f"machine load (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     beam = fb.paper_beam()
@@ -157,4 +185,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    if "--routes" in sys.argv[1:]:
+        standalone_routes(paper_contact_run())
+    else:
+        main()
