@@ -4,8 +4,9 @@ Per call (34 stations, n = 4): the contact law on the exact curve and on facets 
 compiled (numba) and in numpy; the standalone solver's compiled right-hand side (n = 2, in a compiled loop as the
 step loops call it) with and without the contact law (exact curve and facets). Whole runs: the paper's path,
 dynamic, n = 2, t in [0, 20], the head PD only, without and with gravity and contact (k = 1e3, mu = 0.2, the
-exact curve; each engine at its defaults: Exudyn's held contact on generalized-alpha), in both engines; then the standalone engine's ratio
-contact run / the run without contact, on the exact curve and on facets 0.05 (the minimum of five warm runs, two on
+exact curve; each engine at its defaults: Exudyn's held contact on generalized-alpha), in both engines; then the
+standalone engine's ratio contact run / the run without contact, on the exact curve and on facets 0.05 (the
+minimum of five warm runs, two on
 facets, the two runs alternated in this process), with the integrator's counters and the contact run's deviation
 from a tight run, and the contact run's speed-up compiled / numpy. ``--routes``: the integrators tried for the
 contact run instead (right-hand sides, steps, deviation from a tight run; the times of single runs),

@@ -82,7 +82,12 @@ def warm_up(scenarios=None, *, announce: Callable[[str], None] | None = None) ->
         if not told and kernels_cached(model.integrator) is False:
             say("compiling kernels (once) ...")
             told = True
-        model.integrate(model.initial_state(), np.array([0.0, 1e-6]))
+        y0 = model.initial_state()
+        model.integrate(y0, np.array([0.0, 1e-6]))
+        if model.scenario.deformation.name == "dynamic":      # the entry points scipy's integrators call
+            nc = len(y0) // 2
+            model.compiled.rhs(0.0, y0)
+            model.compiled.feedback_loads(0.0, y0[:nc], y0[nc:])
     if default:
         from ..spatial_scenario import spatial_scenario
         from .spatial_engine import simulate_spatial
