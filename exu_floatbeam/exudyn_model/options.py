@@ -28,14 +28,20 @@ IMPLICIT_SOLVERS = ("GeneralizedAlpha",)
 FIXED_STEP_SOLVERS = ("RK67",)
 SOLVERS = ("auto",) + ADAPTIVE_SOLVERS + IMPLICIT_SOLVERS
 # The engine's defaults, chosen by the accuracy they deliver (bench/bench_exudyn.py, docs/performance.md):
-# DOPRI5's absolute tolerance; the implicit solver's step without a tolerance, its Newton tolerances (the step's
-# error dominates at these, looser ones dominate the step's: 1e-5 was 7e-4 off at h = 0.01); the C++-side shape
-# feedback's window tolerance (exudyn_model.shape_hold); the held loads' post-Newton check (exudyn_model.held_loads)
+# DOPRI5's absolute tolerance; the implicit solver's step without a tolerance; the C++-side shape feedback's window
+# tolerance (exudyn_model.shape_hold); the held loads' post-Newton check (exudyn_model.held_loads)
 DEFAULT_TOLERANCE = 1e-10
 DEFAULT_IMPLICIT_STEP = 0.01
+# Newton at the fixed step: converged when its increment of the (nondimensional) coordinates is below 1e-9
+# (Exudyn's residualMode 1): Newton's error 1/200-1/1000 of the default step's in the held variants
+# (docs/performance.md); the residual reduced 1e-8-fold instead (residualMode 0) took 20-30 % more iterations and
+# left 1/7 of the step's error in the accurate variant
+NEWTON_INCREMENT_TOLERANCE = 1e-9
+# Newton for an accuracy asked (Richardson's runs): the residual reduced NEWTON_PER_ACCURACY times the accuracy
+# (1e-8 at most, absolute 1e-3 times that; not below NEWTON_FLOOR, round-off): its error must stay below the
+# step's, which Richardson extrapolation removes and Newton's does not; on the increment at 1e-3 times the accuracy
+# the error of the many small steps added up and the extrapolation missed the accuracy asked (1e-6, rtol 1e-10)
 NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE = 1e-8, 1e-11
-# Newton for an accuracy asked: its relative tolerance NEWTON_PER_ACCURACY times the accuracy (its error must stay
-# below the step's, which Richardson extrapolation removes and Newton's does not), not below NEWTON_FLOOR (round-off)
 NEWTON_PER_ACCURACY, NEWTON_FLOOR = 1e-3, 1e-11
 HOLD_TOLERANCE = 1e-7
 CHECK_TOLERANCE = 1e-3
@@ -85,8 +91,9 @@ class ExudynOptions:
     accuracy : float or None
         The implicit solver's global accuracy (nondimensional; None: from the scenario's rtol).
     newton_tolerance : float or None
-        The implicit solver's relative Newton tolerance (the absolute one 1e-3 times it); None: 1e-8, or
-        ``NEWTON_PER_ACCURACY`` times the accuracy asked where that is smaller (not below 1e-11).
+        The implicit solver's Newton tolerance (nondimensional): at a fixed step on the increment of the
+        coordinates (None: 1e-9); for an accuracy asked the residual's reduction (None: 1e-8, or
+        ``NEWTON_PER_ACCURACY`` times the accuracy where that is smaller, not below 1e-11).
     hold_tolerance : float
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
     check_tolerance : float
@@ -180,8 +187,8 @@ class ExudynOptions:
         rtol = getattr(scenario, "rtol", None)
         return None if rtol is None else ACCURACY_PER_RTOL * float(rtol)
 
-    def newton_tolerances(self, accuracy: float | None) -> tuple[float, float]:
-        """The implicit solver's relative and absolute Newton tolerances for ``accuracy`` (None: a fixed step).
+    def newton_tolerances(self, accuracy: float | None) -> tuple[float, float, int]:
+        """The implicit solver's Newton tolerances for ``accuracy`` (None: a fixed step) and what they bound.
 
         Parameters
         ----------
@@ -189,15 +196,18 @@ class ExudynOptions:
 
         Returns
         -------
-        tuple of float
+        tuple
+            Relative and absolute tolerance, Exudyn's ``residualMode`` (1: the increment, at a fixed step; 0: the
+            residual, for an accuracy asked).
         """
+        if accuracy is None:
+            tolerance = NEWTON_INCREMENT_TOLERANCE if self.newton_tolerance is None else self.newton_tolerance
+            return tolerance, tolerance, 1
         if self.newton_tolerance is not None:
             relative = self.newton_tolerance
-        elif accuracy is None:
-            relative = NEWTON_RELATIVE_TOLERANCE
         else:
             relative = max(NEWTON_FLOOR, min(NEWTON_RELATIVE_TOLERANCE, NEWTON_PER_ACCURACY * accuracy))
-        return relative, relative * (NEWTON_ABSOLUTE_TOLERANCE / NEWTON_RELATIVE_TOLERANCE)
+        return relative, relative * (NEWTON_ABSOLUTE_TOLERANCE / NEWTON_RELATIVE_TOLERANCE), 0
 
     def loads_for(self, method: str) -> str:
         """How the loads are implemented for ``method`` ("auto" resolved): "held", "per_iteration" or "forms".

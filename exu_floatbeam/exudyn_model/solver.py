@@ -26,8 +26,7 @@ from .options import (
     DEFAULT_TOLERANCE,
     FIXED_STEP_SOLVERS,
     IMPLICIT_SOLVERS,
-    NEWTON_ABSOLUTE_TOLERANCE,
-    NEWTON_RELATIVE_TOLERANCE,
+    NEWTON_INCREMENT_TOLERANCE,
 )
 from .spatial_body import SpatialFloatBeamItems
 from .user_functions import USER_FUNCTION_ERRORS, chain_post_newton, chain_post_step, chain_pre_step, recording_errors
@@ -45,8 +44,9 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
     max_step : float
         Largest step; for "RK67" and "GeneralizedAlpha" the (fixed) step.
     solver : {"DOPRI5", "ODE23", "RK67", "GeneralizedAlpha"}
-        "GeneralizedAlpha": spectral radius 0.9, modified Newton to a relative tolerance of 1e-8 (absolute 1e-11;
-        at the 1e-5 used before, the Newton error was most of the error at the step 0.01), the step halved where
+        "GeneralizedAlpha": spectral radius 0.9, modified Newton until its increment of the coordinates is below
+        1e-9 (Exudyn's ``residualMode`` 1; Newton's error then 1/200-1/1000 of the step 0.01's; the residual
+        reduced 1e-8-fold instead left up to 1/7 of it and took 20-30 % more iterations), the step halved where
         Newton fails, down to a thousandth of it, and the discontinuous iteration the held loads' check uses.
     held : bool
         The loads are held (:mod:`~exu_floatbeam.exudyn_model.held_loads`): no Python load whose Jacobian Exudyn
@@ -63,7 +63,7 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
 
 
 def _settings(end_time: float, tolerance: float, max_step: float, solver: str, held: bool = False,
-              newton: tuple[float, float] = (NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE)):
+              newton: tuple[float, float, int] = (NEWTON_INCREMENT_TOLERANCE, NEWTON_INCREMENT_TOLERANCE, 1)):
     """:func:`simulation_settings` of checked arguments."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
@@ -86,7 +86,7 @@ def _settings(end_time: float, tolerance: float, max_step: float, solver: str, h
         ti.adaptiveStep = True
         ti.minimumStepSize = 1e-3 * max_step
         ti.computeLoadsJacobian = 0 if held else 2     # Python loads that read the state: numerically
-        ti.newton.relativeTolerance, ti.newton.absoluteTolerance = newton
+        ti.newton.relativeTolerance, ti.newton.absoluteTolerance, ti.newton.residualMode = newton
         ti.discontinuous.maxIterations = MAX_REPEATS + 1
         ti.discontinuous.iterationTolerance = 1.0
         ti.discontinuous.ignoreMaxIterations = True
@@ -280,8 +280,9 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
         As for :func:`integrate`.
     held : HeldLoads, optional
         The body's held loads (the implicit solver): the hold of each interval's first step is set before it.
-    newton : (float, float), optional
-        The implicit solver's relative and absolute Newton tolerances (default 1e-8, 1e-11).
+    newton : (float, float, int), optional
+        The implicit solver's relative and absolute Newton tolerances and Exudyn's ``residualMode``
+        (:meth:`ExudynOptions.newton_tolerances`; default 1e-9, 1e-9 on the increment, mode 1).
 
     Returns
     -------
@@ -289,7 +290,7 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
         The solver stays in ``mbs.sys["dynamicSolver"]`` (its ``it`` counters), as ``SolveDynamic`` keeps it.
     """
     implicit = method in IMPLICIT_SOLVERS
-    newton = (NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE) if newton is None else newton
+    newton = (NEWTON_INCREMENT_TOLERANCE, NEWTON_INCREMENT_TOLERANCE, 1) if newton is None else newton
     settings = _settings(float(t_eval[-1]), tolerance, step, method, held is not None, newton)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
