@@ -32,17 +32,15 @@ SOLVERS = ("auto",) + ADAPTIVE_SOLVERS + IMPLICIT_SOLVERS
 # tolerance (exudyn_model.shape_hold); the held loads' post-Newton check (exudyn_model.held_loads)
 DEFAULT_TOLERANCE = 1e-10
 DEFAULT_IMPLICIT_STEP = 0.01
-# Newton at the fixed step: converged when its increment of the (nondimensional) coordinates is below 1e-9
-# (Exudyn's residualMode 1): Newton's error 1/200-1/1000 of the default step's in the held variants
-# (docs/performance.md); the residual reduced 1e-8-fold instead (residualMode 0) took 20-30 % more iterations and
-# left 1/7 of the step's error in the accurate variant
+# Newton (generalized-alpha): converged when its increment of the (nondimensional) coordinates is below a tolerance
+# (Exudyn's residualMode 1), at a fixed step 1e-9: Newton's error 1/200-1/1000 of the default step's in the held
+# variants (docs/performance.md); the residual reduced 1e-8-fold instead (residualMode 0) took 20-30 % more
+# iterations and left 1/7 of the step's error in the accurate variant. For an accuracy asked (Richardson's runs)
+# NEWTON_PER_ACCURACY times it (1e-9 at most, not below NEWTON_FLOOR, round-off): Newton's error must stay below the
+# step's, which Richardson extrapolation removes and Newton's does not; the many small steps add it up (at 1e-3
+# times the accuracy the extrapolation missed the 1e-6 asked from the large start)
 NEWTON_INCREMENT_TOLERANCE = 1e-9
-# Newton for an accuracy asked (Richardson's runs): the residual reduced NEWTON_PER_ACCURACY times the accuracy
-# (1e-8 at most, absolute 1e-3 times that; not below NEWTON_FLOOR, round-off): its error must stay below the
-# step's, which Richardson extrapolation removes and Newton's does not; on the increment at 1e-3 times the accuracy
-# the error of the many small steps added up and the extrapolation missed the accuracy asked (1e-6, rtol 1e-10)
-NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE = 1e-8, 1e-11
-NEWTON_PER_ACCURACY, NEWTON_FLOOR = 1e-3, 1e-11
+NEWTON_PER_ACCURACY, NEWTON_FLOOR = 1e-5, 1e-13
 HOLD_TOLERANCE = 1e-7
 CHECK_TOLERANCE = 1e-3
 # the implicit solver's global accuracy per unit of the scenario's rtol: rtol = 1e-10 asks 1e-6 (the cross-check
@@ -91,9 +89,8 @@ class ExudynOptions:
     accuracy : float or None
         The implicit solver's global accuracy (nondimensional; None: from the scenario's rtol).
     newton_tolerance : float or None
-        The implicit solver's Newton tolerance (nondimensional): at a fixed step on the increment of the
-        coordinates (None: 1e-9); for an accuracy asked the residual's reduction (None: 1e-8, or
-        ``NEWTON_PER_ACCURACY`` times the accuracy where that is smaller, not below 1e-11).
+        The implicit solver's Newton tolerance on the increment of the coordinates (nondimensional); None: 1e-9, or
+        ``NEWTON_PER_ACCURACY`` times the accuracy asked where that is smaller (not below 1e-13).
     hold_tolerance : float
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
     check_tolerance : float
@@ -187,8 +184,10 @@ class ExudynOptions:
         rtol = getattr(scenario, "rtol", None)
         return None if rtol is None else ACCURACY_PER_RTOL * float(rtol)
 
-    def newton_tolerances(self, accuracy: float | None) -> tuple[float, float, int]:
-        """The implicit solver's Newton tolerances for ``accuracy`` (None: a fixed step) and what they bound.
+    def newton_tolerances(self, accuracy: float | None) -> tuple[float, float]:
+        """The implicit solver's Newton tolerances on the increment for ``accuracy`` (None: a fixed step).
+
+        Relative and absolute, equal (Exudyn's ``residualMode`` 1 compares both with the increment's norm).
 
         Parameters
         ----------
@@ -196,18 +195,15 @@ class ExudynOptions:
 
         Returns
         -------
-        tuple
-            Relative and absolute tolerance, Exudyn's ``residualMode`` (1: the increment, at a fixed step; 0: the
-            residual, for an accuracy asked).
+        tuple of float
         """
-        if accuracy is None:
-            tolerance = NEWTON_INCREMENT_TOLERANCE if self.newton_tolerance is None else self.newton_tolerance
-            return tolerance, tolerance, 1
         if self.newton_tolerance is not None:
-            relative = self.newton_tolerance
+            tolerance = self.newton_tolerance
+        elif accuracy is None:
+            tolerance = NEWTON_INCREMENT_TOLERANCE
         else:
-            relative = max(NEWTON_FLOOR, min(NEWTON_RELATIVE_TOLERANCE, NEWTON_PER_ACCURACY * accuracy))
-        return relative, relative * (NEWTON_ABSOLUTE_TOLERANCE / NEWTON_RELATIVE_TOLERANCE), 0
+            tolerance = max(NEWTON_FLOOR, min(NEWTON_INCREMENT_TOLERANCE, NEWTON_PER_ACCURACY * accuracy))
+        return tolerance, tolerance
 
     def loads_for(self, method: str) -> str:
         """How the loads are implemented for ``method`` ("auto" resolved): "held", "per_iteration" or "forms".

@@ -63,7 +63,7 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
 
 
 def _settings(end_time: float, tolerance: float, max_step: float, solver: str, held: bool = False,
-              newton: tuple[float, float, int] = (NEWTON_INCREMENT_TOLERANCE, NEWTON_INCREMENT_TOLERANCE, 1)):
+              newton: tuple[float, float] = (NEWTON_INCREMENT_TOLERANCE, NEWTON_INCREMENT_TOLERANCE)):
     """:func:`simulation_settings` of checked arguments."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
@@ -86,7 +86,8 @@ def _settings(end_time: float, tolerance: float, max_step: float, solver: str, h
         ti.adaptiveStep = True
         ti.minimumStepSize = 1e-3 * max_step
         ti.computeLoadsJacobian = 0 if held else 2     # Python loads that read the state: numerically
-        ti.newton.relativeTolerance, ti.newton.absoluteTolerance, ti.newton.residualMode = newton
+        ti.newton.residualMode = 1                      # converged by the increment of the coordinates
+        ti.newton.relativeTolerance, ti.newton.absoluteTolerance = newton
         ti.discontinuous.maxIterations = MAX_REPEATS + 1
         ti.discontinuous.iterationTolerance = 1.0
         ti.discontinuous.ignoreMaxIterations = True
@@ -280,9 +281,9 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
         As for :func:`integrate`.
     held : HeldLoads, optional
         The body's held loads (the implicit solver): the hold of each interval's first step is set before it.
-    newton : (float, float, int), optional
-        The implicit solver's relative and absolute Newton tolerances and Exudyn's ``residualMode``
-        (:meth:`ExudynOptions.newton_tolerances`; default 1e-9, 1e-9 on the increment, mode 1).
+    newton : (float, float), optional
+        The implicit solver's relative and absolute Newton tolerances on the increment of the coordinates
+        (:meth:`ExudynOptions.newton_tolerances`; default 1e-9, 1e-9).
 
     Returns
     -------
@@ -290,7 +291,7 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
         The solver stays in ``mbs.sys["dynamicSolver"]`` (its ``it`` counters), as ``SolveDynamic`` keeps it.
     """
     implicit = method in IMPLICIT_SOLVERS
-    newton = (NEWTON_INCREMENT_TOLERANCE, NEWTON_INCREMENT_TOLERANCE, 1) if newton is None else newton
+    newton = (NEWTON_INCREMENT_TOLERANCE, NEWTON_INCREMENT_TOLERANCE) if newton is None else newton
     settings = _settings(float(t_eval[-1]), tolerance, step, method, held is not None, newton)
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
