@@ -39,6 +39,7 @@ DEFAULT_IMPLICIT_STEP = 0.01
 # NEWTON_PER_ACCURACY times it (1e-9 at most, not below NEWTON_FLOOR, round-off): Newton's error must stay below the
 # step's, which Richardson extrapolation removes and Newton's does not; the many small steps add it up (at 1e-3
 # times the accuracy the extrapolation missed the 1e-6 asked from the large start)
+# (all at the step 0.01: exudyn_model.solver scales them by (h / 0.01)^2, the accelerations' error the same)
 NEWTON_INCREMENT_TOLERANCE = 1e-9
 NEWTON_PER_ACCURACY, NEWTON_FLOOR = 1e-5, 1e-13
 HOLD_TOLERANCE = 1e-7
@@ -89,8 +90,9 @@ class ExudynOptions:
     accuracy : float or None
         The implicit solver's global accuracy (nondimensional; None: from the scenario's rtol).
     newton_tolerance : float or None
-        The implicit solver's Newton tolerance on the increment of the coordinates (nondimensional); None: 1e-9, or
-        ``NEWTON_PER_ACCURACY`` times the accuracy asked where that is smaller (not below 1e-13).
+        The implicit solver's Newton tolerance on the increment of the coordinates (nondimensional) at the step
+        0.01, times ``(h / 0.01) ** 2`` at another; None: 1e-9, or ``NEWTON_PER_ACCURACY`` times the accuracy
+        asked where that is smaller (not below 1e-13).
     hold_tolerance : float
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
     check_tolerance : float

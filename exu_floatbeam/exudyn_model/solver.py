@@ -26,6 +26,7 @@ from .options import (
     DEFAULT_TOLERANCE,
     FIXED_STEP_SOLVERS,
     IMPLICIT_SOLVERS,
+    NEWTON_FLOOR,
     NEWTON_INCREMENT_TOLERANCE,
 )
 from .spatial_body import SpatialFloatBeamItems
@@ -45,8 +46,9 @@ def simulation_settings(end_time: float, *, tolerance: float = 1e-10, max_step: 
         Largest step; for "RK67" and "GeneralizedAlpha" the (fixed) step.
     solver : {"DOPRI5", "ODE23", "RK67", "GeneralizedAlpha"}
         "GeneralizedAlpha": spectral radius 0.9, modified Newton until its increment of the coordinates is below
-        1e-9 (Exudyn's ``residualMode`` 1; Newton's error then 1/200-1/1000 of the step 0.01's; the residual
-        reduced 1e-8-fold instead left up to 1/7 of it and took 20-30 % more iterations), the step halved where
+        1e-9 at the step 0.01, times ``(h / 0.01) ** 2`` at another (Exudyn's ``residualMode`` 1; Newton's error
+        then 1/200-1/1000 of the step 0.01's; the residual reduced 1e-8-fold instead left up to 1/7 of it and took
+        20-30 % more iterations), the step halved where
         Newton fails, down to a thousandth of it, and the discontinuous iteration the held loads' check uses.
     held : bool
         The loads are held (:mod:`~exu_floatbeam.exudyn_model.held_loads`): no Python load whose Jacobian Exudyn
@@ -87,11 +89,20 @@ def _settings(end_time: float, tolerance: float, max_step: float, solver: str, h
         ti.minimumStepSize = 1e-3 * max_step
         ti.computeLoadsJacobian = 0 if held else 2     # Python loads that read the state: numerically
         ti.newton.residualMode = 1                      # converged by the increment of the coordinates
-        ti.newton.relativeTolerance, ti.newton.absoluteTolerance = newton
+        ti.newton.relativeTolerance, ti.newton.absoluteTolerance = _newton_at_step(newton, max_step)
         ti.discontinuous.maxIterations = MAX_REPEATS + 1
         ti.discontinuous.iterationTolerance = 1.0
         ti.discontinuous.ignoreMaxIterations = True
     return s
+
+
+def _newton_at_step(newton: tuple[float, float], step: float) -> tuple[float, ...]:
+    """Newton's tolerances on the coordinates' increment (given for the step 0.01) at ``step``: scaled by
+    ``(step / 0.01) ** 2``, which keeps the accelerations' error the same (an increment dq moves them by
+    dq / (beta h^2)): at h = 1e-4 the unscaled 1e-9 left 1.5e-4 in the head, 1e-13 leaves 3e-8; not below
+    ``NEWTON_FLOOR`` (round-off) unless given below it."""
+    scale = (step / DEFAULT_IMPLICIT_STEP) ** 2
+    return tuple(max(min(tolerance, NEWTON_FLOOR), tolerance * scale) for tolerance in newton)
 
 
 class StepBudget:
@@ -282,8 +293,8 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
     held : HeldLoads, optional
         The body's held loads (the implicit solver): the hold of each interval's first step is set before it.
     newton : (float, float), optional
-        The implicit solver's relative and absolute Newton tolerances on the increment of the coordinates
-        (:meth:`ExudynOptions.newton_tolerances`; default 1e-9, 1e-9).
+        The implicit solver's relative and absolute Newton tolerances on the increment of the coordinates at the
+        step 0.01, scaled to ``step`` (:meth:`ExudynOptions.newton_tolerances`; default 1e-9, 1e-9).
 
     Returns
     -------
