@@ -28,15 +28,20 @@ IMPLICIT_SOLVERS = ("GeneralizedAlpha",)
 FIXED_STEP_SOLVERS = ("RK67",)
 SOLVERS = ("auto",) + ADAPTIVE_SOLVERS + IMPLICIT_SOLVERS
 # The engine's defaults, chosen by the accuracy they deliver (bench/bench_exudyn.py, docs/performance.md):
-# DOPRI5's absolute tolerance; the implicit solver's step without a tolerance, its Newton tolerances (the step's
-# error dominates at these, looser ones dominate the step's: 1e-5 was 7e-4 off at h = 0.01); the C++-side shape
-# feedback's window tolerance (exudyn_model.shape_hold); the held loads' post-Newton check (exudyn_model.held_loads)
+# DOPRI5's absolute tolerance; the implicit solver's step without a tolerance; the C++-side shape feedback's window
+# tolerance (exudyn_model.shape_hold); the held loads' post-Newton check (exudyn_model.held_loads)
 DEFAULT_TOLERANCE = 1e-10
 DEFAULT_IMPLICIT_STEP = 0.01
-NEWTON_RELATIVE_TOLERANCE, NEWTON_ABSOLUTE_TOLERANCE = 1e-8, 1e-11
-# Newton for an accuracy asked: its relative tolerance NEWTON_PER_ACCURACY times the accuracy (its error must stay
-# below the step's, which Richardson extrapolation removes and Newton's does not), not below NEWTON_FLOOR (round-off)
-NEWTON_PER_ACCURACY, NEWTON_FLOOR = 1e-3, 1e-11
+# Newton (generalized-alpha): converged when its increment of the (nondimensional) coordinates is below a tolerance
+# (Exudyn's residualMode 1), at a fixed step 1e-9: Newton's error 1/200-1/1000 of the default step's in the held
+# variants (docs/performance.md); the residual reduced 1e-8-fold instead (residualMode 0) took 20-30 % more
+# iterations and left 1/7 of the step's error in the accurate variant. For an accuracy asked (Richardson's runs)
+# NEWTON_PER_ACCURACY times it (1e-9 at most, not below NEWTON_FLOOR, round-off): Newton's error must stay below the
+# step's, which Richardson extrapolation removes and Newton's does not; the many small steps add it up (at 1e-3
+# times the accuracy the extrapolation missed the 1e-6 asked from the large start)
+# (all at the step 0.01: exudyn_model.solver scales them by (h / 0.01)^2, the accelerations' error the same)
+NEWTON_INCREMENT_TOLERANCE = 1e-9
+NEWTON_PER_ACCURACY, NEWTON_FLOOR = 1e-5, 1e-13
 HOLD_TOLERANCE = 1e-7
 CHECK_TOLERANCE = 1e-3
 # the implicit solver's global accuracy per unit of the scenario's rtol: rtol = 1e-10 asks 1e-6 (the cross-check
@@ -85,8 +90,9 @@ class ExudynOptions:
     accuracy : float or None
         The implicit solver's global accuracy (nondimensional; None: from the scenario's rtol).
     newton_tolerance : float or None
-        The implicit solver's relative Newton tolerance (the absolute one 1e-3 times it); None: 1e-8, or
-        ``NEWTON_PER_ACCURACY`` times the accuracy asked where that is smaller (not below 1e-11).
+        The implicit solver's Newton tolerance on the increment of the coordinates (nondimensional) at the step
+        0.01, times ``(h / 0.01) ** 2`` at another; None: 1e-9, or ``NEWTON_PER_ACCURACY`` times the accuracy
+        asked where that is smaller (not below 1e-13).
     hold_tolerance : float
         See :func:`~exu_floatbeam.exudyn_model.add_path_following`.
     check_tolerance : float
@@ -181,7 +187,9 @@ class ExudynOptions:
         return None if rtol is None else ACCURACY_PER_RTOL * float(rtol)
 
     def newton_tolerances(self, accuracy: float | None) -> tuple[float, float]:
-        """The implicit solver's relative and absolute Newton tolerances for ``accuracy`` (None: a fixed step).
+        """The implicit solver's Newton tolerances on the increment for ``accuracy`` (None: a fixed step).
+
+        Relative and absolute, equal (Exudyn's ``residualMode`` 1 compares both with the increment's norm).
 
         Parameters
         ----------
@@ -192,12 +200,12 @@ class ExudynOptions:
         tuple of float
         """
         if self.newton_tolerance is not None:
-            relative = self.newton_tolerance
+            tolerance = self.newton_tolerance
         elif accuracy is None:
-            relative = NEWTON_RELATIVE_TOLERANCE
+            tolerance = NEWTON_INCREMENT_TOLERANCE
         else:
-            relative = max(NEWTON_FLOOR, min(NEWTON_RELATIVE_TOLERANCE, NEWTON_PER_ACCURACY * accuracy))
-        return relative, relative * (NEWTON_ABSOLUTE_TOLERANCE / NEWTON_RELATIVE_TOLERANCE)
+            tolerance = max(NEWTON_FLOOR, min(NEWTON_INCREMENT_TOLERANCE, NEWTON_PER_ACCURACY * accuracy))
+        return tolerance, tolerance
 
     def loads_for(self, method: str) -> str:
         """How the loads are implemented for ``method`` ("auto" resolved): "held", "per_iteration" or "forms".
