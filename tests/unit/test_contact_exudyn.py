@@ -99,6 +99,18 @@ def test_a_contact_run_too_stiff_for_the_explicit_solver_names_the_step_needed()
                      contact=Contact(stiffness=1e8, radius=R, friction=0.5, regularization_velocity=1e-6),
                      initial_head_offset=(0.0, R - 1e-8), t_end=1.0, output_step=0.5)
     with pytest.raises(SolverError, match=r"explicit solver needs steps below h = 5\.6e-06"):
-        fb.simulate(sc, "exudyn", max_steps_per_interval=200)
+        fb.simulate(sc, "exudyn", solver="DOPRI5", max_steps_per_interval=200)
     with pytest.raises(SolverError, match=r"explicit solver needs steps below h = 5\.6e-06"):
         fb.simulate(sc, max_evaluations_per_interval=2000)
+
+
+def test_a_stiff_contact_rests_at_its_penalty_depth_on_the_implicit_default():
+    # Exudyn's default for contact (generalized-alpha, the contact held) has no explicit step bound: the body
+    # rests on the line sunk by its weight over the stiffness, g / k = 1e-8 (stations weighted by their length)
+    sc = fb.Scenario(deformation="dynamic", n_modes=1, substrate=LINE, path_following=False, gravity=1.0,
+                     contact=Contact(stiffness=1e8, radius=R, friction=0.5, regularization_velocity=1e-6),
+                     initial_head_offset=(0.0, R - 1e-8), t_end=1.0, output_step=0.5)
+    solution = fb.simulate(sc, "exudyn")
+    assert solution.info.details["held_contact"] == "exact"
+    assert solution.head[:, 1] == pytest.approx(R - 1e-8, abs=2e-9)
+    assert np.abs(solution.theta).max() < 1e-6
