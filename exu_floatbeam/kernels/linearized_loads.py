@@ -34,7 +34,7 @@ from numba import njit
 from .curves import PAPER, closest, frame
 from .packing import ElasticArrays
 from .rhs import FRAME, INLINE, MODAL, NODAL, SECTION, _exact_strain_force, _section_state
-from .substrate_contact import station_contact
+from .substrate_contact import FACETS, midpoint_spacing, station_contact
 
 NONE = -1                 # no head feedback / shape feedback (and no closed-form curve)
 HEAD, SHAPE, FRICTION, ELASTIC, CONTACT = 1, 2, 4, 8, 16   # the parts of held_loads (a bit mask)
@@ -526,6 +526,8 @@ def _contact(zeta, zeta_dot, model, f, jq, rows, vrows, cq, cv, r0):
     kind, stations, weights, axis = model.law.contact_kind, model.stations, model.weights, model.axis_shapes
     cos, sin = math.cos(zeta[2]), math.sin(zeta[2])
     out = np.empty(10)
+    spacing = midpoint_spacing(model.contact_vertices) if kind == FACETS else 0.0
+    guess = -1
     r = r0
     for i in range(stations.shape[0]):
         ux, uy = _local(zeta, stations[i], axis[i])
@@ -534,8 +536,11 @@ def _contact(zeta, zeta_dot, model, f, jq, rows, vrows, cq, cv, r0):
         for j in range(n):
             vx += rows[r, j] * zeta_dot[j]
             vy += rows[r + 1, j] * zeta_dot[j]
-        if not station_contact(zeta[0] + aux, zeta[1] + auy, vx, vy, kind, model.contact_curve, model.contact_vertices,
-                               reach, radius, side_sign, stiffness * weights[i], damping * weights[i], mu, v_reg, out):
+        active, nearest = station_contact(zeta[0] + aux, zeta[1] + auy, vx, vy, kind, model.contact_curve,
+                                          model.contact_vertices, reach, guess, spacing, radius, side_sign,
+                                          stiffness * weights[i], damping * weights[i], mu, v_reg, out)
+        guess = nearest if nearest >= 0 else guess
+        if not active:
             continue
         _apply_point_force(out[0], out[1], aux, auy, rows, r, f, jq, with_jacobian)
         if with_jacobian:       # dF/dzeta = dF/dp P + dF/dv dv/dzeta, dF/dzeta_dot = dF/dv P

@@ -107,6 +107,22 @@ def _facet_test(vertices, i, px, py, radius, side_sign):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _counted_facet(vertices, i, w, width, px, py, radius, side_sign):
+    """GeneralContact's rule for facet ``i`` (the ``w``-th of a window of ``width``): its weight -- 1 inside the
+    facet, 1/2 at a vertex unless the window's neighbour sharing it is a full contact, 0 for no contact -- and
+    :func:`_facet_test`'s ``inside, dist, dx, dy, sx, sy``."""
+    near, inside, t_raw, dist, dx, dy, sx, sy = _facet_test(vertices, i, px, py, radius, side_sign)
+    factor = 1.0 if near else 0.0
+    if near and not inside:
+        factor = 0.5
+        if t_raw <= 0.0 and w > 0 and _facet_test(vertices, i - 1, px, py, radius, side_sign)[1]:
+            factor = 0.0
+        if t_raw >= 1.0 and w < width - 1 and _facet_test(vertices, i + 1, px, py, radius, side_sign)[1]:
+            factor = 0.0
+    return factor, inside, dist, dx, dy, sx, sy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, reach, radius, side_sign, stiffness,
                       damping, friction, v_reg, out):  # pragma: no cover (compiled)
     """Adds the substrate contact's generalized force on facets (``geometry="facets"``) to ``out``.
@@ -151,17 +167,10 @@ def add_facet_contact(zeta, zeta_dot, stations, axis_shapes, weights, vertices, 
         first = min(max(nearest - reach, 0), n_facets - width)
         gx, gy = 0.0, 0.0
         for w in range(width):
-            i = first + w
-            near, inside, t_raw, dist, dx, dy, sx, sy = _facet_test(vertices, i, px, py, radius, side_sign)
-            if not near:
+            factor, inside, dist, dx, dy, sx, sy = _counted_facet(vertices, first + w, w, width, px, py, radius,
+                                                                  side_sign)
+            if factor == 0.0:
                 continue
-            factor = 1.0
-            if not inside:
-                factor = 0.5
-                if t_raw <= 0.0 and w > 0 and _facet_test(vertices, i - 1, px, py, radius, side_sign)[1]:
-                    continue
-                if t_raw >= 1.0 and w < width - 1 and _facet_test(vertices, i + 1, px, py, radius, side_sign)[1]:
-                    continue
             if dist > 0.0:
                 nx, ny = dx / dist, dy / dist
             else:
@@ -214,8 +223,8 @@ def _tangent(vx, vy, nx, ny, nxx, nxy, nyy, dist, radius, stiff, damp, mu, v_reg
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def station_contact(px, py, vx, vy, kind, curve, vertices, reach, radius, side_sign, stiff, damp, friction, v_reg,
-                    out):  # pragma: no cover (compiled)
+def station_contact(px, py, vx, vy, kind, curve, vertices, reach, guess, spacing, radius, side_sign, stiff, damp,
+                    friction, v_reg, out):  # pragma: no cover (compiled)
     """The contact force on one station and its Jacobians, on the exact curve or the facets (module docstring).
 
     Parameters
@@ -230,6 +239,10 @@ def station_contact(px, py, vx, vy, kind, curve, vertices, reach, radius, side_s
         The facets' vertices (facet geometry).
     reach : int
         Facets searched on either side of the nearest (as :func:`add_facet_contact`).
+    guess : int
+        A facet near the station (the previous station's nearest), or -1 (:func:`nearest_facet`).
+    spacing : float
+        :func:`midpoint_spacing` of ``vertices`` (facet geometry).
     radius, side_sign : float
     stiff, damp : float
         The station's k w_j and c w_j.
@@ -239,8 +252,9 @@ def station_contact(px, py, vx, vy, kind, curve, vertices, reach, radius, side_s
 
     Returns
     -------
-    bool
-        The station is in contact.
+    (bool, int)
+        The station is in contact; the facet whose midpoint is nearest (-1 on the exact curve), the next
+        station's ``guess``.
     """
     out[:] = 0.0
     if kind != FACETS:
@@ -250,37 +264,24 @@ def station_contact(px, py, vx, vy, kind, curve, vertices, reach, radius, side_s
         nx, ny = -side_sign * ty, side_sign * tx
         distance = (px - fx) * nx + (py - fy) * ny
         if not (distance > 0.0 and distance < radius):
-            return False
+            return False, -1
         kappa = curvature(kind, curve, s)
         g = -side_sign * kappa / (1.0 - side_sign * kappa * distance)
         values = _tangent(vx, vy, nx, ny, g * tx * tx, g * tx * ty, g * ty * ty, distance, radius, stiff, damp,
                           friction, v_reg)
         for k in range(10):
             out[k] = values[k]
-        return True
+        return True, -1
     n_facets = vertices.shape[0] - 1
     width = min(2 * reach + 1, n_facets)
-    nearest, best = 0, np.inf
-    for i in range(n_facets):
-        mx = 0.5 * (vertices[i, 0] + vertices[i + 1, 0]) - px
-        my = 0.5 * (vertices[i, 1] + vertices[i + 1, 1]) - py
-        d2 = mx * mx + my * my
-        if d2 < best:
-            nearest, best = i, d2
+    nearest = nearest_facet(vertices, px, py, guess, spacing)
     first = min(max(nearest - reach, 0), n_facets - width)
     active = False
     for w in range(width):
-        i = first + w
-        near, inside, t_raw, dist, dx, dy, sx, sy = _facet_test(vertices, i, px, py, radius, side_sign)
-        if not near:
+        factor, inside, dist, dx, dy, sx, sy = _counted_facet(vertices, first + w, w, width, px, py, radius,
+                                                              side_sign)
+        if factor == 0.0:
             continue
-        factor = 1.0
-        if not inside:
-            factor = 0.5
-            if t_raw <= 0.0 and w > 0 and _facet_test(vertices, i - 1, px, py, radius, side_sign)[1]:
-                continue
-            if t_raw >= 1.0 and w < width - 1 and _facet_test(vertices, i + 1, px, py, radius, side_sign)[1]:
-                continue
         nx, ny = (dx / dist, dy / dist) if dist > 0.0 else (sx, sy)
         nxx = nxy = nyy = 0.0
         if not inside and dist > 0.0:                 # at a vertex the normal turns with the point
@@ -290,7 +291,7 @@ def station_contact(px, py, vx, vy, kind, curve, vertices, reach, radius, side_s
         for k in range(10):
             out[k] += values[k]
         active = True
-    return active
+    return active, nearest
 
 
 @njit(cache=True, error_model="numpy")
