@@ -202,7 +202,27 @@ def main() -> None:
             print(f"{name:18s} {engine:8s}: {time.perf_counter() - start:6.2f} s for t in [0, 20]")
     standalone_ratios(runs["no contact"], runs["gravity + contact"])
     exudyn_ratios(runs["no contact"], runs["gravity + contact"])
+    exudyn_solvers(runs["gravity + contact"])
     print(f"machine load (1 min): {os.getloadavg()[0]:.2f}")
+
+
+def exudyn_solvers(with_contact) -> None:
+    """Print the Exudyn engine's contact run at its defaults (generalized-alpha, the contact held) and on DOPRI5
+    (GeneralContact), each with its wall time and its difference (head, angle) to the standalone engine's rtol
+    1e-10 run on the same geometry: why a scenario with contact takes the implicit solver by default."""
+    for geometry in ("exact", "facets"):
+        sc = with_contact.replace(contact=dataclasses.replace(with_contact.contact, geometry=geometry))
+        ref = fb.simulate(sc.replace(rtol=1e-10, atol=1e-12))
+        for label, options in (("default (generalized-alpha, held)", {}), ("DOPRI5 (GeneralContact)",
+                                                                          {"solver": "DOPRI5"})):
+            if options and geometry == "exact":
+                continue                      # GeneralContact sees facets only
+            start = time.perf_counter()
+            run = fb.simulate(sc, "exudyn", **options)
+            wall = time.perf_counter() - start
+            diff = max(np.abs(run.head - ref.head).max(), np.abs(run.theta - ref.theta).max())
+            print(f"exudyn contact ({geometry}), {label}: {wall:.2f} s, {diff:.1e} from the standalone rtol 1e-10 "
+                  f"run", flush=True)
 
 
 if __name__ == "__main__":

@@ -75,8 +75,9 @@ class ExudynOptions:
     solver : {"auto", "DOPRI5", "ODE23", "GeneralizedAlpha"}
         See :func:`integrate`. "auto": "GeneralizedAlpha" for a stiff head feedback
         (``HeadFeedback.stiff``, the section PD with its pole near -1e4) and for substrate contact (held with the
-        other loads: on the paper's path, head PD, n = 2, t in [0, 20], 1.4 s against 45 s for DOPRI5 with
-        GeneralContact, and 3e-6 from the standalone engine's converged run; ``bench/bench_contact.py``) and for
+        other loads: on the paper's path, head PD, n = 2, t in [0, 20], 0.12 s against 19.6 s for DOPRI5 with
+        GeneralContact, 4.9e-6 against 8.1e-8 from the standalone engine's converged run;
+        ``bench/bench_contact.py``) and for
         the mean-axis orientation target (its target compiled into the held step: 0.18 s against 24 s on DOPRI5,
         n = 2, t in [0, 10], 5e-6 from the standalone engine), "DOPRI5" otherwise.
     loads : {"auto", "held", "per_iteration"}
