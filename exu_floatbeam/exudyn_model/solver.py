@@ -171,7 +171,11 @@ class StepBudget:
                             f"{self.t_end:.6g}): the step size collapsed to {step:.3g} (the motion is "
                             f"stiff for an explicit solver, or the tolerance too tight)")
             raise SolverError(self.message)
-        if self._adaptive and step <= self._min_step and it.currentStepIndex > 0:
+        # a step the solver shortened to end the interval is not a collapse: after ~10^4 fixed steps the times'
+        # round-off leaves a last step of ~1e-10 (seen at t = 238 of the paper run at h = 0.01)
+        step_end = t if self.post_newton or self.post_step else t + step
+        ends_interval = step_end >= self._end - 1e-9 * (1.0 + abs(self._end))
+        if self._adaptive and step <= self._min_step and it.currentStepIndex > 0 and not ends_interval:
             why = ("Newton did not converge at larger steps" if self.implicit else
                    "the motion is too stiff for an explicit solver at this tolerance")
             self.message = (f"Exudyn {self.method} reached its minimum step size {it.minStepSize:.3g} at t = "

@@ -66,6 +66,17 @@ def test_a_collapsed_implicit_step_stops_at_once_with_the_time():
         integrate(mbs, items, np.linspace(0.0, 1.0, 3), solver="GeneralizedAlpha", implicit_step=0.01)
 
 
+@pytest.mark.slow
+def test_the_last_step_shortened_by_the_times_round_off_is_no_collapse():
+    """After ~10^4 fixed steps the solver's time lags the output time by ~1e-10 and it ends the interval with a
+    step that short: the paper run at its length (t = 500) was stopped at t = 238 as if Newton had failed."""
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, head_feedback="section", t_end=240.0)
+    sol = exudyn_simulate(sc)
+    assert sol.info.method == "GeneralizedAlpha" and sol.t[-1] == 240.0 and np.all(np.isfinite(sol.modal))
+    reference = fb.simulate(sc.replace(t_end=240.0))
+    assert agreement(reference, sol).within(head=1e-4, theta=1e-4, modal=1.0)
+
+
 def test_the_integration_is_split_at_breakpoints_and_sampled_on_the_grid():
     np.testing.assert_array_equal(_stop_times(np.array([0.0, 0.5, 1.0]), (0.25, 1.0, 2.0, -1.0, 0.5)),
                                   [0.25, 0.5, 1.0])
