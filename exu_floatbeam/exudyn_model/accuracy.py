@@ -7,11 +7,20 @@ runs below converge at fourth order). Runs at ``h, h/2, h/4, ...`` on the same o
 * the extrapolations ``R_k = y_k + (y_k - y_{k-1}) / 3``, which cancel the ``h^2`` term;
 * the estimate of ``R_k``'s error ``|R_k - R_{k-1}| / 15`` where two successive differences of the ``R`` fall by
   the fourth-order factor (:data:`QUARTIC`, about 16), else ``|R_k - R_{k-1}|`` (they fall at least by half);
-  with one pair only the finer run's own estimate ``|y_1 - y_0| / 3`` (the extrapolation is better still).
+  with one pair only the finer run's own estimate ``|y_1 - y_0| / 3`` (the extrapolation is better still); where
+  the last difference fell by more than the fourth-order factor's upper bound, the one before it (the differences
+  are not asymptotic: an impact, whose error depends on where the touch falls in each run's step grid, made two
+  extrapolations agree by chance -- a body dropped onto the path, contact on: 4.4e-7 apart, both 3e-6 off).
 
 The first accepted ``R_k`` is the result (the n = 1 section/nodal run from the large start, t in [0, 100]: the
 extrapolations' errors 6.2e-5, 3.9e-6, 2.5e-7, 1.7e-8 at h = 0.01 ... 0.00125, the estimates 3.9e-6, 2.4e-7,
 1.6e-8). The steps divide the output step, so the outputs lie on every run's step grid.
+
+Where the loads have kinks (the plane friction's sliding velocity through zero) the order falls to 1.3-1.7 and the
+extrapolation gains little: the n = 1 section/nodal run with plane friction from the large start, t in [0, 2],
+rtol 1e-10 (accuracy 1e-6) has the estimates 2.2e-6 at h = 3e-4 (six halvings) and 7.8e-7 at 1.5e-4 (seven:
+met), the standalone engine then 3.2e-7 away; hence :data:`MAX_HALVINGS` 7, which costs nothing where the
+accuracy is met earlier.
 """
 
 from __future__ import annotations
@@ -24,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 START_STEP = 0.02            # the first (coarsest) step of an error-controlled run
-MAX_HALVINGS = 5             # down to START_STEP / 32
+MAX_HALVINGS = 7             # down to START_STEP / 128 (the plane friction's kinks: order ~1.5, met at /128)
 QUARTIC = (8.0, 32.0)        # successive differences of the extrapolations falling by this factor: fourth order seen
 
 
@@ -139,7 +148,10 @@ def richardson(run: Callable[[float], np.ndarray], accuracy: float, output_step:
             differences.append(_largest(extrapolated[-1], extrapolated[-2]))
             ratio = differences[-2] / differences[-1] if len(differences) > 1 and differences[-1] > 0.0 else None
             quartic = ratio is not None and QUARTIC[0] <= ratio <= QUARTIC[1]
-            estimate = min(differences[-1] / (15.0 if quartic else 1.0), _largest(fine, coarse) / 3.0)
+            if ratio is not None and ratio > QUARTIC[1]:    # fell too fast to be asymptotic: trust one level less
+                estimate = differences[-2]
+            else:
+                estimate = min(differences[-1] / (15.0 if quartic else 1.0), _largest(fine, coarse) / 3.0)
         if estimate <= accuracy:
             break
     else:

@@ -1,11 +1,10 @@
 """At ``rtol=1e-10`` the two engines, each at its own defaults (no engine option: Exudyn's solver, loads' form and
 step follow the scenario -- DOPRI5 at absolute tolerance 1e-10, or generalized-alpha with held loads and
 Richardson extrapolation to the accuracy 1e-6 that rtol asks), agree to 1e-6 in head, angle and modal
-coordinates, in every variant the Exudyn engine declares, from the small and the large start offset -- except
-where the plane friction's kinks (the sliding velocity through zero) cut generalized-alpha's order below two
-(measured from the large start: 1.3-1.7 per halving, Richardson's differences falling by 2.3-2.5 instead of 16):
-there the extrapolation stops at its smallest step with the accuracy not met, says so (a warning and
-``accuracy_met`` False) and its estimate bounds the engines' difference.
+coordinates, in every variant the Exudyn engine declares, from the small and the large start offset. Where the
+plane friction's kinks (the sliding velocity through zero) cut generalized-alpha's order below two (the large
+start: 1.3-1.7 per halving, Richardson's differences falling by 2.3-2.5 instead of 16) the extrapolation needs
+seven halvings of the step (h = 1.5e-4) to meet the accuracy.
 
 The contact variant (held in Exudyn) runs from rest on the path (its own test below).
 
@@ -38,7 +37,6 @@ VARIANTS = {
 }
 STARTS = {"small": ((0.0, 0.02), 0.03), "large": ((0.0, 0.2), 0.3)}
 BOUND = 1e-6
-ORDER_REDUCED = {("section-nodal-friction", "large")}
 
 
 def _scenario(fields: dict, start: str) -> fb.Scenario:
@@ -68,11 +66,8 @@ def test_the_engines_agree_at_rtol_1e10_at_their_defaults(variant, start):
         assert difference <= BOUND, (variant, agree)
         return
     assert d["accuracy_requested"] == pytest.approx(1e4 * sc.rtol), d
-    if (variant, start) in ORDER_REDUCED:          # not met, said so, and the estimate bounds the difference
-        assert not d["accuracy_met"] and any("above the accuracy asked" in str(w.message) for w in caught), d
-        assert BOUND < difference <= d["accuracy_estimate"] * 2.0, (agree, d["accuracy_estimate"])
-        return
     assert d["accuracy_met"] and d["accuracy_estimate"] <= d["accuracy_requested"], d
+    assert not any("above the accuracy asked" in str(w.message) for w in caught)
     assert difference <= BOUND, (variant, agree)
 
 
