@@ -42,7 +42,23 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..kernels.held_inputs import HeldEvaluator
-from ..kernels.hold_step import check_step, finish_step, gather_state, hand_over, hold_error
+from ..kernels.hold_step import (
+    HOLD_EXTRAPOLATE,
+    HOLD_MAX_ERROR,
+    HOLD_MAX_REPEATS,
+    HOLD_STATE_SIZE,
+    HOLD_T,
+    HOLD_T_LAST,
+    HOLD_TOLERANCE,
+    NOT_FINITE,
+    REPEAT,
+    REPEAT_DAMPING_CHANGED,
+    gather_state,
+    hand_over,
+    hold_decision,
+    hold_error,
+    post_newton_step,
+)
 from ..model.elastic import ExactStrainForce, LinearElasticForce
 from ..model.loads.body_forces import PlaneFriction
 from ..model.loads.contact import SubstrateContact
@@ -96,6 +112,8 @@ class HeldLoads:
     """
 
     def __init__(self, mbs, items: FloatBeamItems, tolerance: float):
+        self._hold = np.zeros(HOLD_STATE_SIZE)      # the compiled step's bookkeeping (kernels.hold_step)
+        self._hold[HOLD_T_LAST], self._hold[HOLD_MAX_REPEATS] = np.nan, MAX_REPEATS
         self.mbs, self.items, self.tolerance = mbs, items, float(tolerance)
         body = items.body
         self.size = 6 + body.n_elastic
@@ -113,8 +131,7 @@ class HeldLoads:
             forceVector=self.force.tolist()))
         self.step, self.solver, self.interval_end = None, None, None
         self.calls = self.steps = self.corrections = 0
-        self.max_error, self.python_time = 0.0, 0.0
-        self._t_hold, self._t_last, self._repeats = 0.0, None, 0
+        self.python_time = 0.0
         self._ltg = None
         self._last_jv = np.full((body.n_coordinates,) * 2, np.nan)
         self.extrapolate = True
@@ -124,6 +141,29 @@ class HeldLoads:
         self._where_zeta = None
         self._repack()
         chain_post_newton(mbs, self.post_newton)
+
+    @property
+    def tolerance(self) -> float:
+        """Largest accepted difference between the loads and their hold at a step's end."""
+        return float(self._hold[HOLD_TOLERANCE])
+
+    @tolerance.setter
+    def tolerance(self, value: float) -> None:
+        self._hold[HOLD_TOLERANCE] = value
+
+    @property
+    def extrapolate(self) -> bool:
+        """Add the last step's expansion defect to the next step's hold."""
+        return bool(self._hold[HOLD_EXTRAPOLATE])
+
+    @extrapolate.setter
+    def extrapolate(self, value: bool) -> None:
+        self._hold[HOLD_EXTRAPOLATE] = 1.0 if value else 0.0
+
+    @property
+    def max_error(self) -> float:
+        """Largest accepted difference between the loads and their hold."""
+        return float(self._hold[HOLD_MAX_ERROR])
 
     @property
     def per_iteration(self) -> tuple[str, ...]:
@@ -200,7 +240,7 @@ class HeldLoads:
         if damping_changed:
             mbs.SetObjectParameter(self.generic, "dampingMatrix", self.damping)
         mbs.SetObjectParameter(self.generic, "forceVector", self.force)
-        self._t_hold = t
+        self._hold[HOLD_T] = t
 
     def _where(self, mbs) -> np.ndarray:
         if self._ltg is None:
@@ -261,52 +301,34 @@ class HeldLoads:
 
     def _post_newton(self, mbs, t) -> list:
         self.calls += 1
-        if t != self._t_last:
-            self._t_last, self._repeats = t, 0
-        data, zeta, zeta_dot, ev = mbs.systemData, self._zeta, self._zeta_dot, self.evaluator
+        data, ev = mbs.systemData, self.evaluator
         coordinates, velocities = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
-        where = self._where(mbs)
-        # one evaluation with the Jacobians: the check here, and the expansion of the repeated or the next step
-        if ev.compiled:
-            error = check_step(t, coordinates, velocities, where, self._ltg, self.index, ev.ints, ev.floats,
-                               ev.target_model, ev.target, ev.points, ev.projection, ev.force, ev.jq, ev.jv, ev.work,
-                               self.force, self.stiffness, self.damping, self._defect, zeta, zeta_dot)
-            if error != error:
+        where, t_next = self._where(mbs), self.next_time(t)
+        if ev.compiled:     # one compiled call: the check, the decision and the hold it leads to
+            outcome = post_newton_step(t, t_next, coordinates, velocities, where, self._ltg, self.index, ev.ints,
+                                       ev.floats, ev.target_model, ev.target, ev.target_next, ev.points,
+                                       ev.projection, ev.force, ev.jq, ev.jv, ev.work, self.force, self.stiffness,
+                                       self.damping, self._defect, self._added, self._expansion_defect,
+                                       self._last_jv, self._zeta, self._zeta_dot, self._hold)
+            if outcome == NOT_FINITE:
                 check_finite_state(coordinates[where] + velocities[where], t)
+            repeat = outcome in (REPEAT, REPEAT_DAMPING_CHANGED)
+            self._set(t if repeat else t_next, outcome % 2 == 1)
         else:
+            zeta, zeta_dot = self._zeta, self._zeta_dot
             if not gather_state(coordinates, velocities, where, zeta, zeta_dot):
                 check_finite_state(zeta + zeta_dot, t)
             f = ev.evaluate(t, zeta, zeta_dot, jacobian=True)
             error = hold_error(self.index, self._ltg, coordinates, velocities, self.force, self.stiffness,
                                self.damping, f, self._defect)
-        stale = abs(t - self._t_hold) > 1e-12 * (1.0 + abs(t))
-        if self._repeats == 0:
-            if stale:
-                self._expansion_defect[0] = np.nan
-            else:             # the first-order expansion's own defect at this step's end (the extrapolation added)
-                np.add(self._defect, self._added, out=self._expansion_defect)
-        if (stale or error > self.tolerance) and self._repeats < MAX_REPEATS:
-            self._repeats += 1
+            repeat = hold_decision(t, t_next, error, self._defect, self._added, self._expansion_defect, self._hold)
+            if not repeat:
+                ev.shift_time(t, t_next, zeta, zeta_dot)
+            self._hand_over(t if repeat else t_next)
+        if repeat:
             self.corrections += 1
-            self._added[:] = 0.0
-            self._hand_over(t)
             return [2.0, -1.0]
         self.steps += 1
-        if not stale:
-            self.max_error = max(self.max_error, error)
-        t_next = self.next_time(t)
-        if self.extrapolate and self._expansion_defect[0] == self._expansion_defect[0]:     # not NaN
-            self._added[:] = self._expansion_defect
-        else:
-            self._added[:] = 0.0
-        if ev.compiled:
-            changed = finish_step(t_next, zeta, zeta_dot, ev.ints, ev.floats, ev.target_model, ev.target,
-                                  ev.target_next, ev.force, ev.jq, ev.jv, self._added, self.index, self.force,
-                                  self.stiffness, self.damping, self._last_jv, ev.work[0])
-            self._set(t_next, changed)
-        else:
-            ev.shift_time(t, t_next, zeta, zeta_dot)
-            self._hand_over(t_next)
         return [0.0, -1.0]
 
     def start_interval(self, solver, step: float, end: float) -> None:

@@ -39,7 +39,7 @@ def kernels_cached() -> bool | None:
     bool or None
     """
     try:
-        index = Path(hold_step.check_step._cache._cache_file._index_path)
+        index = Path(hold_step.post_newton_step._cache._cache_file._index_path)
     except AttributeError:
         return None
     return index.is_file()

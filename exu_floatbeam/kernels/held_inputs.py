@@ -228,9 +228,8 @@ class HeldEvaluator:
     ----------
     arrays : HeldArrays
     compiled : bool
-        Target (the paper's or the mean axis) and closest points are the kernel's own: a step's work is two compiled
-        calls
-        (:func:`~exu_floatbeam.kernels.hold_step.check_step`, :func:`~exu_floatbeam.kernels.hold_step.finish_step`).
+        Target (the paper's or the mean axis) and closest points are the kernel's own: a step's work is one compiled
+        call (:func:`~exu_floatbeam.kernels.hold_step.post_newton_step`).
     force, jq, jv : ndarray, shapes (n,), (n, n), (n, n)
         The last evaluation (the Jacobians: the last one that asked for them).
     target, target_next : ndarray, shape (TARGET_SIZE,)

@@ -441,3 +441,104 @@ def finish_step(t_next, zeta, zeta_dot, ints, floats, target_model, target, targ
     fill_target(t_next, ints, floats, target_model, target_next)
     shift_head(zeta, zeta_dot, ints, floats, target, target_next, f, jq, rows)
     return hand_over(zeta, zeta_dot, f, jq, jv, added, index, force, stiffness, damping, last_jv)
+
+
+# the hold's bookkeeping between post-Newton calls, one float array (what :func:`post_newton_step` reads and writes)
+HOLD_T, HOLD_REPEATS, HOLD_T_LAST, HOLD_MAX_ERROR, HOLD_TOLERANCE, HOLD_MAX_REPEATS, HOLD_EXTRAPOLATE = range(7)
+HOLD_STATE_SIZE = 7
+ACCEPTED, ACCEPTED_DAMPING_CHANGED, REPEAT, REPEAT_DAMPING_CHANGED, NOT_FINITE = 0, 1, 2, 3, -1
+
+
+@njit(cache=True, error_model="numpy")
+def hold_decision(t, t_next, error, defect, added, expansion_defect, hold):
+    """The decision after a check of the hold at the converged state of the step ending at ``t``: True to repeat
+    the step's Newton (its hold to be re-expanded there, ``added`` zeroed), False to go on (``added`` set to the
+    next step's extrapolated defect); the bookkeeping ``hold`` updated.
+
+    The step is repeated when the hold was prepared for another time (stale) or the loads differ from it by more
+    than the tolerance (``error``), at most ``hold[HOLD_MAX_REPEATS]`` times per step. Going on, the next step's
+    hold (prepared for ``t_next``) gets, with ``hold[HOLD_EXTRAPOLATE]``, this step's expansion defect -- the loads
+    minus their first-order expansion at this step's end, kept from its first Newton solve -- as the estimate of
+    the next one's.
+
+    Parameters
+    ----------
+    t, t_next : float
+        The step's end and the next step's.
+    error : float
+        The check's largest difference (:func:`hold_error`).
+    defect : ndarray, shape (n,)
+        The check's difference (:func:`hold_error`).
+    added : ndarray, shape (n,)
+        The extrapolated defect in the hold; written in place.
+    expansion_defect : ndarray, shape (n,)
+        This step's expansion defect (NaN first entry: none); written in place.
+    hold : ndarray, shape (HOLD_STATE_SIZE,)
+        The time the hold is prepared for, the step's repeats, the last step's end, the largest accepted error,
+        the tolerance, the repeats allowed, the extrapolation flag; updated in place (the time to ``t`` or
+        ``t_next``, which the caller's hand-over then serves).
+
+    Returns
+    -------
+    bool
+    """
+    if t != hold[HOLD_T_LAST]:
+        hold[HOLD_T_LAST], hold[HOLD_REPEATS] = t, 0.0
+    stale = abs(t - hold[HOLD_T]) > 1e-12 * (1.0 + abs(t))
+    if hold[HOLD_REPEATS] == 0.0:
+        if stale:
+            expansion_defect[0] = np.nan
+        else:
+            for i in range(defect.shape[0]):
+                expansion_defect[i] = defect[i] + added[i]
+    if (stale or error > hold[HOLD_TOLERANCE]) and hold[HOLD_REPEATS] < hold[HOLD_MAX_REPEATS]:
+        hold[HOLD_REPEATS] += 1.0
+        hold[HOLD_T] = t
+        added[:] = 0.0
+        return True
+    if not stale:
+        hold[HOLD_MAX_ERROR] = max(hold[HOLD_MAX_ERROR], error)
+    if hold[HOLD_EXTRAPOLATE] != 0.0 and expansion_defect[0] == expansion_defect[0]:
+        added[:] = expansion_defect
+    else:
+        added[:] = 0.0
+    hold[HOLD_T] = t_next
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def post_newton_step(t, t_next, coordinates, velocities, where, ltg, index, ints, floats, target_model, target,
+                     target_next, points, projection, f, jq, jv, work, force, stiffness, damping, defect, added,
+                     expansion_defect, last_jv, zeta, zeta_dot, hold):
+    """One post-Newton call of the held loads in one compiled call: :func:`check_step` at the converged state of
+    the step ending at ``t``, :func:`hold_decision`, and the hold it leads to -- the step's again
+    (:func:`hand_over`), or the next one's at ``t_next`` (:func:`finish_step`).
+
+    Parameters
+    ----------
+    t, t_next : float
+        The step's end and the next step's.
+    coordinates, velocities, where, ltg, index, ints, floats, target_model, target, points, projection, f, jq, jv,
+    work, force, stiffness, damping, defect, zeta, zeta_dot
+        As for :func:`check_step`.
+    target_next, last_jv
+        As for :func:`finish_step`.
+    added, expansion_defect, hold
+        As for :func:`hold_decision`.
+
+    Returns
+    -------
+    int
+        ``ACCEPTED`` or ``ACCEPTED_DAMPING_CHANGED`` (the next step's hold is ready), ``REPEAT`` or
+        ``REPEAT_DAMPING_CHANGED`` (this step's again), ``NOT_FINITE`` (the state is not finite; nothing done).
+    """
+    error = check_step(t, coordinates, velocities, where, ltg, index, ints, floats, target_model, target, points,
+                       projection, f, jq, jv, work, force, stiffness, damping, defect, zeta, zeta_dot)
+    if error != error:
+        return NOT_FINITE
+    if hold_decision(t, t_next, error, defect, added, expansion_defect, hold):
+        changed = hand_over(zeta, zeta_dot, f, jq, jv, added, index, force, stiffness, damping, last_jv)
+        return REPEAT_DAMPING_CHANGED if changed else REPEAT
+    changed = finish_step(t_next, zeta, zeta_dot, ints, floats, target_model, target, target_next, f, jq, jv, added,
+                          index, force, stiffness, damping, last_jv, work[0])
+    return ACCEPTED_DAMPING_CHANGED if changed else ACCEPTED

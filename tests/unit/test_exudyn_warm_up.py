@@ -17,7 +17,7 @@ def test_the_warm_up_loads_the_held_and_spatial_kernels_and_is_quiet_once_cached
     assert spent > 0.0
     assert kernels_cached() is True
     # the entry points Python calls are now compiled or loaded in this process
-    assert hold_step.check_step.signatures and hold_step.finish_step.signatures
+    assert hold_step.post_newton_step.signatures and hold_step.hand_over.signatures
     assert exudyn_feedback.signatures
     again = []
     warm_up(announce=again.append)
