@@ -40,7 +40,9 @@ from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from .._validate import positive
 from ..errors import ParameterError, SolverError
-from ..model.expansion import ModalRestExpansion, OsculatingCircles, axis_velocities
+from ..kernels.curves import curve_spec
+from ..kernels.shape_expansion import modal_rest_expansion
+from ..model.expansion import ModalRestExpansion, OsculatingCircles, RestExpansion, axis_velocities
 from ..model.loads.feedback import FeedbackLoads
 from ..model.shape import ModalShape, ModalShapeLoad
 from .body import OVT, PLANE, FloatBeamItems
@@ -241,6 +243,11 @@ class ModalShapeHold(ShapeHold):
             raise ParameterError(f"ModalShapeHold needs the modal shape feedback, got {type(load).__name__}")
         super().__init__(mbs, items, feedback, schedule)
         self.expansion = ModalRestExpansion(load, feedback.substrate, schedule.s_breaks)
+        # a closed-form substrate: the refresh's expansion compiled (kernels.shape_expansion), else numpy
+        self._spec = curve_spec(feedback.substrate)
+        self._xi = np.ascontiguousarray(load.p_local, dtype=float)
+        self._weighted = np.ascontiguousarray(self.expansion.weighted, dtype=float)
+        self._gap2 = float(load.gap[1])
         body, w = items.body, items.body.layout.w
         stiffness = np.array(items.elastic.stiffness, dtype=float)
         stiffness[w, w] += load.stiffness                                   # kb W^T diag(l) W: exact, constant
@@ -288,12 +295,23 @@ class ModalShapeHold(ShapeHold):
         self.functions.append(symbolic)
         return number
 
+    def _expand(self, pose, rate, elapsed) -> RestExpansion:
+        """The rest force's expansion at ``pose``: compiled on a closed-form curve, else (or where its closed form
+        fails) :meth:`ModalRestExpansion.at` from the last refresh's closest points."""
+        if self._spec is not None:
+            n_w, n = self._weighted.shape[1], self._xi.shape[0]
+            out = (np.empty(n_w), np.empty((n_w, 3)), np.empty(n_w), np.empty(n), np.empty(n), np.empty(n))
+            if modal_rest_expansion(self._spec.kind, self._spec.parameters, pose, rate, self._xi, self._weighted,
+                                    self._gap2, *out):
+                return RestExpansion(*out)
+        guess = None if self.previous is None or elapsed is None else self.previous[1].guess(elapsed)
+        return self.expansion.at(pose, rate, guess)
+
     def _update(self, mbs, t, elapsed, initial):
         pose, rate = self._pose(mbs, initial)
-        guess = None if self.previous is None or elapsed is None else self.previous[1].guess(elapsed)
-        expansion = self.expansion.at(pose, rate, guess)
+        expansion = self._expand(pose, rate, elapsed)
         error = 0.0
-        if guess is not None:
+        if self.previous is not None and elapsed is not None:
             pose0, previous = self.previous
             error = float(np.abs(previous.predict(pose0, pose, elapsed) - expansion.force).max())
         self.previous = (pose, expansion)

@@ -231,6 +231,28 @@ def frame(kind, p, s):
     return cx + r * cos + beyond * dx, cy + r * sin + beyond * dy, dx, dy, p[6] + (sign / r) * on_arc, rate
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def second_derivative(kind, p, s):
+    """``eta''(s)`` (zero on the extensions beyond the ends), as :meth:`~exu_floatbeam.substrate.Curve.evaluate`.
+
+    Parameters
+    ----------
+    kind : int
+    p : ndarray, shape (8,)
+    s : float
+
+    Returns
+    -------
+    tuple of float
+    """
+    if kind == PAPER:
+        return 0.0, (2.0 * p[2] if 0.0 <= s <= p[1] and s <= p[0] else 0.0)
+    if kind == LINE or s < 0.0 or s > p[5]:
+        return 0.0, 0.0
+    phi = p[3] + (p[4] / p[2]) * s
+    return -math.cos(phi) / p[2], -math.sin(phi) / p[2]
+
+
 @njit(cache=True, error_model="numpy")
 def project_many(kind, p, points, out):
     """:func:`closest` of many points: ``out[i] = (s_bar, foot x, foot y, eta1', eta2')``.

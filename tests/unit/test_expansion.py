@@ -126,3 +126,28 @@ def test_closest_points_from_a_guess_are_the_global_ones(substrate):
     assert not near._clear(np.array([breaks[0] + 0.5 * near.margin]))    # a guess this close: the global search
     with pytest.raises(fb.ParameterError, match="max_step must be < margin=0.001, got 0.01"):
         type(near)(substrate, breaks, max_step=0.01)
+
+
+@pytest.mark.parametrize("substrate", SUBSTRATES, ids=["paper", "arc", "line"])
+def test_the_compiled_rest_expansion_is_the_numpy_one(substrate):
+    """kernels.shape_expansion (the Exudyn hold's refresh) against ModalRestExpansion.at with its full search, on
+    the curve, near its kink and ends, and on the extensions beyond them."""
+    from exu_floatbeam.kernels.curves import curve_spec
+    from exu_floatbeam.kernels.shape_expansion import modal_rest_expansion
+
+    load, _ = _load(2, substrate, gap=(0.0, 0.03))
+    reference = ModalRestExpansion(load, substrate)
+    spec = curve_spec(substrate)
+    weighted = np.ascontiguousarray(reference.weighted)
+    n_w, n = weighted.shape[1], len(load.p_local)
+    for s in (-0.4, 0.3, 1.2, 0.5 * substrate.s_end, substrate.s_end - 0.3, substrate.s_end + 0.6):
+        pose = _pose(substrate, s) if 0.0 <= s <= substrate.s_end else np.array([*substrate.position(
+            min(max(s, 0.0), substrate.s_end)), float(substrate.angle(min(max(s, 0.0), substrate.s_end)))])
+        if not 0.0 <= s <= substrate.s_end:       # on the extension: shift along the end tangent
+            pose[:2] += (s - min(max(s, 0.0), substrate.s_end)) * np.array([np.cos(pose[2]), np.sin(pose[2])])
+        rate = np.array([0.03, -0.05, 0.2])
+        exact = reference.at(pose, rate)
+        out = (np.zeros(n_w), np.zeros((n_w, 3)), np.zeros(n_w), np.zeros(n), np.zeros(n), np.zeros(n))
+        assert modal_rest_expansion(spec.kind, spec.parameters, pose, rate, load.p_local, weighted, load.gap[1], *out)
+        for got, want in zip(out, (exact.force, exact.gradient, exact.second, exact.s, exact.s_rate, exact.s_accel)):
+            np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12 * max(1.0, np.abs(want).max()), err_msg=str(s))
