@@ -141,9 +141,18 @@ def cross_check_text(a: Solution, b: Solution) -> str:
     """
     agree = agreement(a, b)
     bounds = ", ".join(f"{v:.0e}".replace("e-0", "e-") for v in CROSS_CHECK_BOUNDS.values())
-    return (f"cross-check {a.engine} vs {b.engine}: max |d head| {agree.head:.3e}, max |d theta| {agree.theta:.3e}, "
-            f"max |d q| / peak {agree.modal:.3e} (bounds {bounds}: "
-            f"{'within' if agree.within(**CROSS_CHECK_BOUNDS) else 'NOT within'})")
+    within = agree.within(**CROSS_CHECK_BOUNDS)
+    text = (f"cross-check {a.engine} vs {b.engine}: max |d head| {agree.head:.3e}, max |d theta| {agree.theta:.3e}, "
+            f"max |d q| / peak {agree.modal:.3e} (bounds {bounds}: {'within' if within else 'NOT within'})")
+    extrapolated = [s for s in (a, b) if s.info.details.get("accuracy_requested")]
+    if not within and extrapolated:    # why: the implicit engine's accuracy is absolute, the modal bound relative
+        d = extrapolated[0].info.details
+        text += (f"\n  why: the {extrapolated[0].engine} run is generalized-alpha extrapolated to the absolute "
+                 f"accuracy {d['accuracy_requested']:.0e} of the coordinates (its estimate "
+                 f"{d['accuracy_estimate']:.1e}, {'met' if d['accuracy_met'] else 'NOT met'}); the modal bound is "
+                 f"relative to each coordinate's peak, and the largest absolute modal difference is "
+                 f"{agree.modal_absolute:.2e}")
+    return text
 
 
 def write_paper_outputs(run: PaperRun, out_dir, cross_check: PaperRun | None = None) -> list[Path]:

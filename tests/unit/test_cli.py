@@ -98,6 +98,25 @@ def test_engine_both_cross_checks_the_same_model(tmp_path, monkeypatch, capsys):
     assert "NOT within" in captured.out and "the cross-check is NOT within its bounds" in captured.err
 
 
+def test_a_failed_cross_check_with_the_implicit_engine_says_why(monkeypatch):
+    """The implicit engine meets an absolute accuracy (Richardson's); the cross-check's modal bound is relative to
+    each coordinate's peak: a failed check names the accuracy, its estimate and the absolute modal difference."""
+    import exu_floatbeam as fb
+    from exu_floatbeam import paper as paper_module
+
+    monkeypatch.setattr(paper_module, "CROSS_CHECK_BOUNDS", dict(head=1e-16, theta=1e-16, modal=1e-16))
+    frame = fb.paper_scenario(deformation="dynamic", t_end=0.5, rtol=1e-10, atol=1e-12)      # DOPRI5: no why
+    text = paper_module.cross_check_text(fb.simulate(frame), fb.simulate(frame, "exudyn"))
+    assert "NOT within" in text and "why" not in text
+    sc = frame.replace(head_feedback="section")
+    standalone, exudyn = fb.simulate(sc), fb.simulate(sc, "exudyn")
+    assert exudyn.info.details["accuracy_requested"] == pytest.approx(1e-6)
+    text = paper_module.cross_check_text(standalone, exudyn)
+    assert "NOT within" in text and "why: the exudyn run is generalized-alpha extrapolated to the absolute " \
+                                    "accuracy 1e-06 of the coordinates (its estimate" in text
+    assert "largest absolute modal difference is" in text
+
+
 def test_simulate_engine_options():
     import exu_floatbeam as fb
 
