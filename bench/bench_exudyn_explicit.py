@@ -1,0 +1,106 @@
+"""The frame head's explicit route in Exudyn: what a Python call per stage costs, and the held route against it.
+
+It prints, with the machine's load (``os.getloadavg``) at the start and the end:
+
+1. the per-stage floor: the bare FFRF body (paper scenario, n = 2, no feedback, t in [0, 30]) on RK67 at the fixed
+   step 0.01, with and without one no-op Python contribution to the object's ``forceUserFunction`` (called at every
+   stage), CPU seconds, the least of ``--repeat`` interleaved runs, and their ratio -- the overhead a per-stage
+   Python law adds before it does any work;
+2. for each frame-head variant of ``bench_exudyn_variants.py`` (the large start, n = 2, t in [0, 10]; the small
+   start, t in [0, 100] with ``--long``): the engine's default (DOPRI5) and the held route
+   (``solver="GeneralizedAlpha"``, h = 0.01), CPU seconds (least of ``--repeat``), each one's difference to the
+   standalone engine at rtol 1e-10 (head, angle), and the standalone engine's default's own difference to that
+   reference (the level the Exudyn default keeps).
+
+    python bench/bench_exudyn_explicit.py [--repeat 3] [--long]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+import warnings  # noqa: E402
+
+from bench_exudyn_variants import VARIANTS, load_text, scenario  # noqa: E402
+
+import exu_floatbeam as fb  # noqa: E402
+from exu_floatbeam.exudyn_model import build_system  # noqa: E402
+from exu_floatbeam.exudyn_model.solver import _settings  # noqa: E402
+
+STEP = 0.01
+
+
+def per_stage_floor(repeat: int) -> None:
+    sc = scenario({}, 2, 30.0)
+    calls = [0]
+
+    def no_op_law(t, q, q_t, out):
+        calls[0] += 1
+
+    def run(no_op: bool) -> float:
+        system = build_system(sc, solver="DOPRI5", path_following=False)
+        if no_op:
+            system.items.forces.add("no-op", no_op_law)
+            system.mbs.Assemble()
+        calls[0] = 0
+        start = time.process_time()
+        system.mbs.SolveDynamic(_settings(sc.t_end, 0.0, STEP, "RK67"))
+        return time.process_time() - start
+
+    times = {False: [], True: []}
+    for _ in range(repeat + 1):          # the first round warms up
+        for no_op in times:
+            times[no_op].append(run(no_op))
+    bare, no_op = min(times[False][1:]), min(times[True][1:])
+    stages = calls[0]
+    print(f"per-stage floor (RK67, h = {STEP:g}, {int(round(sc.t_end / STEP))} steps, {stages} stages): bare body "
+          f"{bare:.4f} s CPU, with a no-op Python contribution per stage {no_op:.4f} s: ratio {no_op / bare:.2f}, "
+          f"{(no_op - bare) / stages * 1e6:.2f} us a stage of {bare / stages * 1e6:.2f}", flush=True)
+
+
+def least_cpu(function, repeat: int):
+    best, result = float("inf"), None
+    for _ in range(repeat):
+        start = time.process_time()
+        result = function()
+        best = min(best, time.process_time() - start)
+    return result, best
+
+
+def frame_head_routes(repeat: int, long: bool) -> None:
+    names = [name for name in VARIANTS if name.startswith(("paper", "frame"))]
+    for name in names:
+        sc = scenario(VARIANTS[name], 2, 100.0 if long else 10.0)
+        if long:
+            sc = sc.replace(initial_head_offset=(0.0, 0.02), initial_angle_offset=0.03)
+        reference = fb.simulate(sc.replace(rtol=1e-10, atol=1e-12))
+        level = fb.agreement(reference, fb.simulate(sc))
+        parts = []
+        for solver in ("DOPRI5", "GeneralizedAlpha"):
+            solution, cpu = least_cpu(lambda sc=sc, solver=solver: fb.simulate(sc, "exudyn", solver=solver), repeat)
+            off = fb.agreement(reference, solution)
+            parts.append(f"{solver} {cpu:.3f} s CPU, off {off.head:.1e} / {off.theta:.1e}")
+        print(f"{name} ({'small start, t in [0, 100]' if long else 'large start, t in [0, 10]'}): "
+              + "; ".join(parts) + f"; the standalone default off {level.head:.1e} / {level.theta:.1e}", flush=True)
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeat", type=int, default=3, help="runs per timing (the least counts)")
+    parser.add_argument("--long", action="store_true", help="the small start, t in [0, 100]")
+    args = parser.parse_args(argv)
+    print(load_text(), flush=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        per_stage_floor(args.repeat)
+        frame_head_routes(args.repeat, args.long)
+    print(load_text(), flush=True)
+
+
+if __name__ == "__main__":
+    main()
