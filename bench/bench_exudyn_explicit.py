@@ -8,9 +8,10 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
    Python law adds before it does any work;
 2. for each frame-head variant of ``bench_exudyn_variants.py`` (the large start, n = 2, t in [0, 10]; the small
    start, t in [0, 100] with ``--long``): the engine's default (DOPRI5) and the held route
-   (``solver="GeneralizedAlpha"``, h = 0.01), CPU seconds (least of ``--repeat``), each one's difference to the
-   standalone engine at rtol 1e-10 (head, angle), and the standalone engine's default's own difference to that
-   reference (the level the Exudyn default keeps).
+   (``solver="GeneralizedAlpha"``, h = 0.01, 0.005, 0.0025), CPU seconds (least of ``--repeat``), each one's
+   difference to the standalone engine at rtol 1e-10 (head, angle, the modal coordinates' largest absolute
+   difference, and the largest relative to each coordinate's peak), and the standalone engine's default's own
+   difference to that reference (the level the Exudyn default keeps).
 
     python bench/bench_exudyn_explicit.py [--repeat 3] [--long]
 """
@@ -29,10 +30,15 @@ import warnings  # noqa: E402
 from bench_exudyn_variants import VARIANTS, load_text, scenario  # noqa: E402
 
 import exu_floatbeam as fb  # noqa: E402
+from exu_floatbeam.errors import SolverError  # noqa: E402
 from exu_floatbeam.exudyn_model import build_system  # noqa: E402
-from exu_floatbeam.exudyn_model.solver import _settings  # noqa: E402
+from exu_floatbeam.exudyn_model.run import _solution  # noqa: E402
+from exu_floatbeam.exudyn_model.solver import _settings, integrate_trusted  # noqa: E402
 
 STEP = 0.01
+# the default (DOPRI5) and the held route at three steps
+ROUTES = (("DOPRI5", dict(solver="DOPRI5")),) + tuple(
+    (f"held h = {h:g}", dict(solver="GeneralizedAlpha", implicit_step=h)) for h in (0.01, 0.005, 0.0025))
 
 
 def per_stage_floor(repeat: int) -> None:
@@ -81,24 +87,53 @@ def frame_head_routes(repeat: int, long: bool) -> None:
         reference = fb.simulate(sc.replace(rtol=1e-10, atol=1e-12))
         level = fb.agreement(reference, fb.simulate(sc))
         parts = []
-        for solver in ("DOPRI5", "GeneralizedAlpha"):
-            solution, cpu = least_cpu(lambda sc=sc, solver=solver: fb.simulate(sc, "exudyn", solver=solver), repeat)
+        for label, kwargs in ROUTES:
+            solution, cpu = least_cpu(lambda sc=sc, kwargs=kwargs: fb.simulate(sc, "exudyn", **kwargs), repeat)
             off = fb.agreement(reference, solution)
-            parts.append(f"{solver} {cpu:.3f} s CPU, off {off.head:.1e} / {off.theta:.1e}")
+            parts.append(f"{label} {cpu:.3f} s CPU, off {off.head:.1e} / {off.theta:.1e} / modal "
+                         f"{off.modal_absolute:.1e} ({off.modal:.1e} of its peak)")
         print(f"{name} ({'small start, t in [0, 100]' if long else 'large start, t in [0, 10]'}): "
               + "; ".join(parts) + f"; the standalone default off {level.head:.1e} / {level.theta:.1e}", flush=True)
+
+
+def paper_fixed_steps(repeat: int) -> None:
+    sc = fb.paper_scenario(deformation="dynamic")
+    reference = fb.simulate(sc.replace(rtol=1e-12, atol=1e-14))
+
+    def fixed(step: float):
+        system = build_system(sc, solver="DOPRI5")       # its C++-side forms, integrated by RK44 instead
+        hold = system.following.hold
+        states = integrate_trusted(system.mbs, system.items, sc.output_times(), 0.0, step, "RK44", 10 ** 6,
+                                   breakpoints=sc.breakpoint_times(), watch=(hold,))
+        return _solution(sc, system, "RK44", states, 0.0, {})
+
+    runs = [("DOPRI5 (default)", lambda: fb.simulate(sc, "exudyn"))]
+    runs += [(f"RK44 h = {h:g}", lambda h=h: fixed(h)) for h in (0.05, 0.04, 0.03, 0.02)]
+    for label, run in runs:
+        try:
+            solution, cpu = least_cpu(run, repeat)
+        except SolverError as err:
+            print(f"paper run, {label}: failed ({str(err).splitlines()[0][:100]})", flush=True)
+            continue
+        off = fb.agreement(reference, solution)
+        print(f"paper run, {label}: {cpu:.3f} s CPU, off {off.head:.1e} / {off.theta:.1e} / modal "
+              f"{off.modal_absolute:.1e}", flush=True)
 
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=3, help="runs per timing (the least counts)")
     parser.add_argument("--long", action="store_true", help="the small start, t in [0, 100]")
+    parser.add_argument("--paper-fixed", action="store_true", help="only the paper run on fixed-step RK44")
     args = parser.parse_args(argv)
     print(load_text(), flush=True)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        per_stage_floor(args.repeat)
-        frame_head_routes(args.repeat, args.long)
+        if args.paper_fixed:
+            paper_fixed_steps(args.repeat)
+        else:
+            per_stage_floor(args.repeat)
+            frame_head_routes(args.repeat, args.long)
     print(load_text(), flush=True)
 
 

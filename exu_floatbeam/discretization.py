@@ -157,6 +157,18 @@ class _BuiltCache:
         self.entries: OrderedDict = OrderedDict()
 
     def get(self, key, build):
+        """The entry of ``key``, built by ``build()`` (and kept, the least recently used dropped) where it is missing.
+
+        Parameters
+        ----------
+        key : hashable
+        build : callable
+            ``build()`` returns the entry.
+
+        Returns
+        -------
+        object
+        """
         if key in self.entries:
             self.entries.move_to_end(key)
             return self.entries[key]

@@ -188,11 +188,11 @@ def _zoom_panel(ax, solution, zoom_time: float, magnification: float, label: str
     if body_frame:
         c, s_ = np.cos(zeta[2]), np.sin(zeta[2])
 
-        def local(points):
+        def _local(points):
             d = points - zeta[:2]
             return np.column_stack([c * d[:, 0] + s_ * d[:, 1], -s_ * d[:, 0] + c * d[:, 1]])
 
-        undeformed, deformed, near = local(undeformed), local(deformed), local(near)
+        undeformed, deformed, near = _local(undeformed), _local(deformed), _local(near)
         keep = (near[:, 0] > -1.15) & (near[:, 0] < 0.15)
         near = near[keep]
     ax.plot(near[:, 0], near[:, 1], color="0.55", lw=1.5, label="substrate")

@@ -189,7 +189,7 @@ def _scene(solution, times):
     inset.set_yticks([])
     inset.set_title("whole substrate", fontsize=7)
 
-    def update(frame: int):
+    def _update(frame: int):
         t = float(times[frame])
         zeta = solution.state_at(t)
         outline.set_xy(body_outline(body, zeta))
@@ -206,5 +206,5 @@ def _scene(solution, times):
                        f"{solution.engine}")
         return outline, axis_line, head, target, where, title
 
-    update(0)
-    return fig, update
+    _update(0)
+    return fig, _update

@@ -127,19 +127,19 @@ def richardson(run: Callable[[float], np.ndarray], accuracy: float, output_step:
     """
     walls: list = []
 
-    def timed(step):
+    def _timed(step):
         start = clock() if clock else 0.0
         states = run(step)
         walls.append((clock() - start) if clock else float("nan"))
         return states
 
     step = fitted_step(start_step, output_step)
-    steps, runs, extrapolated, differences = [step], [timed(step)], [], []
+    steps, runs, extrapolated, differences = [step], [_timed(step)], [], []
     ratio = None
     for _ in range(max(1, max_halvings)):
         step *= 0.5
         steps.append(step)
-        runs.append(timed(step))
+        runs.append(_timed(step))
         coarse, fine = runs[-2], runs[-1]
         extrapolated.append(fine + (fine - coarse) / 3.0)
         if len(extrapolated) == 1:

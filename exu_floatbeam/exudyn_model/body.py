@@ -420,15 +420,15 @@ def ffrf_invariants(body: FloatingBody) -> dict:
     xref = positions.ravel()
     xref_tilde, modes_tilde = ComputeSkewMatrix(xref), ComputeSkewMatrix(modes)
 
-    def weighted(a, b):
+    def _weighted(a, b):
         return (a.T * mass) @ b
 
     total = float(body.point_mass.sum())
-    return {"mass": total, "inertia": weighted(xref_tilde, xref_tilde), "centerOfMass": weighted(phit, xref) / total,
-            "massMatrixReduced": np.array(body.modal_mass, dtype=float), "mPsiTildePsi": weighted(modes_tilde, modes),
-            "mPsiTildePsiTilde": weighted(modes_tilde, modes_tilde), "mPhitTPsi": weighted(phit, modes),
-            "mPhitTPsiTilde": weighted(phit, modes_tilde), "mXRefTildePsi": weighted(xref_tilde, modes),
-            "mXRefTildePsiTilde": weighted(xref_tilde, modes_tilde)}
+    return {"mass": total, "inertia": _weighted(xref_tilde, xref_tilde), "centerOfMass": _weighted(phit, xref) / total,
+            "massMatrixReduced": np.array(body.modal_mass, dtype=float), "mPsiTildePsi": _weighted(modes_tilde, modes),
+            "mPsiTildePsiTilde": _weighted(modes_tilde, modes_tilde), "mPhitTPsi": _weighted(phit, modes),
+            "mPhitTPsiTilde": _weighted(phit, modes_tilde), "mXRefTildePsi": _weighted(xref_tilde, modes),
+            "mXRefTildePsiTilde": _weighted(xref_tilde, modes_tilde)}
 
 
 def _mode_vectors(shapes: np.ndarray) -> np.ndarray:

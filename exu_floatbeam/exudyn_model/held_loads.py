@@ -149,6 +149,12 @@ class HeldLoads:
 
     @tolerance.setter
     def tolerance(self, value: float) -> None:
+        """Set the accepted difference.
+
+        Parameters
+        ----------
+        value : float
+        """
         self._hold[HOLD_TOLERANCE] = value
 
     @property
@@ -158,6 +164,12 @@ class HeldLoads:
 
     @extrapolate.setter
     def extrapolate(self, value: bool) -> None:
+        """Switch the defect's extrapolation.
+
+        Parameters
+        ----------
+        value : bool
+        """
         self._hold[HOLD_EXTRAPOLATE] = 1.0 if value else 0.0
 
     @property

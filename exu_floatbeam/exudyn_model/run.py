@@ -223,16 +223,16 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         output_step = float(t_eval[1] - t_eval[0])
         runs: list = []
 
-        def run(step):
+        def _run(step):
             runs.append(_run_once(scenario, opts, step, progress, newton))
             return runs[-1].states
 
         if accuracy is None:
             step = opts.implicit_step or fitted_step(DEFAULT_IMPLICIT_STEP, output_step)
-            states = run(step)
+            states = _run(step)
             details.update(implicit_step=step, accuracy_estimate=None)
         else:
-            extrapolation = richardson(run, accuracy, output_step)
+            extrapolation = richardson(_run, accuracy, output_step)
             states = extrapolation.states
             details.update(extrapolation.details())
         last, wall = runs[-1], sum(r.wall for r in runs)

@@ -314,7 +314,16 @@ def advance(model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, sta
     it); ``y`` is overwritten with the state reached, ``out`` (T, n) with the states at ``t_out``; ``budget``
     counts right-hand sides and Jacobian columns per output interval; ``tableau`` is :data:`TABLEAU`;
     ``stats`` (5,) int64 accumulates ``[right-hand sides, accepted, rejected, Jacobians, LU pairs]``.
-    Returns ``(status, t reached, next step size)``.
+
+    Parameters
+    ----------
+    model, t, t_rate, y, h, t_out, out, rtol, atol, budget, tableau, stats
+        As above; ``h`` the first step's size.
+
+    Returns
+    -------
+    (int, float, float)
+        ``(status, t reached, next step size)``.
     """
     c, e, _, _, eig = tableau
     n = y.shape[0]

@@ -57,22 +57,22 @@ def model_work_size(model) -> int:
 @overload(rhs, jit_options=dict(cache=True, error_model="numpy"))
 def _rhs_overload(model, t, y, out, work):
     if _is_spatial(model):
-        def spatial_impl(model, t, y, out, work):
+        def _spatial_impl(model, t, y, out, work):
             spatial.spatial_rhs(model, t, y, out, work)
-        return spatial_impl
+        return _spatial_impl
 
-    def planar_impl(model, t, y, out, work):
+    def _planar_impl(model, t, y, out, work):
         planar.rhs(model, t, y, out, work)
-    return planar_impl
+    return _planar_impl
 
 
 @overload(model_work_size, jit_options=dict(cache=True, error_model="numpy"))
 def _work_size_overload(model):
     if _is_spatial(model):
-        def spatial_impl(model):
+        def _spatial_impl(model):
             return spatial.spatial_work_size(model.body.shape_sum.shape[1])
-        return spatial_impl
+        return _spatial_impl
 
-    def planar_impl(model):
+    def _planar_impl(model):
         return planar.work_size(model.body.h0.shape[0])
-    return planar_impl
+    return _planar_impl

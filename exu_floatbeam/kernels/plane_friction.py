@@ -23,7 +23,15 @@ from ..model.stations import station_psi
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def add_plane_friction(zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral, gravity,
                        v_reg, v_tol, out):  # pragma: no cover (compiled)
-    """Adds the plane friction's generalized force to ``out`` (shape (3 + m,)); see :func:`plane_friction_force`."""
+    """Adds the plane friction's generalized force to ``out`` (shape (3 + m,)); see :func:`plane_friction_force`.
+
+    Parameters
+    ----------
+    zeta, zeta_dot, stations, axis_shapes, psi_rows, weights, forward, backward, lateral, gravity, v_reg, v_tol
+        As for :func:`plane_friction_force`.
+    out : ndarray, shape (3 + m,)
+        Added to.
+    """
     m = zeta.shape[0] - 3
     c, s = math.cos(zeta[2]), math.sin(zeta[2])
     omega = zeta_dot[2]

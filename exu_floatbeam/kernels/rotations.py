@@ -11,7 +11,15 @@ INLINE = dict(cache=True, error_model="numpy", inline="always")
 
 @njit(**INLINE)
 def rotation_of(p, r):
-    """The rotation matrix of the quaternion p (normalized here) into r (3, 3)."""
+    """The rotation matrix of the quaternion p (normalized here) into r (3, 3).
+
+    Parameters
+    ----------
+    p : ndarray, shape (4,)
+        ``(w, x, y, z)``.
+    r : ndarray, shape (3, 3)
+        Overwritten.
+    """
     n = math.sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3])
     w, x, y, z = p[0] / n, p[1] / n, p[2] / n, p[3] / n
     r[0, 0], r[0, 1], r[0, 2] = 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)
@@ -21,7 +29,17 @@ def rotation_of(p, r):
 
 @njit(**INLINE)
 def coefficients(a):
-    """``sin(a)/a, c1, c2, d1, d2`` (:func:`exu_floatbeam.model.rotations.tangent_coefficients`)."""
+    """``sin(a)/a, c1, c2, d1, d2`` (:func:`exu_floatbeam.model.rotations.tangent_coefficients`).
+
+    Parameters
+    ----------
+    a : float
+        The rotation angle, >= 0 (a series below 1).
+
+    Returns
+    -------
+    tuple of 5 floats
+    """
     if a < _SERIES:
         a2 = a * a
         sinc = c1 = c2 = d1 = d2 = 0.0
@@ -47,7 +65,15 @@ def coefficients(a):
 
 @njit(**INLINE)
 def exp_into(t0, t1, t2, r):
-    """Rodrigues: ``exp([t]x)`` into r (3, 3)."""
+    """Rodrigues: ``exp([t]x)`` into r (3, 3).
+
+    Parameters
+    ----------
+    t0, t1, t2 : float
+        The rotation vector.
+    r : ndarray, shape (3, 3)
+        Overwritten.
+    """
     a = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
     sinc, c1, _, _, _ = coefficients(a)
     r[0, 0] = 1.0 - c1 * (t1 * t1 + t2 * t2)
@@ -60,7 +86,16 @@ def exp_into(t0, t1, t2, r):
 
 @njit(**INLINE)
 def log_of(m):
-    """The rotation vector of a rotation matrix (through its quaternion, Shepperd's branch), angle in [0, pi]."""
+    """The rotation vector of a rotation matrix (through its quaternion, Shepperd's branch), angle in [0, pi].
+
+    Parameters
+    ----------
+    m : ndarray, shape (3, 3)
+
+    Returns
+    -------
+    (float, float, float)
+    """
     trace = m[0, 0] + m[1, 1] + m[2, 2]
     if trace >= m[0, 0] and trace >= m[1, 1] and trace >= m[2, 2]:
         w, x, y, z = 1.0 + trace, m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]

@@ -147,7 +147,20 @@ def _nodal_shape(d, r, q, law, curve, axis, stations, weights, out):
 
 @njit(**INLINE)
 def feedback_into(t, d, r, q, v, w, qd, body, feedback, work, out):
-    """All feedback generalized forces added to ``out`` (6 + m,)."""
+    """All feedback generalized forces added to ``out`` (6 + m,).
+
+    Parameters
+    ----------
+    t : float
+    d, r, q, v, w, qd
+        The frame's position, rotation matrix, elastic coordinates and their rates (as :func:`_head` reads them).
+    body, feedback
+        The compiled body and feedback records.
+    work : ndarray
+        Scratch.
+    out : ndarray, shape (6 + m,)
+        Added to.
+    """
     law, curve = feedback.law, feedback.curve
     _head(t, d, r, q, v, w, qd, law, curve, body.head_shape, body.head_rotation, work, out)
     if law.shape_gain != 0.0:

@@ -428,11 +428,11 @@ def too_many_modes(basis: ModalBasis, mass: np.ndarray, condition: float, limit:
     """
     lay = basis.layout
 
-    def prefix_condition(k: int) -> float:
+    def _prefix_condition(k: int) -> float:
         rows = np.r_[0:3, 3 + np.arange(k), 3 + lay.n_u + np.arange(k), 3 + lay.n_u + lay.n_w + np.arange(k)]
         return np.linalg.cond(mass[np.ix_(rows, rows)])
 
-    works = max((k for k in range(1, basis.n) if prefix_condition(k) < limit), default=0)
+    works = max((k for k in range(1, basis.n) if _prefix_condition(k) < limit), default=0)
     cut_off = 1.0 / np.sqrt(basis.alpha2)
     above = int(np.count_nonzero(basis.bending_frequencies > cut_off))
     return (f"n_modes = {basis.n} is too many for this beam: the FFRF mass matrix is singular (condition number "

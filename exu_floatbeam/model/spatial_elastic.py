@@ -59,12 +59,12 @@ class SpatialExactStrainForce(ElasticForce):
         """``r'``, ``theta``, ``theta'`` at the quadrature points, each (K, 3)."""
         lay, f = self.layout, self.fields
 
-        def field(name, k):
+        def _field(name, k):
             return f[name][k] @ q[lay.slice(name)]
 
-        r1 = np.column_stack([1.0 + field("u", 1), field("w2", 1), field("w3", 1)])
-        theta = np.column_stack([field("phi", 0), -field("psi3", 0), field("psi2", 0)])
-        theta1 = np.column_stack([field("phi", 1), -field("psi3", 1), field("psi2", 1)])
+        r1 = np.column_stack([1.0 + _field("u", 1), _field("w2", 1), _field("w3", 1)])
+        theta = np.column_stack([_field("phi", 0), -_field("psi3", 0), _field("psi2", 0)])
+        theta1 = np.column_stack([_field("phi", 1), -_field("psi3", 1), _field("psi2", 1)])
         return r1, theta, theta1
 
     def strains(self, q: np.ndarray):

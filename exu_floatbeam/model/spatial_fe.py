@@ -69,18 +69,18 @@ def _assemble(beam: SpatialBeamParameters, n_elements: int) -> FEMatrices:
     a1, a2, a3, at = beam.alpha1, beam.alpha2, beam.alpha3, beam.torsional_stiffness
     rows = []                            # element dofs: node 1 (0..5), node 2 (6..11)
 
-    def row(weight, entries):
+    def _row(weight, entries):
         r = np.zeros(12)
         for index, value in entries:
             r[index] = value
         rows.append(np.sqrt(weight * h) * r)
 
-    row(a1, [(0, -1.0 / h), (6, 1.0 / h)])                                     # u'
-    row(1.0, [(1, -1.0 / h), (7, 1.0 / h), (5, -0.5), (11, -0.5)])            # w2' - t3 at the midpoint
-    row(1.0, [(2, -1.0 / h), (8, 1.0 / h), (4, 0.5), (10, 0.5)])              # w3' + t2 at the midpoint
-    row(at, [(3, -1.0 / h), (9, 1.0 / h)])                                     # t1'
-    row(a1 * a3, [(4, -1.0 / h), (10, 1.0 / h)])                               # t2'
-    row(a1 * a2, [(5, -1.0 / h), (11, 1.0 / h)])                               # t3'
+    _row(a1, [(0, -1.0 / h), (6, 1.0 / h)])                                     # u'
+    _row(1.0, [(1, -1.0 / h), (7, 1.0 / h), (5, -0.5), (11, -0.5)])            # w2' - t3 at the midpoint
+    _row(1.0, [(2, -1.0 / h), (8, 1.0 / h), (4, 0.5), (10, 0.5)])              # w3' + t2 at the midpoint
+    _row(at, [(3, -1.0 / h), (9, 1.0 / h)])                                     # t1'
+    _row(a1 * a3, [(4, -1.0 / h), (10, 1.0 / h)])                               # t2'
+    _row(a1 * a2, [(5, -1.0 / h), (11, 1.0 / h)])                               # t3'
     lin = h / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
     mass = np.zeros((12, 12))
     for dof, inertia in enumerate((1.0, 1.0, 1.0, a2 + a3, a3, a2)):

@@ -281,12 +281,32 @@ class _Batches:
         self.replayed = 0
 
     def point(self, u) -> dict:
-        """The scenario overrides of a point ``u`` of the unit box."""
+        """The scenario overrides of a point ``u`` of the unit box.
+
+        Parameters
+        ----------
+        u : array_like, shape (d,)
+            The point, clipped to [0, 1].
+
+        Returns
+        -------
+        dict
+        """
         x = self.low + np.clip(np.asarray(u, dtype=float), 0.0, 1.0) * (self.high - self.low)
         return {k: float(v) for k, v in zip(self.keys, x, strict=True)}
 
     def evaluate(self, unit) -> tuple[list[float], int]:
-        """The objective values of the points ``unit`` (unit box), and how many were read from records."""
+        """The objective values of the points ``unit`` (unit box), and how many were read from records.
+
+        Parameters
+        ----------
+        unit : sequence of array_like, shape (d,)
+            The points.
+
+        Returns
+        -------
+        (list of float, int)
+        """
         from .api import sweep
 
         points = [self.point(u) for u in unit]
