@@ -11,9 +11,15 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
    (``solver="GeneralizedAlpha"``, h = 0.01, 0.005, 0.0025), CPU seconds (least of ``--repeat``), each one's
    difference to the standalone engine at rtol 1e-10 (head, angle, the modal coordinates' largest absolute
    difference, and the largest relative to each coordinate's peak), and the standalone engine's default's own
-   difference to that reference (the level the Exudyn default keeps).
+   difference to that reference (the level the Exudyn default keeps);
+3. with ``--paper-fixed`` only: the paper run (n = 1, t in [0, 500]) on DOPRI5 (the default) and on fixed-step
+   RK44 at h = 0.05, 0.04, 0.03, 0.02 (the paper scene's C++-side forms, no step control), CPU seconds (least of
+   ``--repeat``), each one's difference to the standalone engine at rtol 1e-12;
+4. with ``--richardson`` only: the frame head with plane friction (large start, n = 2, t in [0, 10]) on
+   ``solver="GeneralizedAlpha"`` at rtol 1e-8 and 1e-9: Richardson's runs, its estimate and whether it says met,
+   against the largest difference (head, angle, modal) to the standalone engine at rtol 1e-11.
 
-    python bench/bench_exudyn_explicit.py [--repeat 3] [--long]
+    python bench/bench_exudyn_explicit.py [--repeat 3] [--long] [--paper-fixed] [--richardson]
 """
 
 from __future__ import annotations
@@ -120,16 +126,31 @@ def paper_fixed_steps(repeat: int) -> None:
               f"{off.modal_absolute:.1e}", flush=True)
 
 
+def richardson_estimates() -> None:
+    sc = scenario(VARIANTS["frame/modal, plane friction"], 2, 10.0)
+    reference = fb.simulate(sc.replace(rtol=1e-11, atol=1e-13))
+    for rtol in (1e-8, 1e-9):
+        solution = fb.simulate(sc.replace(rtol=rtol, atol=1e-2 * rtol), "exudyn", solver="GeneralizedAlpha")
+        d, off = solution.info.details, fb.agreement(reference, solution)
+        print(f"frame friction, rtol {rtol:g} (accuracy {d['accuracy_requested']:.0e}): {len(d['implicit_runs'])} "
+              f"runs down to h = {d['implicit_runs'][-1]:.2g}, estimate {d['accuracy_estimate']:.1e} "
+              f"({'met' if d['accuracy_met'] else 'NOT met'}); off head {off.head:.1e}, angle {off.theta:.1e}, "
+              f"modal {off.modal_absolute:.1e}", flush=True)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=3, help="runs per timing (the least counts)")
     parser.add_argument("--long", action="store_true", help="the small start, t in [0, 100]")
     parser.add_argument("--paper-fixed", action="store_true", help="only the paper run on fixed-step RK44")
+    parser.add_argument("--richardson", action="store_true", help="only the friction run's Richardson estimates")
     args = parser.parse_args(argv)
     print(load_text(), flush=True)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        if args.paper_fixed:
+        if args.richardson:
+            richardson_estimates()
+        elif args.paper_fixed:
             paper_fixed_steps(args.repeat)
         else:
             per_stage_floor(args.repeat)

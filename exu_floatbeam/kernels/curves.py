@@ -233,7 +233,8 @@ def frame(kind, p, s):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def second_derivative(kind, p, s):
-    """``eta''(s)`` (zero on the extensions beyond the ends), as :meth:`~exu_floatbeam.substrate.Curve.evaluate`.
+    """``eta''(s)``, zero on the extensions beyond the ends (:meth:`~exu_floatbeam.substrate.Curve.second_derivative`;
+    the shape hold's refresh and the compiled orientation targets).
 
     Parameters
     ----------

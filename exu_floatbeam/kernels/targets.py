@@ -22,40 +22,13 @@ import math
 import numpy as np
 from numba import njit
 
-from .curves import ARC, LINE, frame
+from .curves import frame, second_derivative
 
 HEAD_TANGENT, MEAN_AXIS = 0, 1     # orientation-target kinds
 
 FAST = {"reassoc", "contract", "nsz", "arcp"}
 INLINE = dict(cache=True, error_model="numpy", inline="always", fastmath=FAST)
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)     # the reference's rule (model/target.py)
-
-
-@njit(**INLINE)
-def second_derivative(kind, p, s):
-    """``eta''(s)`` of a closed-form curve, zero on the extensions (:meth:`Curve.second_derivative`).
-
-    Parameters
-    ----------
-    kind : int
-    p : ndarray, shape (8,)
-        The :class:`~exu_floatbeam.kernels.curves.CurveSpec` parameters.
-    s : float
-
-    Returns
-    -------
-    tuple of float
-    """
-    if kind == LINE:
-        return 0.0, 0.0
-    if kind == ARC:
-        if s < 0.0 or s > p[5]:
-            return 0.0, 0.0
-        phi = p[3] + (p[4] / p[2]) * s
-        return -math.cos(phi) / p[2], -math.sin(phi) / p[2]
-    if s < 0.0 or s > p[0] or s > p[1]:         # PAPER: (s_end, kink, coefficient)
-        return 0.0, 0.0
-    return 0.0, 2.0 * p[2]
 
 
 @njit(**INLINE)
