@@ -12,9 +12,12 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
    difference to the standalone engine at rtol 1e-10 (head, angle, the modal coordinates' largest absolute
    difference, and the largest relative to each coordinate's peak), and the standalone engine's default's own
    difference to that reference (the level the Exudyn default keeps);
-3. with ``--paper-fixed`` only: the paper run (n = 1, t in [0, 500]) on DOPRI5 (the default) and on fixed-step
-   RK44 at h = 0.05, 0.04, 0.03, 0.02 (the paper scene's C++-side forms, no step control), CPU seconds (least of
-   ``--repeat``), each one's difference to the standalone engine at rtol 1e-12;
+3. with ``--paper-fixed`` only: the paper run's (n = 1, t in [0, 500]) linearized closed loop at t = 100 and 400
+   (its fastest eigenvalues) and the largest step at which DOPRI5, RK44 and ODE23 are stable on it, DOPRI5's
+   accepted and rejected steps; then the run on DOPRI5 (the default), on ODE23 at tolerances 1e-9 and 1e-10 and
+   on fixed-step RK44 at h = 0.05, 0.04, 0.03, 0.02 (the paper scene's C++-side forms, no step control), CPU
+   seconds (least of ``--repeat``), each one's difference to the standalone engine at rtol 1e-12 (head, angle,
+   the modal coordinates' largest absolute difference and the largest relative to a coordinate's peak);
 4. with ``--richardson`` only: the frame head with plane friction (large start, n = 2, t in [0, 10]) on
    ``solver="GeneralizedAlpha"`` at rtol 1e-8 and 1e-9: Richardson's runs, its estimate and whether it says met,
    against the largest difference (head, angle, modal) to the standalone engine at rtol 1e-11.
@@ -31,15 +34,20 @@ import time
 for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
 
+import math  # noqa: E402
 import warnings  # noqa: E402
 
+import numpy as np  # noqa: E402
 from bench_exudyn_variants import VARIANTS, load_text, scenario  # noqa: E402
 
 import exu_floatbeam as fb  # noqa: E402
 from exu_floatbeam.errors import SolverError  # noqa: E402
 from exu_floatbeam.exudyn_model import build_system  # noqa: E402
+from exu_floatbeam.exudyn_model.options import DEFAULT_TOLERANCE  # noqa: E402
 from exu_floatbeam.exudyn_model.run import _solution  # noqa: E402
 from exu_floatbeam.exudyn_model.solver import _settings, integrate_trusted  # noqa: E402
+from exu_floatbeam.exudyn_model.user_functions import chain_post_step  # noqa: E402
+from exu_floatbeam.galerkin.engine import GalerkinModel  # noqa: E402
 
 STEP = 0.01
 # the default (DOPRI5) and the held route at three steps
@@ -102,18 +110,62 @@ def frame_head_routes(repeat: int, long: bool) -> None:
               + "; ".join(parts) + f"; the standalone default off {level.head:.1e} / {level.theta:.1e}", flush=True)
 
 
+# the stability polynomials R(z) of the propagating solutions (DOPRI5: its sixth-degree term 1/600; ODE23, the
+# Bogacki-Shampine pair: its third-order solution)
+STABILITY = {"DOPRI5": [1.0, 1.0, 1 / 2, 1 / 6, 1 / 24, 1 / 120, 1 / 600], "RK44": [1.0, 1.0, 1 / 2, 1 / 6, 1 / 24],
+             "ODE23": [1.0, 1.0, 1 / 2, 1 / 6]}
+
+
+def largest_stable_step(coefficients, eigenvalues) -> float:
+    """The first step on a grid of 1e-5 at which ``|R(h lambda)| > 1`` for one of ``eigenvalues`` (their real
+    parts clipped at 0: the central differences leave ~1e-8 on the undamped modes)."""
+    lam = np.minimum(eigenvalues.real, 0.0) + 1j * eigenvalues.imag
+    for h in np.arange(1e-5, 0.5, 1e-5):
+        if np.abs(np.polyval(coefficients[::-1], h * lam)).max() > 1.0 + 1e-12:
+            return float(h)
+    return math.inf
+
+
+def stability_bounds(sc) -> None:
+    """The paper run's linearized closed loop (the standalone model, central differences at its states at
+    t = 100 and 400) and each explicit method's largest stable step on it; DOPRI5's accepted and rejected steps."""
+    model, solution = GalerkinModel(sc), fb.simulate(sc)
+    for t in (100.0, 400.0):
+        y = np.concatenate([solution.state_at(t), solution.velocity[int(round(t / sc.output_step))]])
+        jacobian = np.empty((y.size, y.size))
+        for j in range(y.size):
+            e = np.zeros(y.size)
+            e[j] = 1e-7
+            jacobian[:, j] = (model.rhs(t, y + e) - model.rhs(t, y - e)) / 2e-7
+        eigenvalues = np.linalg.eigvals(jacobian)
+        fastest = sorted(eigenvalues, key=abs)[-3:]
+        bounds = ", ".join(f"{name} {largest_stable_step(c, eigenvalues):.4f}" for name, c in STABILITY.items())
+        print(f"paper run, the closed loop at t = {t:g}: fastest eigenvalues "
+              + ", ".join(f"{z.real:.2f}{z.imag:+.2f}i" for z in fastest) + f"; largest stable step: {bounds}",
+              flush=True)
+    system, steps = build_system(sc), [0]
+    chain_post_step(system.mbs, lambda mbs, t: steps.__setitem__(0, steps[0] + 1) or True)
+    integrate_trusted(system.mbs, system.items, sc.output_times(), DEFAULT_TOLERANCE, 0.05, "DOPRI5", 10 ** 6,
+                      breakpoints=sc.breakpoint_times(), watch=system.following.watchers)
+    rejected = system.mbs.sys["dynamicSolver"].it.rejectedAutomaticStepSizeSteps
+    print(f"paper run, DOPRI5 (default): {steps[0]} steps accepted (mean {sc.t_end / steps[0]:.4f}), {rejected} "
+          f"rejected", flush=True)
+
+
 def paper_fixed_steps(repeat: int) -> None:
     sc = fb.paper_scenario(deformation="dynamic")
+    stability_bounds(sc)
     reference = fb.simulate(sc.replace(rtol=1e-12, atol=1e-14))
 
     def fixed(step: float):
         system = build_system(sc, solver="DOPRI5")       # its C++-side forms, integrated by RK44 instead
-        hold = system.following.hold
         states = integrate_trusted(system.mbs, system.items, sc.output_times(), 0.0, step, "RK44", 10 ** 6,
-                                   breakpoints=sc.breakpoint_times(), watch=(hold,))
+                                   breakpoints=sc.breakpoint_times(), watch=system.following.watchers)
         return _solution(sc, system, "RK44", states, 0.0, {})
 
     runs = [("DOPRI5 (default)", lambda: fb.simulate(sc, "exudyn"))]
+    runs += [(f"ODE23 at {tol:g}", lambda tol=tol: fb.simulate(sc, "exudyn", solver="ODE23", tolerance=tol))
+             for tol in (1e-9, 1e-10)]
     runs += [(f"RK44 h = {h:g}", lambda h=h: fixed(h)) for h in (0.05, 0.04, 0.03, 0.02)]
     for label, run in runs:
         try:
@@ -123,7 +175,7 @@ def paper_fixed_steps(repeat: int) -> None:
             continue
         off = fb.agreement(reference, solution)
         print(f"paper run, {label}: {cpu:.3f} s CPU, off {off.head:.1e} / {off.theta:.1e} / modal "
-              f"{off.modal_absolute:.1e}", flush=True)
+              f"{off.modal_absolute:.1e} ({off.modal:.1e} of its peak)", flush=True)
 
 
 def richardson_estimates() -> None:

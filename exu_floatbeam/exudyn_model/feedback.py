@@ -38,7 +38,7 @@ from .held_loads import held_loads_of
 from .options import CHECK_TOLERANCE, CLOSEST_POINTS, HEAD_LOADS, HOLD_TOLERANCE, LOADS
 from .shape_hold import HOLD_ADAPTERS, ShapeHold, hold_schedule
 from .supported import check_supported
-from .symbolic_head import add_symbolic_head, has_closed_form
+from .symbolic_head import TargetPiece, add_symbolic_head, has_closed_form
 from .user_functions import chain_pre_step, check_finite_state
 
 
@@ -86,11 +86,13 @@ class HeadLaw:
     ----------
     feedback : FeedbackLoads
     state : StateCache
+    piece : TargetPiece
+        The target's time inside each ``SolveSteps`` call (the symbolic head loads use it too).
     """
 
-    def __init__(self, feedback: FeedbackLoads, state: StateCache):
-        self.feedback, self.state = feedback, state
-        self._key, self._value = None, None
+    def __init__(self, feedback: FeedbackLoads, state: StateCache, piece: TargetPiece):
+        self.feedback, self.state, self.piece = feedback, state, piece
+        self._key, self._t_target, self._value = None, None, None
 
     def __call__(self, t: float):
         """Head force (global, (2,)) and torque at ``t``.
@@ -105,8 +107,12 @@ class HeadLaw:
         torque : float
         """
         zeta, zeta_dot = self.state.get(t)
-        if self._key is not self.state.value:
-            self._key, self._value = self.state.value, self.feedback.head_force_torque(t, zeta, zeta_dot)
+        # keyed on the target's time too: DOPRI5's last stage and the next call's first one share time and state,
+        # but not the target's side of a jump between them
+        t_target = self.piece.time(t)
+        if self._key is not self.state.value or self._t_target != t_target:
+            self._key, self._t_target = self.state.value, t_target
+            self._value = self.feedback.head_force_torque(t_target, zeta, zeta_dot)
         return self._value
 
 
@@ -124,7 +130,7 @@ class FrameHeadAdapter:
         self.loads, self.connectors, self.functions = (), (), ()
         if symbolic:
             self.connectors, self.functions, self.loads = add_symbolic_head(
-                mbs, items, feedback.substrate, feedback.gains, feedback.speed)
+                mbs, items, feedback.substrate, feedback.gains, feedback.speed, law.piece)
             return
         force = _force_vector_load(mbs, items.rigid_marker, lambda mbs_, t, v: [*law(t)[0], 0.0])
         torque = mbs.AddLoad(eii.LoadTorqueVector(markerNumber=items.rigid_marker, loadVector=[0.0, 0.0, 0.0],
@@ -148,7 +154,7 @@ class SectionHeadAdapter:
         self.connectors, self.functions = (), ()
         if symbolic:
             self.connectors, self.functions, self.loads = add_symbolic_head(
-                mbs, items, feedback.substrate, feedback.gains, feedback.speed, section=True)
+                mbs, items, feedback.substrate, feedback.gains, feedback.speed, law.piece, section=True)
             return
         arm = 2.0 * items.body.radius
 
@@ -301,6 +307,9 @@ class PathFollowingItems:
     shape_force : ShapeFeedbackForce, ShapeHold or None
         The shape feedback: its forceUserFunction contribution ("stage", "step"), its C++-side hold ("hold"), or
         None for ``shape_gain = 0``.
+    target_piece : TargetPiece or None
+        The head loads' target time inside each ``SolveSteps`` call
+        (:class:`~exu_floatbeam.exudyn_model.symbolic_head.TargetPiece`; None for held loads).
     """
 
     feedback: FeedbackLoads
@@ -310,11 +319,18 @@ class PathFollowingItems:
     head_connectors: tuple = ()
     symbolic_functions: tuple = ()
     shape_force: ShapeFeedbackForce | ShapeHold | None = None
+    target_piece: TargetPiece | None = None
 
     @property
     def hold(self) -> ShapeHold | None:
         """The C++-side shape feedback (``closest_points="hold"``), else None."""
         return self.shape_force if isinstance(self.shape_force, ShapeHold) else None
+
+    @property
+    def watchers(self) -> tuple:
+        """What :func:`~exu_floatbeam.exudyn_model.solver.integrate` must ``watch``: the C++-side hold (checked
+        after each ``SolveSteps`` call) and the head loads' target time (set before each)."""
+        return tuple(w for w in (self.hold, self.target_piece) if w is not None)
 
 
 def _resolve_head_loads(head_loads: str, feedback: FeedbackLoads, adapter) -> str:
@@ -510,11 +526,12 @@ def add_feedback_trusted(mbs, items: FloatBeamItems, feedback: FeedbackLoads, cl
     how = _resolve_head_loads(head_loads, feedback, head_adapter)
     items.forces.claim("path following")
     state = StateCache(mbs, items)
-    head_items = head_adapter(mbs, items, feedback, HeadLaw(feedback, state), how == "symbolic")
+    piece = TargetPiece([bp / feedback.speed for bp in feedback.substrate.breakpoints] if feedback.speed != 0.0 else ())
+    head_items = head_adapter(mbs, items, feedback, HeadLaw(feedback, state, piece), how == "symbolic")
     shape_force = None
     if feedback.has_shape_loads:
         shape_force = _add_shape_feedback(mbs, items, feedback, closest, hold_tolerance)
     add_path_graphics(mbs, items.object, feedback.substrate, feedback.speed)    # for Exudyn's viewer
     return PathFollowingItems(feedback=feedback, head_loads=how, closest_points=closest, loads=head_items.loads,
                               head_connectors=head_items.connectors, symbolic_functions=head_items.functions,
-                              shape_force=shape_force)
+                              shape_force=shape_force, target_piece=piece)

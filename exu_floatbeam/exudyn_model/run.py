@@ -160,13 +160,13 @@ def _run_once(scenario: Scenario, options: ExudynOptions, step: float, progress,
     solver's fixed step; ``newton``: its Newton tolerances)."""
     system = build_system(scenario, options)
     following, method = system.following, system.method
-    hold = following.hold if following is not None else None
+    watch = following.watchers if following is not None else ()
     tolerance = 0.0 if method in IMPLICIT_SOLVERS else options.explicit_tolerance(scenario)
     start = time.perf_counter()
     try:
         states = integrate_trusted(system.mbs, system.items, scenario.output_times(), tolerance, step, method,
                                    options.max_steps_per_interval, progress=progress,
-                                   breakpoints=scenario.breakpoint_times(), watch=() if hold is None else (hold,),
+                                   breakpoints=scenario.breakpoint_times(), watch=watch,
                                    held=system.held, newton=newton)
     except SolverError as err:
         hint = contact_step_hint(scenario)

@@ -36,7 +36,6 @@ import math
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
-from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from .._validate import positive
 from ..errors import ParameterError, SolverError
@@ -46,6 +45,7 @@ from ..model.expansion import ModalRestExpansion, OsculatingCircles, RestExpansi
 from ..model.loads.feedback import FeedbackLoads
 from ..model.shape import ModalShape, ModalShapeLoad
 from .body import OVT, PLANE, FloatBeamItems
+from .symbolic_head import named_matrix, symbolic_function
 from .user_functions import chain_post_step, check_finite_state
 
 _esym = exu.symbolic
@@ -131,16 +131,6 @@ class HoldSchedule:
         return float(np.min(ahead / np.maximum(np.abs(s_rate), max(floor, 1e-300)))) * (1.0 + 1e-3)
 
 
-def _named_matrix(name: str, values):
-    """A named symbolic Matrix, made with recording on (made with it off, the functions would freeze its values)."""
-    recording = _esym.GetRecording()
-    _esym.SetRecording(True)
-    try:
-        return _esym.Matrix(name, values)
-    finally:
-        _esym.SetRecording(recording)
-
-
 class ShapeHold:
     """Common part of the holds: the post-step refresh, the window, the staleness guard.
 
@@ -157,7 +147,7 @@ class ShapeHold:
     def __init__(self, mbs, items: FloatBeamItems, feedback: FeedbackLoads, schedule: HoldSchedule):
         self.mbs, self.items, self.feedback, self.schedule = mbs, items, feedback, schedule
         self.stale_after = 10.0 * schedule.max_window + 1.0
-        self.guard = _named_matrix(f"hold_guard_{id(self)}", [[-1e300, self.stale_after]])  # [t of refresh, limit]
+        self.guard = named_matrix(f"hold_guard_{id(self)}", [[-1e300, self.stale_after]])  # [t of refresh, limit]
         self.t_refresh, self.t_due, self.refreshes, self.max_error = None, 0.0, 0, 0.0
         self.functions = []
         chain_post_step(mbs, self._post_step)
@@ -215,12 +205,7 @@ class ShapeHold:
 
 def _symbolic_load(mbs, node: int, coordinate: int, function):
     """A ``LoadCoordinate`` on ``coordinate`` of ``node`` with a symbolic ``function(mbs, t, load)``."""
-    recording = _esym.GetRecording()
-    _esym.SetRecording(True)
-    try:
-        symbolic = CreateSymbolicUserFunction(mbs, function, "loadUserFunction", itemTypeName="LoadCoordinate")
-    finally:
-        _esym.SetRecording(recording)
+    symbolic = symbolic_function(mbs, function, "loadUserFunction", "LoadCoordinate")
     marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
     return mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=0.0, loadUserFunction=symbolic)), symbolic
 
@@ -261,7 +246,7 @@ class ModalShapeHold(ShapeHold):
             stiffnessMatrix=self._sparse(), forceVector=[0.0] * self.size))
         self._force = np.zeros(self.size)
         n_w = len(self.rows)
-        self.coefficients = _named_matrix(f"modal_hold_{id(self)}", np.zeros((n_w, 1)).tolist())  # Q2 / 2
+        self.coefficients = named_matrix(f"modal_hold_{id(self)}", np.zeros((n_w, 1)).tolist())  # Q2 / 2
         self.loads = tuple(self._quadratic_load(mbs, k) for k in range(n_w))
         self.previous = None
         self.refresh(mbs, 0.0, initial=True)

@@ -244,7 +244,9 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_
     implicit_step : float
         The step of "GeneralizedAlpha".
     watch : iterable
-        Objects with ``check(t)`` (e.g. a ``ShapeHold``), called after each interval; they raise on failure.
+        Objects with ``check(t)`` (e.g. a ``ShapeHold``), called after each interval; they raise on failure. Those
+        that also have ``begin_interval(t_start, t_end)`` (e.g. a ``TargetPiece``) are told each ``SolveSteps``
+        call's span before it (``PathFollowingItems.watchers`` lists what the path following needs).
 
     Returns
     -------
@@ -320,13 +322,17 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
         engine.InitializeSolver(mbs, settings)
         states[0] = np.concatenate(items.coordinates(mbs))
         guard.steps = 0
+        t_prev, starts = float(t_eval[0]), [w for w in watch if hasattr(w, "begin_interval")]
         for t_next in _stop_times(t_eval, breakpoints):
             t_next = float(t_next)
             if held is not None:
                 held.start_interval(engine, step, t_next)
+            for watcher in starts:
+                watcher.begin_interval(t_prev, t_next)
             _solve_interval(mbs, engine, settings, guard, t_next)
             for watcher in watch:
                 watcher.check(t_next)
+            t_prev = t_next
             if t_next not in outputs:
                 continue
             k, guard.steps = outputs[t_next], 0

@@ -70,9 +70,24 @@ def has_closed_form(substrate: Curve) -> bool:
     return substrate.frame_expressions(0.0, ScalarOps) is not None
 
 
-def _symbolic(mbs, function, name: str, item_type: str):
+def symbolic_function(mbs, function, name: str, item_type: str):
     """``function`` recorded as a symbolic user function, with recording on for the call (and restored after):
-    functions recorded with it off would silently apply nothing."""
+    functions recorded with it off would silently apply nothing.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    function : callable
+        The user function in Python, written with ``exudyn.symbolic`` operations.
+    name : str
+        The item's parameter it is for (e.g. ``"loadUserFunction"``).
+    item_type : str
+        The item's type name (e.g. ``"LoadCoordinate"``).
+
+    Returns
+    -------
+    exudyn symbolic UserFunction
+    """
     recording = _esym.GetRecording()
     _esym.SetRecording(True)
     try:
@@ -81,8 +96,115 @@ def _symbolic(mbs, function, name: str, item_type: str):
         _esym.SetRecording(recording)
 
 
+def named_matrix(name: str, values):
+    """A named symbolic Matrix, made with recording on (made with it off, the functions would freeze its values).
+
+    Parameters
+    ----------
+    name : str
+        Unique among the symbolic variables of the process.
+    values : array_like, shape (r, c)
+
+    Returns
+    -------
+    exudyn.symbolic.Matrix
+        Its ``SetMatrix`` changes what the functions that use it see, with no new recording.
+    """
+    recording = _esym.GetRecording()
+    _esym.SetRecording(True)
+    try:
+        return _esym.Matrix(name, values)
+    finally:
+        _esym.SetRecording(recording)
+
+
+class TargetPiece:
+    """The head loads' target time at a curvature jump of the substrate, per ``SolveSteps`` call (symbolic and Python).
+
+    Where the target passes a curvature jump of the substrate
+    (``Scenario.breakpoint_times``) its angular rate jumps. The engine ends a
+    ``SolveSteps`` call there, but the last stage of the step before and the
+    first stage of the step after both evaluate the target at that time (up to
+    the 1e-10 within which Exudyn ends a call), and with the time itself both
+    take the same side of the jump, one of them the wrong one: a one-step
+    error of ``O(h)`` that a fixed-step solver keeps (RK44 through the kink of
+    the paper's path: first order instead of fourth) and an adaptive one pays
+    for in rejected steps and accuracy. :meth:`begin_interval` therefore
+    clamps the target's time into the call's span moved :attr:`NUDGE` inward
+    at an end that is a jump, so that each call sees its own side; elsewhere
+    (and until it is called, e.g. in a script that calls ``SolveDynamic``
+    itself) the target is that of the time itself.
+
+    Parameters
+    ----------
+    break_times : sequence of float
+        The times at which the target passes a curvature jump.
+    """
+
+    NUDGE = 1e-9        # above the 1e-10 within which SolveSteps ends a call before its endTime
+    _OPEN = 1e300
+
+    def __init__(self, break_times=()):
+        self.break_times = np.sort(np.asarray(break_times, dtype=float))
+        self.low, self.high = -self._OPEN, self._OPEN
+        self._matrix = named_matrix(f"target_piece_{id(self)}", [[self.low, self.high]])
+
+    def time(self, t: float) -> float:
+        """The time at which the head loads evaluate the target at the stage time ``t``.
+
+        Parameters
+        ----------
+        t : float
+
+        Returns
+        -------
+        float
+        """
+        return min(max(t, self.low), self.high)
+
+    def symbolic_time(self, t):
+        """:meth:`time` as an Exudyn symbolic expression (of a named Matrix ``[[low, high]]``).
+
+        Parameters
+        ----------
+        t : symbolic Real
+
+        Returns
+        -------
+        symbolic Real
+        """
+        m = self._matrix
+        return _esym.min(_esym.max(t, m[0, 0]), m[0, 1])
+
+    def begin_interval(self, t_start: float, t_end: float) -> None:
+        """Keep the target on the pieces of the span ``(t_start, t_end)`` where its ends are curvature jumps.
+
+        Parameters
+        ----------
+        t_start, t_end : float
+            The ``SolveSteps`` call's start and end time (no jump strictly between them).
+        """
+        nudge = min(self.NUDGE + 64.0 * float(np.spacing(max(abs(t_start), abs(t_end)))), 0.25 * (t_end - t_start))
+        low = t_start + nudge if self._at_jump(t_start) else -self._OPEN
+        high = t_end - nudge if self._at_jump(t_end) else self._OPEN
+        if (low, high) != (self.low, self.high):
+            self.low, self.high = low, high
+            self._matrix.SetMatrix([[low, high]])
+
+    def _at_jump(self, t: float) -> bool:
+        return bool(self.break_times.size) and bool(np.abs(self.break_times - t).min() <= 1e-9 * (1.0 + abs(t)))
+
+    def check(self, t: float) -> None:
+        """Nothing to check after an interval (the watcher protocol of ``integrate``).
+
+        Parameters
+        ----------
+        t : float
+        """
+
+
 def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: ControlGains, speed: float,
-                      section: bool = False):
+                      piece: TargetPiece, section: bool = False):
     """(10a), (10b) (zero gap) as Exudyn items with symbolic laws, at the frame or at the head section.
 
     Parameters
@@ -93,6 +215,8 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
         With a closed form (:func:`has_closed_form`).
     gains : ControlGains
     speed : float
+    piece : TargetPiece
+        The target's time inside each ``SolveSteps`` call.
     section : bool
         False: measured and applied at the frame (d, theta); True: at the head section (module docstring).
 
@@ -110,7 +234,7 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
     kt, kbt = gains.angle_gain, gains.angular_velocity_gain
 
     def _target(t):
-        x, y, dx, dy, angle, rate = substrate.frame_expressions(speed * t, SymbolicOps)
+        x, y, dx, dy, angle, rate = substrate.frame_expressions(speed * piece.symbolic_time(t), SymbolicOps)
         return x, y, speed * dx, speed * dy, angle, speed * rate
 
     def _head_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
@@ -118,7 +242,7 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
         return [kd * (displacement[0] - x) + kbd * (velocity[0] - vx),
                 kd * (displacement[1] - y) + kbd * (velocity[1] - vy), 0.0]
 
-    force_fn = _symbolic(mbs, _head_force, "springForceUserFunction", "ObjectConnectorCartesianSpringDamper")
+    force_fn = symbolic_function(mbs, _head_force, "springForceUserFunction", "ObjectConnectorCartesianSpringDamper")
     ground = mbs.AddObject(eii.ObjectGround())
     origin = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
     measured = items.head_marker if section else mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=items.rigid_node))
@@ -131,7 +255,7 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
         _, _, _, _, angle, angular_velocity = _target(t)
         return kt * (displacement - angle) + kbt * (velocity - angular_velocity)
 
-    torque_fn = _symbolic(mbs, _head_torque, "springForceUserFunction", "ObjectConnectorCoordinateSpringDamper")
+    torque_fn = symbolic_function(mbs, _head_torque, "springForceUserFunction", "ObjectConnectorCoordinateSpringDamper")
     ground_coordinate = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=items.ground_node, coordinate=0))
     theta = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=items.rigid_node, coordinate=PLANE[2]))
     torque = mbs.AddObject(eii.ObjectConnectorCoordinateSpringDamper(
@@ -162,7 +286,7 @@ def _section_torque(mbs, items: FloatBeamItems, target, kt: float, kbt: float, f
     for index in np.flatnonzero(v):
         node, coordinate = (items.rigid_node, int(index)) if index < 6 else (items.modal_node, int(index) - 6)
 
-        symbolic = _symbolic(mbs, _target_torque(target, float(v[index]), kt, kbt), "loadUserFunction",
+        symbolic = symbolic_function(mbs, _target_torque(target, float(v[index]), kt, kbt), "loadUserFunction",
                              "LoadCoordinate")
         marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
         loads.append(mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=0.0, loadUserFunction=symbolic)))

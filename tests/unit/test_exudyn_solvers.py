@@ -10,8 +10,9 @@ from exu_floatbeam.analysis import agreement
 from exu_floatbeam.exudyn_model import ExudynOptions, add_float_beam, add_path_following, integrate
 from exu_floatbeam.exudyn_model import simulate as exudyn_simulate
 from exu_floatbeam.exudyn_model.options import DEFAULT_TOLERANCE
+from exu_floatbeam.exudyn_model.run import _solution, build_system
 from exu_floatbeam.exudyn_model.shape_hold import HoldSchedule
-from exu_floatbeam.exudyn_model.solver import _stop_times
+from exu_floatbeam.exudyn_model.solver import _stop_times, integrate_trusted
 from exu_floatbeam.model.head import FrameHead, SectionHead
 
 OFFSET = dict(initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
@@ -89,6 +90,62 @@ def test_the_integration_is_split_at_breakpoints_and_sampled_on_the_grid():
     np.testing.assert_allclose(split.t, sc.output_times())
     reference = fb.simulate(sc.replace(rtol=1e-11, atol=1e-12), "galerkin")
     assert agreement(reference, split).within(head=1e-8, theta=1e-8, modal=1e-5)
+
+
+KINK_PATH = fb.PaperPath(s_end=3.0, kink=0.3, coefficient=0.4)      # the target passes the kink at t = 7.5
+
+
+def test_the_head_loads_take_each_side_of_a_kink_in_their_own_interval():
+    """At the breakpoint time the ``SolveSteps`` call ending there sees the arch's rate, the one starting there the
+    line's; the symbolic torque and the Python law alike; away from a jump the time is left alone."""
+    beam = fb.paper_beam()
+    gains = fb.ControlGains()
+    arch = gains.angular_velocity_gain * 0.04 * 2.0 * KINK_PATH.coefficient    # kbt speed dtheta/ds on the arch
+    for head, how in [("frame", "symbolic"), ("section", "symbolic"), ("frame", "python")]:
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        items = add_float_beam(mbs, beam, fb.modal_basis(beam, 1), position=(0.0, 0.0), angle=0.0)
+        following = add_path_following(mbs, items, KINK_PATH, gains, 0.04, head_feedback=head, head_loads=how)
+        piece = following.target_piece
+        assert following.head_loads == how and piece in following.watchers
+        mbs.Assemble()
+        if how == "symbolic":   # the torque's target part at zero displacement and velocity (the angle is 0 there)
+            torque = following.symbolic_functions[1]
+            arguments = (0, 0.0, 0.0, 0.0, 0.0, 0.0) if head == "frame" else (0.0,)
+
+            def target(t, torque=torque, mbs=mbs, arguments=arguments):
+                return abs(torque.Evaluate(mbs, t, *arguments))
+        else:                   # the commanded rate the Python law evaluates
+            def target(t, feedback=following.feedback, piece=piece):
+                return abs(gains.angular_velocity_gain * feedback.target(piece.time(t)).angular_velocity)
+        assert target(7.5) == pytest.approx(arch, rel=1e-12)      # no interval told: the time's own side
+        piece.begin_interval(6.0, 7.5)
+        assert target(7.5) == pytest.approx(arch, rel=1e-8) and target(7.5 - 1e-10) == pytest.approx(arch, rel=1e-8)
+        piece.begin_interval(7.5, 9.0)
+        assert target(7.5) == 0.0 and target(7.5 - 1e-10) == 0.0   # also where Exudyn ends a call 1e-10 early
+        assert target(8.0) == 0.0
+        piece.begin_interval(4.5, 6.0)                            # no jump at either end: the time itself
+        assert piece.time(4.5) == 4.5 and piece.time(6.0) == 6.0
+
+
+def test_a_fixed_step_solver_keeps_its_order_through_the_kink():
+    """RK44 at a fixed step: with the target's piece per interval the head converges at fourth order through the
+    kink; with the time's own side at the breakpoint (one stage on the wrong side) at first order."""
+    sc = fb.paper_scenario(deformation="dynamic", n_modes=1, t_end=12.0, output_step=1.5, substrate=KINK_PATH,
+                           speed=0.04)
+    reference = fb.simulate(sc.replace(rtol=1e-12, atol=1e-14), "galerkin")
+
+    def head_error(step, pieces):
+        system = build_system(sc, solver="DOPRI5", hold_tolerance=1e-12)
+        watch = system.following.watchers if pieces else (system.following.hold,)
+        states = integrate_trusted(system.mbs, system.items, sc.output_times(), 0.0, step, "RK44", 10 ** 6,
+                                   breakpoints=sc.breakpoint_times(), watch=watch)
+        return agreement(reference, _solution(sc, system, "RK44", states, 0.0, {})).head
+
+    coarse, fine = head_error(0.02, True), head_error(0.01, True)
+    assert fine < 1e-8 and coarse / fine > 12.0              # measured 8.4e-8 -> 3.4e-9 (25x)
+    one_sided = head_error(0.02, False), head_error(0.01, False)
+    assert one_sided[1] > 1e-6 and one_sided[0] / one_sided[1] < 2.5    # measured 8.3e-6 -> 4.2e-6
 
 
 def test_the_hold_refresh_is_chained_and_an_unhooked_one_fails_loudly():
