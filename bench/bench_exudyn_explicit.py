@@ -14,10 +14,10 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
    difference to that reference (the level the Exudyn default keeps);
 3. with ``--paper-fixed`` only: the paper run's (n = 1, t in [0, 500]) linearized closed loop at t = 100 and 400
    (its fastest eigenvalues) and the largest step at which DOPRI5, RK44 and ODE23 are stable on it, DOPRI5's
-   accepted and rejected steps; then the run on DOPRI5 (the default), on ODE23 at tolerances 1e-9 and 1e-10 and
+   accepted and rejected steps; then the run on DOPRI5 (the default), on ODE23 at tolerances 1e-8, 1e-9 and 1e-10 and
    on fixed-step RK44 at h = 0.05, 0.04, 0.03, 0.02 (the paper scene's C++-side forms, no step control), CPU
    seconds (least of ``--repeat``), each one's difference to the standalone engine at rtol 1e-12 (head, angle,
-   the modal coordinates' largest absolute difference and the largest relative to a coordinate's peak);
+   the modal coordinates' largest absolute difference, also relative to their largest peak);
 4. with ``--richardson`` only: the frame head with plane friction (large start, n = 2, t in [0, 10]) on
    ``solver="GeneralizedAlpha"`` at rtol 1e-8 and 1e-9: Richardson's runs, its estimate and whether it says met,
    against the largest difference (head, angle, modal) to the standalone engine at rtol 1e-11.
@@ -156,6 +156,7 @@ def paper_fixed_steps(repeat: int) -> None:
     sc = fb.paper_scenario(deformation="dynamic")
     stability_bounds(sc)
     reference = fb.simulate(sc.replace(rtol=1e-12, atol=1e-14))
+    peak = float(np.abs(reference.modal).max())
 
     def fixed(step: float):
         system = build_system(sc, solver="DOPRI5")       # its C++-side forms, integrated by RK44 instead
@@ -165,7 +166,7 @@ def paper_fixed_steps(repeat: int) -> None:
 
     runs = [("DOPRI5 (default)", lambda: fb.simulate(sc, "exudyn"))]
     runs += [(f"ODE23 at {tol:g}", lambda tol=tol: fb.simulate(sc, "exudyn", solver="ODE23", tolerance=tol))
-             for tol in (1e-9, 1e-10)]
+             for tol in (1e-8, 1e-9, 1e-10)]
     runs += [(f"RK44 h = {h:g}", lambda h=h: fixed(h)) for h in (0.05, 0.04, 0.03, 0.02)]
     for label, run in runs:
         try:
@@ -175,7 +176,7 @@ def paper_fixed_steps(repeat: int) -> None:
             continue
         off = fb.agreement(reference, solution)
         print(f"paper run, {label}: {cpu:.3f} s CPU, off {off.head:.1e} / {off.theta:.1e} / modal "
-              f"{off.modal_absolute:.1e} ({off.modal:.1e} of its peak)", flush=True)
+              f"{off.modal_absolute:.1e} ({off.modal_absolute / peak:.1e} of the largest peak)", flush=True)
 
 
 def richardson_estimates() -> None:

@@ -30,6 +30,7 @@ from .options import (
     NEWTON_INCREMENT_TOLERANCE,
 )
 from .spatial_body import SpatialFloatBeamItems
+from .symbolic_head import TargetPiece
 from .user_functions import USER_FUNCTION_ERRORS, chain_post_newton, chain_post_step, chain_pre_step, recording_errors
 
 
@@ -230,9 +231,10 @@ def integrate(mbs, items: FloatBeamItems, t_eval, *, tolerance: float = DEFAULT_
         ``progress(t)`` at every output time.
     solver : {"DOPRI5", "ODE23", "GeneralizedAlpha"}
         DOPRI5 (default) or Bogacki-Shampine ODE23: adaptive explicit; with the
-        feedback their steps at loose tolerances are bounded by stability (the
-        closed-loop pole near -56), where ODE23 takes about half the
-        evaluations at a lower accuracy. "GeneralizedAlpha": implicit, second
+        feedback their steps at loose tolerances are bounded by stability
+        (DOPRI5's by the undamped elastic mode, its stability interval on the
+        imaginary axis being short; ODE23's by the closed-loop pole near -56),
+        where ODE23 takes about half the evaluations at a lower accuracy. "GeneralizedAlpha": implicit, second
         order, at the fixed ``implicit_step`` (for the stiff section head
         feedback, whose pole near -1e4 bounds explicit steps to ~3e-4).
     max_steps_per_interval : int
@@ -313,9 +315,9 @@ def integrate_trusted(mbs, items: FloatBeamItems, t_eval: np.ndarray, tolerance:
     states = np.empty((len(t_eval), 2 * items.body.n_coordinates))
     engine = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
     # the count joins the step's one Python call where there is one: the held loads' post-Newton function, or the
-    # post-step refresh of a C++-side hold (watch)
+    # post-step refresh of a C++-side hold (watch; a TargetPiece only sets data before each call)
     guard = StepBudget(mbs, budget, engine, method, float(t_eval[-1]), post_newton=held is not None,
-                       post_step=bool(watch))
+                       post_step=any(not isinstance(w, TargetPiece) for w in watch))
     mbs.sys["dynamicSolver"] = engine          # as SolveDynamic keeps it: its counters stay readable after the run
     outputs = {float(t): k for k, t in enumerate(t_eval)}
     try:
