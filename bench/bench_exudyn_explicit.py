@@ -14,8 +14,9 @@ It prints, with the machine's load (``os.getloadavg``) at the start and the end:
    difference to that reference (the level the Exudyn default keeps);
 3. with ``--paper-fixed`` only: the paper run's (n = 1, t in [0, 500]) linearized closed loop at t = 100 and 400
    (its fastest eigenvalues) and the largest step at which DOPRI5, RK44 and ODE23 are stable on it, DOPRI5's
-   accepted and rejected steps; then the run on DOPRI5 (the default), on ODE23 at tolerances 1e-8, 1e-9 and 1e-10 and
-   on fixed-step RK44 at h = 0.05, 0.04, 0.03, 0.02 (the paper scene's C++-side forms, no step control), CPU
+   accepted and rejected steps; then the run on DOPRI5 (the default), on ODE23 at tolerances 1e-8, 1e-9 and
+   1e-10 (and at 1e-9 with max_step 0.03, 0.025, 0.02) and on fixed-step RK44 at h = 0.05, 0.04, 0.03, 0.02 (the
+   paper scene's C++-side forms, no step control), CPU
    seconds (least of ``--repeat``), each one's difference to the standalone engine at rtol 1e-12 (head, angle,
    the modal coordinates' largest absolute difference, also relative to their largest peak);
 4. with ``--richardson`` only: the frame head with plane friction (large start, n = 2, t in [0, 10]) on
@@ -167,6 +168,8 @@ def paper_fixed_steps(repeat: int) -> None:
     runs = [("DOPRI5 (default)", lambda: fb.simulate(sc, "exudyn"))]
     runs += [(f"ODE23 at {tol:g}", lambda tol=tol: fb.simulate(sc, "exudyn", solver="ODE23", tolerance=tol))
              for tol in (1e-8, 1e-9, 1e-10)]
+    runs += [(f"ODE23 at 1e-9, max_step {h:g}", lambda h=h: fb.simulate(sc, "exudyn", solver="ODE23", tolerance=1e-9,
+                                                                       max_step=h)) for h in (0.03, 0.025, 0.02)]
     runs += [(f"RK44 h = {h:g}", lambda h=h: fixed(h)) for h in (0.05, 0.04, 0.03, 0.02)]
     for label, run in runs:
         try:
