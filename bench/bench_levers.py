@@ -41,7 +41,7 @@ from exu_floatbeam.substrate import Curve
 class _GeneralPaperPath(fb.PaperPath):
     """The paper's path without its closed form: Curve.frame's general evaluation."""
 
-    def frame_expressions(self, s, ops):
+    def frame_expressions(self, s, ops, branch=None):
         return None
 
 

@@ -87,12 +87,12 @@ class HeadLaw:
     feedback : FeedbackLoads
     state : StateCache
     piece : TargetPiece
-        The target's time inside each ``SolveSteps`` call (the symbolic head loads use it too).
+        The target's side of a curvature jump in each ``SolveSteps`` call (the symbolic head loads use it too).
     """
 
     def __init__(self, feedback: FeedbackLoads, state: StateCache, piece: TargetPiece):
         self.feedback, self.state, self.piece = feedback, state, piece
-        self._key, self._t_target, self._value = None, None, None
+        self._key, self._side, self._value = None, None, None
 
     def __call__(self, t: float):
         """Head force (global, (2,)) and torque at ``t``.
@@ -107,12 +107,12 @@ class HeadLaw:
         torque : float
         """
         zeta, zeta_dot = self.state.get(t)
-        # keyed on the target's time too: DOPRI5's last stage and the next call's first one share time and state,
-        # but not the target's side of a jump between them
-        t_target = self.piece.time(t)
-        if self._key is not self.state.value or self._t_target != t_target:
-            self._key, self._t_target = self.state.value, t_target
-            self._value = self.feedback.head_force_torque(t_target, zeta, zeta_dot)
+        # keyed on the target's side too: DOPRI5's last stage and the next call's first one share time and state,
+        # but not the side of a jump between them
+        side = self.piece.time(t)
+        if self._key is not self.state.value or self._side != side:
+            self._key, self._side = self.state.value, side
+            self._value = self.feedback.head_force_torque(t, zeta, zeta_dot, branch_time=side)
         return self._value
 
 

@@ -119,7 +119,7 @@ def named_matrix(name: str, values):
 
 
 class TargetPiece:
-    """The head loads' target time at a curvature jump of the substrate, per ``SolveSteps`` call (symbolic and Python).
+    """Which side of a curvature jump the head loads' target takes, per ``SolveSteps`` call (symbolic and Python).
 
     Where the target passes a curvature jump of the substrate
     (``Scenario.breakpoint_times``) its angular rate jumps. The engine ends a
@@ -129,11 +129,13 @@ class TargetPiece:
     take the same side of the jump, one of them the wrong one: a one-step
     error of ``O(h)`` that a fixed-step solver keeps (RK44 through the kink of
     the paper's path: first order instead of fourth) and an adaptive one pays
-    for in rejected steps and accuracy. :meth:`begin_interval` therefore
-    clamps the target's time into the call's span moved :attr:`NUDGE` inward
-    at an end that is a jump, so that each call sees its own side; elsewhere
-    (and until it is called, e.g. in a script that calls ``SolveDynamic``
-    itself) the target is that of the time itself.
+    for in rejected steps and accuracy. The side is therefore taken at the
+    stage time clamped into the call's span moved :attr:`NUDGE` inward at an
+    end that is a jump (:meth:`begin_interval` sets the span; the conditions
+    of ``Curve.frame_expressions`` test it, ``branch``), the values at the
+    stage time itself. Away from a jump (and until :meth:`begin_interval` is
+    called, e.g. in a script that calls ``SolveDynamic`` itself) the side is
+    that of the stage time.
 
     Parameters
     ----------
@@ -150,7 +152,7 @@ class TargetPiece:
         self._matrix = named_matrix(f"target_piece_{id(self)}", [[self.low, self.high]])
 
     def time(self, t: float) -> float:
-        """The time at which the head loads evaluate the target at the stage time ``t``.
+        """The time whose side of a curvature jump the target takes at the stage time ``t``.
 
         Parameters
         ----------
@@ -234,7 +236,8 @@ def add_symbolic_head(mbs, items: FloatBeamItems, substrate: Curve, gains: Contr
     kt, kbt = gains.angle_gain, gains.angular_velocity_gain
 
     def _target(t):
-        x, y, dx, dy, angle, rate = substrate.frame_expressions(speed * piece.symbolic_time(t), SymbolicOps)
+        x, y, dx, dy, angle, rate = substrate.frame_expressions(speed * t, SymbolicOps,
+                                                                speed * piece.symbolic_time(t))
         return x, y, speed * dx, speed * dy, angle, speed * rate
 
     def _head_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):

@@ -63,7 +63,7 @@ class Target:
     angular_acceleration: float | None = None
 
 
-def target_state(substrate: Curve, speed: float, t: float) -> Target:
+def target_state(substrate: Curve, speed: float, t: float, branch_time: float | None = None) -> Target:
     """The target point at time ``t`` for forward speed ``speed``: ``s = speed * t``.
 
     Parameters
@@ -73,13 +73,16 @@ def target_state(substrate: Curve, speed: float, t: float) -> Target:
         Forward speed ``s_dot``.
     t : float
         Time.
+    branch_time : float, optional
+        The time whose side of a curvature jump the angular velocity is taken on (``Curve.frame``'s ``branch``;
+        default ``t``).
 
     Returns
     -------
     Target
     """
     s = speed * t
-    f = substrate.frame(s)
+    f = substrate.frame(s) if branch_time is None else substrate.frame(s, speed * branch_time)
     return Target(s=s, position=f.position, velocity=speed * f.derivative, angle=f.angle,
                   angular_velocity=speed * f.angle_rate)
 

@@ -161,12 +161,12 @@ class PaperPath(Curve):
             raise FloatingPointError
         return s, foot, slope
 
-    def frame_expressions(self, s, ops):
-        c = self.coefficient
+    def frame_expressions(self, s, ops, branch=None):
+        c, branch = self.coefficient, s if branch is None else branch
         on_curve = ops.max(s, 0.0)                # the extension before s = 0 is linear in s
         u = ops.min(on_curve - self.kink, 0.0)
         slope = 2.0 * c * u                       # eta2'; eta1' = 1 everywhere
-        rate = ops.where(s < 0.0, 0.0, ops.where(s <= self.kink, 2.0 * c / (1.0 + slope * slope), 0.0))
+        rate = ops.where(branch < 0.0, 0.0, ops.where(branch <= self.kink, 2.0 * c / (1.0 + slope * slope), 0.0))
         return s, c * u * u + (s - on_curve) * slope, 1.0, slope, ops.atan(slope), rate
 
 
@@ -202,7 +202,7 @@ class StraightLine(Curve):
     def _parameters(self):
         return {"start": list(self.start), "end": list(self.end)}
 
-    def frame_expressions(self, s, ops):
+    def frame_expressions(self, s, ops, branch=None):
         ux, uy = ((b - a) / self.s_end for a, b in zip(self.start, self.end))
         angle = math.atan2(uy, ux)
         return self.start[0] + ux * s, self.start[1] + uy * s, ux, uy, angle + 0.0 * s, 0.0 * s
@@ -255,14 +255,15 @@ class CircularArc(Curve):
         return {"center": list(self.center), "radius": self.radius,
                 "start_angle": self.start_angle, "sweep": self.sweep}
 
-    def frame_expressions(self, s, ops):
+    def frame_expressions(self, s, ops, branch=None):
         sign, r = math.copysign(1.0, self.sweep), self.radius
+        branch = s if branch is None else branch
         on_arc = ops.min(ops.max(s, 0.0), self.s_end)  # beyond the ends: along the end tangents
         phi = self.start_angle + (sign / r) * on_arc
         cos, sin = ops.cos(phi), ops.sin(phi)
         dx, dy = -sign * sin, sign * cos
         beyond = s - on_arc
-        rate = ops.where(s < 0.0, 0.0, ops.where(s <= self.s_end, sign / r, 0.0))
+        rate = ops.where(branch < 0.0, 0.0, ops.where(branch <= self.s_end, sign / r, 0.0))
         return (self.center[0] + r * cos + beyond * dx, self.center[1] + r * sin + beyond * dy, dx, dy,
                 self._start_tangent_angle + (sign / r) * on_arc, rate)
 

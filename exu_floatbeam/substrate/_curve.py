@@ -284,7 +284,7 @@ class Curve(abc.ABC):
         _, dz, ddz = self._eval_extended(flat)
         return ((dz.conj() * ddz).imag / np.abs(dz) ** 3).reshape(shape)[()]
 
-    def frame(self, s):
+    def frame(self, s, branch=None):
         """Position, derivative, tangent angle and its rate at one scalar ``s``, in one pass.
 
         The same values as ``position(s)``, ``derivative(s)``, ``angle(s)`` and
@@ -294,6 +294,9 @@ class Curve(abc.ABC):
         ----------
         s : float
             One curve parameter.
+        branch : float, optional
+            Which side of a curvature jump the angle rate is taken on (:meth:`frame_expressions`); a curve without a
+            closed form takes the side of ``s`` itself.
 
         Returns
         -------
@@ -304,7 +307,7 @@ class Curve(abc.ABC):
             if flat.size != 1:
                 raise CurveError(f"frame() takes one scalar s, got {flat.size} values")
             s = float(flat[0])
-        closed = self.frame_expressions(s, ScalarOps)
+        closed = self.frame_expressions(s, ScalarOps, branch)
         if closed is not None:  # about 10x cheaper than the general path below
             x, y, dx, dy, angle, rate = closed
             return CurveFrame(np.array([x, y]), np.array([dx, dy]), float(angle), float(rate))
@@ -315,7 +318,7 @@ class Curve(abc.ABC):
         rate = (dz.real * ddz.imag - dz.imag * ddz.real) / (dz.real ** 2 + dz.imag ** 2)
         return CurveFrame(np.array([z.real, z.imag]), np.array([dz.real, dz.imag]), angle, rate)
 
-    def frame_expressions(self, s, ops):
+    def frame_expressions(self, s, ops, branch=None):
         """The curve at ``s`` in closed form, built from the functions of ``ops``; ``None`` if it has none.
 
         The same values as :meth:`frame` (extensions included), written once
@@ -330,6 +333,12 @@ class Curve(abc.ABC):
         ops : namespace
             ``min(a, b)``, ``max(a, b)``, ``atan(x)``, ``sin(x)``, ``cos(x)``
             and ``where(condition, a, b)``, with conditions from ``<`` and ``<=``.
+        branch : float, ndarray or expression, optional
+            The parameter the conditions test (default ``s``): which side of a
+            curvature jump the angle rate is taken on at ``s``. A caller that
+            integrates up to a jump and on from it passes ``s`` moved into the
+            step's side, so that at the jump itself each side gets its own
+            one-sided rate; every other value is that of ``s`` itself.
 
         Returns
         -------

@@ -13,6 +13,7 @@ from exu_floatbeam.exudyn_model.options import DEFAULT_TOLERANCE
 from exu_floatbeam.exudyn_model.run import _solution, build_system
 from exu_floatbeam.exudyn_model.shape_hold import HoldSchedule
 from exu_floatbeam.exudyn_model.solver import _stop_times, integrate_trusted
+from exu_floatbeam.model.control import target_state
 from exu_floatbeam.model.head import FrameHead, SectionHead
 
 OFFSET = dict(initial_head_offset=(0.0, 0.2), initial_angle_offset=0.3)
@@ -115,15 +116,16 @@ def test_the_head_loads_take_each_side_of_a_kink_in_their_own_interval():
 
             def target(t, torque=torque, mbs=mbs, arguments=arguments):
                 return abs(torque.Evaluate(mbs, t, *arguments))
-        else:                   # the commanded rate the Python law evaluates
-            def target(t, feedback=following.feedback, piece=piece):
-                return abs(gains.angular_velocity_gain * feedback.target(piece.time(t)).angular_velocity)
+        else:                   # the commanded rate the Python law evaluates (head_force_torque's target)
+            def target(t, piece=piece):
+                commanded = target_state(KINK_PATH, 0.04, t, piece.time(t))
+                return abs(gains.angular_velocity_gain * commanded.angular_velocity)
         assert target(7.5) == pytest.approx(arch, rel=1e-12)      # no interval told: the time's own side
         piece.begin_interval(6.0, 7.5)
-        assert target(7.5) == pytest.approx(arch, rel=1e-8) and target(7.5 - 1e-10) == pytest.approx(arch, rel=1e-8)
+        assert target(7.5) == pytest.approx(arch, rel=1e-12) and target(7.5 - 1e-10) == pytest.approx(arch, rel=1e-9)
         piece.begin_interval(7.5, 9.0)
-        assert target(7.5) == 0.0 and target(7.5 - 1e-10) == 0.0   # also where Exudyn ends a call 1e-10 early
-        assert target(8.0) == 0.0
+        assert target(7.5) == 0.0 and target(8.0) == 0.0
+        assert target(7.5 - 1e-10) < 1e-10 * arch      # also where Exudyn ends a call 1e-10 early: the line's rate
         piece.begin_interval(4.5, 6.0)                            # no jump at either end: the time itself
         assert piece.time(4.5) == 4.5 and piece.time(6.0) == 6.0
 

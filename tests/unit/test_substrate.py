@@ -429,6 +429,28 @@ def test_frame_expressions_equal_frame(curve):
                                     curve.angle_rate(sk)], rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.parametrize("curve, jump", [(PaperPath(), 10.0), (PaperPath(), 0.0),
+                                         (CircularArc(center=(0.5, -1.0), radius=2.5, start_angle=2.8, sweep=4.0),
+                                          10.0)], ids=["paper-kink", "paper-start", "arc-end"])
+def test_frame_takes_the_rate_of_the_branch_side_and_every_value_of_s(curve, jump):
+    """``branch`` picks the side of a curvature jump the rate is taken on; the other values are those of s."""
+    s = jump if jump <= curve.s_end else curve.s_end
+    left, right = curve.frame(float(np.nextafter(s, -np.inf))), curve.frame(float(np.nextafter(s, np.inf)))
+    assert left.angle_rate != right.angle_rate                  # a jump of the rate there
+    at = curve.frame(s)
+    for branch, side in ((s - 1e-9, left), (s + 1e-9, right)):
+        f = curve.frame(s, branch)
+        assert f.angle_rate == pytest.approx(side.angle_rate, rel=1e-12, abs=1e-12)
+        np.testing.assert_array_equal(np.r_[f.position, f.derivative, f.angle], np.r_[at.position, at.derivative,
+                                                                                       at.angle])
+    # a curve without a closed form takes the side of s itself
+    general = SplineCurve(points=tuple(map(tuple, curve.position(np.linspace(curve.s_start, curve.s_end, 40)))))
+    mid = 0.5 * general.s_end
+    moved, own = general.frame(mid, mid + 1.0), general.frame(mid)
+    assert (moved.angle, moved.angle_rate) == (own.angle, own.angle_rate)
+    np.testing.assert_array_equal(moved.position, own.position)
+
+
 def test_spline_has_no_closed_form(tmp_path):
     path = tmp_path / "pts.csv"
     path.write_text("x,y\n0,0\n1,0.5\n2,0.2\n3,1.0\n")

@@ -20,7 +20,7 @@ from ...parameters import ControlGains
 from ...substrate import Curve
 from ..body import FloatingBody, J, rotation
 from ..conform import ConformingModalLoad
-from ..control import Target, head_force, head_ramp, head_torque
+from ..control import Target, head_force, head_ramp, head_torque, target_state
 from ..head import FrameHead, HeadFeedback, HeadMeasurement
 from ..shape import ModalShape, ShapeFeedback
 from ..target import HeadTangent, OrientationTarget
@@ -157,7 +157,7 @@ class FeedbackLoads:
         """
         return self.head.measure(self.body, zeta, zeta_dot)
 
-    def head_force_torque(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray):
+    def head_force_torque(self, t: float, zeta: np.ndarray, zeta_dot: np.ndarray, branch_time: float | None = None):
         """Head force (10a), global, and torque (10b) at time ``t``.
 
         Parameters
@@ -165,13 +165,20 @@ class FeedbackLoads:
         t : float
         zeta, zeta_dot : ndarray, shape (3+m,)
             For a ``quasi_static`` head variant only the frame part ``[:3]`` is read.
+        branch_time : float, optional
+            The moving target point's side of a curvature jump of the substrate at ``t``: that of this time
+            (:func:`~exu_floatbeam.model.control.target_state`; default ``t``). Other orientation targets are
+            continuous there and ignore it.
 
         Returns
         -------
         force : ndarray, shape (2,)
         torque : float
         """
-        target = self.target(t)
+        if branch_time is None or not isinstance(self.orientation, HeadTangent):
+            target = self.target(t)
+        else:
+            target = target_state(self.substrate, self.speed, t, branch_time)
         m = self.head.measure(self.body, zeta, zeta_dot)
         gap = rotation(zeta[2]) @ self.gap
         gap_rate = zeta_dot[2] * (J @ gap)
