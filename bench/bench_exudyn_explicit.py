@@ -119,7 +119,7 @@ STABILITY = {"DOPRI5": [1.0, 1.0, 1 / 2, 1 / 6, 1 / 24, 1 / 120, 1 / 600], "RK44
 
 def largest_stable_step(coefficients, eigenvalues) -> float:
     """The first step on a grid of 1e-5 at which ``|R(h lambda)| > 1`` for one of ``eigenvalues`` (their real
-    parts clipped at 0: the central differences leave ~1e-8 on the undamped modes)."""
+    parts clipped at 0: the finite differences leave ~1e-8 on the undamped modes)."""
     lam = np.minimum(eigenvalues.real, 0.0) + 1j * eigenvalues.imag
     for h in np.arange(1e-5, 0.5, 1e-5):
         if np.abs(np.polyval(coefficients[::-1], h * lam)).max() > 1.0 + 1e-12:
@@ -128,17 +128,12 @@ def largest_stable_step(coefficients, eigenvalues) -> float:
 
 
 def stability_bounds(sc) -> None:
-    """The paper run's linearized closed loop (the standalone model, central differences at its states at
+    """The paper run's linearized closed loop (the standalone model's compiled Jacobian at its states at
     t = 100 and 400) and each explicit method's largest stable step on it; DOPRI5's accepted and rejected steps."""
     model, solution = GalerkinModel(sc), fb.simulate(sc)
     for t in (100.0, 400.0):
         y = np.concatenate([solution.state_at(t), solution.velocity[int(round(t / sc.output_step))]])
-        jacobian = np.empty((y.size, y.size))
-        for j in range(y.size):
-            e = np.zeros(y.size)
-            e[j] = 1e-7
-            jacobian[:, j] = (model.rhs(t, y + e) - model.rhs(t, y - e)) / 2e-7
-        eigenvalues = np.linalg.eigvals(jacobian)
+        eigenvalues = np.linalg.eigvals(model.jacobian(t, y))
         fastest = sorted(eigenvalues, key=abs)[-3:]
         bounds = ", ".join(f"{name} {largest_stable_step(c, eigenvalues):.4f}" for name, c in STABILITY.items())
         print(f"paper run, the closed loop at t = {t:g}: fastest eigenvalues "

@@ -308,7 +308,7 @@ class PathFollowingItems:
         The shape feedback: its forceUserFunction contribution ("stage", "step"), its C++-side hold ("hold"), or
         None for ``shape_gain = 0``.
     target_piece : TargetPiece or None
-        The head loads' target time inside each ``SolveSteps`` call
+        Which side of a curvature jump the head loads' target takes in each ``SolveSteps`` call
         (:class:`~exu_floatbeam.exudyn_model.symbolic_head.TargetPiece`; None for held loads).
     """
 
@@ -329,7 +329,7 @@ class PathFollowingItems:
     @property
     def watchers(self) -> tuple:
         """What :func:`~exu_floatbeam.exudyn_model.solver.integrate` must ``watch``: the C++-side hold (checked
-        after each ``SolveSteps`` call) and the head loads' target time (set before each)."""
+        after each ``SolveSteps`` call) and the head loads' side of a curvature jump (set before each)."""
         return tuple(w for w in (self.hold, self.target_piece) if w is not None)
 
 

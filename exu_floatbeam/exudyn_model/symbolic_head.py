@@ -25,6 +25,8 @@ import exudyn.itemInterface as eii
 import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
+from .._validate import finite_float
+from ..errors import ParameterError
 from ..parameters import ControlGains
 from ..substrate import Curve, ScalarOps
 from .body import PLANE, FloatBeamItems
@@ -140,14 +142,17 @@ class TargetPiece:
     Parameters
     ----------
     break_times : sequence of float
-        The times at which the target passes a curvature jump.
+        The times (nondimensional, as the solver's) at which the target passes a curvature jump; finite.
     """
 
     NUDGE = 1e-9        # above the 1e-10 within which SolveSteps ends a call before its endTime
     _OPEN = 1e300
 
     def __init__(self, break_times=()):
-        self.break_times = np.sort(np.asarray(break_times, dtype=float))
+        times = np.asarray(break_times, dtype=float).ravel()
+        if not np.all(np.isfinite(times)):
+            raise ParameterError(f"break_times must be finite times, got {times.tolist()}")
+        self.break_times = np.sort(times)
         self.low, self.high = -self._OPEN, self._OPEN
         self._matrix = named_matrix(f"target_piece_{id(self)}", [[self.low, self.high]])
 
@@ -184,8 +189,12 @@ class TargetPiece:
         Parameters
         ----------
         t_start, t_end : float
-            The ``SolveSteps`` call's start and end time (no jump strictly between them).
+            The ``SolveSteps`` call's start and end time (nondimensional), ``t_start < t_end``; no jump strictly
+            between them.
         """
+        t_start, t_end = finite_float("t_start", t_start), finite_float("t_end", t_end)
+        if not t_end > t_start:
+            raise ParameterError(f"t_end must be > t_start, got t_start={t_start!r}, t_end={t_end!r}")
         nudge = min(self.NUDGE + 64.0 * float(np.spacing(max(abs(t_start), abs(t_end)))), 0.25 * (t_end - t_start))
         low = t_start + nudge if self._at_jump(t_start) else -self._OPEN
         high = t_end - nudge if self._at_jump(t_end) else self._OPEN

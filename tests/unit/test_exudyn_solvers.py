@@ -128,6 +128,12 @@ def test_the_head_loads_take_each_side_of_a_kink_in_their_own_interval():
         assert target(7.5 - 1e-10) < 1e-10 * arch      # also where Exudyn ends a call 1e-10 early: the line's rate
         piece.begin_interval(4.5, 6.0)                            # no jump at either end: the time itself
         assert piece.time(4.5) == 4.5 and piece.time(6.0) == 6.0
+    for args, match in [((6.0, 6.0), "t_end must be > t_start, got t_start=6.0, t_end=6.0"),
+                        ((float("nan"), 7.5), "t_start must be finite, got nan")]:
+        with pytest.raises(fb.ParameterError, match=match):
+            piece.begin_interval(*args)
+    with pytest.raises(fb.ParameterError, match=r"break_times must be finite times, got \[inf\]"):
+        type(piece)([float("inf")])
 
 
 def test_a_fixed_step_solver_keeps_its_order_through_the_kink():
